@@ -1,0 +1,82 @@
+#pragma once
+/// @file
+/// Kinematics of the floating-base chain: the pose of every body frame and of the end effector,
+/// the twist recursion (2), and the system Jacobian J of Eq. (7) in body-fixed and inertial form.
+
+#include "uvms/model/chain.hpp"
+#include "uvms/spatial/quaternion.hpp"
+#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/types.hpp"
+
+namespace uvms {
+
+/// Twist transport matrix Uᵀ of Eq. (2) for the transform X of frame b in frame a: maps a twist
+/// of frame a (at o_a) to frame b (at o_b).
+[[nodiscard]] inline Matrix6 twist_transport_matrix(const Transform& X) noexcept {
+  return wrench_transport(X.R, X.r).transpose();
+}
+
+/// Poses of every frame: data.X[i] (frame i in i-1, i = 1..n+1) and data.T_W[i] (frame i in the
+/// inertial frame, i = 0..n+1; n+1 is the end effector). O(n), no allocation.
+///
+/// @param Q0  vehicle attitude, unit quaternion [η, ε] (scalar first)
+inline void forward_kinematics(const ChainModel& model, ChainData& data, const Vector3& p0_W,
+                               const Vector4& Q0, const Eigen::Ref<const VectorX>& q) noexcept {
+  const int n = model.n_links();
+  data.T_W[0].R = quat_to_rotation(Q0);
+  data.T_W[0].r = p0_W;
+  for (int i = 1; i <= n; ++i) {
+    data.X[i] = model.joint_transform(i, q[i - 1]);
+    data.T_W[i] = data.T_W[i - 1] * data.X[i];
+  }
+  data.X[n + 1] = model.parameters().tool;
+  data.T_W[n + 1] = data.T_W[n] * data.X[n + 1];
+}
+
+/// Body twists ν_i^i, i = 0..n, by the forward recursion (2). Needs forward_kinematics().
+/// O(n), no allocation.
+inline void forward_velocity(const ChainModel& model, ChainData& data, const Vector6& nu0,
+                             const Eigen::Ref<const VectorX>& qdot) noexcept {
+  data.nu[0] = nu0;
+  for (int i = 1; i <= model.n_links(); ++i) {
+    // ν_{i} = U_iᵀ ν_{i-1} + q̇_i z_{i-1}^i   (2)
+    data.nu[i] = transport_twist(data.X[i], data.nu[i - 1]);
+    data.nu[i] += qdot[i - 1] * model.joint_axis(i);
+  }
+}
+
+/// End-effector twist ν_e^e in the end-effector frame, from data.nu (after forward_velocity()).
+[[nodiscard]] inline Vector6 end_effector_twist(const ChainModel& model,
+                                                const ChainData& data) noexcept {
+  return transport_twist(data.X[model.n_links() + 1], data.nu[model.n_links()]);
+}
+
+/// System Jacobian J of Eq. (7) in the end-effector frame: ν_e^e = J ζ, ζ = [ν₀; q̇] (6).
+/// Writes data.J (6 × (6+n)) and returns it. Needs forward_kinematics(). O(n), no allocation.
+inline const MatrixX& jacobian(const ChainModel& model, ChainData& data) noexcept {
+  const int n = model.n_links();
+  const Transform& T_e = data.T_W[n + 1];
+  // vehicle columns: ν_e = U_{0e}ᵀ ν₀
+  {
+    const Transform X0e = data.T_W[0].inverse() * T_e;
+    data.J.leftCols<6>() = twist_transport_matrix(X0e);
+  }
+  // joint columns: the axis of joint i, seen from the end effector
+  for (int i = 1; i <= n; ++i) {
+    const Transform Xie = data.T_W[i].inverse() * T_e;
+    data.J.col(5 + i) = transport_twist(Xie, model.joint_axis(i));
+  }
+  return data.J;
+}
+
+/// The Jacobian of Eq. (7) in inertial form: [ṗ_e; ω_e] (both in the inertial frame) = J_W ζ,
+/// J_W = blockdiag(R_e, R_e) J. Needs forward_kinematics(); writes `J_W` (6 × (6+n)).
+inline void jacobian_world(const ChainModel& model, ChainData& data,
+                           Eigen::Ref<MatrixX> J_W) noexcept {
+  const MatrixX& J = jacobian(model, data);
+  const Matrix3& R_e = data.T_W[model.n_links() + 1].R;
+  J_W.topRows<3>().noalias() = R_e * J.topRows<3>();
+  J_W.bottomRows<3>().noalias() = R_e * J.bottomRows<3>();
+}
+
+}  // namespace uvms

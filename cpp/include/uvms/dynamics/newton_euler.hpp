@@ -1,0 +1,141 @@
+#pragma once
+/// @file
+/// Dynamics of the floating-base chain in water, every body obeying Eq. (3) with its added mass
+/// inside its inertia M_i = M_RB,i + M_A,i (never as a force from a differentiated acceleration):
+///  - inverse dynamics by the Newton-Euler recursions: twists forward (2), wrenches backward (1),
+///    joint torques by projection (5) plus viscous friction;
+///  - the joint-space mass matrix by composite inertias (CRBA);
+///  - forward dynamics by the articulated-body algorithm (ABA) on the floating base.
+/// All are O(n) (the mass matrix O(n²), its size) and allocate nothing [Featherstone2008].
+
+#include <Eigen/Cholesky>
+
+#include "uvms/dynamics/kinematics.hpp"
+#include "uvms/model/chain.hpp"
+#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/types.hpp"
+
+namespace uvms {
+
+/// Per-body bias wrenches data.bias[i] = b_i(ν_i, R_i) (model/body.hpp), and the
+/// velocity-product accelerations data.c[i] = ν_i × z_i q̇_i. Needs kinematics and twists.
+inline void compute_bias_terms(const ChainModel& model, ChainData& data,
+                               const Eigen::Ref<const VectorX>& qdot) noexcept {
+  const Vector3& vc = model.environment().current_W;
+  for (int i = 0; i < model.n_bodies(); ++i) {
+    data.bias[i] = model.body(i).bias(data.nu[i], data.T_W[i].R, vc);
+    if (i > 0) data.c[i] = motion_cross(data.nu[i], qdot[i - 1] * model.joint_axis(i));
+  }
+}
+
+/// Kinematics, twists and bias terms for a state: the common first pass of every algorithm.
+inline void update_state_terms(const ChainModel& model, ChainData& data, const State& x) noexcept {
+  forward_kinematics(model, data, x.p0_W, x.Q0, x.q);
+  forward_velocity(model, data, x.nu0, x.qdot);
+  compute_bias_terms(model, data, x.qdot);
+}
+
+/// Inverse dynamics: the generalized force h = [h₀; τ] of Eq. (8) that produces the
+/// accelerations (ν̇₀, q̈) in the state x, with all hydrodynamic terms. Writes
+/// data.generalized_force and returns it. O(n), no allocation.
+inline const VectorX& inverse_dynamics(const ChainModel& model, ChainData& data, const State& x,
+                                       const Vector6& nu0_dot,
+                                       const Eigen::Ref<const VectorX>& qddot) noexcept {
+  const int n = model.n_links();
+  update_state_terms(model, data, x);
+  // forward: accelerations ν̇_i = Uᵀ ν̇_{i-1} + c_i + z_i q̈_i, body wrenches f_i = M_i ν̇_i + b_i
+  data.nu_dot[0] = nu0_dot;
+  for (int i = 1; i <= n; ++i) {
+    data.nu_dot[i] = transport_twist(data.X[i], data.nu_dot[i - 1]) + data.c[i];
+    data.nu_dot[i] += qddot[i - 1] * model.joint_axis(i);
+  }
+  // backward: h_i = f_i + U_{i+1} h_{i+1}   (1);  τ_i = z_{i-1}^iᵀ h_i + f_v q̇_i   (5)
+  for (int i = n; i >= 0; --i) {
+    data.h[i].noalias() = model.body(i).M * data.nu_dot[i];
+    data.h[i] += data.bias[i];
+    if (i < n) data.h[i] += transport_wrench(data.X[i + 1], data.h[i + 1]);
+    if (i > 0)
+      data.generalized_force[5 + i] =
+          model.joint_axis(i).dot(data.h[i]) + model.joint(i).friction * x.qdot[i - 1];
+  }
+  data.generalized_force.head<6>() = data.h[0];
+  return data.generalized_force;
+}
+
+/// Joint-space mass matrix H(q) of the whole system in ζ coordinates (6), added mass included,
+/// by composite inertias. Writes data.H ((6+n)²) and returns it. Uses the joint values of x only.
+inline const MatrixX& mass_matrix(const ChainModel& model, ChainData& data,
+                                  const State& x) noexcept {
+  const int n = model.n_links();
+  forward_kinematics(model, data, x.p0_W, x.Q0, x.q);
+  for (int i = 0; i <= n; ++i) data.IA[i] = model.body(i).M;
+  // composite inertias, tip to base: I^c_{i-1} += U_i I^c_i U_iᵀ
+  for (int i = n; i >= 1; --i) data.IA[i - 1] += transport_inertia(data.X[i], data.IA[i]);
+  data.H.topLeftCorner<6, 6>() = data.IA[0];
+  for (int i = 1; i <= n; ++i) {
+    Vector6 F = data.IA[i] * model.joint_axis(i);
+    data.H(5 + i, 5 + i) = model.joint_axis(i).dot(F);
+    for (int j = i; j > 1; --j) {
+      F = transport_wrench(data.X[j], F);  // now in frame j-1
+      const double Hij = model.joint_axis(j - 1).dot(F);
+      data.H(5 + i, 4 + j) = Hij;
+      data.H(4 + j, 5 + i) = Hij;
+    }
+    F = transport_wrench(data.X[1], F);  // in the vehicle frame
+    data.H.block<6, 1>(0, 5 + i) = F;
+    data.H.block<1, 6>(5 + i, 0) = F.transpose();
+  }
+  return data.H;
+}
+
+/// Forward dynamics by the articulated-body algorithm on the floating base: the accelerations
+/// (ν̇₀, q̈) produced by the vehicle's generalized force h₀ (6, body frame) and the joint torques
+/// τ (n) in the state x. Writes data.nu0_dot and data.qddot. O(n), no allocation.
+inline void forward_dynamics(const ChainModel& model, ChainData& data, const State& x,
+                             const Vector6& h0, const Eigen::Ref<const VectorX>& tau) noexcept {
+  const int n = model.n_links();
+  update_state_terms(model, data, x);
+  for (int i = 0; i <= n; ++i) {
+    data.IA[i] = model.body(i).M;
+    data.pA[i] = data.bias[i];
+  }
+  // backward: articulated inertias and bias wrenches, tip to base
+  for (int i = n; i >= 1; --i) {
+    const Vector6& z = model.joint_axis(i);
+    data.UA[i].noalias() = data.IA[i] * z;
+    data.D_inv[i] = 1.0 / z.dot(data.UA[i]);
+    data.u[i] = tau[i - 1] - model.joint(i).friction * x.qdot[i - 1] - z.dot(data.pA[i]);
+    // I^a = I^A − U Uᵀ / D;  p^a = p^A + I^a c + U u / D
+    Matrix6 Ia = data.IA[i];
+    Ia.noalias() -= data.D_inv[i] * data.UA[i] * data.UA[i].transpose();
+    Vector6 pa = data.pA[i];
+    pa.noalias() += Ia * data.c[i];
+    pa += (data.u[i] * data.D_inv[i]) * data.UA[i];
+    data.IA[i - 1] += transport_inertia(data.X[i], Ia);
+    data.pA[i - 1] += transport_wrench(data.X[i], pa);
+  }
+  // base: I^A_0 ν̇₀ = h₀ − p^A_0
+  const Eigen::LLT<Matrix6> llt(data.IA[0]);
+  data.nu0_dot = llt.solve(h0 - data.pA[0]);
+  data.nu_dot[0] = data.nu0_dot;
+  // forward: q̈_i = (u_i − U_iᵀ a'_i) / D_i,  ν̇_i = a'_i + z_i q̈_i
+  for (int i = 1; i <= n; ++i) {
+    const Vector6 a = transport_twist(data.X[i], data.nu_dot[i - 1]) + data.c[i];
+    const double qdd = data.D_inv[i] * (data.u[i] - data.UA[i].dot(a));
+    data.qddot[i - 1] = qdd;
+    data.nu_dot[i] = a + qdd * model.joint_axis(i);
+  }
+}
+
+/// Total kinetic energy of the system and its added fluid, Σ_i ½ ν_iᵀ M_RB,i ν_i +
+/// ½ ν_r,iᵀ M_A,i ν_r,i [J]. Needs kinematics and twists (e.g. after update_state_terms()).
+[[nodiscard]] inline double kinetic_energy(const ChainModel& model,
+                                           const ChainData& data) noexcept {
+  double T = 0.0;
+  for (int i = 0; i < model.n_bodies(); ++i)
+    T += model.body(i).kinetic_energy(data.nu[i], data.T_W[i].R,
+                                      model.environment().current_W);
+  return T;
+}
+
+}  // namespace uvms
