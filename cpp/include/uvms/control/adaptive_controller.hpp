@@ -1,0 +1,360 @@
+#pragma once
+/// @file
+/// The paper's modular adaptive control law, Eqs. (10)-(18), on the Virtual Decomposition of the
+/// UVMS: every body (vehicle and links) has its own BodyController (the same code, its own
+/// gains and its own 9 parameters of Eq. (14)); kinematic errors travel forward along the chain
+/// (Eqs. (10)-(12)) and control wrenches travel backward (Eqs. (13), (15), (17), (18)).
+///
+/// Names: the paper writes ν_r both for the reference velocity of Eq. (10) and for the velocity
+/// relative to the current (Sec. 2). Here the first is `nu_ref`, the second `nu_rel`.
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+
+#include "uvms/control/regressor.hpp"
+#include "uvms/detail/validate.hpp"
+#include "uvms/dynamics/kinematics.hpp"
+#include "uvms/model/chain.hpp"
+#include "uvms/spatial/quaternion.hpp"
+#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/types.hpp"
+
+namespace uvms {
+
+/// Gains and options of one body's controller (Eqs. (13), (16)).
+struct BodyGains {
+  Matrix6 K_v = Matrix6::Identity();      ///< K_v,i > 0 of Eq. (13)
+  Matrix9 K_theta = Matrix9::Identity();  ///< K_θ,i > 0 of Eq. (16) (the law uses K_θ⁻¹)
+  bool adapt = true;                      ///< integrate Eq. (16) for this body
+  Vector9 theta_min = Vector9::Constant(-std::numeric_limits<double>::infinity());  ///< projection
+  Vector9 theta_max = Vector9::Constant(std::numeric_limits<double>::infinity());   ///< bounds
+};
+
+/// Configuration of the whole controller.
+struct ControllerConfig {
+  double lambda_p0 = 1.0;                 ///< λ_p,0 of Eq. (10) [1/s]
+  double lambda_o0 = 1.0;                 ///< λ_o,0 of Eq. (10) [1/s]
+  VectorX lambda;                         ///< λ_i, i = 1..n, of Eq. (10) [1/s]
+  std::vector<BodyGains> bodies;          ///< n + 1 entries, body 0 = vehicle
+  std::vector<Vector9> theta_hat0;        ///< initial estimates θ̂_i(0), n + 1 entries
+  bool feedforward = false;               ///< add the nominal model's M ν̇_ref + C ν_ref + D terms
+  Vector6 h0_max = Vector6::Constant(std::numeric_limits<double>::infinity());  ///< |h₀| limits
+  VectorX tau_max;                        ///< |τ_i| limits (n); +inf = none
+  bool freeze_adaptation_when_saturated = false;  ///< hold θ̂ while an output is saturated
+
+  /// Throws std::invalid_argument naming the field for a configuration that does not fit an
+  /// n-link chain or holds a bad gain.
+  void validate(int n) const {
+    using namespace detail;
+    require_positive("lambda_p0", lambda_p0);
+    require_positive("lambda_o0", lambda_o0);
+    if (lambda.size() != n)
+      fail("lambda", "must have size n = " + std::to_string(n), std::to_string(lambda.size()));
+    for (int i = 0; i < n; ++i) require_positive("lambda[" + std::to_string(i) + "]", lambda[i]);
+    if (static_cast<int>(bodies.size()) != n + 1)
+      fail("bodies", "must have n + 1 = " + std::to_string(n + 1) + " entries",
+           std::to_string(bodies.size()));
+    if (static_cast<int>(theta_hat0.size()) != n + 1)
+      fail("theta_hat0", "must have n + 1 = " + std::to_string(n + 1) + " entries",
+           std::to_string(theta_hat0.size()));
+    for (int i = 0; i <= n; ++i) {
+      const std::string b = "bodies[" + std::to_string(i) + "]";
+      require_symmetric_psd(b + ".K_v", bodies[i].K_v, true);
+      require_symmetric_psd(b + ".K_theta", bodies[i].K_theta, true);
+      const Vector9& lo = bodies[i].theta_min;
+      const Vector9& hi = bodies[i].theta_max;
+      if (lo.array().isNaN().any()) fail(b + ".theta_min", "must not be NaN", format_value(lo));
+      if (hi.array().isNaN().any()) fail(b + ".theta_max", "must not be NaN", format_value(hi));
+      if ((lo.array() > hi.array()).any())
+        fail(b + ".theta_min", "must be <= theta_max", format_value(lo));
+      require_finite("theta_hat0[" + std::to_string(i) + "]", theta_hat0[i]);
+    }
+    if ((h0_max.array().isNaN()).any() || (h0_max.array() <= 0.0).any())
+      fail("h0_max", "entries must be > 0 (inf for no limit)", format_value(h0_max));
+    if (tau_max.size() != n)
+      fail("tau_max", "must have size n = " + std::to_string(n), std::to_string(tau_max.size()));
+    if ((tau_max.array().isNaN()).any() || (tau_max.array() <= 0.0).any())
+      fail("tau_max", "entries must be > 0 (inf for no limit)", format_value(tau_max));
+  }
+};
+
+/// Desired motion of the vehicle and the joints (output of the inverse kinematics).
+struct Desired {
+  Vector3 p0_W = Vector3::Zero();        ///< p_d,0 [m], inertial
+  Vector4 Q0 = quat_identity();          ///< Q_d,0, [η, ε]
+  Vector6 nu0 = Vector6::Zero();         ///< ν_d,0 in the desired vehicle frame
+  Vector6 nu0_dot = Vector6::Zero();     ///< its derivative (desired frame)
+  VectorX q;                             ///< q_d
+  VectorX qdot;                          ///< q̇_d
+  VectorX qddot;                         ///< q̈_d
+
+  Desired() = default;
+  explicit Desired(int n) : q(VectorX::Zero(n)), qdot(VectorX::Zero(n)), qddot(VectorX::Zero(n)) {}
+};
+
+/// Throws std::invalid_argument naming the field if a Desired does not fit an n-link chain or
+/// holds a non-finite value or a quaternion far from unit.
+inline void validate_desired(int n, const Desired& d) {
+  using namespace detail;
+  for (const auto& [name, v] : {std::pair<const char*, const VectorX*>{"desired.q", &d.q},
+                                {"desired.qdot", &d.qdot},
+                                {"desired.qddot", &d.qddot}}) {
+    if (v->size() != n)
+      fail(name, "must have size n = " + std::to_string(n), std::to_string(v->size()));
+    require_finite(name, *v);
+  }
+  require_finite("desired.p0_W", d.p0_W);
+  require_finite("desired.Q0", d.Q0);
+  if (std::abs(d.Q0.norm() - 1.0) > 1e-6)
+    fail("desired.Q0", "must be a unit quaternion [eta, eps]", format_value(d.Q0));
+  require_finite("desired.nu0", d.nu0);
+  require_finite("desired.nu0_dot", d.nu0_dot);
+}
+
+/// One body's controller: the required wrench of Eq. (13) and the update law of Eq. (16).
+/// Identical code for the vehicle and every link: the modularity of the paper.
+class BodyController {
+ public:
+  BodyController() = default;
+  BodyController(const BodyGains& gains, const Vector9& theta_hat0)
+      : gains_(gains), K_theta_inv_(gains.K_theta.inverse()), theta_hat_(theta_hat0) {}
+
+  /// Required wrench, Eq. (13) with the minimum regressor (14): h_r = Y(R) θ̂ + K_v s.
+  [[nodiscard]] Vector6 required_wrench(const Matrix3& R_W, const Vector6& s) const noexcept {
+    Vector6 h = regressor_times(R_W, theta_hat_);
+    h.noalias() += gains_.K_v * s;
+    return h;
+  }
+
+  /// Update law, Eq. (16): θ̂̇ = K_θ⁻¹ Yᵀ s, integrated over dt (explicit Euler at the control
+  /// rate), then projected onto [theta_min, theta_max]. No-op when adaptation is off.
+  void update(const Matrix3& R_W, const Vector6& s, double dt) noexcept {
+    if (!gains_.adapt) return;
+    theta_dot_.noalias() = K_theta_inv_ * regressor_transpose_times(R_W, s);
+    theta_hat_ += dt * theta_dot_;
+    theta_hat_ = theta_hat_.cwiseMax(gains_.theta_min).cwiseMin(gains_.theta_max);
+  }
+
+  [[nodiscard]] const Vector9& theta_hat() const noexcept { return theta_hat_; }
+  [[nodiscard]] const Vector9& theta_dot() const noexcept { return theta_dot_; }
+  void set_theta_hat(const Vector9& th) noexcept { theta_hat_ = th; }
+  [[nodiscard]] const BodyGains& gains() const noexcept { return gains_; }
+
+ private:
+  BodyGains gains_;
+  Matrix9 K_theta_inv_ = Matrix9::Identity();
+  Vector9 theta_hat_ = Vector9::Zero();
+  Vector9 theta_dot_ = Vector9::Zero();
+};
+
+/// The modular adaptive controller of Sec. 3 for a vehicle with an n-link arm.
+///
+/// step() follows the paper's summary: (2) from i = 0..n the errors s_i by Eqs. (10)-(12);
+/// (3) from i = n..0 the control wrenches by Eq. (15) and the updates by Eq. (16); (4) the
+/// projections (17) and (18). O(n), no allocation, no exceptions.
+class AdaptiveController {
+ public:
+  /// @param model   kinematics of the chain (DH, mount), and the nominal dynamic model used by
+  ///                the optional feed-forward.
+  AdaptiveController(const ChainModel& model, const ControllerConfig& config)
+      : model_(model), cfg_(config), data_(model_) {
+    const int n = model_.n_links();
+    if (cfg_.tau_max.size() == 0)
+      cfg_.tau_max = VectorX::Constant(n, std::numeric_limits<double>::infinity());
+    cfg_.validate(n);
+    for (int i = 0; i <= n; ++i) bodies_.emplace_back(cfg_.bodies[i], cfg_.theta_hat0[i]);
+    nu_ref_.assign(n + 1, Vector6::Zero());
+    nu_ref_dot_.assign(n + 1, Vector6::Zero());
+    s_.assign(n + 1, Vector6::Zero());
+    h_r_.assign(n + 1, Vector6::Zero());
+    h_c_.assign(n + 1, Vector6::Zero());
+    qdot_ref_ = VectorX::Zero(n);
+    qddot_ref_ = VectorX::Zero(n);
+    s_q_ = VectorX::Zero(n);
+    tau_ = VectorX::Zero(n);
+    tau_unsat_ = VectorX::Zero(n);
+  }
+
+  [[nodiscard]] const ChainModel& model() const noexcept { return model_; }
+  [[nodiscard]] const ControllerConfig& config() const noexcept { return cfg_; }
+
+  /// The control law of Eqs. (10)-(18) for the measured state x and the desired motion d; then,
+  /// if dt > 0, the update law (16) over dt. Returns nothing: read h0() and tau().
+  void step(const State& x, const Desired& d, double dt) noexcept {
+    compute(x, d);
+    if (dt > 0.0) adapt(dt);
+  }
+
+  /// Eqs. (10)-(15), (17), (18) without touching θ̂.
+  void compute(const State& x, const Desired& d) noexcept {
+    const int n = model_.n_links();
+    forward_kinematics(model_, data_, x.p0_W, x.Q0, x.q);
+    forward_velocity(model_, data_, x.nu0, x.qdot);
+    const Matrix3& R0 = data_.T_W[0].R;
+
+    // e₀ = [R₀ᵀ p̃₀; ε̃₀], Q̃₀ = Q₀⁻¹ ⊗ Q_d,0   (11)
+    const Vector4 Q_err = quat_error(x.Q0, d.Q0);
+    const Matrix3 R_err = quat_to_rotation(Q_err);  // R₀ᵀ R_d,0
+    const Vector3 p_err_b = R0.transpose() * (d.p0_W - x.p0_W);
+    e0_.head<3>() = p_err_b;
+    e0_.tail<3>() = Q_err.tail<3>();
+    // desired twist and its derivative, from the desired frame to the actual one
+    Vector6 nu_d0;
+    nu_d0.head<3>() = R_err * d.nu0.head<3>();
+    nu_d0.tail<3>() = R_err * d.nu0.tail<3>();
+
+    // ν_ref,0 = ν_d,0 + Λ₀ e₀   (10)
+    nu_ref_[0].head<3>() = nu_d0.head<3>() + cfg_.lambda_p0 * e0_.head<3>();
+    nu_ref_[0].tail<3>() = nu_d0.tail<3>() + cfg_.lambda_o0 * e0_.tail<3>();
+
+    if (cfg_.feedforward) {
+      // analytic ν̇_ref,0 = ν̇_d,0 + Λ₀ ė₀ (only needed by the feed-forward)
+      const Vector3 w0 = x.nu0.tail<3>();
+      const Vector3 wd = d.nu0.tail<3>();  // desired frame
+      Vector6 nu_d0_dot;
+      // d/dt (R̃ a) = −ω₀ × (R̃ a) + R̃ (ω_d × a + ȧ)
+      nu_d0_dot.head<3>() = -w0.cross(nu_d0.head<3>()) +
+                            R_err * (wd.cross(d.nu0.head<3>()) + d.nu0_dot.head<3>());
+      nu_d0_dot.tail<3>() = -w0.cross(nu_d0.tail<3>()) +
+                            R_err * (wd.cross(d.nu0.tail<3>()) + d.nu0_dot.tail<3>());
+      // d/dt (R₀ᵀ p̃) = −ω₀ × R₀ᵀ p̃ + R₀ᵀ ṗ_d − v₀, with R₀ᵀ ṗ_d = ν_d,0 linear part
+      const Vector3 e_p_dot = -w0.cross(p_err_b) + nu_d0.head<3>() - x.nu0.head<3>();
+      // Q̃̇ = −½ {0, ω₀} ⊗ Q̃ + ½ Q̃ ⊗ {0, ω_d}
+      Vector4 w0q, wdq;
+      w0q << 0.0, w0;
+      wdq << 0.0, wd;
+      const Vector4 Q_err_dot =
+          -0.5 * quat_multiply(w0q, Q_err) + 0.5 * quat_multiply(Q_err, wdq);
+      nu_ref_dot_[0].head<3>() = nu_d0_dot.head<3>() + cfg_.lambda_p0 * e_p_dot;
+      nu_ref_dot_[0].tail<3>() = nu_d0_dot.tail<3>() + cfg_.lambda_o0 * Q_err_dot.tail<3>();
+    }
+
+    // forward: q̇_ref,i = q̇_d,i + λ_i q̃_i;  ν_ref,i = U_iᵀ ν_ref,i-1 + q̇_ref,i z_{i-1}^i   (10)
+    for (int i = 1; i <= n; ++i) {
+      const double q_err = d.q[i - 1] - x.q[i - 1];
+      qdot_ref_[i - 1] = d.qdot[i - 1] + cfg_.lambda[i - 1] * q_err;
+      nu_ref_[i] = transport_twist(data_.X[i], nu_ref_[i - 1]);
+      if (cfg_.feedforward) {
+        // ν̇_ref,i = U_iᵀ ν̇_ref,i-1 + (U_iᵀ ν_ref,i-1) × z_i q̇_i + z_i q̈_ref,i
+        qddot_ref_[i - 1] =
+            d.qddot[i - 1] + cfg_.lambda[i - 1] * (d.qdot[i - 1] - x.qdot[i - 1]);
+        nu_ref_dot_[i] = transport_twist(data_.X[i], nu_ref_dot_[i - 1]);
+        nu_ref_dot_[i] += motion_cross(nu_ref_[i], x.qdot[i - 1] * model_.joint_axis(i));
+        nu_ref_dot_[i] += qddot_ref_[i - 1] * model_.joint_axis(i);
+      }
+      nu_ref_[i] += qdot_ref_[i - 1] * model_.joint_axis(i);
+      s_q_[i - 1] = qdot_ref_[i - 1] - x.qdot[i - 1];  // (12)
+    }
+    // s_i = ν_ref,i − ν_i   (12);  h_r,i = Y θ̂ + K_v s (+ feed-forward)   (13)
+    for (int i = 0; i <= n; ++i) {
+      s_[i] = nu_ref_[i] - data_.nu[i];
+      h_r_[i] = bodies_[i].required_wrench(data_.T_W[i].R, s_[i]);
+      if (cfg_.feedforward) h_r_[i] += feedforward_wrench(i);
+    }
+    // backward: h_c,i = h_r,i + U_{i+1} h_c,i+1   (15);  τ_i = z_{i-1}^iᵀ h_c,i   (17)
+    saturated_ = false;
+    for (int i = n; i >= 0; --i) {
+      h_c_[i] = h_r_[i];
+      if (i < n) h_c_[i] += transport_wrench(data_.X[i + 1], h_c_[i + 1]);
+      if (i > 0) {
+        double t = model_.joint_axis(i).dot(h_c_[i]);
+        if (cfg_.feedforward) t += model_.joint(i).friction * qdot_ref_[i - 1];
+        tau_unsat_[i - 1] = t;
+        const double lim = cfg_.tau_max[i - 1];
+        tau_[i - 1] = std::clamp(t, -lim, lim);
+        saturated_ = saturated_ || tau_[i - 1] != t;
+      }
+    }
+    // vehicle generalized force   (18)
+    h0_unsat_ = h_c_[0];
+    h0_ = h0_unsat_.cwiseMax(-cfg_.h0_max).cwiseMin(cfg_.h0_max);
+    saturated_ = saturated_ || h0_ != h0_unsat_;
+  }
+
+  /// Eq. (16) for every body over dt, with the s and R of the last compute().
+  void adapt(double dt) noexcept {
+    if (saturated_ && cfg_.freeze_adaptation_when_saturated) return;
+    for (int i = 0; i < model_.n_bodies(); ++i) bodies_[i].update(data_.T_W[i].R, s_[i], dt);
+  }
+
+  /// Vehicle generalized force h_c,0 of Eq. (18), saturated (body frame) [N, N m].
+  [[nodiscard]] const Vector6& h0() const noexcept { return h0_; }
+  /// Joint torques of Eq. (17), saturated [N m].
+  [[nodiscard]] const VectorX& tau() const noexcept { return tau_; }
+  /// The outputs before saturation.
+  [[nodiscard]] const Vector6& h0_unsaturated() const noexcept { return h0_unsat_; }
+  [[nodiscard]] const VectorX& tau_unsaturated() const noexcept { return tau_unsat_; }
+  /// True if the last compute() clipped an output.
+  [[nodiscard]] bool saturated() const noexcept { return saturated_; }
+  /// Vehicle error e₀ of Eq. (11).
+  [[nodiscard]] const Vector6& e0() const noexcept { return e0_; }
+  /// Reference twists ν_ref,i of Eq. (10) and their derivatives (feed-forward only).
+  [[nodiscard]] const std::vector<Vector6>& nu_ref() const noexcept { return nu_ref_; }
+  [[nodiscard]] const std::vector<Vector6>& nu_ref_dot() const noexcept { return nu_ref_dot_; }
+  /// s_i of Eq. (12), h_r,i of Eq. (13), h_c,i of Eq. (15).
+  [[nodiscard]] const std::vector<Vector6>& s() const noexcept { return s_; }
+  [[nodiscard]] const VectorX& s_q() const noexcept { return s_q_; }
+  [[nodiscard]] const std::vector<Vector6>& h_r() const noexcept { return h_r_; }
+  [[nodiscard]] const std::vector<Vector6>& h_c() const noexcept { return h_c_; }
+  /// Orientation R_i of each body at the last compute() (for the regressor of Eq. (14)).
+  [[nodiscard]] const Matrix3& body_rotation(int i) const noexcept { return data_.T_W[i].R; }
+  /// The body controllers (θ̂_i, gains).
+  [[nodiscard]] const BodyController& body(int i) const noexcept { return bodies_[i]; }
+  [[nodiscard]] BodyController& body(int i) noexcept { return bodies_[i]; }
+  /// θ̂ of every body as rows of an (n+1) × 9 matrix (a copy; allocates).
+  [[nodiscard]] MatrixX theta_hat() const {
+    MatrixX th(model_.n_bodies(), kParamsPerBody);
+    for (int i = 0; i < model_.n_bodies(); ++i) th.row(i) = bodies_[i].theta_hat().transpose();
+    return th;
+  }
+  /// Write θ̂ of every body into `out` ((n+1)·9, body-major); no allocation.
+  void theta_hat_into(Eigen::Ref<VectorX> out) const noexcept {
+    for (int i = 0; i < model_.n_bodies(); ++i)
+      out.segment<kParamsPerBody>(kParamsPerBody * i) = bodies_[i].theta_hat();
+  }
+
+ private:
+  /// Nominal model's inertial, Coriolis and damping terms of Y' in Eq. (13), for body i:
+  ///     M ν̇_ref + C_RB(ν) ν_ref + C_A(ν_rel)(ν_ref − ν_c) + M_A [ω × v_c; 0] + D(ν_rel) ν_rel
+  /// (at ν_ref = ν this is exactly the body's bias without the restoring part, see body.hpp).
+  [[nodiscard]] Vector6 feedforward_wrench(int i) const noexcept {
+    const BodyModel& b = model_.body(i);
+    const Matrix3& R = data_.T_W[i].R;
+    const Vector6& nu = data_.nu[i];
+    const Vector3 vc_b = R.transpose() * model_.environment().current_W;
+    Vector6 nu_rel = nu;
+    nu_rel.head<3>() -= vc_b;
+    Vector6 ref_rel = nu_ref_[i];
+    ref_rel.head<3>() -= vc_b;
+    Vector6 h;
+    h.noalias() = b.M * nu_ref_dot_[i];
+    h.noalias() += coriolis_matrix(b.M_RB, nu) * nu_ref_[i];
+    h.noalias() += coriolis_matrix(b.params.M_A, nu_rel) * ref_rel;
+    Vector6 dnu;
+    dnu.head<3>() = nu.tail<3>().cross(vc_b);
+    dnu.tail<3>().setZero();
+    h.noalias() += b.params.M_A * dnu;
+    h -= damping_wrench(b.params.damping, nu_rel);
+    return h;
+  }
+
+  ChainModel model_;
+  ControllerConfig cfg_;
+  ChainData data_;
+  std::vector<BodyController> bodies_;
+  std::vector<Vector6> nu_ref_, nu_ref_dot_, s_, h_r_, h_c_;
+  VectorX qdot_ref_, qddot_ref_, s_q_, tau_, tau_unsat_;
+  Vector6 e0_ = Vector6::Zero();
+  Vector6 h0_ = Vector6::Zero();
+  Vector6 h0_unsat_ = Vector6::Zero();
+  bool saturated_ = false;
+};
+
+}  // namespace uvms

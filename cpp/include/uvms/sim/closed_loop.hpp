@@ -1,0 +1,168 @@
+#pragma once
+/// @file
+/// The closed loop of the paper's Sec. 4: end-effector trajectory → inverse kinematics →
+/// the modular adaptive controller (Eqs. (10)-(18)) → the plant simulator, at a fixed control
+/// period with an integer number of plant steps per period, and a preallocated log.
+
+#include <cmath>
+#include <string>
+
+#include "uvms/control/adaptive_controller.hpp"
+#include "uvms/control/inverse_kinematics.hpp"
+#include "uvms/control/trajectory.hpp"
+#include "uvms/detail/validate.hpp"
+#include "uvms/dynamics/kinematics.hpp"
+#include "uvms/model/chain.hpp"
+#include "uvms/sim/simulator.hpp"
+#include "uvms/spatial/quaternion.hpp"
+#include "uvms/types.hpp"
+
+namespace uvms {
+
+/// Everything recorded by a closed-loop run, one row per logged control period.
+struct ClosedLoopLog {
+  VectorX t;          ///< [s]
+  MatrixX p0_W;       ///< vehicle position (N × 3)
+  MatrixX Q0;         ///< vehicle attitude [η, ε] (N × 4)
+  MatrixX nu0;        ///< vehicle twist (N × 6)
+  MatrixX q, qdot;    ///< joints (N × n)
+  MatrixX q_d, qdot_d;///< desired joints from the inverse kinematics (N × n)
+  MatrixX p_e, p_e_d; ///< end-effector position, actual and desired (N × 3)
+  MatrixX Q_e, Q_e_d; ///< end-effector attitude, actual and desired (N × 4)
+  MatrixX e_p;        ///< end-effector position error p_d,e − p_e, inertial (N × 3)
+  MatrixX e_o;        ///< end-effector orientation error: ε of Q_e⁻¹ ⊗ Q_d,e (N × 3)
+  MatrixX h0;         ///< vehicle generalized force, Eq. (18) (N × 6)
+  MatrixX tau;        ///< joint torques, Eq. (17) (N × n)
+  MatrixX theta_hat;  ///< θ̂ of every body, body-major (N × 9(n+1))
+  Eigen::Index rows = 0;
+
+  void resize(Eigen::Index N, int n) {
+    rows = N;
+    t.resize(N);
+    for (MatrixX* m : {&p0_W, &p_e, &p_e_d, &e_p, &e_o}) m->resize(N, 3);
+    for (MatrixX* m : {&Q0, &Q_e, &Q_e_d}) m->resize(N, 4);
+    for (MatrixX* m : {&nu0, &h0}) m->resize(N, 6);
+    for (MatrixX* m : {&q, &qdot, &q_d, &qdot_d, &tau}) m->resize(N, n);
+    theta_hat.resize(N, kParamsPerBody * (n + 1));
+  }
+};
+
+/// Trajectory, inverse kinematics, controller and plant, stepped together.
+class ClosedLoop {
+ public:
+  /// @param dt_control     control period [s]
+  /// @param plant_substeps plant steps per control period (plant step = dt_control / substeps)
+  ClosedLoop(const ChainModel& plant, const AdaptiveController& controller,
+             const InverseKinematics& ik, const WaypointTrajectory& trajectory, double dt_control,
+             int plant_substeps = 1)
+      : sim_(plant, dt_control / check_substeps(plant_substeps)),
+        ctrl_(controller),
+        ik_(ik),
+        traj_(trajectory),
+        dt_(dt_control),
+        substeps_(plant_substeps),
+        theta_(VectorX::Zero(kParamsPerBody * plant.n_bodies())),
+        tau_hold_(VectorX::Zero(plant.n_links())) {
+    detail::require_positive("dt_control", dt_control);
+    if (controller.model().n_links() != plant.n_links() || ik.desired().q.size() !=
+                                                                plant.n_links())
+      detail::fail("controller", "must be built for the plant's number of links",
+                   std::to_string(controller.model().n_links()));
+    ik_.reset(sim_.state().p0_W, sim_.state().Q0, sim_.state().q);
+  }
+
+  /// Set the plant state and restart the inverse kinematics from it (time set to 0).
+  void reset(const State& x) {
+    sim_.set_state(x);
+    sim_.set_time(0.0);
+    ik_.reset(x.p0_W, x.Q0, x.q);
+  }
+
+  /// One control period: reference → IK → control law → plant. No allocation.
+  void step() noexcept {
+    const double t = sim_.time();
+    ref_ = traj_.evaluate(t);
+    const Desired& d = ik_.step(ref_, dt_);
+    ctrl_.step(sim_.state(), d, dt_);
+    const Vector6 h0 = ctrl_.h0();
+    tau_hold_ = ctrl_.tau();
+    for (int k = 0; k < substeps_; ++k) sim_.step(h0, tau_hold_);
+  }
+
+  /// Run n_steps control periods, logging every `log_every`-th one (resizes `log` first).
+  void run(Eigen::Index n_steps, ClosedLoopLog& log, int log_every = 1) {
+    if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
+    if (log_every < 1) detail::fail("log_every", "must be >= 1", std::to_string(log_every));
+    const Eigen::Index rows = n_steps / log_every;
+    log.resize(rows, sim_.model().n_links());
+    Eigen::Index r = 0;
+    for (Eigen::Index k = 0; k < n_steps; ++k) {
+      step();
+      if ((k + 1) % log_every == 0 && r < rows) record(log, r++);
+    }
+  }
+
+  /// End-effector pose of the plant's current state.
+  [[nodiscard]] Pose end_effector_pose() {
+    ChainData& data = sim_.data();
+    const State& x = sim_.state();
+    forward_kinematics(sim_.model(), data, x.p0_W, x.Q0, x.q);
+    const Transform& T = data.T_W[sim_.model().n_links() + 1];
+    return Pose{T.r, rotation_to_quat(T.R)};
+  }
+
+  [[nodiscard]] Simulator& simulator() noexcept { return sim_; }
+  [[nodiscard]] AdaptiveController& controller() noexcept { return ctrl_; }
+  [[nodiscard]] InverseKinematics& inverse_kinematics() noexcept { return ik_; }
+  [[nodiscard]] const WaypointTrajectory& trajectory() const noexcept { return traj_; }
+  [[nodiscard]] const PoseReference& reference() const noexcept { return ref_; }
+  [[nodiscard]] double dt() const noexcept { return dt_; }
+  [[nodiscard]] double time() const noexcept { return sim_.time(); }
+
+ private:
+  static int check_substeps(int s) {
+    if (s < 1) detail::fail("plant_substeps", "must be >= 1", std::to_string(s));
+    return s;
+  }
+
+  void record(ClosedLoopLog& log, Eigen::Index r) noexcept {
+    const State& x = sim_.state();
+    const Desired& d = ik_.desired();
+    ChainData& data = sim_.data();
+    forward_kinematics(sim_.model(), data, x.p0_W, x.Q0, x.q);
+    const Transform& T = data.T_W[sim_.model().n_links() + 1];
+    const Vector4 Q_e = rotation_to_quat(T.R);
+    // the reference the controller tracked during this period
+    log.t[r] = sim_.time();
+    log.p0_W.row(r) = x.p0_W.transpose();
+    log.Q0.row(r) = x.Q0.transpose();
+    log.nu0.row(r) = x.nu0.transpose();
+    log.q.row(r) = x.q.transpose();
+    log.qdot.row(r) = x.qdot.transpose();
+    log.q_d.row(r) = d.q.transpose();
+    log.qdot_d.row(r) = d.qdot.transpose();
+    const PoseReference ref = traj_.evaluate(sim_.time());
+    log.p_e.row(r) = T.r.transpose();
+    log.p_e_d.row(r) = ref.p.transpose();
+    log.Q_e.row(r) = Q_e.transpose();
+    log.Q_e_d.row(r) = ref.Q.transpose();
+    log.e_p.row(r) = (ref.p - T.r).transpose();
+    log.e_o.row(r) = quat_error(Q_e, ref.Q).tail<3>().transpose();
+    log.h0.row(r) = ctrl_.h0().transpose();
+    log.tau.row(r) = ctrl_.tau().transpose();
+    ctrl_.theta_hat_into(theta_);
+    log.theta_hat.row(r) = theta_.transpose();
+  }
+
+  Simulator sim_;
+  AdaptiveController ctrl_;
+  InverseKinematics ik_;
+  WaypointTrajectory traj_;
+  PoseReference ref_;
+  double dt_;
+  int substeps_;
+  VectorX theta_;
+  VectorX tau_hold_;
+};
+
+}  // namespace uvms

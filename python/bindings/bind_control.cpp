@@ -1,0 +1,330 @@
+/// @file
+/// Bindings of cpp/include/uvms/control/ and the closed loop of sim/: the modular adaptive
+/// controller of Eqs. (10)-(18), the regressor of Eq. (14), trajectories, inverse kinematics and
+/// the paper's case study (Sec. 4). Names equal the C++ ones; results are copies.
+
+#include <utility>
+#include <vector>
+
+#include "bind_util.hpp"
+#include "uvms/control/adaptive_controller.hpp"
+#include "uvms/control/inverse_kinematics.hpp"
+#include "uvms/control/regressor.hpp"
+#include "uvms/control/trajectory.hpp"
+#include "uvms/sim/case_study.hpp"
+#include "uvms/sim/closed_loop.hpp"
+
+using namespace uvms;
+
+namespace {
+
+/// A read-write property that copies in and out (never a live view).
+template <typename T, typename M>
+void prop(py::class_<T>& cls, const char* name, M T::*pm, const char* doc) {
+  cls.def_property(
+      name, [pm](const T& o) { return M(o.*pm); }, [pm](T& o, const M& v) { o.*pm = v; }, doc);
+}
+
+Desired desired_from(const ChainModel& model, const Desired& d) {
+  validate_desired(model.n_links(), d);
+  return d;
+}
+
+py::dict log_to_dict(const ClosedLoopLog& log) {
+  py::dict out;
+  out["t"] = log.t;
+  out["p0_W"] = log.p0_W;
+  out["Q0"] = log.Q0;
+  out["nu0"] = log.nu0;
+  out["q"] = log.q;
+  out["qdot"] = log.qdot;
+  out["q_d"] = log.q_d;
+  out["qdot_d"] = log.qdot_d;
+  out["p_e"] = log.p_e;
+  out["p_e_d"] = log.p_e_d;
+  out["Q_e"] = log.Q_e;
+  out["Q_e_d"] = log.Q_e_d;
+  out["e_p"] = log.e_p;
+  out["e_o"] = log.e_o;
+  out["h0"] = log.h0;
+  out["tau"] = log.tau;
+  out["theta_hat"] = log.theta_hat;
+  return out;
+}
+
+}  // namespace
+
+void bind_control(py::module_& m) {
+  // regressor, Eq. (14)
+  m.def(
+      "regressor", [](const Matrix3& R_W) { return regressor(R_W); }, py::arg("R_W"),
+      "Minimum regressor Y(R) of Eq. (14), body-frame form (uses R^T), shape (6, 9).");
+  m.def(
+      "regressor_times",
+      [](const Matrix3& R_W, const Vector9& theta) { return regressor_times(R_W, theta); },
+      py::arg("R_W"), py::arg("theta"), "Y(R) theta of Eq. (14), shape (6,).");
+  m.def(
+      "regressor_transpose_times",
+      [](const Matrix3& R_W, const Vector6& s) { return regressor_transpose_times(R_W, s); },
+      py::arg("R_W"), py::arg("s"), "Y(R)^T s, the direction of the update law (16), (9,).");
+
+  // gains and configuration
+  py::class_<BodyGains> bg(m, "BodyGains", "Gains of one body's controller, Eqs. (13), (16).");
+  bg.def(py::init<>());
+  prop(bg, "K_v", &BodyGains::K_v, "K_v,i of Eq. (13), (6, 6), SPD.");
+  prop(bg, "K_theta", &BodyGains::K_theta, "K_theta,i of Eq. (16) (the law uses its inverse).");
+  prop(bg, "adapt", &BodyGains::adapt, "Integrate the update law (16) for this body.");
+  prop(bg, "theta_min", &BodyGains::theta_min, "Lower projection bounds of theta_hat (9,).");
+  prop(bg, "theta_max", &BodyGains::theta_max, "Upper projection bounds of theta_hat (9,).");
+
+  py::class_<ControllerConfig> cc(m, "ControllerConfig",
+                                  "Configuration of the adaptive controller, Eqs. (10)-(18).");
+  cc.def(py::init<>());
+  prop(cc, "lambda_p0", &ControllerConfig::lambda_p0, "lambda_p,0 of Eq. (10) [1/s].");
+  prop(cc, "lambda_o0", &ControllerConfig::lambda_o0, "lambda_o,0 of Eq. (10) [1/s].");
+  prop(cc, "lambda_", &ControllerConfig::lambda, "lambda_i of Eq. (10), (n,) [1/s].");
+  prop(cc, "bodies", &ControllerConfig::bodies, "BodyGains of bodies 0..n (a list, copied).");
+  prop(cc, "theta_hat0", &ControllerConfig::theta_hat0, "Initial estimates, n+1 arrays (9,).");
+  prop(cc, "feedforward", &ControllerConfig::feedforward,
+       "Add the nominal model's inertial, Coriolis and damping terms of Y' (Eq. (13)).");
+  prop(cc, "h0_max", &ControllerConfig::h0_max, "Saturation |h0| (6,) [N, N m]; inf = none.");
+  prop(cc, "tau_max", &ControllerConfig::tau_max, "Saturation |tau| (n,) [N m]; inf = none.");
+  prop(cc, "freeze_adaptation_when_saturated",
+       &ControllerConfig::freeze_adaptation_when_saturated, "Hold theta_hat while saturated.");
+  cc.def(
+      "validate", [](const ControllerConfig& c, int n) { c.validate(n); }, py::arg("n"),
+      "Raise ValueError naming the field if the configuration does not fit n links.");
+
+  py::class_<Desired> des(m, "Desired", "Desired vehicle and joint motion (IK output).");
+  des.def(py::init<>()).def(py::init<int>(), py::arg("n"));
+  prop(des, "p0_W", &Desired::p0_W, "p_d,0 (3,) [m], inertial.");
+  prop(des, "Q0", &Desired::Q0, "Q_d,0 = [eta, eps] (4,).");
+  prop(des, "nu0", &Desired::nu0, "nu_d,0 in the desired vehicle frame (6,).");
+  prop(des, "nu0_dot", &Desired::nu0_dot, "Its derivative (6,).");
+  prop(des, "q", &Desired::q, "q_d (n,).");
+  prop(des, "qdot", &Desired::qdot, "qdot_d (n,).");
+  prop(des, "qddot", &Desired::qddot, "qddot_d (n,).");
+
+  py::class_<AdaptiveController>(m, "AdaptiveController",
+                                 "The modular adaptive controller of Sec. 3, Eqs. (10)-(18).")
+      .def(py::init<const ChainModel&, const ControllerConfig&>(), py::arg("model"),
+           py::arg("config"))
+      .def(
+          "compute",
+          [](AdaptiveController& c, const State& x, const Desired& d) {
+            validate_state(c.model(), x);
+            c.compute(x, desired_from(c.model(), d));
+          },
+          py::arg("x"), py::arg("d"), "Eqs. (10)-(15), (17), (18) without updating theta_hat.")
+      .def(
+          "adapt",
+          [](AdaptiveController& c, double dt) {
+            detail::require_positive("dt", dt);
+            c.adapt(dt);
+          },
+          py::arg("dt"), "The update law (16) over dt with the last compute()'s s and R.")
+      .def(
+          "step",
+          [](AdaptiveController& c, const State& x, const Desired& d, double dt) {
+            validate_state(c.model(), x);
+            detail::require_nonnegative("dt", dt);
+            c.step(x, desired_from(c.model(), d), dt);
+            return py::make_tuple(Vector6(c.h0()), VectorX(c.tau()));
+          },
+          py::arg("x"), py::arg("d"), py::arg("dt"),
+          "compute() then adapt(dt); returns (h0 (6,), tau (n,)), Eqs. (17)-(18).")
+      .def_property_readonly("h0", [](const AdaptiveController& c) { return Vector6(c.h0()); },
+                             "Vehicle generalized force, Eq. (18), saturated (6,).")
+      .def_property_readonly("tau", [](const AdaptiveController& c) { return VectorX(c.tau()); },
+                             "Joint torques, Eq. (17), saturated (n,).")
+      .def_property_readonly(
+          "h0_unsaturated", [](const AdaptiveController& c) { return Vector6(c.h0_unsaturated()); },
+          "h0 before saturation (6,).")
+      .def_property_readonly(
+          "tau_unsaturated",
+          [](const AdaptiveController& c) { return VectorX(c.tau_unsaturated()); },
+          "tau before saturation (n,).")
+      .def_property_readonly("saturated", &AdaptiveController::saturated,
+                             "Whether the last compute() clipped an output.")
+      .def_property_readonly("e0", [](const AdaptiveController& c) { return Vector6(c.e0()); },
+                             "Vehicle error e_0 of Eq. (11) (6,).")
+      .def_property_readonly(
+          "s", [](const AdaptiveController& c) { return c.s(); }, "s_i of Eq. (12), n+1 (6,).")
+      .def_property_readonly(
+          "nu_ref", [](const AdaptiveController& c) { return c.nu_ref(); },
+          "Reference twists nu_ref,i of Eq. (10) (the paper's nu_r), n+1 arrays (6,).")
+      .def_property_readonly(
+          "nu_ref_dot", [](const AdaptiveController& c) { return c.nu_ref_dot(); },
+          "Their analytic derivatives (feed-forward only), n+1 arrays (6,).")
+      .def_property_readonly(
+          "h_r", [](const AdaptiveController& c) { return c.h_r(); }, "h_r,i of Eq. (13).")
+      .def_property_readonly(
+          "h_c", [](const AdaptiveController& c) { return c.h_c(); }, "h_c,i of Eq. (15).")
+      .def(
+          "body_rotation",
+          [](const AdaptiveController& c, int i) {
+            if (i < 0 || i >= c.model().n_bodies())
+              detail::fail("i", "must be a body index in [0, n]", std::to_string(i));
+            return Matrix3(c.body_rotation(i));
+          },
+          py::arg("i"), "R_i of body i at the last compute() (3, 3).")
+      .def_property_readonly("theta_hat", &AdaptiveController::theta_hat,
+                             "theta_hat of every body, (n+1, 9), Eq. (16). A copy.")
+      .def(
+          "set_theta_hat",
+          [](AdaptiveController& c, const MatrixX& th) {
+            if (th.rows() != c.model().n_bodies() || th.cols() != kParamsPerBody)
+              detail::fail("theta_hat",
+                           "must have shape (" + std::to_string(c.model().n_bodies()) + ", 9)",
+                           "(" + std::to_string(th.rows()) + ", " + std::to_string(th.cols()) +
+                               ")");
+            detail::require_finite("theta_hat", th);
+            for (int i = 0; i < c.model().n_bodies(); ++i)
+              c.body(i).set_theta_hat(th.row(i).transpose());
+          },
+          py::arg("theta_hat"), "Replace the estimates, (n+1, 9).");
+
+  // trajectories
+  py::class_<QuinticLaw>(m, "QuinticLaw", "s, s_dot, s_ddot of the quintic time law.")
+      .def_readonly("s", &QuinticLaw::s)
+      .def_readonly("s_dot", &QuinticLaw::s_dot)
+      .def_readonly("s_ddot", &QuinticLaw::s_ddot);
+  m.def(
+      "quintic",
+      [](double t, double T) {
+        detail::require_finite("t", t);
+        detail::require_positive("T", T);
+        return quintic(t, T);
+      },
+      py::arg("t"), py::arg("T"), "Quintic time law 10u^3 - 15u^4 + 6u^5, u = t/T (Sec. 4).");
+  py::class_<Pose> pose(m, "Pose", "A pose in the inertial frame: p (3,), Q = [eta, eps] (4,).");
+  pose.def(py::init<>())
+      .def(py::init([](const Vector3& p, const Vector4& Q) { return Pose{p, Q}; }), py::arg("p"),
+           py::arg("Q"));
+  prop(pose, "p", &Pose::p, "Position (3,) [m].");
+  prop(pose, "Q", &Pose::Q, "Attitude [eta, eps] (4,).");
+  py::class_<PoseReference> pr(m, "PoseReference", "End-effector reference (inertial frame).");
+  pr.def(py::init<>());
+  prop(pr, "p", &PoseReference::p, "p_d,e (3,) [m].");
+  prop(pr, "v", &PoseReference::v, "pdot_d,e (3,) [m/s].");
+  prop(pr, "a", &PoseReference::a, "pddot_d,e (3,) [m/s^2].");
+  prop(pr, "Q", &PoseReference::Q, "Q_d,e (4,).");
+  prop(pr, "omega", &PoseReference::omega, "omega_d,e (3,) [rad/s].");
+  prop(pr, "omega_dot", &PoseReference::omega_dot, "omegadot_d,e (3,) [rad/s^2].");
+  py::class_<WaypointTrajectory>(m, "WaypointTrajectory",
+                                 "Pose waypoints joined with the quintic law, then held.")
+      .def(py::init<std::vector<Pose>, std::vector<double>>(), py::arg("waypoints"),
+           py::arg("durations"))
+      .def_static("line", &WaypointTrajectory::line, py::arg("start"), py::arg("displacement"),
+                  py::arg("n_travels"), py::arg("travel_time"),
+                  "The paper's task: a line travelled n_travels times, alternating direction.")
+      .def_property_readonly("duration", &WaypointTrajectory::duration, "[s]")
+      .def_property_readonly("waypoints", &WaypointTrajectory::waypoints, "A copy.")
+      .def(
+          "evaluate",
+          [](const WaypointTrajectory& w, double t) {
+            detail::require_finite("t", t);
+            return w.evaluate(t);
+          },
+          py::arg("t"), "The reference at time t [s].");
+
+  // inverse kinematics
+  py::enum_<IkMode>(m, "IkMode", "Which Jacobian the inverse kinematics inverts.")
+      .value("ArmOnly", IkMode::ArmOnly)
+      .value("WholeSystem", IkMode::WholeSystem);
+  py::class_<IkConfig> ikc(m, "IkConfig", "Gains of the closed-loop inverse kinematics.");
+  ikc.def(py::init<>());
+  prop(ikc, "mode", &IkConfig::mode, "IkMode.ArmOnly (paper) or IkMode.WholeSystem.");
+  prop(ikc, "K_p", &IkConfig::K_p, "CLIK position gain [1/s].");
+  prop(ikc, "K_o", &IkConfig::K_o, "CLIK orientation gain [1/s].");
+  prop(ikc, "damping_max", &IkConfig::damping_max, "Largest DLS damping.");
+  prop(ikc, "sigma_threshold", &IkConfig::sigma_threshold, "DLS active below this sigma_min.");
+  prop(ikc, "K_vehicle_p", &IkConfig::K_vehicle_p, "WholeSystem vehicle position gain [1/s].");
+  prop(ikc, "K_vehicle_o", &IkConfig::K_vehicle_o, "WholeSystem vehicle attitude gain [1/s].");
+  py::class_<InverseKinematics>(m, "InverseKinematics",
+                                "Closed-loop inverse kinematics of Eq. (7) with DLS.")
+      .def(py::init<const ChainModel&, const IkConfig&>(), py::arg("model"), py::arg("config"))
+      .def("reset", &InverseKinematics::reset, py::arg("p0_W"), py::arg("Q0"), py::arg("q"),
+           "Start from the actual configuration (the vehicle pose to hold is this one).")
+      .def(
+          "step",
+          [](InverseKinematics& ik, const PoseReference& r, double dt) {
+            detail::require_finite("reference.p", r.p);
+            detail::require_finite("reference.Q", r.Q);
+            detail::require_nonnegative("dt", dt);
+            return Desired(ik.step(r, dt));
+          },
+          py::arg("r"), py::arg("dt"), "One CLIK step; returns the Desired at this instant.")
+      .def("end_effector_pose", &InverseKinematics::end_effector_pose,
+           "End-effector pose of the desired configuration.")
+      .def_property_readonly(
+          "task_error", [](const InverseKinematics& ik) { return Vector6(ik.task_error()); },
+          "[p_d - p_e; eps of Q_d Q_e^-1] of the last step (6,).")
+      .def_property_readonly("sigma_min", &InverseKinematics::sigma_min,
+                             "Smallest singular value of the inverted Jacobian.")
+      .def_property_readonly("damping", &InverseKinematics::damping, "DLS damping used.");
+
+  // the closed loop and the case study
+  py::enum_<KThetaReading>(m, "KThetaReading", "How Eq. (20)'s K_theta enters Eq. (16).")
+      .value("AdaptationGain", KThetaReading::AdaptationGain)
+      .value("Literal", KThetaReading::Literal);
+  py::class_<CaseStudy> cs(m, "CaseStudy", "All the pieces of the Sec. 4 closed-loop study.");
+  cs.def(py::init<>());
+  prop(cs, "plant", &CaseStudy::plant, "ChainParameters of the simulated system.");
+  prop(cs, "nominal", &CaseStudy::nominal, "ChainParameters of the controller's model.");
+  prop(cs, "controller", &CaseStudy::controller, "ControllerConfig.");
+  prop(cs, "ik", &CaseStudy::ik, "IkConfig.");
+  prop(cs, "initial", &CaseStudy::initial, "Initial State.");
+  prop(cs, "line_displacement", &CaseStudy::line_displacement, "Line of the task (3,) [m].");
+  prop(cs, "n_travels", &CaseStudy::n_travels, "Number of travels along the line.");
+  prop(cs, "travel_time", &CaseStudy::travel_time, "Duration of one travel [s].");
+  prop(cs, "dt", &CaseStudy::dt, "Control period [s].");
+  prop(cs, "plant_substeps", &CaseStudy::plant_substeps, "Plant steps per control period.");
+  prop(cs, "duration", &CaseStudy::duration, "Run length [s].");
+  m.def("paper_case_study", &paper_case_study,
+        py::arg("reading") = KThetaReading::AdaptationGain,
+        "The paper's case study (Sec. 4), with the gains of Eq. (20).");
+  m.def("paper_controller_config", &paper_controller_config, py::arg("model"),
+        py::arg("estimate_factor") = 1.3, py::arg("reading") = KThetaReading::AdaptationGain,
+        "The gains of Eq. (20) and initial estimates for a model.");
+  m.def("true_restoring_parameters", &true_restoring_parameters, py::arg("model"),
+        "True theta of Eq. (14) of every body with no current, n+1 arrays (9,).");
+  m.def("case_study_trajectory", &case_study_trajectory, py::arg("cs"),
+        "The line task of a case study, from its initial end-effector pose.");
+
+  py::class_<ClosedLoop>(m, "ClosedLoop", "Trajectory, IK, controller and plant, stepped together.")
+      .def(py::init<const ChainModel&, const AdaptiveController&, const InverseKinematics&,
+                    const WaypointTrajectory&, double, int>(),
+           py::arg("plant"), py::arg("controller"), py::arg("ik"), py::arg("trajectory"),
+           py::arg("dt_control"), py::arg("plant_substeps") = 1)
+      .def(py::init([](const CaseStudy& c) { return make_closed_loop(c); }), py::arg("cs"),
+           "The closed loop of a case study, set to its initial state.")
+      .def("reset", &ClosedLoop::reset, py::arg("x"), "Set the plant state; restart the IK.")
+      .def("step", &ClosedLoop::step, "One control period (reference, IK, control, plant).")
+      .def(
+          "run",
+          [](ClosedLoop& loop, Eigen::Index n_steps, int log_every) {
+            if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
+            if (log_every < 1) detail::fail("log_every", "must be >= 1", std::to_string(log_every));
+            ClosedLoopLog log;
+            {
+              py::gil_scoped_release release;
+              loop.run(n_steps, log, log_every);
+            }
+            return log_to_dict(log);
+          },
+          py::arg("n_steps"), py::arg("log_every") = 1,
+          "Run n_steps control periods in C++ without the GIL; returns a dict of arrays.")
+      .def_property_readonly(
+          "state", [](ClosedLoop& l) { return State(l.simulator().state()); }, "Plant state.")
+      .def_property_readonly("time", &ClosedLoop::time, "[s]")
+      .def_property_readonly("dt", &ClosedLoop::dt, "Control period [s].")
+      .def_property_readonly(
+          "theta_hat", [](ClosedLoop& l) { return l.controller().theta_hat(); },
+          "theta_hat (n+1, 9). A copy.")
+      .def_property_readonly(
+          "h0", [](ClosedLoop& l) { return Vector6(l.controller().h0()); }, "Last h0 (6,).")
+      .def_property_readonly(
+          "tau", [](ClosedLoop& l) { return VectorX(l.controller().tau()); }, "Last tau (n,).")
+      .def("end_effector_pose", &ClosedLoop::end_effector_pose, "Plant end-effector pose.");
+}
