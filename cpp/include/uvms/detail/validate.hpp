@@ -3,6 +3,7 @@
 /// Validation helpers used by constructors and validate() functions (never on a hot path).
 /// Each throws std::invalid_argument with a message naming the field and the offending value.
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>

@@ -31,6 +31,7 @@ struct Smart3SLink {
   double friction;             // viscous joint friction [N m s/rad]
 };
 
+/// Row k mod 6 of the table (k ≥ 0; the public callers validate k).
 inline Smart3SLink smart3s_link(int k) {
   static const Smart3SLink links[6] = {
       {0.150, -kPi / 2, 0.0, 80, {0, 0.425, 0}, {100, 30, 100}, 0.20, 0.85, 1, 7.57, 30},
@@ -50,6 +51,7 @@ inline Smart3SLink smart3s_link(int k) {
 /// tabulated, drag −(D_s v_c + ½ ρ C_D A |v_c| v_c) at the CoM with D_s = 0.4 N s/m,
 /// C_D = 0.6, A = 1 m². The added mass is given at the CoM and moved to the frame origin.
 [[nodiscard]] inline BodyParameters smart3s_link_body(int k, double rho) {
+  if (k < 0) throw std::invalid_argument("k: must be >= 0 (got " + std::to_string(k) + ")");
   const detail::Smart3SLink L = detail::smart3s_link(k);
   BodyParameters b;
   b.name = "link" + std::to_string(k + 1);

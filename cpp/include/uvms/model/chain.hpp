@@ -4,6 +4,7 @@
 /// ChainModel (vehicle, standard-DH joints, links, mounting and tool transforms, water), the
 /// State, and the ChainData workspace sized from a model (pinocchio's Model/Data split).
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -31,7 +32,8 @@ struct JointParameters {
   double friction = 0.0;   ///< viscous joint friction [N m s/rad or N s/m], ≥ 0
 };
 
-/// Everything that defines a UVMS, as plain data.
+/// Everything that defines a UVMS, as plain data. With no joints (n = 0) the mount is unused and
+/// the tool frame is given in the vehicle frame.
 struct ChainParameters {
   std::string name = "uvms";
   Environment environment;
@@ -141,7 +143,8 @@ struct State {
   VectorX qdot;
 
   State() = default;
-  explicit State(int n) : q(VectorX::Zero(n)), qdot(VectorX::Zero(n)) {}
+  /// The rest state of an n-link chain (n ≥ 0; a negative n gives an empty state).
+  explicit State(int n) : q(VectorX::Zero(std::max(n, 0))), qdot(VectorX::Zero(std::max(n, 0))) {}
 };
 
 /// Throws std::invalid_argument naming the field if the state does not fit the model or holds a

@@ -1,0 +1,123 @@
+cmake_minimum_required(VERSION 3.21)
+project(uvms VERSION 0.1.0 LANGUAGES CXX)
+
+option(UVMS_BUILD_TESTS "C++ tests" ${PROJECT_IS_TOP_LEVEL})
+option(UVMS_BUILD_APPS "RT executable" ${PROJECT_IS_TOP_LEVEL})
+option(UVMS_BUILD_BENCH "Benchmarks" OFF)
+option(UVMS_BUILD_PYTHON "Python module" OFF)
+set(UVMS_SANITIZE "" CACHE STRING "Sanitizers for tests/apps, e.g. address,undefined")
+
+# --- Dependency search paths (STYLE.md section 10) ------------------------------------------
+# The cmeel wheels (cmeel-eigen, cmeel-yaml-cpp) install under <site-packages>/cmeel.prefix.
+# scikit-build-core puts the build environment's site-packages on CMAKE_PREFIX_PATH; for plain
+# CMake builds we also look at the site-packages of the python3 on PATH. Each <entry>/cmeel.prefix
+# that exists is appended, so entries given explicitly keep their priority. Never fails.
+set(_uvms_prefix_entries ${CMAKE_PREFIX_PATH})
+if(DEFINED ENV{CMAKE_PREFIX_PATH})
+  string(REPLACE ":" ";" _uvms_env_prefixes "$ENV{CMAKE_PREFIX_PATH}")
+  list(APPEND _uvms_prefix_entries ${_uvms_env_prefixes})
+endif()
+if(Python_EXECUTABLE)
+  set(_uvms_python "${Python_EXECUTABLE}")
+else()
+  find_program(_uvms_python NAMES python3 NO_CACHE)
+endif()
+if(_uvms_python)
+  execute_process(
+    COMMAND "${_uvms_python}" -c "import site; print(site.getsitepackages()[0])"
+    RESULT_VARIABLE _uvms_site_rc
+    OUTPUT_VARIABLE _uvms_site
+    OUTPUT_STRIP_TRAILING_WHITESPACE
+    ERROR_QUIET)
+  if(_uvms_site_rc EQUAL 0 AND IS_DIRECTORY "${_uvms_site}")
+    list(FIND _uvms_prefix_entries "${_uvms_site}" _uvms_site_index)
+    if(_uvms_site_index EQUAL -1)
+      list(APPEND _uvms_prefix_entries "${_uvms_site}")
+    endif()
+  endif()
+endif()
+foreach(_uvms_entry IN LISTS _uvms_prefix_entries)
+  set(_uvms_cmeel "${_uvms_entry}/cmeel.prefix")
+  if(IS_DIRECTORY "${_uvms_cmeel}")
+    list(FIND CMAKE_PREFIX_PATH "${_uvms_cmeel}" _uvms_cmeel_index)
+    if(_uvms_cmeel_index EQUAL -1)
+      list(APPEND CMAKE_PREFIX_PATH "${_uvms_cmeel}")
+      message(STATUS "uvms: added ${_uvms_cmeel} to CMAKE_PREFIX_PATH")
+    endif()
+  endif()
+endforeach()
+
+# cmeel-eigen (PyPI) and Debian libeigen3-dev both ship Eigen3Config.cmake.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+message(STATUS "uvms: Eigen3 ${Eigen3_VERSION} from ${Eigen3_DIR}")
+
+# --- The library: headers + usage requirements ------------------------------------------------
+add_library(uvms INTERFACE)
+add_library(uvms::uvms ALIAS uvms)
+target_include_directories(uvms INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/include> $<INSTALL_INTERFACE:include>)
+target_compile_features(uvms INTERFACE cxx_std_17)
+target_link_libraries(uvms INTERFACE Eigen3::Eigen)
+
+# uvms_warnings: our own targets only, never consumers (not installed, not exported).
+set(UVMS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual
+    -Wimplicit-fallthrough)
+add_library(uvms_warnings INTERFACE)
+target_compile_options(uvms_warnings INTERFACE
+  "$<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:${UVMS_WARNINGS}>")  # quoted: list stays in genex
+
+# uvms_debug_checks: sanitizers from UVMS_SANITIZE (tests and apps, never the Python module),
+# plus NaN-initialised Eigen matrices and libstdc++ assertions in Debug builds.
+add_library(uvms_debug_checks INTERFACE)
+if(NOT UVMS_SANITIZE STREQUAL "")
+  message(STATUS "uvms: sanitizers ${UVMS_SANITIZE} on tests and apps")
+  target_compile_options(uvms_debug_checks INTERFACE
+    -fsanitize=${UVMS_SANITIZE} -fno-omit-frame-pointer)
+  target_link_options(uvms_debug_checks INTERFACE
+    -fsanitize=${UVMS_SANITIZE} -fno-omit-frame-pointer)
+endif()
+target_compile_definitions(uvms_debug_checks INTERFACE
+  "$<$<CONFIG:Debug>:EIGEN_INITIALIZE_MATRICES_BY_NAN;_GLIBCXX_ASSERTIONS>")
+
+# --- Install: headers + CMake package, all COMPONENT dev --------------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(UVMS_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/uvms")
+
+install(DIRECTORY cpp/include/uvms
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  COMPONENT dev
+  FILES_MATCHING PATTERN "*.hpp")
+install(TARGETS uvms EXPORT uvmsTargets COMPONENT dev)
+install(EXPORT uvmsTargets
+  NAMESPACE uvms::
+  DESTINATION ${UVMS_INSTALL_CMAKEDIR}
+  COMPONENT dev)
+configure_package_config_file(cmake/uvmsConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/uvmsConfig.cmake"
+  INSTALL_DESTINATION ${UVMS_INSTALL_CMAKEDIR})
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/uvmsConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion  # 0.x: minor bumps may break the API
+  ARCH_INDEPENDENT)               # header-only
+install(FILES "${PROJECT_BINARY_DIR}/uvmsConfig.cmake" "${PROJECT_BINARY_DIR}/uvmsConfigVersion.cmake"
+  DESTINATION ${UVMS_INSTALL_CMAKEDIR}
+  COMPONENT dev)
+
+# --- Subprojects --------------------------------------------------------------------------------
+if(UVMS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+if(UVMS_BUILD_APPS)
+  add_subdirectory(cpp)
+endif()
+if(UVMS_BUILD_BENCH)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt")
+    add_subdirectory(bench)
+  else()
+    message(WARNING "uvms: UVMS_BUILD_BENCH=ON but bench/CMakeLists.txt does not exist yet")
+  endif()
+endif()
+if(UVMS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -1,0 +1,39 @@
+# The Python extension uvms._core (STYLE.md section 10). Built by scikit-build-core from
+# pyproject.toml; never gets sanitizers (ASan would need LD_PRELOAD in the interpreter).
+
+find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
+if(NOT pybind11_DIR)
+  # Plain CMake builds: ask the pip-installed pybind11 where its CMake package lives.
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -m pybind11 --cmakedir
+    RESULT_VARIABLE _uvms_pybind11_rc
+    OUTPUT_VARIABLE _uvms_pybind11_dir
+    OUTPUT_STRIP_TRAILING_WHITESPACE
+    ERROR_QUIET)
+  if(_uvms_pybind11_rc EQUAL 0 AND IS_DIRECTORY "${_uvms_pybind11_dir}")
+    list(APPEND CMAKE_PREFIX_PATH "${_uvms_pybind11_dir}")
+  endif()
+endif()
+find_package(pybind11 CONFIG REQUIRED)
+
+file(GLOB UVMS_BINDING_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp")
+pybind11_add_module(_core ${UVMS_BINDING_SOURCES})
+target_link_libraries(_core PRIVATE uvms::uvms uvms_warnings)
+
+# Optional YAML scenario loading. yaml-cpp is a shared library in cmeel-yaml-cpp, installed at
+# site-packages/cmeel.prefix/lib; the module sits at site-packages/uvms/_core*.so.
+find_package(yaml-cpp CONFIG QUIET)
+if(yaml-cpp_FOUND)
+  if(TARGET yaml-cpp::yaml-cpp)
+    target_link_libraries(_core PRIVATE yaml-cpp::yaml-cpp)  # yaml-cpp >= 0.8
+  else()
+    target_link_libraries(_core PRIVATE yaml-cpp)  # yaml-cpp 0.7 (Debian bookworm)
+  endif()
+  target_compile_definitions(_core PRIVATE UVMS_HAVE_YAML=1)
+  set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib")
+  message(STATUS "uvms: _core with yaml-cpp ${yaml-cpp_VERSION} (${yaml-cpp_DIR})")
+else()
+  message(STATUS "uvms: yaml-cpp not found; _core is built without YAML support")
+endif()
+
+install(TARGETS _core LIBRARY DESTINATION uvms COMPONENT python)

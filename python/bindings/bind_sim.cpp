@@ -1,0 +1,144 @@
+/// @file
+/// Bindings of cpp/include/uvms/sim/: the fixed-step integrators and the plant Simulator.
+/// run() and run_inputs() convert and check every argument with the GIL held, then release it
+/// for the C++ loop (STYLE.md §6), and return the trajectory as a dict of NumPy arrays (copies
+/// owned by NumPy). step() keeps the GIL: releasing it would cost more than the step.
+
+#include <pybind11/typing.h>
+
+#include <string>
+#include <utility>
+
+#include "bind_util.hpp"
+#include "uvms/model/chain.hpp"
+#include "uvms/sim/integrator.hpp"
+#include "uvms/sim/simulator.hpp"
+
+using uvms::bind::ArrayD;
+using uvms::bind::to_matrixx;
+using uvms::bind::to_vector;
+using uvms::bind::to_vectorx;
+
+namespace {
+
+using namespace uvms;
+
+using IntegratorLike = py::typing::Union<Integrator, py::str>;
+
+/// Integrator from the enum or from 'rk4' / 'semi_implicit_euler' (ValueError otherwise).
+Integrator integrator_from(const py::handle& h) {
+  if (py::isinstance<Integrator>(h)) return h.cast<Integrator>();
+  if (py::isinstance<py::str>(h)) return integrator_from_string(h.cast<std::string>());
+  throw py::type_error("integrator: must be an Integrator or a str (got " +
+                       std::string(py::str(py::type::of(h).attr("__name__"))) + ")");
+}
+
+using LogDict = py::typing::Dict<py::str, py::array_t<double>>;
+
+/// The log as {t, p0_W, Q0, nu0, q, qdot}; the arrays are moved into NumPy (no view of C++).
+LogDict log_to_dict(SimLog&& log) {
+  LogDict d;
+  d["t"] = py::cast(std::move(log.t));
+  d["p0_W"] = py::cast(std::move(log.p0_W));
+  d["Q0"] = py::cast(std::move(log.Q0));
+  d["nu0"] = py::cast(std::move(log.nu0));
+  d["q"] = py::cast(std::move(log.q));
+  d["qdot"] = py::cast(std::move(log.qdot));
+  return d;
+}
+
+constexpr const char* kRunReturns =
+    "Returns\n-------\ndict of NumPy arrays (copies), one row per sample (the initial state, "
+    "then one per step): t (N+1,) [s], p0_W (N+1, 3), Q0 (N+1, 4), nu0 (N+1, 6), q (N+1, n), "
+    "qdot (N+1, n).\n\nThe GIL is released during the loop; do not use this Simulator from "
+    "another thread meanwhile.";
+
+}  // namespace
+
+void bind_sim(py::module_& m) {
+  using namespace uvms;
+
+  py::enum_<Integrator>(m, "Integrator", "Fixed-step integration scheme.")
+      .value("RK4", Integrator::RK4, "Classical 4th-order Runge-Kutta (default), 'rk4'.")
+      .value("SemiImplicitEuler", Integrator::SemiImplicitEuler,
+             "Semi-implicit Euler (1st order), 'semi_implicit_euler'.");
+  m.def("integrator_from_string", &integrator_from_string, py::arg("s"),
+        "Parse 'rk4' / 'semi_implicit_euler'; ValueError otherwise.");
+
+  static const std::string run_doc =
+      std::string(
+          "Run n_steps with constant inputs, in C++ without the GIL.\n\n"
+          "Parameters\n----------\nn_steps : int >= 0\n"
+          "h0 : (6,) vehicle generalized force, body frame [N, N m]\n"
+          "tau : (n,) joint torques [N m or N]\n\n") +
+      kRunReturns;
+  static const std::string run_inputs_doc =
+      std::string(
+          "Run N steps with per-step inputs, in C++ without the GIL.\n\n"
+          "Parameters\n----------\nh0 : (N, 6) vehicle generalized force per step, "
+          "body frame [N, N m]\ntau : (N, n) joint torques per step [N m or N]\n\n") +
+      kRunReturns;
+
+  py::class_<Simulator>(m, "Simulator",
+                        "Fixed-step UVMS plant simulator (paper Sec. 2 dynamics, Eq. (3) per body) "
+                        "with inputs h0 (6,) [N, N m] on the vehicle and tau (n,) on the joints.")
+      .def(py::init([](const ChainModel& model, double dt, const IntegratorLike& integrator) {
+             return Simulator(model, dt, integrator_from(integrator));
+           }),
+           py::arg("model"), py::arg("dt") = 1e-3, py::arg("integrator") = "rk4",
+           "Simulator with its own copy of model, step dt in (0, 1] [s] and integrator "
+           "(Integrator or 'rk4' / 'semi_implicit_euler'); starts at rest at the origin.")
+      .def_property_readonly("model", &Simulator::model,
+                             py::return_value_policy::reference_internal,
+                             "The (immutable) model simulated.")
+      .def_property_readonly(
+          "state", [](const Simulator& s) { return s.state(); }, "The current state. A copy.")
+      .def_property_readonly("time", &Simulator::time, "Simulated time [s].")
+      .def_property_readonly("dt", &Simulator::dt, "Integration step [s].")
+      .def_property_readonly("integrator", &Simulator::integrator, "Integration scheme.")
+      .def("set_state", &Simulator::set_state, py::arg("state"),
+           "Replace the state (validated like validate_state(); Q0 renormalised).")
+      .def("set_dt", &Simulator::set_dt, py::arg("dt"), "Set the step dt in (0, 1] [s].")
+      .def("set_time", &Simulator::set_time, py::arg("t"), "Set the simulated time [s].")
+      .def(
+          "step",
+          [](Simulator& s, const ArrayD& h0, const ArrayD& tau) {
+            const Vector6 h0v = to_vector<6>(h0, "h0");
+            const VectorX tauv = to_vectorx(tau, "tau", s.model().n_links());
+            s.step_checked(h0v, tauv);
+          },
+          py::arg("h0"), py::arg("tau"),
+          "One step of dt with h0 (6,) [N, N m] (vehicle body frame) and tau (n,) [N m or N] "
+          "held over the step.")
+      .def(
+          "run",
+          [](Simulator& s, Eigen::Index n_steps, const ArrayD& h0, const ArrayD& tau) {
+            if (n_steps < 0)
+              throw std::invalid_argument("n_steps: must be >= 0 (got " + std::to_string(n_steps) +
+                                          ")");
+            const Vector6 h0v = to_vector<6>(h0, "h0");
+            const VectorX tauv = to_vectorx(tau, "tau", s.model().n_links());
+            SimLog log;
+            {
+              py::gil_scoped_release release;
+              s.run(n_steps, h0v, tauv, log);
+            }
+            return log_to_dict(std::move(log));
+          },
+          py::arg("n_steps"), py::arg("h0"), py::arg("tau"), run_doc.c_str())
+      .def(
+          "run_inputs",
+          [](Simulator& s, const ArrayD& h0, const ArrayD& tau) {
+            const MatrixX h0m = to_matrixx(h0, "h0", -1, 6);
+            const MatrixX taum = to_matrixx(tau, "tau", h0m.rows(), s.model().n_links());
+            SimLog log;
+            {
+              py::gil_scoped_release release;
+              s.run(h0m, taum, log);
+            }
+            return log_to_dict(std::move(log));
+          },
+          py::arg("h0"), py::arg("tau"), run_inputs_doc.c_str())
+      .def("kinetic_energy", &Simulator::kinetic_energy,
+           "Kinetic energy of the bodies and their added fluid in the current state [J].");
+}

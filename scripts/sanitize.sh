@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# C++ tests in Debug under AddressSanitizer + UndefinedBehaviorSanitizer, with NaN-initialised
+# Eigen matrices and _GLIBCXX_ASSERTIONS (uvms_debug_checks). Build directory build/asan is reused.
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$repo"
+
+build=build/asan
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
+
+generator=()
+if [[ ! -f "$build/CMakeCache.txt" ]] && command -v ninja >/dev/null 2>&1; then
+  generator=(-G Ninja)
+fi
+cmake -S . -B "$build" "${generator[@]}" \
+  -DCMAKE_BUILD_TYPE=Debug \
+  -DUVMS_SANITIZE=address,undefined \
+  -DUVMS_BUILD_TESTS=ON \
+  -DUVMS_BUILD_APPS=OFF
+cmake --build "$build" -j2
+ctest --test-dir "$build" --output-on-failure -j2
