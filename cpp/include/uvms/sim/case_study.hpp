@@ -9,8 +9,8 @@
 ///  - starting posture q₀ = [0, −0.5, 0.5, 0, 0.8, 0] rad (σ_min(J_m) ≈ 0.38, away from
 ///    singularities), vehicle at the origin, level, at rest;
 ///  - the line: 35 cm along the inertial y axis (starboard) from the initial end-effector
-///    position, travelled out, back, out, back (4 × 4 s) with the quintic law, then a 14 s hold
-///    (30 s in all) so that convergence can be seen;
+///    position, travelled out, back, out, back (4 × 4 s) with the quintic law, then a 44 s hold
+///    (60 s in all) so that convergence can be seen (the estimates' time constant is about 40 s);
 ///  - initial estimates θ̂(0) = 1.3 θ (30 % wrong) for the restoring (mass and first-moment)
 ///    entries, 0 for the current-related ones;
 ///  - CLIK gains K_p = K_o = 20 1/s; control and plant at 1 kHz (RK4);
@@ -47,7 +47,7 @@ struct CaseStudy {
   double travel_time = 4.0;
   double dt = 1e-3;               ///< control period [s]
   int plant_substeps = 1;
-  double duration = 30.0;         ///< [s]
+  double duration = 60.0;         ///< [s]
 };
 
 /// The true θ of Eq. (14) for every body of a model, with no current (case_study_data.md §3).
