@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include <pybind11/typing.h>
+
 #include "bind_util.hpp"
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
@@ -30,8 +32,8 @@ Desired desired_from(const ChainModel& model, const Desired& d) {
   return d;
 }
 
-py::dict log_to_dict(const ClosedLoopLog& log) {
-  py::dict out;
+py::typing::Dict<py::str, py::array> log_to_dict(const ClosedLoopLog& log) {
+  py::typing::Dict<py::str, py::array> out;
   out["t"] = log.t;
   out["p0_W"] = log.p0_W;
   out["Q0"] = log.Q0;

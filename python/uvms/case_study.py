@@ -85,7 +85,7 @@ def run_case(cs: Any, name: str = "paper", log_every: int = 10) -> Run:
 
 
 def _norms(a: np.ndarray) -> np.ndarray:
-    return np.linalg.norm(a, axis=1)
+    return np.asarray(np.linalg.norm(a, axis=1), dtype=float)
 
 
 def error_metrics(run: Run) -> dict[str, float]:
@@ -282,5 +282,5 @@ def run_paper(
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
     if comparisons:
         (out / "comparison.md").write_text(comparison_table(metrics))
-    np.savez_compressed(out / "paper_log.npz", **paper.log)
+    np.savez_compressed(out / "paper_log.npz", **paper.log)  # type: ignore[arg-type]
     return metrics

@@ -8,15 +8,14 @@
 /// Names: the paper writes ν_r both for the reference velocity of Eq. (10) and for the velocity
 /// relative to the current (Sec. 2). Here the first is `nu_ref`, the second `nu_rel`.
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
-
-#include <Eigen/Cholesky>
 
 #include "uvms/control/regressor.hpp"
 #include "uvms/detail/validate.hpp"
@@ -39,14 +38,14 @@ struct BodyGains {
 
 /// Configuration of the whole controller.
 struct ControllerConfig {
-  double lambda_p0 = 1.0;                 ///< λ_p,0 of Eq. (10) [1/s]
-  double lambda_o0 = 1.0;                 ///< λ_o,0 of Eq. (10) [1/s]
-  VectorX lambda;                         ///< λ_i, i = 1..n, of Eq. (10) [1/s]
-  std::vector<BodyGains> bodies;          ///< n + 1 entries, body 0 = vehicle
-  std::vector<Vector9> theta_hat0;        ///< initial estimates θ̂_i(0), n + 1 entries
-  bool feedforward = false;               ///< add the nominal model's M ν̇_ref + C ν_ref + D terms
+  double lambda_p0 = 1.0;           ///< λ_p,0 of Eq. (10) [1/s]
+  double lambda_o0 = 1.0;           ///< λ_o,0 of Eq. (10) [1/s]
+  VectorX lambda;                   ///< λ_i, i = 1..n, of Eq. (10) [1/s]
+  std::vector<BodyGains> bodies;    ///< n + 1 entries, body 0 = vehicle
+  std::vector<Vector9> theta_hat0;  ///< initial estimates θ̂_i(0), n + 1 entries
+  bool feedforward = false;         ///< add the nominal model's M ν̇_ref + C ν_ref + D terms
   Vector6 h0_max = Vector6::Constant(std::numeric_limits<double>::infinity());  ///< |h₀| limits
-  VectorX tau_max;                        ///< |τ_i| limits (n); +inf = none
+  VectorX tau_max;                                ///< |τ_i| limits (n); +inf = none
   bool freeze_adaptation_when_saturated = false;  ///< hold θ̂ while an output is saturated
 
   /// Throws std::invalid_argument naming the field for a configuration that does not fit an
@@ -87,13 +86,13 @@ struct ControllerConfig {
 
 /// Desired motion of the vehicle and the joints (output of the inverse kinematics).
 struct Desired {
-  Vector3 p0_W = Vector3::Zero();        ///< p_d,0 [m], inertial
-  Vector4 Q0 = quat_identity();          ///< Q_d,0, [η, ε]
-  Vector6 nu0 = Vector6::Zero();         ///< ν_d,0 in the desired vehicle frame
-  Vector6 nu0_dot = Vector6::Zero();     ///< its derivative (desired frame)
-  VectorX q;                             ///< q_d
-  VectorX qdot;                          ///< q̇_d
-  VectorX qddot;                         ///< q̈_d
+  Vector3 p0_W = Vector3::Zero();     ///< p_d,0 [m], inertial
+  Vector4 Q0 = quat_identity();       ///< Q_d,0, [η, ε]
+  Vector6 nu0 = Vector6::Zero();      ///< ν_d,0 in the desired vehicle frame
+  Vector6 nu0_dot = Vector6::Zero();  ///< its derivative (desired frame)
+  VectorX q;                          ///< q_d
+  VectorX qdot;                       ///< q̇_d
+  VectorX qddot;                      ///< q̈_d
 
   Desired() = default;
   explicit Desired(int n) : q(VectorX::Zero(n)), qdot(VectorX::Zero(n)), qddot(VectorX::Zero(n)) {}
@@ -220,18 +219,17 @@ class AdaptiveController {
       const Vector3 wd = d.nu0.tail<3>();  // desired frame
       Vector6 nu_d0_dot;
       // d/dt (R̃ a) = −ω₀ × (R̃ a) + R̃ (ω_d × a + ȧ)
-      nu_d0_dot.head<3>() = -w0.cross(nu_d0.head<3>()) +
-                            R_err * (wd.cross(d.nu0.head<3>()) + d.nu0_dot.head<3>());
-      nu_d0_dot.tail<3>() = -w0.cross(nu_d0.tail<3>()) +
-                            R_err * (wd.cross(d.nu0.tail<3>()) + d.nu0_dot.tail<3>());
+      nu_d0_dot.head<3>() =
+          -w0.cross(nu_d0.head<3>()) + R_err * (wd.cross(d.nu0.head<3>()) + d.nu0_dot.head<3>());
+      nu_d0_dot.tail<3>() =
+          -w0.cross(nu_d0.tail<3>()) + R_err * (wd.cross(d.nu0.tail<3>()) + d.nu0_dot.tail<3>());
       // d/dt (R₀ᵀ p̃) = −ω₀ × R₀ᵀ p̃ + R₀ᵀ ṗ_d − v₀, with R₀ᵀ ṗ_d = ν_d,0 linear part
       const Vector3 e_p_dot = -w0.cross(p_err_b) + nu_d0.head<3>() - x.nu0.head<3>();
       // Q̃̇ = −½ {0, ω₀} ⊗ Q̃ + ½ Q̃ ⊗ {0, ω_d}
       Vector4 w0q, wdq;
       w0q << 0.0, w0;
       wdq << 0.0, wd;
-      const Vector4 Q_err_dot =
-          -0.5 * quat_multiply(w0q, Q_err) + 0.5 * quat_multiply(Q_err, wdq);
+      const Vector4 Q_err_dot = -0.5 * quat_multiply(w0q, Q_err) + 0.5 * quat_multiply(Q_err, wdq);
       nu_ref_dot_[0].head<3>() = nu_d0_dot.head<3>() + cfg_.lambda_p0 * e_p_dot;
       nu_ref_dot_[0].tail<3>() = nu_d0_dot.tail<3>() + cfg_.lambda_o0 * Q_err_dot.tail<3>();
     }
@@ -243,8 +241,7 @@ class AdaptiveController {
       nu_ref_[i] = transport_twist(data_.X[i], nu_ref_[i - 1]);
       if (cfg_.feedforward) {
         // ν̇_ref,i = U_iᵀ ν̇_ref,i-1 + (U_iᵀ ν_ref,i-1) × z_i q̇_i + z_i q̈_ref,i
-        qddot_ref_[i - 1] =
-            d.qddot[i - 1] + cfg_.lambda[i - 1] * (d.qdot[i - 1] - x.qdot[i - 1]);
+        qddot_ref_[i - 1] = d.qddot[i - 1] + cfg_.lambda[i - 1] * (d.qdot[i - 1] - x.qdot[i - 1]);
         nu_ref_dot_[i] = transport_twist(data_.X[i], nu_ref_dot_[i - 1]);
         nu_ref_dot_[i] += motion_cross(nu_ref_[i], x.qdot[i - 1] * model_.joint_axis(i));
         nu_ref_dot_[i] += qddot_ref_[i - 1] * model_.joint_axis(i);

@@ -9,11 +9,10 @@
 ///    regulation is a secondary task in its null space, so the vehicle may help.
 /// Outputs q_d, q̇_d, q̈_d (and the vehicle's desired motion) in real time; O(n), no allocation.
 
-#include <algorithm>
-#include <cmath>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/trajectory.hpp"
@@ -31,12 +30,12 @@ enum class IkMode { ArmOnly, WholeSystem };
 /// Gains of the inverse kinematics.
 struct IkConfig {
   IkMode mode = IkMode::ArmOnly;
-  double K_p = 20.0;                ///< CLIK position gain [1/s]
-  double K_o = 20.0;                ///< CLIK orientation gain [1/s]
-  double damping_max = 0.05;        ///< largest DLS damping μ_max [m or rad]
-  double sigma_threshold = 0.05;    ///< DLS active when σ_min(J) < this
-  double K_vehicle_p = 1.0;         ///< WholeSystem: vehicle position regulation [1/s]
-  double K_vehicle_o = 1.0;         ///< WholeSystem: vehicle attitude regulation [1/s]
+  double K_p = 20.0;              ///< CLIK position gain [1/s]
+  double K_o = 20.0;              ///< CLIK orientation gain [1/s]
+  double damping_max = 0.05;      ///< largest DLS damping μ_max [m or rad]
+  double sigma_threshold = 0.05;  ///< DLS active when σ_min(J) < this
+  double K_vehicle_p = 1.0;       ///< WholeSystem: vehicle position regulation [1/s]
+  double K_vehicle_o = 1.0;       ///< WholeSystem: vehicle attitude regulation [1/s]
 
   void validate() const {
     detail::require_positive("ik.K_p", K_p);

@@ -55,8 +55,8 @@ class WaypointTrajectory {
       : wp_(std::move(waypoints)), T_(std::move(durations)) {
     if (wp_.empty()) throw std::invalid_argument("waypoints: must hold at least one pose (got 0)");
     if (T_.size() + 1 != wp_.size())
-      detail::fail("durations", "must have one entry per segment (" +
-                                    std::to_string(wp_.size() - 1) + ")",
+      detail::fail("durations",
+                   "must have one entry per segment (" + std::to_string(wp_.size() - 1) + ")",
                    std::to_string(T_.size()));
     t_start_.resize(T_.size() + 1, 0.0);
     phi_.resize(T_.size());

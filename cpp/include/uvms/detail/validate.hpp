@@ -3,14 +3,13 @@
 /// Validation helpers used by constructors and validate() functions (never on a hot path).
 /// Each throws std::invalid_argument with a message naming the field and the offending value.
 
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 namespace uvms::detail {
 
@@ -72,7 +71,7 @@ void require_symmetric_psd(const std::string& field, const Eigen::MatrixBase<Der
   if ((M - M.transpose()).cwiseAbs().maxCoeff() > tol)
     fail(field, "must be symmetric", format_value(M));
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(M.derived()),
-                                                     Eigen::EigenvaluesOnly);
+                                                    Eigen::EigenvaluesOnly);
   const double min_eig = es.eigenvalues().minCoeff();
   if (definite ? !(min_eig > tol) : !(min_eig >= -tol))
     fail(field,

@@ -133,8 +133,7 @@ inline void forward_dynamics(const ChainModel& model, ChainData& data, const Sta
                                            const ChainData& data) noexcept {
   double T = 0.0;
   for (int i = 0; i < model.n_bodies(); ++i)
-    T += model.body(i).kinetic_energy(data.nu[i], data.T_W[i].R,
-                                      model.environment().current_W);
+    T += model.body(i).kinetic_energy(data.nu[i], data.T_W[i].R, model.environment().current_W);
   return T;
 }
 

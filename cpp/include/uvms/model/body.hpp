@@ -24,13 +24,13 @@ namespace uvms {
 /// said otherwise. Validated by validate() (called when a ChainModel is built).
 struct BodyParameters {
   std::string name = "body";
-  double mass = 1.0;                     ///< [kg], > 0
-  Vector3 r_G = Vector3::Zero();         ///< centre of gravity [m]
-  Matrix3 I_G = Matrix3::Identity();     ///< inertia about the centre of gravity [kg m²], SPD
-  double volume = 1e-3;                  ///< displaced volume Δ [m³], > 0
-  Vector3 r_B = Vector3::Zero();         ///< centre of buoyancy [m]
-  Matrix6 M_A = Matrix6::Zero();         ///< added mass about the origin, symmetric PSD
-  Damping damping;                       ///< linear and quadratic damping
+  double mass = 1.0;                  ///< [kg], > 0
+  Vector3 r_G = Vector3::Zero();      ///< centre of gravity [m]
+  Matrix3 I_G = Matrix3::Identity();  ///< inertia about the centre of gravity [kg m²], SPD
+  double volume = 1e-3;               ///< displaced volume Δ [m³], > 0
+  Vector3 r_B = Vector3::Zero();      ///< centre of buoyancy [m]
+  Matrix6 M_A = Matrix6::Zero();      ///< added mass about the origin, symmetric PSD
+  Damping damping;                    ///< linear and quadratic damping
 
   /// Throws std::invalid_argument naming `prefix.field` and the value for any bad entry.
   void validate(const std::string& prefix) const {
@@ -53,10 +53,10 @@ struct BodyParameters {
 /// A validated body with the constants derived from its parameters and the environment.
 struct BodyModel {
   BodyParameters params;
-  Matrix6 M_RB = Matrix6::Identity();   ///< rigid-body inertia about the origin
-  Matrix6 M = Matrix6::Identity();      ///< M_RB + M_A: the inertia used by the recursions
-  double weight = 0.0;                  ///< W = m g [N]
-  double buoyancy = 0.0;                ///< B = ρ Δ g [N]
+  Matrix6 M_RB = Matrix6::Identity();  ///< rigid-body inertia about the origin
+  Matrix6 M = Matrix6::Identity();     ///< M_RB + M_A: the inertia used by the recursions
+  double weight = 0.0;                 ///< W = m g [N]
+  double buoyancy = 0.0;               ///< B = ρ Δ g [N]
 
   BodyModel() = default;
   BodyModel(const BodyParameters& p, const Environment& env, const std::string& prefix)

@@ -21,14 +21,14 @@ inline constexpr double kPi = 3.14159265358979323846;
 
 /// One Smart-3S link as tabulated in Simurv 4.0 (case_study_data.md §2).
 struct Smart3SLink {
-  double a, alpha, d;          // DH row
-  double mass;                 // [kg]
-  Vector3 r_c;                 // CoM from o_{i-1}, in frame i [m]
-  Vector3 I_c;                 // principal inertia about the CoM, frame i axes [kg m²]
-  double radius, length;       // cylinder [m]
-  int axis;                    // cylinder axis in frame i: 0 = x, 1 = y, 2 = z
-  double added_inertia;        // transverse added inertia (Simurv's value) [kg m²]
-  double friction;             // viscous joint friction [N m s/rad]
+  double a, alpha, d;     // DH row
+  double mass;            // [kg]
+  Vector3 r_c;            // CoM from o_{i-1}, in frame i [m]
+  Vector3 I_c;            // principal inertia about the CoM, frame i axes [kg m²]
+  double radius, length;  // cylinder [m]
+  int axis;               // cylinder axis in frame i: 0 = x, 1 = y, 2 = z
+  double added_inertia;   // transverse added inertia (Simurv's value) [kg m²]
+  double friction;        // viscous joint friction [N m s/rad]
 };
 
 /// Row k mod 6 of the table (k ≥ 0; the public callers validate k).
@@ -161,8 +161,8 @@ inline Smart3SLink smart3s_link(int k) {
   std::string base = name;
   bool dry = false;
   const std::string suffix = "_dry";
-  if (base.size() > suffix.size() && base.compare(base.size() - suffix.size(), suffix.size(),
-                                                  suffix) == 0) {
+  if (base.size() > suffix.size() &&
+      base.compare(base.size() - suffix.size(), suffix.size(), suffix) == 0) {
     dry = true;
     base = base.substr(0, base.size() - suffix.size());
   }

@@ -4,12 +4,11 @@
 /// ChainModel (vehicle, standard-DH joints, links, mounting and tool transforms, water), the
 /// State, and the ChainData workspace sized from a model (pinocchio's Model/Data split).
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "uvms/detail/validate.hpp"
 #include "uvms/model/body.hpp"
@@ -25,11 +24,11 @@ enum class JointType { Revolute, Prismatic };
 /// One standard-DH joint: A_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i), joint i moving about z_{i-1}.
 struct JointParameters {
   JointType type = JointType::Revolute;
-  double a = 0.0;          ///< link length [m]
-  double alpha = 0.0;      ///< link twist [rad]
-  double d = 0.0;          ///< link offset [m] (prismatic: offset added to q)
-  double theta = 0.0;      ///< joint angle offset [rad] (revolute: offset added to q)
-  double friction = 0.0;   ///< viscous joint friction [N m s/rad or N s/m], ≥ 0
+  double a = 0.0;         ///< link length [m]
+  double alpha = 0.0;     ///< link twist [rad]
+  double d = 0.0;         ///< link offset [m] (prismatic: offset added to q)
+  double theta = 0.0;     ///< joint angle offset [rad] (revolute: offset added to q)
+  double friction = 0.0;  ///< viscous joint friction [N m s/rad or N s/m], ≥ 0
 };
 
 /// Everything that defines a UVMS, as plain data. With no joints (n = 0) the mount is unused and
@@ -37,11 +36,11 @@ struct JointParameters {
 struct ChainParameters {
   std::string name = "uvms";
   Environment environment;
-  BodyParameters vehicle;                  ///< body 0
-  Transform mount;                         ///< arm base (DH frame "0") in the vehicle frame
-  std::vector<JointParameters> joints;     ///< joints 1..n
-  std::vector<BodyParameters> links;       ///< bodies 1..n, each in its DH frame i
-  Transform tool;                          ///< end-effector frame n+1 in frame n
+  BodyParameters vehicle;               ///< body 0
+  Transform mount;                      ///< arm base (DH frame "0") in the vehicle frame
+  std::vector<JointParameters> joints;  ///< joints 1..n
+  std::vector<BodyParameters> links;    ///< bodies 1..n, each in its DH frame i
+  Transform tool;                       ///< end-effector frame n+1 in frame n
 };
 
 /// Standard-DH transform of frame i in frame i-1 for the joint value q (without the mount).
@@ -107,9 +106,7 @@ class ChainModel {
   [[nodiscard]] int nv() const noexcept { return 6 + n_links(); }
   [[nodiscard]] const BodyModel& body(int i) const noexcept { return bodies_[i]; }
   [[nodiscard]] const Environment& environment() const noexcept { return params_.environment; }
-  [[nodiscard]] const JointParameters& joint(int i) const noexcept {
-    return params_.joints[i - 1];
-  }
+  [[nodiscard]] const JointParameters& joint(int i) const noexcept { return params_.joints[i - 1]; }
   /// Motion axis z_{i-1}^i of joint i (i = 1..n) in frame i, as the 6-vector of Eq. (2).
   [[nodiscard]] const Vector6& joint_axis(int i) const noexcept { return axes_[i]; }
 
@@ -169,23 +166,23 @@ inline void validate_state(const ChainModel& model, const State& x) {
 /// Workspace of the recursions, sized from a model; index = body number (0..n), n+1 = tool.
 /// Every algorithm writes here and allocates nothing.
 struct ChainData {
-  std::vector<Transform> X;        ///< X[i]: frame i in frame i-1 (i ≥ 1); X[n+1] = tool
-  std::vector<Transform> T_W;      ///< T_W[i]: frame i in the inertial frame (0..n+1)
-  std::vector<Vector6> nu;         ///< body twists ν_i^i, Eq. (2)
-  std::vector<Vector6> nu_dot;     ///< body accelerations ν̇_i^i
-  std::vector<Vector6> bias;       ///< per-body bias b_i (see model/body.hpp)
-  std::vector<Vector6> h;          ///< h_i^i: wrench of body i-1 on body i, Eq. (1)
-  std::vector<Matrix6> IA;         ///< articulated (or composite) inertias
-  std::vector<Vector6> pA;         ///< articulated bias wrenches
-  std::vector<Vector6> UA;         ///< I^A_i z_i
-  std::vector<Vector6> c;          ///< velocity-product accelerations ν_i × z_i q̇_i
-  std::vector<double> D_inv;       ///< 1 / (z_iᵀ I^A_i z_i)
-  std::vector<double> u;           ///< τ_i − z_iᵀ p^A_i
-  VectorX generalized_force;       ///< [h₀; τ] of Eq. (8), output of inverse dynamics
+  std::vector<Transform> X;           ///< X[i]: frame i in frame i-1 (i ≥ 1); X[n+1] = tool
+  std::vector<Transform> T_W;         ///< T_W[i]: frame i in the inertial frame (0..n+1)
+  std::vector<Vector6> nu;            ///< body twists ν_i^i, Eq. (2)
+  std::vector<Vector6> nu_dot;        ///< body accelerations ν̇_i^i
+  std::vector<Vector6> bias;          ///< per-body bias b_i (see model/body.hpp)
+  std::vector<Vector6> h;             ///< h_i^i: wrench of body i-1 on body i, Eq. (1)
+  std::vector<Matrix6> IA;            ///< articulated (or composite) inertias
+  std::vector<Vector6> pA;            ///< articulated bias wrenches
+  std::vector<Vector6> UA;            ///< I^A_i z_i
+  std::vector<Vector6> c;             ///< velocity-product accelerations ν_i × z_i q̇_i
+  std::vector<double> D_inv;          ///< 1 / (z_iᵀ I^A_i z_i)
+  std::vector<double> u;              ///< τ_i − z_iᵀ p^A_i
+  VectorX generalized_force;          ///< [h₀; τ] of Eq. (8), output of inverse dynamics
   Vector6 nu0_dot = Vector6::Zero();  ///< output of forward dynamics
-  VectorX qddot;                   ///< output of forward dynamics
-  MatrixX H;                       ///< joint-space mass matrix (6+n)², output of mass_matrix
-  MatrixX J;                       ///< end-effector Jacobian 6 × (6+n), Eq. (7)
+  VectorX qddot;                      ///< output of forward dynamics
+  MatrixX H;                          ///< joint-space mass matrix (6+n)², output of mass_matrix
+  MatrixX J;                          ///< end-effector Jacobian 6 × (6+n), Eq. (7)
 
   explicit ChainData(const ChainModel& model) {
     const int nb = model.n_bodies();

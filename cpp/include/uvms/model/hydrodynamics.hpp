@@ -13,9 +13,9 @@ namespace uvms {
 
 /// The water around the system: density, gravity and a constant, irrotational ocean current.
 struct Environment {
-  double rho = 1000.0;                    ///< fluid density [kg/m³]; 0 gives the dry system
-  double g = 9.81;                        ///< gravitational acceleration [m/s²]
-  Vector3 current_W = Vector3::Zero();    ///< current velocity v_c in the inertial frame [m/s]
+  double rho = 1000.0;                  ///< fluid density [kg/m³]; 0 gives the dry system
+  double g = 9.81;                      ///< gravitational acceleration [m/s²]
+  Vector3 current_W = Vector3::Zero();  ///< current velocity v_c in the inertial frame [m/s]
 };
 
 /// Damping coefficients of one body, acting at a reference point r_D of the body frame.
@@ -26,10 +26,10 @@ struct Environment {
 /// [Fossen1994] (componentwise |·|); drag_norm is an isotropic drag ½ ρ C_D A on the speed of the
 /// point (Simurv's link drag).
 struct Damping {
-  Matrix6 D_lin = Matrix6::Zero();    ///< linear damping [N s/m, N m s]
-  Vector6 D_quad = Vector6::Zero();   ///< diagonal quadratic damping [N s²/m², N m s²]
-  double drag_norm = 0.0;             ///< isotropic quadratic drag on ‖v_D‖ [N s²/m²]
-  Vector3 r_D = Vector3::Zero();      ///< reference point in the body frame [m]
+  Matrix6 D_lin = Matrix6::Zero();   ///< linear damping [N s/m, N m s]
+  Vector6 D_quad = Vector6::Zero();  ///< diagonal quadratic damping [N s²/m², N m s²]
+  double drag_norm = 0.0;            ///< isotropic quadratic drag on ‖v_D‖ [N s²/m²]
+  Vector3 r_D = Vector3::Zero();     ///< reference point in the body frame [m]
 };
 
 /// Relative twist ν_r = ν − [R_iᵀ v_c; 0] (paper Sec. 2), with R_i the body's orientation.

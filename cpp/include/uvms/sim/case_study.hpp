@@ -37,17 +37,17 @@ namespace uvms {
 
 /// All the pieces of a closed-loop study, as plain data.
 struct CaseStudy {
-  ChainParameters plant;          ///< the simulated system (full model, with the current)
-  ChainParameters nominal;        ///< the controller's model (kinematics; feed-forward dynamics)
+  ChainParameters plant;    ///< the simulated system (full model, with the current)
+  ChainParameters nominal;  ///< the controller's model (kinematics; feed-forward dynamics)
   ControllerConfig controller;
   IkConfig ik;
   State initial;
   Vector3 line_displacement = Vector3(0.0, 0.35, 0.0);
   int n_travels = 4;
   double travel_time = 4.0;
-  double dt = 1e-3;               ///< control period [s]
+  double dt = 1e-3;  ///< control period [s]
   int plant_substeps = 1;
-  double duration = 60.0;         ///< [s]
+  double duration = 60.0;  ///< [s]
 };
 
 /// The true θ of Eq. (14) for every body of a model, with no current (case_study_data.md §3).
@@ -66,10 +66,9 @@ enum class KThetaReading {
 /// The gains of Eq. (20) for an n-link chain: Λ₀ = blockdiag(0.4 I₃, 0.6 I₃), λ_i = 0.9,
 /// K_v,0 = blockdiag(9100 I₃, 9800 I₃), K_v,i = blockdiag(600 I₃, 800 I₃), K_θ,0 = 100 I₉,
 /// K_θ,i = 40 I₉; θ̂(0) = estimate_factor × θ_true (restoring entries), current entries 0.
-[[nodiscard]] inline ControllerConfig paper_controller_config(const ChainModel& model,
-                                                              double estimate_factor = 1.3,
-                                                              KThetaReading reading =
-                                                                  KThetaReading::AdaptationGain) {
+[[nodiscard]] inline ControllerConfig paper_controller_config(
+    const ChainModel& model, double estimate_factor = 1.3,
+    KThetaReading reading = KThetaReading::AdaptationGain) {
   const int n = model.n_links();
   ControllerConfig c;
   c.lambda_p0 = 0.4;

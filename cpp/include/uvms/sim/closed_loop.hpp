@@ -21,19 +21,19 @@ namespace uvms {
 
 /// Everything recorded by a closed-loop run, one row per logged control period.
 struct ClosedLoopLog {
-  VectorX t;          ///< [s]
-  MatrixX p0_W;       ///< vehicle position (N × 3)
-  MatrixX Q0;         ///< vehicle attitude [η, ε] (N × 4)
-  MatrixX nu0;        ///< vehicle twist (N × 6)
-  MatrixX q, qdot;    ///< joints (N × n)
-  MatrixX q_d, qdot_d;///< desired joints from the inverse kinematics (N × n)
-  MatrixX p_e, p_e_d; ///< end-effector position, actual and desired (N × 3)
-  MatrixX Q_e, Q_e_d; ///< end-effector attitude, actual and desired (N × 4)
-  MatrixX e_p;        ///< end-effector position error p_d,e − p_e, inertial (N × 3)
-  MatrixX e_o;        ///< end-effector orientation error: ε of Q_e⁻¹ ⊗ Q_d,e (N × 3)
-  MatrixX h0;         ///< vehicle generalized force, Eq. (18) (N × 6)
-  MatrixX tau;        ///< joint torques, Eq. (17) (N × n)
-  MatrixX theta_hat;  ///< θ̂ of every body, body-major (N × 9(n+1))
+  VectorX t;            ///< [s]
+  MatrixX p0_W;         ///< vehicle position (N × 3)
+  MatrixX Q0;           ///< vehicle attitude [η, ε] (N × 4)
+  MatrixX nu0;          ///< vehicle twist (N × 6)
+  MatrixX q, qdot;      ///< joints (N × n)
+  MatrixX q_d, qdot_d;  ///< desired joints from the inverse kinematics (N × n)
+  MatrixX p_e, p_e_d;   ///< end-effector position, actual and desired (N × 3)
+  MatrixX Q_e, Q_e_d;   ///< end-effector attitude, actual and desired (N × 4)
+  MatrixX e_p;          ///< end-effector position error p_d,e − p_e, inertial (N × 3)
+  MatrixX e_o;          ///< end-effector orientation error: ε of Q_e⁻¹ ⊗ Q_d,e (N × 3)
+  MatrixX h0;           ///< vehicle generalized force, Eq. (18) (N × 6)
+  MatrixX tau;          ///< joint torques, Eq. (17) (N × n)
+  MatrixX theta_hat;    ///< θ̂ of every body, body-major (N × 9(n+1))
   Eigen::Index rows = 0;
 
   void resize(Eigen::Index N, int n) {
@@ -64,8 +64,7 @@ class ClosedLoop {
         theta_(VectorX::Zero(kParamsPerBody * plant.n_bodies())),
         tau_hold_(VectorX::Zero(plant.n_links())) {
     detail::require_positive("dt_control", dt_control);
-    if (controller.model().n_links() != plant.n_links() || ik.desired().q.size() !=
-                                                                plant.n_links())
+    if (controller.model().n_links() != plant.n_links() || ik.desired().q.size() != plant.n_links())
       detail::fail("controller", "must be built for the plant's number of links",
                    std::to_string(controller.model().n_links()));
     ik_.reset(sim_.state().p0_W, sim_.state().Q0, sim_.state().q);
@@ -79,15 +78,29 @@ class ClosedLoop {
   }
 
   /// One control period: reference → IK → control law → plant. No allocation.
+  /// Exactly control(state, time) then actuate(h0, τ): the RT executable calls the two halves
+  /// around its plant interface, so its lockstep runs equal this loop bit for bit.
   void step() noexcept {
-    const double t = sim_.time();
-    ref_ = traj_.evaluate(t);
-    const Desired& d = ik_.step(ref_, dt_);
-    ctrl_.step(sim_.state(), d, dt_);
+    control(sim_.state(), sim_.time());
     const Vector6 h0 = ctrl_.h0();
     tau_hold_ = ctrl_.tau();
-    for (int k = 0; k < substeps_; ++k) sim_.step(h0, tau_hold_);
+    actuate(h0, tau_hold_);
   }
+
+  /// The controller half of step(): the reference at time t, the IK step and the control law
+  /// (with the update of θ̂) at the measured state x; read controller().h0() and tau().
+  void control(const State& x, double t) noexcept {
+    ref_ = traj_.evaluate(t);
+    const Desired& d = ik_.step(ref_, dt_);
+    ctrl_.step(x, d, dt_);
+  }
+
+  /// The plant half of step(): plant_substeps simulator steps with h₀ and τ held.
+  void actuate(const Vector6& h0, const Eigen::Ref<const VectorX>& tau) noexcept {
+    for (int k = 0; k < substeps_; ++k) sim_.step(h0, tau);
+  }
+
+  [[nodiscard]] int plant_substeps() const noexcept { return substeps_; }
 
   /// Run n_steps control periods, logging every `log_every`-th one (resizes `log` first).
   void run(Eigen::Index n_steps, ClosedLoopLog& log, int log_every = 1) {

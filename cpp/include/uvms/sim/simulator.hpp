@@ -17,12 +17,12 @@ namespace uvms {
 
 /// Trajectory of a run, one row per sample (the initial state and then one row per step).
 struct SimLog {
-  VectorX t;      ///< (N+1) [s]
-  MatrixX p0_W;   ///< (N+1) × 3 [m]
-  MatrixX Q0;     ///< (N+1) × 4, [η, ε]
-  MatrixX nu0;    ///< (N+1) × 6
-  MatrixX q;      ///< (N+1) × n
-  MatrixX qdot;   ///< (N+1) × n
+  VectorX t;     ///< (N+1) [s]
+  MatrixX p0_W;  ///< (N+1) × 3 [m]
+  MatrixX Q0;    ///< (N+1) × 4, [η, ε]
+  MatrixX nu0;   ///< (N+1) × 6
+  MatrixX q;     ///< (N+1) × n
+  MatrixX qdot;  ///< (N+1) × n
 
   void resize(Eigen::Index rows, int n) {
     t.resize(rows);
@@ -46,8 +46,7 @@ struct SimLog {
 class Simulator {
  public:
   /// @param dt  step [s], in (0, 1]; 1e-3 (1 kHz) by default.
-  explicit Simulator(const ChainModel& model, double dt = 1e-3,
-                     Integrator scheme = Integrator::RK4)
+  explicit Simulator(const ChainModel& model, double dt = 1e-3, Integrator scheme = Integrator::RK4)
       : model_(model),
         data_(model_),
         work_(model_.n_links()),
@@ -108,15 +107,14 @@ class Simulator {
   }
 
   /// Run with per-step inputs: row k of h0 (N × 6) and tau (N × n) is applied over step k.
-  void run(const Eigen::Ref<const MatrixX>& h0, const Eigen::Ref<const MatrixX>& tau,
-           SimLog& log) {
+  void run(const Eigen::Ref<const MatrixX>& h0, const Eigen::Ref<const MatrixX>& tau, SimLog& log) {
     const Eigen::Index N = h0.rows();
     if (h0.cols() != 6) detail::fail("h0", "must have 6 columns", std::to_string(h0.cols()));
     if (tau.rows() != N || tau.cols() != model_.n_links())
-      detail::fail("tau",
-                   "must have shape (" + std::to_string(N) + ", " +
-                       std::to_string(model_.n_links()) + ")",
-                   "(" + std::to_string(tau.rows()) + ", " + std::to_string(tau.cols()) + ")");
+      detail::fail(
+          "tau",
+          "must have shape (" + std::to_string(N) + ", " + std::to_string(model_.n_links()) + ")",
+          "(" + std::to_string(tau.rows()) + ", " + std::to_string(tau.cols()) + ")");
     detail::require_finite("h0", h0);
     detail::require_finite("tau", tau);
     log.resize(N + 1, model_.n_links());

@@ -6,9 +6,8 @@
 /// (x, y, z, w) in coeffs() while its four-scalar constructor takes w first: the two named
 /// conversions below are the only places that touch that ordering.
 
-#include <cmath>
-
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "uvms/spatial/skew.hpp"
 #include "uvms/types.hpp"
