@@ -3,10 +3,10 @@
 /// controller of Eqs. (10)-(18), the regressor of Eq. (14), trajectories, inverse kinematics and
 /// the paper's case study (Sec. 4). Names equal the C++ ones; results are copies.
 
+#include <pybind11/typing.h>
+
 #include <utility>
 #include <vector>
-
-#include <pybind11/typing.h>
 
 #include "bind_util.hpp"
 #include "uvms/control/adaptive_controller.hpp"
@@ -91,8 +91,8 @@ void bind_control(py::module_& m) {
        "Add the nominal model's inertial, Coriolis and damping terms of Y' (Eq. (13)).");
   prop(cc, "h0_max", &ControllerConfig::h0_max, "Saturation |h0| (6,) [N, N m]; inf = none.");
   prop(cc, "tau_max", &ControllerConfig::tau_max, "Saturation |tau| (n,) [N m]; inf = none.");
-  prop(cc, "freeze_adaptation_when_saturated",
-       &ControllerConfig::freeze_adaptation_when_saturated, "Hold theta_hat while saturated.");
+  prop(cc, "freeze_adaptation_when_saturated", &ControllerConfig::freeze_adaptation_when_saturated,
+       "Hold theta_hat while saturated.");
   cc.def(
       "validate", [](const ControllerConfig& c, int n) { c.validate(n); }, py::arg("n"),
       "Raise ValueError naming the field if the configuration does not fit n links.");
@@ -135,10 +135,12 @@ void bind_control(py::module_& m) {
           },
           py::arg("x"), py::arg("d"), py::arg("dt"),
           "compute() then adapt(dt); returns (h0 (6,), tau (n,)), Eqs. (17)-(18).")
-      .def_property_readonly("h0", [](const AdaptiveController& c) { return Vector6(c.h0()); },
-                             "Vehicle generalized force, Eq. (18), saturated (6,).")
-      .def_property_readonly("tau", [](const AdaptiveController& c) { return VectorX(c.tau()); },
-                             "Joint torques, Eq. (17), saturated (n,).")
+      .def_property_readonly(
+          "h0", [](const AdaptiveController& c) { return Vector6(c.h0()); },
+          "Vehicle generalized force, Eq. (18), saturated (6,).")
+      .def_property_readonly(
+          "tau", [](const AdaptiveController& c) { return VectorX(c.tau()); },
+          "Joint torques, Eq. (17), saturated (n,).")
       .def_property_readonly(
           "h0_unsaturated", [](const AdaptiveController& c) { return Vector6(c.h0_unsaturated()); },
           "h0 before saturation (6,).")
@@ -148,8 +150,9 @@ void bind_control(py::module_& m) {
           "tau before saturation (n,).")
       .def_property_readonly("saturated", &AdaptiveController::saturated,
                              "Whether the last compute() clipped an output.")
-      .def_property_readonly("e0", [](const AdaptiveController& c) { return Vector6(c.e0()); },
-                             "Vehicle error e_0 of Eq. (11) (6,).")
+      .def_property_readonly(
+          "e0", [](const AdaptiveController& c) { return Vector6(c.e0()); },
+          "Vehicle error e_0 of Eq. (11) (6,).")
       .def_property_readonly(
           "s", [](const AdaptiveController& c) { return c.s(); }, "s_i of Eq. (12), n+1 (6,).")
       .def_property_readonly(
@@ -176,10 +179,9 @@ void bind_control(py::module_& m) {
           "set_theta_hat",
           [](AdaptiveController& c, const MatrixX& th) {
             if (th.rows() != c.model().n_bodies() || th.cols() != kParamsPerBody)
-              detail::fail("theta_hat",
-                           "must have shape (" + std::to_string(c.model().n_bodies()) + ", 9)",
-                           "(" + std::to_string(th.rows()) + ", " + std::to_string(th.cols()) +
-                               ")");
+              detail::fail(
+                  "theta_hat", "must have shape (" + std::to_string(c.model().n_bodies()) + ", 9)",
+                  "(" + std::to_string(th.rows()) + ", " + std::to_string(th.cols()) + ")");
             detail::require_finite("theta_hat", th);
             for (int i = 0; i < c.model().n_bodies(); ++i)
               c.body(i).set_theta_hat(th.row(i).transpose());
@@ -201,8 +203,10 @@ void bind_control(py::module_& m) {
       py::arg("t"), py::arg("T"), "Quintic time law 10u^3 - 15u^4 + 6u^5, u = t/T (Sec. 4).");
   py::class_<Pose> pose(m, "Pose", "A pose in the inertial frame: p (3,), Q = [eta, eps] (4,).");
   pose.def(py::init<>())
-      .def(py::init([](const Vector3& p, const Vector4& Q) { return Pose{p, Q}; }), py::arg("p"),
-           py::arg("Q"));
+      .def(py::init([](const Vector3& p, const Vector4& Q) {
+             return Pose{p, Q};
+           }),
+           py::arg("p"), py::arg("Q"));
   prop(pose, "p", &Pose::p, "Position (3,) [m].");
   prop(pose, "Q", &Pose::Q, "Attitude [eta, eps] (4,).");
   py::class_<PoseReference> pr(m, "PoseReference", "End-effector reference (inertial frame).");
@@ -283,8 +287,7 @@ void bind_control(py::module_& m) {
   prop(cs, "dt", &CaseStudy::dt, "Control period [s].");
   prop(cs, "plant_substeps", &CaseStudy::plant_substeps, "Plant steps per control period.");
   prop(cs, "duration", &CaseStudy::duration, "Run length [s].");
-  m.def("paper_case_study", &paper_case_study,
-        py::arg("reading") = KThetaReading::AdaptationGain,
+  m.def("paper_case_study", &paper_case_study, py::arg("reading") = KThetaReading::AdaptationGain,
         "The paper's case study (Sec. 4), with the gains of Eq. (20).");
   m.def("paper_controller_config", &paper_controller_config, py::arg("model"),
         py::arg("estimate_factor") = 1.3, py::arg("reading") = KThetaReading::AdaptationGain,
