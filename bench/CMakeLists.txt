@@ -20,10 +20,17 @@ if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
                   "the figures will not mean anything (use bench/run.py)")
 endif()
 
+# uvms_bench_dynamics: the dynamics kernels (FD, ID, CRBA, RK4) with Pinocchio and MuJoCo.
+# uvms_bench_controller: the control step (Eqs. (10)-(18)), the IK, the closed loop, Pinocchio's
+# RNEA and the joint-space law on CRBA + RNEA, the FMA-peak probe (Pinocchio only).
+set(_uvms_bench_targets uvms_bench_dynamics uvms_bench_controller)
 add_executable(uvms_bench_dynamics bench_dynamics.cpp)
-target_link_libraries(uvms_bench_dynamics PRIVATE uvms::uvms uvms_warnings)
-target_compile_definitions(uvms_bench_dynamics PRIVATE
-  "UVMS_BENCH_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}\"")
+add_executable(uvms_bench_controller bench_controller.cpp)
+foreach(_uvms_target IN LISTS _uvms_bench_targets)
+  target_link_libraries(${_uvms_target} PRIVATE uvms::uvms uvms_warnings)
+  target_compile_definitions(${_uvms_target} PRIVATE
+    "UVMS_BENCH_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}\"")
+endforeach()
 
 # --- Pinocchio ----------------------------------------------------------------------------------
 # Preferred: its CMake package. Its config pulls Eigen3, urdfdom_headers, urdfdom, OpenMP, Boost
@@ -43,7 +50,9 @@ if(UVMS_BENCH_WITH_PINOCCHIO)
   endif()
   if(TARGET pinocchio::pinocchio_default)
     # Imported target: its headers are included as SYSTEM, so our warnings stay ours.
-    target_link_libraries(uvms_bench_dynamics PRIVATE pinocchio::pinocchio_default)
+    foreach(_uvms_target IN LISTS _uvms_bench_targets)
+      target_link_libraries(${_uvms_target} PRIVATE pinocchio::pinocchio_default)
+    endforeach()
     set(_uvms_have_pinocchio 1)
     message(STATUS "uvms bench: Pinocchio ${pinocchio_VERSION} from its CMake package "
                    "(${pinocchio_DIR})")
@@ -61,7 +70,9 @@ if(UVMS_BENCH_WITH_PINOCCHIO)
         INTERFACE_COMPILE_DEFINITIONS
           "BOOST_MPL_LIMIT_LIST_SIZE=30;BOOST_MPL_LIMIT_VECTOR_SIZE=30;BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS;BOOST_FUSION_INVOKE_MAX_ARITY=12;PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION"
         INTERFACE_LINK_LIBRARIES Eigen3::Eigen)
-      target_link_libraries(uvms_bench_dynamics PRIVATE uvms_bench_pinocchio)
+      foreach(_uvms_target IN LISTS _uvms_bench_targets)
+        target_link_libraries(${_uvms_target} PRIVATE uvms_bench_pinocchio)
+      endforeach()
       set(_uvms_have_pinocchio 1)
       message(STATUS "uvms bench: Pinocchio by hand: ${UVMS_PINOCCHIO_LIBRARY} (its CMake "
                      "package needs urdfdom_headers: pip install cmeel-urdfdom-headers)")
@@ -70,8 +81,10 @@ if(UVMS_BENCH_WITH_PINOCCHIO)
     endif()
   endif()
 endif()
-target_compile_definitions(uvms_bench_dynamics PRIVATE
-  UVMS_BENCH_HAVE_PINOCCHIO=${_uvms_have_pinocchio})
+foreach(_uvms_target IN LISTS _uvms_bench_targets)
+  target_compile_definitions(${_uvms_target} PRIVATE
+    UVMS_BENCH_HAVE_PINOCCHIO=${_uvms_have_pinocchio})
+endforeach()
 
 # --- MuJoCo (C API from the Python wheel) -------------------------------------------------------
 set(_uvms_have_mujoco 0)
@@ -117,3 +130,4 @@ if(UVMS_BENCH_WITH_MUJOCO)
   endif()
 endif()
 target_compile_definitions(uvms_bench_dynamics PRIVATE UVMS_BENCH_HAVE_MUJOCO=${_uvms_have_mujoco})
+target_compile_definitions(uvms_bench_controller PRIVATE UVMS_BENCH_HAVE_MUJOCO=0)  # not needed

@@ -38,6 +38,7 @@ from typing import Any
 REPO = Path(__file__).resolve().parent.parent
 BUILD_DIR = REPO / "build" / "bench"
 BENCH_EXE = BUILD_DIR / "bench" / "uvms_bench_dynamics"
+CONTROLLER_EXE = BUILD_DIR / "bench" / "uvms_bench_controller"
 
 Result = dict[str, Any]
 
@@ -143,22 +144,23 @@ def kernel_table(result: Result, columns: list[tuple[str, str]]) -> list[str]:
 # Section "dynamics": bench_dynamics.cpp (uvms, Pinocchio, MuJoCo in one process)
 
 
-def cmake_build() -> None:
-    """Configure (reusing build/bench) and build the benchmark executable in Release."""
+def cmake_build(target: str = "uvms_bench_dynamics", apps: bool = False) -> None:
+    """Configure (reusing build/bench) and build a benchmark executable in Release (with
+    ``apps``, also configure the uvms-rt executable, for the rt section)."""
     cmd = ["cmake", "-S", str(REPO), "-B", str(BUILD_DIR)]
     if not (BUILD_DIR / "CMakeCache.txt").exists() and shutil.which("ninja"):
         cmd += ["-G", "Ninja"]  # the generator of an existing build dir cannot change
     cmd += [
         "-DUVMS_BUILD_BENCH=ON",
         "-DUVMS_BUILD_TESTS=OFF",
-        "-DUVMS_BUILD_APPS=OFF",
+        f"-DUVMS_BUILD_APPS={'ON' if apps else 'OFF'}",
         "-DUVMS_BUILD_PYTHON=OFF",
         "-DCMAKE_BUILD_TYPE=Release",
         f"-DPython_EXECUTABLE={sys.executable}",
     ]
     print("+ " + " ".join(cmd), file=sys.stderr)
     subprocess.run(cmd, check=True, stdout=sys.stderr)
-    build = ["cmake", "--build", str(BUILD_DIR), "--target", "uvms_bench_dynamics"]
+    build = ["cmake", "--build", str(BUILD_DIR), "--target", target]
     print("+ " + " ".join(build), file=sys.stderr)
     subprocess.run(build, check=True, stdout=sys.stderr)
 
@@ -188,7 +190,13 @@ OTHER_COLUMNS = [
 ]
 
 
+# ratios rendered by the controller and python sections (not in the dynamics ratio table)
+OTHER_SECTION_RATIOS: set[str] = set()
+
+
 def render_dynamics(result: Result) -> list[str]:
+    if "dynamics" not in result.get("sections", {}):
+        return []
     out = ["### Dynamics: cost per call, µs, median over runs (min-max of the run medians)", ""]
     out += ["Forward dynamics", "", *kernel_table(result, FD_COLUMNS), ""]
     out += ["One RK4 step (dt = 1 ms)", "", *kernel_table(result, STEP_COLUMNS), ""]
@@ -203,7 +211,7 @@ def render_dynamics(result: Result) -> list[str]:
                 f"{r.get('numerator', '')} / {r.get('denominator', '')}",
             ]
             for name, r in ratios.items()
-            if r.get("median") is not None
+            if r.get("median") is not None and name not in OTHER_SECTION_RATIOS
         ]
         out += ["Ratios (per run, then median; min-max over runs)", ""]
         out += [*table(["ratio", "median", "min-max", "definition"], rows), ""]
@@ -375,6 +383,421 @@ def run_mujoco_python(ctx: Context) -> Result:
     print(f"NOTE: {note}", file=sys.stderr)
     part["machine"] = {"mujoco_python": mujoco.__version__}
     part["sections"] = {"mujoco_python": {"note": note, "runs": runs, "samples_per_run": samples}}
+    return part
+
+
+# --------------------------------------------------------------------------------------------
+# Section "controller": bench_controller.cpp (control step, IK, closed loop, Pinocchio RNEA and
+# the joint-space law on CRBA + RNEA, the FMA-peak probe, the whole case study; one process)
+
+CONTROLLER_RATIOS = [
+    "control_step_vs_pinocchio_rnea",
+    "control_ik_step_vs_pinocchio_rnea",
+    "control_compute_vs_pinocchio_rnea",
+    "control_step_scaling_64_over_8",
+    "control_ik_step_scaling_64_over_8",
+    "pinocchio_rnea_scaling_64_over_8",
+    "joint_space_law_scaling_64_over_8",
+    "modular_vs_joint_space_law_n8",
+    "modular_vs_joint_space_law_n64",
+    "modular_vs_joint_space_law_nosolve_n8",
+    "modular_vs_joint_space_law_nosolve_n64",
+    "control_step_vs_flop_bound",
+    "control_step_vs_flop_bound_muladd",
+    "closed_loop_step_over_control_ik_step",
+]
+PYTHON_RATIOS = ["numpy_over_cpp_control_step", "numpy_over_bindings_control_step"]
+OTHER_SECTION_RATIOS.update(CONTROLLER_RATIOS + PYTHON_RATIOS)
+
+
+def ratio_table(result: Result, names: list[str]) -> list[str]:
+    ratios = result.get("ratios", {})
+    rows = [
+        [
+            f"`{name}`",
+            f"{ratios[name]['median']:.3g}",
+            f"{ratios[name]['min']:.3g}-{ratios[name]['max']:.3g}",
+            f"{ratios[name].get('numerator', '')} / {ratios[name].get('denominator', '')}",
+        ]
+        for name in names
+        if name in ratios and ratios[name].get("median") is not None
+    ]
+    return table(["ratio", "median", "min-max", "definition"], rows) if rows else []
+
+
+def fmt_ratio(r: dict[str, Any] | None) -> str:
+    if not r or r.get("median") is None:
+        return "n/a"
+    return f"{r['median']:.3g} ({r['min']:.3g}-{r['max']:.3g})"
+
+
+def median_of(result: Result, kernel: str, model: str) -> float | None:
+    stats = result.get("kernels", {}).get(kernel, {}).get(model)
+    return stats.get("median_ns") if stats else None
+
+
+def render_controller(result: Result) -> list[str]:
+    sec = result.get("sections", {}).get("controller")
+    if not sec:
+        return []
+    kernels = result.get("kernels", {})
+    by_model = sec.get("by_model", {})
+    models = sorted(by_model.items(), key=lambda kv: kv[1]["n_links"])
+
+    def label(model: str, n: int) -> str:
+        return f"{n} (case study)" if model == "paper" else str(n)
+
+    def cell(kernel: str, model: str) -> str:
+        return fmt_cell(kernels.get(kernel, {}).get(model))
+
+    out = ["### Controller: cost per call, µs, median over runs (min-max of the run medians)", ""]
+    out += [
+        "Control step (Eqs. (10)-(18), paper configuration) and inverse kinematics next to "
+        "Pinocchio's RNEA on the same (dry) model, same run",
+        "",
+    ]
+    rows = [
+        [
+            label(model, bm["n_links"]),
+            cell("uvms_control_step", model),
+            cell("uvms_control_compute", model),
+            cell("uvms_inverse_kinematics_step", model),
+            cell("uvms_control_ik_step", model),
+            cell("pinocchio_rnea_ctrl", model),
+            fmt_ratio(bm.get("control_step_vs_pinocchio_rnea")),
+            fmt_ratio(bm.get("control_ik_step_vs_pinocchio_rnea")),
+        ]
+        for model, bm in models
+    ]
+    header = ["links n", "control step", "control compute (no update law)", "IK step"]
+    header += ["IK + control step", "Pinocchio RNEA", "step / RNEA", "IK + step / RNEA"]
+    out += [*table(header, rows), ""]
+
+    out += [
+        "Modular law against the joint-space law τ = M(q)(ζ̇_d + K_d ė + K_p e) + b(q, ζ) on "
+        "Pinocchio's CRBA + RNEA (with the LLT of the (6+n)² mass matrix and one solve, and "
+        "without)",
+        "",
+    ]
+    rows = [
+        [
+            label(model, bm["n_links"]),
+            cell("uvms_control_step", model),
+            cell("pinocchio_joint_space_law", model),
+            cell("pinocchio_joint_space_law_nosolve", model),
+            fmt_ratio(bm.get("modular_vs_joint_space_law")),
+            fmt_ratio(bm.get("modular_vs_joint_space_law_nosolve")),
+        ]
+        for model, bm in models
+    ]
+    header = ["links n", "modular control step", "joint-space law (LLT)", "joint-space law"]
+    header += ["modular / law (LLT)", "modular / law"]
+    out += [*table(header, rows), ""]
+
+    flops = sec.get("flops", {})
+    peak = result.get("peak_gflops")
+    if flops and peak:
+        out += [
+            f"Flops of the control step (analysis, bench/README.md): "
+            f"**{flops.get('control_step_formula')}** (n links); scalar FMA peak measured in "
+            f"the same run: **{peak:.2f} Gflop/s** (mul+add probe "
+            f"{result.get('muladd_peak_gflops', float('nan')):.2f})",
+            "",
+        ]
+        rows = []
+        for model, bm in models:
+            t = median_of(result, "uvms_control_step", model)
+            bound_ns = bm["control_step_flops"] / peak
+            rows.append(
+                [
+                    label(model, bm["n_links"]),
+                    str(bm["control_step_flops"]),
+                    fmt_us(bound_ns),
+                    fmt_us(t),
+                    fmt_ratio(bm.get("control_step_vs_flop_bound")),
+                ]
+            )
+        header = ["links n", "flops", "bound at peak", "measured", "measured / bound"]
+        out += [*table(header, rows), ""]
+
+    rows = [
+        [
+            "ClosedLoop::step (trajectory + IK + control + RK4)",
+            cell("uvms_closed_loop_step", "paper"),
+        ],
+        ["Simulator::step (RK4)", cell("uvms_simulator_step", "paper")],
+    ]
+    out += ["Case study (n = 6)", "", *table(["kernel", "µs"], rows), ""]
+    if result.get("case_study_wall_s") is not None:
+        out.append(
+            f"The whole case study in C++ ({result.get('case_study_sim_s', float('nan')):.0f} s "
+            f"at 1 kHz, ClosedLoop::run with its log): **{result['case_study_wall_s']:.2f} s** "
+            f"wall (min {result.get('case_study_wall_s_min', 0):.2f}, max "
+            f"{result.get('case_study_wall_s_max', 0):.2f}), "
+            f"**{result.get('realtime_factor_case_study_cpp', 0):.0f}× real time** (1 ms over the "
+            f"median ClosedLoop::step would give "
+            f"{result.get('realtime_factor_from_closed_loop_step_median') or float('nan'):.0f}×)"
+        )
+        out.append("")
+    out += ["Ratios (per run, then median; min-max over runs)", ""]
+    out += [*ratio_table(result, CONTROLLER_RATIOS), ""]
+    return out
+
+
+@section("controller", render_controller)
+def run_controller(ctx: Context) -> Result:
+    cmake_build("uvms_bench_controller")
+    out_json = ctx.workdir / "controller.json"
+    cmd = [str(CONTROLLER_EXE), "--json", str(out_json)] + (["--quick"] if ctx.quick else [])
+    print("+ " + " ".join(cmd), file=sys.stderr)
+    rc = subprocess.run(cmd, check=False).returncode
+    if rc != 0:
+        why = " (a start-up check failed: see above)" if rc == 2 else ""
+        raise SystemExit(f"run.py: uvms_bench_controller failed with exit code {rc}{why}")
+    raw = json.loads(out_json.read_text())
+    known = ctx.result.get("machine", {})
+    machine = {k: v for k, v in raw["machine"].items() if k not in known}
+    machine["cpu_has_fma"] = raw["machine"].get("cpu_has_fma")
+    part: Result = {
+        "machine": machine,
+        "kernels": raw["kernels"],
+        "ratios": raw["ratios"],
+        "sections": {
+            "controller": {
+                "executable": "bench/bench_controller.cpp",
+                "method": raw["method"],
+                "machine": raw["machine"],
+                "verification": raw["verification"],
+                "by_model": raw["by_model"],
+                "flops": raw["flops"],
+            }
+        },
+    }
+    for key, value in raw.items():  # scalar figures (peak_gflops, case_study_wall_s, ...)
+        if isinstance(value, (int, float)):
+            part[key] = value
+    # what the whole case study would reach on an unshared core: 1 ms over the median cost of
+    # one closed-loop period (the long run pays for every other process on the machine)
+    step = raw["kernels"].get("uvms_closed_loop_step", {}).get("paper")
+    if step and step.get("median_ns"):
+        part["realtime_factor_from_closed_loop_step_median"] = 1e6 / step["median_ns"]
+    return part
+
+
+# --------------------------------------------------------------------------------------------
+# Section "python": bench_python.py (NumPy baseline, the bindings' per-call cost, the case study
+# from Python), in its own process; the ratios against the C++ figures are formed here
+
+
+def render_python(result: Result) -> list[str]:
+    sec = result.get("sections", {}).get("python")
+    if not sec:
+        return []
+    if sec.get("skipped"):
+        return [f"> **Python section skipped**: {sec['skipped']}", ""]
+    kernels = result.get("kernels", {})
+
+    def cell(kernel: str) -> str:
+        return fmt_cell(kernels.get(kernel, {}).get("paper"))
+
+    out = ["### Python (case study, n = 6): cost per call, µs", ""]
+    rows = [
+        [
+            "NumPy control step (Eqs. (10)-(18), this repo's NumPy baseline)",
+            cell("numpy_control_step"),
+            cell("uvms_control_step"),
+        ],
+        [
+            "AdaptiveController.step(x, d, dt)",
+            cell("python_control_step"),
+            cell("uvms_control_step"),
+        ],
+        ["Simulator.step(h0, tau)", cell("python_simulator_step"), cell("uvms_simulator_step")],
+        [
+            "Simulator.run(100, ...) per step",
+            cell("python_simulator_run_per_step"),
+            cell("uvms_simulator_step"),
+        ],
+        ["ClosedLoop.step()", cell("python_closed_loop_step"), cell("uvms_closed_loop_step")],
+        [
+            "ClosedLoop.run(100) per step",
+            cell("python_closed_loop_run_per_step"),
+            cell("uvms_closed_loop_step"),
+        ],
+    ]
+    out += [*table(["from Python", "Python", "C++ (same call, C++ process)"], rows), ""]
+    lines = []
+    for key, what in [
+        ("python_simulator_step_overhead_ns", "Simulator.step()"),
+        ("python_control_step_overhead_ns", "AdaptiveController.step()"),
+        ("python_closed_loop_step_overhead_ns", "ClosedLoop.step()"),
+    ]:
+        cross, in_process = result.get(key), result.get(key.replace("_ns", "_ns_in_process"))
+        parts = []
+        if cross is not None:
+            parts.append(f"over the C++ call: **{cross / 1000:.2f} µs**")
+        if in_process is not None:
+            parts.append(f"step() over run() per step, same process: {in_process / 1000:.2f} µs")
+        if parts:
+            lines.append(f"- per-call cost of {what} from Python, " + "; ".join(parts))
+    if result.get("realtime_factor_python") is not None:
+        lines.append(
+            f"- the whole case study from Python ({sec.get('case_study_sim_s', 0):.0f} s at 1 kHz, "
+            f"`uvms.ClosedLoop(uvms.paper_case_study()).run(N)`): "
+            f"**{sec['case_study_wall_s_python']['median']:.2f} s** wall, "
+            f"**{result['realtime_factor_python']:.0f}× real time** "
+            f"(min {result.get('realtime_factor_python_min', 0):.0f}, "
+            f"max {result.get('realtime_factor_python_max', 0):.0f})"
+        )
+    out += [*lines, "", *ratio_table(result, PYTHON_RATIOS), ""]
+    return out
+
+
+@section("python", render_python)
+def run_python(ctx: Context) -> Result:
+    out_json = ctx.workdir / "python.json"
+    script = REPO / "bench" / "bench_python.py"
+    cmd = [sys.executable, str(script), "--json", str(out_json)] + (
+        ["--quick"] if ctx.quick else []
+    )
+    print("+ " + " ".join(cmd), file=sys.stderr)
+    rc = subprocess.run(cmd, check=False).returncode
+    if rc == 3:
+        note = (
+            "`import uvms` does not provide the controller bindings (AdaptiveController, "
+            "ClosedLoop, paper_case_study): build them with `pip install --no-build-isolation .`; "
+            "no Python figures, realtime_factor_python = null"
+        )
+        print(f"NOTE: python section skipped: {note}", file=sys.stderr)
+        return {"sections": {"python": {"skipped": note}}, "realtime_factor_python": None}
+    if rc != 0:
+        why = " (the NumPy control step does not match uvms: see above)" if rc == 2 else ""
+        raise SystemExit(f"run.py: bench_python.py failed with exit code {rc}{why}")
+    raw = json.loads(out_json.read_text())
+    part: Result = {"kernels": raw.pop("kernels"), "ratios": raw.pop("ratios")}
+    rtf = raw["realtime_factor_python"]
+    part["realtime_factor_python"] = rtf["median"]
+    part["realtime_factor_python_min"] = rtf["min"]
+    part["realtime_factor_python_max"] = rtf["max"]
+    part["sections"] = {"python": {"script": "bench/bench_python.py", **raw}}
+    # against the C++ figures of the controller section (another process: medians only)
+    kernels = ctx.result.get("kernels", {})
+    cpp = {k: kernels.get(k, {}).get("paper") for k in ("uvms_control_step", "uvms_simulator_step")}
+    cpp["uvms_closed_loop_step"] = kernels.get("uvms_closed_loop_step", {}).get("paper")
+    py = {k: v["paper"] for k, v in part["kernels"].items()}
+    if cpp["uvms_control_step"]:
+        c, p = cpp["uvms_control_step"], py["numpy_control_step"]
+        part["ratios"]["numpy_over_cpp_control_step"] = {
+            "median": p["median_ns"] / c["median_ns"],
+            "min": p["min_ns"] / c["max_ns"],
+            "max": p["max_ns"] / c["min_ns"],
+            "numerator": "numpy_control_step@paper (python section)",
+            "denominator": "uvms_control_step@paper (controller section; another process)",
+        }
+    for what in ("simulator", "closed_loop"):
+        key = f"{what}_step_overhead_ns"
+        if key in raw.get("in_process", {}):
+            part[f"python_{key}_in_process"] = raw["in_process"][key]["median"]
+    for py_kernel, cpp_kernel, key in [
+        ("python_simulator_step", "uvms_simulator_step", "python_simulator_step_overhead_ns"),
+        ("python_control_step", "uvms_control_step", "python_control_step_overhead_ns"),
+        ("python_closed_loop_step", "uvms_closed_loop_step", "python_closed_loop_step_overhead_ns"),
+    ]:
+        if cpp[cpp_kernel]:
+            part[key] = py[py_kernel]["median_ns"] - cpp[cpp_kernel]["median_ns"]
+    return part
+
+
+# --------------------------------------------------------------------------------------------
+# Section "rt": the whole case study from the uvms-rt executable in lockstep (issue 4), if built
+
+
+RT_SOURCE = REPO / "cpp" / "apps" / "uvms_rt.cpp"
+
+
+def find_uvms_rt() -> Path | None:
+    """$UVMS_RT; uvms-rt on PATH (pip install . puts it there); the newest build under build/
+    of this repository; else, if its source exists, build it in build/bench."""
+    env = os.environ.get("UVMS_RT")
+    if env and Path(env).is_file():
+        return Path(env)
+    on_path = shutil.which("uvms-rt")
+    if on_path:
+        return Path(on_path)
+    found = sorted((REPO / "build").glob("*/cpp/uvms-rt"), key=lambda p: p.stat().st_mtime)
+    if found:
+        return found[-1]
+    if RT_SOURCE.exists():
+        try:
+            cmake_build("uvms-rt", apps=True)
+        except subprocess.CalledProcessError as e:
+            print(f"rt: building uvms-rt failed ({e}); no rt figure", file=sys.stderr)
+            return None
+        exe = BUILD_DIR / "cpp" / "uvms-rt"
+        return exe if exe.exists() else None
+    return None
+
+
+def render_rt(result: Result) -> list[str]:
+    sec = result.get("sections", {}).get("rt")
+    if not sec:
+        return []
+    if result.get("realtime_factor_rt") is None:
+        return [f"> **uvms-rt**: {sec.get('note', 'not run')}", ""]
+    return [
+        f"The whole case study from `uvms-rt` in lockstep ({sec['duration_s']:.0f} s at 1 kHz): "
+        f"**{sec['wall_s']:.2f} s** wall including the process start, "
+        f"**{result['realtime_factor_rt']:.0f}× real time** ({sec['executable']}; its own "
+        f"timing of the loop: {result.get('realtime_factor_rt_loop') or float('nan'):.0f}×)",
+        "",
+    ]
+
+
+@section("rt", render_rt)
+def run_rt(ctx: Context) -> Result:
+    exe = find_uvms_rt()
+    duration = float(ctx.result.get("case_study_sim_s") or 60.0)
+    if exe is None:
+        why = "it does not build" if RT_SOURCE.exists() else "cpp/apps/uvms_rt.cpp is not written"
+        note = (
+            f"no `uvms-rt` executable exists yet (issue 4: {why}; looked at $UVMS_RT, PATH and "
+            "build/*/cpp/uvms-rt): realtime_factor_rt = null"
+        )
+        print(f"NOTE: {note}", file=sys.stderr)
+        return {"realtime_factor_rt": None, "sections": {"rt": {"note": note}}}
+    cmd = [str(exe), "--duration", f"{duration:g}", "--rate-hz", "1000", "--mode", "lockstep"]
+    cmd.append("--json")
+    print("+ " + " ".join(cmd), file=sys.stderr)
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, check=False, capture_output=True, text=True, timeout=600)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        note = f"`{' '.join(cmd)}` failed with exit code {proc.returncode}: {proc.stderr[-500:]}"
+        print(f"NOTE: {note}", file=sys.stderr)
+        return {"realtime_factor_rt": None, "sections": {"rt": {"note": note}}}
+    summary: Any = None
+    start = proc.stdout.find("{")
+    if start >= 0:
+        try:
+            summary = json.loads(proc.stdout[start:])
+        except json.JSONDecodeError:
+            summary = None
+    part: Result = {
+        "realtime_factor_rt": duration / wall,
+        "sections": {
+            "rt": {
+                "executable": str(exe),
+                "command": cmd,
+                "duration_s": duration,
+                "wall_s": wall,
+                "summary": summary,
+                "note": "wall time of the whole process (start, scenario, run, summary)",
+            }
+        },
+    }
+    # the executable's own timing of its loop, if its summary has it (issue 4's JSON)
+    if isinstance(summary, dict) and summary.get("wall_time_s") and summary.get("final_time_s"):
+        part["realtime_factor_rt_loop"] = summary["final_time_s"] / summary["wall_time_s"]
     return part
 
 
