@@ -220,6 +220,29 @@ def write_figures(run: Run, out: Path) -> list[Path]:
     return paths
 
 
+def write_comparison_figure(paper: Run, others: dict[str, Run], out: Path) -> Path:
+    """``comparison.png``: end-effector position error norm of every run on the same task."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.0, 3.6), dpi=110)
+    for run in [paper, *others.values()]:
+        ax.plot(run.log["t"], _norms(run.log["e_p"]) * 1e3, label=run.name, linewidth=1.2)
+    ax.set_title("End-effector position error, paper's controller and comparison runs")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("|e_p| [mm]")
+    ax.set_yscale("log")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    path = out / "comparison.png"
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
 def comparison_table(metrics: dict[str, Any]) -> str:
     """Markdown table of the paper's run against the comparison runs."""
     rows = [("paper (adaptive, Eq. (20))", metrics)] + [
@@ -279,6 +302,8 @@ def run_paper(
     if figures:
         say("writing figures")
         write_figures(paper, out)
+        if others:
+            write_comparison_figure(paper, others, out)
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
     if comparisons:
         (out / "comparison.md").write_text(comparison_table(metrics))

@@ -61,8 +61,8 @@ def test_metrics_interface(paper_run):
             assert k in on_disk[name], (name, k)
     assert on_disk["n_adapted_parameters"] == 63  # 9 (n + 1), Sec. 3
     assert metrics["duration_s"] == pytest.approx(60.0)
-    for k in range(1, 9):
-        png = (out / f"fig{k}.png").read_bytes()
+    for name in [f"fig{k}" for k in range(1, 9)] + ["comparison"]:
+        png = (out / f"{name}.png").read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n"
         assert len(png) > 10_000  # a real plot, not an empty canvas
 
