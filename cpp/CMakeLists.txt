@@ -24,6 +24,30 @@ if(EXISTS "${_uvms_rt_source}")
   endif()
 
   install(TARGETS uvms-rt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT apps)
+
+  # pip install .: scikit-build-core installs the component `scripts` (pyproject
+  # install.components) into the environment's scripts directory, beside the `uvms` command.
+  # The shared yaml-cpp of cmeel-yaml-cpp (a runtime dependency) sits at
+  # <prefix>/lib/pythonX.Y/site-packages/cmeel.prefix/lib, the executable at <prefix>/bin.
+  if(SKBUILD)
+    find_package(Python COMPONENTS Interpreter REQUIRED)
+    set(_uvms_pyver "${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}")
+    set_target_properties(uvms-rt PROPERTIES INSTALL_RPATH
+      "$ORIGIN/../lib/python${_uvms_pyver}/site-packages/cmeel.prefix/lib")
+    install(TARGETS uvms-rt RUNTIME DESTINATION "${SKBUILD_SCRIPTS_DIR}" COMPONENT scripts)
+  endif()
+
+  # ctest: the case study for 2 s at 1 kHz completes, the controller's p99 compute time is under
+  # 5 % of the period and the log equals the lockstep run (tests/rt/check_uvms_rt.py).
+  if(UVMS_BUILD_TESTS)
+    find_package(Python3 COMPONENTS Interpreter QUIET)
+    if(Python3_FOUND)
+      add_test(NAME uvms_rt.CaseStudy2sAt1kHz
+               COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/tests/rt/check_uvms_rt.py"
+                       "$<TARGET_FILE:uvms-rt>")
+      set_tests_properties(uvms_rt.CaseStudy2sAt1kHz PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
+    endif()
+  endif()
 else()
   message(STATUS "uvms: cpp/apps/uvms_rt.cpp does not exist yet; uvms-rt not built")
 endif()

@@ -37,3 +37,6 @@ else()
 endif()
 
 install(TARGETS _core LIBRARY DESTINATION uvms COMPONENT python)
+# The scenario files shipped with the package (uvms run paper, uvms plant-server).
+install(FILES "${PROJECT_SOURCE_DIR}/scenarios/paper.yaml" DESTINATION uvms/scenarios
+        COMPONENT python)

@@ -29,6 +29,8 @@ void bind_dynamics(py::module_& m);
 void bind_control(py::module_& m);
 /// The simulator (bind_sim.cpp).
 void bind_sim(py::module_& m);
+/// Scenario files: load_scenario, dump_scenario (bind_io.cpp).
+void bind_io(py::module_& m);
 
 namespace uvms::bind {
 

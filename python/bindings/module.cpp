@@ -13,5 +13,6 @@ PYBIND11_MODULE(_core, m) {
   bind_model(m);
   bind_dynamics(m);
   bind_sim(m);
-  bind_control(m);  // last: the controller and closed loop use every engine type above
+  bind_control(m);  // the controller and closed loop use every engine type above
+  bind_io(m);       // scenario files: CaseStudy, from bind_control
 }

@@ -11,6 +11,7 @@ import numpy
 import numpy.typing
 
 __all__: list[str] = [
+    "HAVE_YAML",
     "AdaptiveController",
     "BodyGains",
     "BodyModel",
@@ -33,6 +34,7 @@ __all__: list[str] = [
     "Pose",
     "PoseReference",
     "QuinticLaw",
+    "Scenario",
     "Simulator",
     "State",
     "Transform",
@@ -43,6 +45,7 @@ __all__: list[str] = [
     "coriolis_matrix",
     "damping_wrench",
     "dh_transform",
+    "dump_scenario",
     "end_effector_twist",
     "force_cross",
     "forward_dynamics",
@@ -52,6 +55,9 @@ __all__: list[str] = [
     "jacobian",
     "jacobian_world",
     "kinetic_energy",
+    "load_scenario",
+    "load_scenario_file",
+    "load_scenario_string",
     "make_dry",
     "mass_matrix",
     "motion_cross",
@@ -76,6 +82,8 @@ __all__: list[str] = [
     "restoring_wrench",
     "rigid_body_mass_matrix",
     "rotation_to_quat",
+    "same_case_study",
+    "scenario_to_yaml",
     "shift_inertia",
     "skew",
     "smart3s_link_body",
@@ -88,6 +96,26 @@ __all__: list[str] = [
     "validate_state",
     "wrench_transport",
 ]
+
+class Scenario:
+    """
+    A loaded scenario file: the case study and run options.
+    """
+    @property
+    def cs(self) -> CaseStudy:
+        """
+        The CaseStudy. A copy.
+        """
+    @property
+    def mode(self) -> str:
+        """
+        Default uvms-rt mode: 'realtime' or 'lockstep'.
+        """
+    @property
+    def name(self) -> str:
+        """
+        The scenario's name.
+        """
 
 class Transform:
     """
@@ -1553,6 +1581,11 @@ def dh_transform(j: JointParameters, q: typing.SupportsFloat | typing.SupportsIn
     Standard-DH transform A_i of frame i in frame i-1 at joint value q [rad or m] (Sec. 2).
     """
 
+def dump_scenario(cs: CaseStudy, path: str, name: str = "scenario", mode: str = "realtime") -> None:
+    """
+    Write a CaseStudy as a YAML scenario file (exact round trip).
+    """
+
 def end_effector_twist(
     model: ChainModel, state: State
 ) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
@@ -1640,6 +1673,21 @@ def jacobian_world(
 def kinetic_energy(model: ChainModel, state: State) -> float:
     """
     Kinetic energy of the bodies and their added fluid, sum 1/2 nu^T M_RB nu + 1/2 nu_r^T M_A nu_r [J].
+    """
+
+def load_scenario_string(text: str, source: str = "<string>") -> Scenario:
+    """
+    Parse a scenario from YAML text; `source` names it in error messages.
+    """
+
+def load_scenario_file(path: str) -> Scenario:
+    """
+    Load a YAML scenario file; ValueError naming file, key path and value on a bad one.
+    """
+
+def load_scenario(path: str) -> CaseStudy:
+    """
+    The CaseStudy of a YAML scenario file (see load_scenario_file).
     """
 
 def make_dry(p: ChainParameters) -> ChainParameters:
@@ -1817,6 +1865,16 @@ def rotation_to_quat(
     Unit quaternion [eta, eps] (eta >= 0, scalar first) of a rotation R (3, 3).
     """
 
+def scenario_to_yaml(cs: CaseStudy, name: str = "scenario", mode: str = "realtime") -> str:
+    """
+    The scenario as commented YAML text; loading it gives back cs exactly.
+    """
+
+def same_case_study(a: CaseStudy, b: CaseStudy) -> bool:
+    """
+    Exact equality of two case studies (every number compared with ==).
+    """
+
 def shift_inertia(
     M_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
     r_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
@@ -1894,4 +1952,5 @@ def wrench_transport(
     Wrench transport U_{i+1}^i below Eq. (2): U = [[R, 0], [S(r) R, R]] (6, 6) from R (3, 3) and r (3,) [m]; U maps wrenches i+1 -> i (1), U^T twists i -> i+1 (2).
     """
 
+HAVE_YAML: bool = True
 __version__: str = "0.1.0"

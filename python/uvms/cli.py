@@ -1,4 +1,6 @@
-"""The ``uvms`` command: ``uvms paper --out DIR`` reproduces the paper's case study (Sec. 4)."""
+"""The ``uvms`` command: ``uvms paper --out DIR`` reproduces the paper's case study (Sec. 4);
+``uvms run SCENARIO --out DIR`` runs a scenario file's closed loop and writes its log;
+``uvms plant-server --port PORT --scenario FILE`` serves the simulator to ``uvms-rt`` over UDP."""
 
 from __future__ import annotations
 
@@ -6,6 +8,7 @@ import argparse
 import json
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 
 def _paper(args: argparse.Namespace) -> int:
@@ -43,6 +46,101 @@ def _paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def scenario_path(name: str) -> Path:
+    """A scenario file: the path itself if it exists, else a scenario shipped with uvms
+    (``paper`` is the case study)."""
+    p = Path(name)
+    if p.exists():
+        return p
+    for base in (Path(__file__).parent / "scenarios", Path(__file__).parents[2] / "scenarios"):
+        candidate = base / (name if name.endswith(".yaml") else f"{name}.yaml")
+        if candidate.exists():
+            return candidate
+    raise ValueError(f"scenario: no such file (got {name!r})")
+
+
+def _load(name: str, rate_hz: float | None, duration: float | None) -> tuple[object, str]:
+    from . import _core
+
+    sc = _core.load_scenario_file(str(scenario_path(name)))
+    cs = sc.cs
+    if rate_hz is not None:
+        cs.dt = 1.0 / rate_hz
+    if duration is not None:
+        cs.duration = duration
+    return cs, sc.name
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .rt_log import run_closed_loop, write_rt_log
+
+    cs, name = _load(args.scenario, args.rate_hz, args.duration)
+    log, wall = run_closed_loop(cs, name)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    write_rt_log(out / "log.uvmslog", log)
+    summary = {
+        "scenario": name,
+        "cycles": log.rows,
+        "rate_hz": log.meta["rate_hz"],
+        "duration_s": log.rows * log.meta["dt"],
+        "wall_time_s": wall,
+        "ee_position_error_final_m": log.meta["ee_position_error_final_m"],
+        "ee_orientation_error_final": log.meta["ee_orientation_error_final"],
+        "log": str(out / "log.uvmslog"),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        for k, v in summary.items():
+            print(f"{k:28s} {v}")
+    return 0
+
+
+def _plant_server(args: argparse.Namespace) -> int:
+    from .plant_server import announce, serve
+
+    cs, _ = _load(args.scenario, args.rate_hz, None)
+    stats = serve(
+        cs,
+        args.port,
+        idle_timeout=args.idle_timeout,
+        max_runs=args.max_runs,
+        drop=args.drop,
+        delay_us=args.delay_us,
+        delay_prob=args.delay_prob,
+        seed=args.seed,
+        ready=announce,
+    )
+    print(
+        f"uvms plant-server: done: {stats.commands} commands, {stats.hellos} hellos, "
+        f"{stats.dropped} dropped, {stats.delayed} delayed, {stats.bad_packets} bad packets",
+        file=sys.stderr,
+    )
+    return 0
+
+
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number (got {text!r})") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be in [0, 1] (got {text!r})")
+    return value
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"must be in [0, 65535] (got {text!r})")
+    return value
+
+
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
@@ -66,6 +164,28 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the metrics as JSON on stdout")
     p.add_argument("--quiet", action="store_true", help="no progress messages")
     p.set_defaults(func=_paper)
+
+    r = sub.add_parser("run", help="run a scenario file's closed loop and write its log")
+    r.add_argument("scenario", help="scenario YAML file, or 'paper' (the case study)")
+    r.add_argument("--out", default="out/run", help="output directory (default out/run)")
+    r.add_argument("--duration", type=_positive_float, default=None, help="run length [s]")
+    r.add_argument("--rate-hz", type=_positive_float, default=None, help="control rate [Hz]")
+    r.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+    r.set_defaults(func=_run)
+
+    s = sub.add_parser("plant-server", help="serve the simulator to uvms-rt over UDP on 127.0.0.1")
+    s.add_argument("--port", type=_port, required=True, help="UDP port (0: any free port)")
+    s.add_argument("--scenario", default="paper", help="scenario YAML file (default: paper)")
+    s.add_argument("--rate-hz", type=_positive_float, default=None, help="control rate [Hz]")
+    s.add_argument(
+        "--idle-timeout", type=_positive_float, default=10.0, help="stop after S s without packets"
+    )
+    s.add_argument("--max-runs", type=int, default=0, help="stop after N runs (BYE); 0: no limit")
+    s.add_argument("--drop", type=_fraction, default=0.0, help="fraction of replies dropped")
+    s.add_argument("--delay-us", type=float, default=0.0, help="delay of replies [us]")
+    s.add_argument("--delay-prob", type=_fraction, default=1.0, help="fraction of replies delayed")
+    s.add_argument("--seed", type=int, default=1, help="seed of the injected loss and delay")
+    s.set_defaults(func=_plant_server)
     return parser
 
 

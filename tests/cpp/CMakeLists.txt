@@ -14,6 +14,20 @@ target_link_libraries(uvms_tests PRIVATE GTest::gtest_main uvms::uvms uvms_warni
                                          uvms_debug_checks)
 gtest_discover_tests(uvms_tests DISCOVERY_TIMEOUT 60)
 
+# Scenario files (io/scenario.hpp) need yaml-cpp: linked when found, else test_scenario.cpp and
+# the io/ header check are compiled out.
+find_package(yaml-cpp CONFIG QUIET)
+if(TARGET yaml-cpp::yaml-cpp)
+  set(UVMS_TEST_YAML yaml-cpp::yaml-cpp)  # yaml-cpp >= 0.8
+elseif(TARGET yaml-cpp)
+  set(UVMS_TEST_YAML yaml-cpp)  # yaml-cpp 0.7 (Debian bookworm)
+endif()
+if(UVMS_TEST_YAML)
+  target_link_libraries(uvms_tests PRIVATE ${UVMS_TEST_YAML})
+  target_compile_definitions(uvms_tests PRIVATE UVMS_HAVE_YAML=1
+    UVMS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+endif()
+
 # No-allocation tests: Eigen's runtime malloc guard is compiled in for this binary only.
 file(GLOB UVMS_NOALLOC_TEST_SOURCES CONFIGURE_DEPENDS
   "${CMAKE_CURRENT_SOURCE_DIR}/noalloc_test_*.cpp")
@@ -32,6 +46,9 @@ set(_uvms_include_dir "${PROJECT_SOURCE_DIR}/cpp/include")
 file(GLOB_RECURSE UVMS_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE "${_uvms_include_dir}"
   "${_uvms_include_dir}/uvms/*.hpp")
 list(FILTER UVMS_PUBLIC_HEADERS EXCLUDE REGEX "(^|/)detail/")
+if(NOT UVMS_TEST_YAML)
+  list(FILTER UVMS_PUBLIC_HEADERS EXCLUDE REGEX "(^|/)io/")
+endif()
 set(UVMS_HEADER_CHECK_SOURCES "")
 foreach(_uvms_header IN LISTS UVMS_PUBLIC_HEADERS)
   string(REGEX REPLACE "[/.]" "_" _uvms_stem "${_uvms_header}")
@@ -44,6 +61,9 @@ endforeach()
 if(UVMS_HEADER_CHECK_SOURCES)
   add_library(uvms_header_check OBJECT ${UVMS_HEADER_CHECK_SOURCES})
   target_link_libraries(uvms_header_check PRIVATE uvms::uvms uvms_warnings)
+  if(UVMS_TEST_YAML)
+    target_link_libraries(uvms_header_check PRIVATE ${UVMS_TEST_YAML})
+  endif()
 else()
   message(STATUS "uvms: no public headers yet; header self-containment check skipped")
 endif()

@@ -140,9 +140,9 @@ class InverseKinematics {
     const Vector6 nu_e = end_effector_twist(model_, data_);
     Vector6 a_bias_W;
     {
-      // ν̇_i = Uᵀ ν̇_{i-1} + ν_i × z_i q̇_i  (q̈ = 0; the vehicle's ν̇_d,0 is kept from the last
-      // step in WholeSystem mode, 0 in ArmOnly mode)
-      Vector6 a = cfg_.mode == IkMode::ArmOnly ? Vector6::Zero() : desired_.nu0_dot;
+      // J̇ ζ: ν̇_i = Uᵀ ν̇_{i-1} + ν_i × z_i q̇_i with ζ̇ = 0 (q̈ = 0 and ν̇₀ = 0: the vehicle's
+      // acceleration is part of the solved ζ̇ in WholeSystem mode)
+      Vector6 a = Vector6::Zero();
       for (int i = 1; i <= n; ++i) {
         a = transport_twist(data_.X[i], a);
         a += motion_cross(data_.nu[i], desired_.qdot[i - 1] * model_.joint_axis(i));

@@ -55,7 +55,7 @@ class ClosedLoop {
   ClosedLoop(const ChainModel& plant, const AdaptiveController& controller,
              const InverseKinematics& ik, const WaypointTrajectory& trajectory, double dt_control,
              int plant_substeps = 1)
-      : sim_(plant, dt_control / check_substeps(plant_substeps)),
+      : sim_(plant, check_dt(dt_control) / check_substeps(plant_substeps)),
         ctrl_(controller),
         ik_(ik),
         traj_(trajectory),
@@ -63,7 +63,6 @@ class ClosedLoop {
         substeps_(plant_substeps),
         theta_(VectorX::Zero(kParamsPerBody * plant.n_bodies())),
         tau_hold_(VectorX::Zero(plant.n_links())) {
-    detail::require_positive("dt_control", dt_control);
     if (controller.model().n_links() != plant.n_links() || ik.desired().q.size() != plant.n_links())
       detail::fail("controller", "must be built for the plant's number of links",
                    std::to_string(controller.model().n_links()));
@@ -133,6 +132,10 @@ class ClosedLoop {
   [[nodiscard]] double time() const noexcept { return sim_.time(); }
 
  private:
+  static double check_dt(double dt) {
+    detail::require_positive("dt_control", dt);
+    return dt;
+  }
   static int check_substeps(int s) {
     if (s < 1) detail::fail("plant_substeps", "must be >= 1", std::to_string(s));
     return s;

@@ -1,0 +1,53 @@
+/// @file
+/// Bindings of cpp/include/uvms/io/: scenario files. The ONE loader (io/scenario.hpp) serves
+/// Python and the uvms-rt executable, so the two cannot disagree. Errors arrive as ValueError
+/// naming the file, the key path and the value.
+
+#include <string>
+
+#include "bind_util.hpp"
+#include "uvms/sim/case_study.hpp"
+#ifdef UVMS_HAVE_YAML
+#include "uvms/io/scenario.hpp"
+#endif
+
+void bind_io(py::module_& m) {
+  using namespace uvms;
+#ifdef UVMS_HAVE_YAML
+  m.attr("HAVE_YAML") = true;
+  py::class_<Scenario>(m, "Scenario", "A loaded scenario file: the case study and run options.")
+      .def_property_readonly(
+          "cs", [](const Scenario& s) { return CaseStudy(s.cs); }, "The CaseStudy. A copy.")
+      .def_readonly("name", &Scenario::name, "The scenario's name.")
+      .def_readonly("mode", &Scenario::mode, "Default uvms-rt mode: 'realtime' or 'lockstep'.");
+  m.def("load_scenario_file", &load_scenario_file, py::arg("path"),
+        "Load a YAML scenario file; ValueError naming file, key path and value on a bad one.");
+  m.def(
+      "load_scenario",
+      [](const std::string& path) { return CaseStudy(load_scenario_file(path).cs); },
+      py::arg("path"), "The CaseStudy of a YAML scenario file (see load_scenario_file).");
+  m.def(
+      "load_scenario_string",
+      [](const std::string& text, const std::string& source) {
+        return load_scenario_string(text, source);
+      },
+      py::arg("text"), py::arg("source") = "<string>",
+      "Parse a scenario from YAML text; `source` names it in error messages.");
+  m.def("scenario_to_yaml", &scenario_to_yaml, py::arg("cs"), py::arg("name") = "scenario",
+        py::arg("mode") = "realtime",
+        "The scenario as commented YAML text; loading it gives back cs exactly.");
+  m.def("dump_scenario", &dump_scenario_file, py::arg("cs"), py::arg("path"),
+        py::arg("name") = "scenario", py::arg("mode") = "realtime",
+        "Write a CaseStudy as a YAML scenario file (exact round trip).");
+  m.def("same_case_study", &same_case_study, py::arg("a"), py::arg("b"),
+        "Exact equality of two case studies (every number compared with ==).");
+#else
+  m.attr("HAVE_YAML") = false;
+  auto missing = [](const py::args&, const py::kwargs&) {
+    throw std::runtime_error("uvms was built without yaml-cpp: scenario files are unavailable");
+  };
+  for (const char* name : {"load_scenario_file", "load_scenario", "load_scenario_string",
+                           "scenario_to_yaml", "dump_scenario", "same_case_study"})
+    m.def(name, missing);
+#endif
+}

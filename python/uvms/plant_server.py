@@ -1,0 +1,143 @@
+"""``uvms plant-server``: the C++ simulator (through the bindings) as an external plant that
+answers the UDP protocol of ``uvms-rt --plant udp://127.0.0.1:PORT``.
+
+Protocol (version 1, little-endian, packed; ``cpp/include/uvms/rt/plant_interface.hpp``):
+a 20-byte header ``magic "UVMS", uint16 version, uint16 type, uint32 n_links, uint64 seq``;
+HELLO (1) resets the plant and is answered with STATE seq 0; STATE (2) carries
+``float64 t, p0_W[3], Q0[4], nu0[6], q[n], qdot[n]; int64 plant_ns``; COMMAND (3) carries
+``float64 h0[6], tau[n]; uint64 flags`` and is answered with STATE seq + 1 after one control
+period of simulation; BYE (4) ends a run.
+
+Loopback only (binds 127.0.0.1). A bounded run: the server stops by itself after
+``idle_timeout`` seconds without packets, or after ``max_runs`` BYEs. Packet loss and delay can
+be injected (``drop``, ``delay_us``) to test the client's timeouts and safe command.
+"""
+
+from __future__ import annotations
+
+import random
+import socket
+import struct
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _core
+
+HEADER = struct.Struct("<4sHHIQ")
+VERSION = 1
+HELLO, STATE, COMMAND, BYE = 1, 2, 3, 4
+
+
+@dataclass
+class ServerStats:
+    """Counters of one server session."""
+
+    commands: int = 0
+    hellos: int = 0
+    byes: int = 0
+    dropped: int = 0
+    delayed: int = 0
+    bad_packets: int = 0
+    wall_time_s: float = 0.0
+
+
+def serve(
+    cs: Any,
+    port: int,
+    *,
+    idle_timeout: float = 10.0,
+    max_runs: int = 0,
+    drop: float = 0.0,
+    delay_us: float = 0.0,
+    delay_prob: float = 1.0,
+    seed: int = 1,
+    ready: Callable[[int], None] | None = None,
+) -> ServerStats:
+    """Serve the plant of ``cs`` on udp://127.0.0.1:port (0: any free port, given to ``ready``)."""
+    n = len(cs.initial.q)
+    substeps = int(cs.plant_substeps)
+    sim = _core.Simulator(_core.ChainModel(cs.plant), cs.dt / substeps)
+    rng = random.Random(seed)
+    stats = ServerStats()
+    cmd_size = HEADER.size + 8 * (6 + n) + 8
+
+    def reset() -> None:
+        sim.set_state(cs.initial)
+        sim.set_time(0.0)
+
+    def state_packet(seq: int, plant_ns: int) -> bytes:
+        x = sim.state
+        body = np.concatenate(([sim.time], x.p0_W, x.Q0, x.nu0, x.q, x.qdot)).astype("<f8")
+        return (
+            HEADER.pack(b"UVMS", VERSION, STATE, n, seq)
+            + body.tobytes()
+            + struct.pack("<q", plant_ns)
+        )
+
+    reset()
+    sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sock.bind(("127.0.0.1", port))
+    sock.settimeout(0.1)
+    if ready is not None:
+        ready(int(sock.getsockname()[1]))
+    t_start = time.monotonic()
+    last = t_start
+    try:
+        while True:
+            try:
+                data, addr = sock.recvfrom(65536)
+            except TimeoutError:
+                if time.monotonic() - last > idle_timeout:
+                    break
+                continue
+            last = time.monotonic()
+            if addr[0] != "127.0.0.1" or len(data) < HEADER.size:
+                stats.bad_packets += 1
+                continue
+            magic, version, kind, n_links, seq = HEADER.unpack_from(data)
+            if magic != b"UVMS" or version != VERSION or n_links != n:
+                stats.bad_packets += 1
+                continue
+            if kind == HELLO:
+                stats.hellos += 1
+                reset()
+                sock.sendto(state_packet(0, 0), addr)
+            elif kind == COMMAND and len(data) == cmd_size:
+                stats.commands += 1
+                h0 = np.frombuffer(data, "<f8", 6, HEADER.size)
+                tau = np.frombuffer(data, "<f8", n, HEADER.size + 48)
+                t0 = time.perf_counter_ns()
+                try:
+                    for _ in range(substeps):
+                        sim.step(h0, tau)
+                except ValueError:  # a non-finite command: hold the state
+                    stats.bad_packets += 1
+                plant_ns = time.perf_counter_ns() - t0
+                if drop > 0.0 and rng.random() < drop:
+                    stats.dropped += 1
+                    continue
+                if delay_us > 0.0 and rng.random() < delay_prob:
+                    stats.delayed += 1
+                    time.sleep(delay_us * 1e-6)
+                sock.sendto(state_packet(seq + 1, plant_ns), addr)
+            elif kind == BYE:
+                stats.byes += 1
+                if max_runs and stats.byes >= max_runs:
+                    break
+            else:
+                stats.bad_packets += 1
+    finally:
+        sock.close()
+        stats.wall_time_s = time.monotonic() - t_start
+    return stats
+
+
+def announce(port: int) -> None:
+    """Print the address served (the first stdout line; tests read it with --port 0)."""
+    print(f"uvms plant-server: listening on udp://127.0.0.1:{port}", flush=True)
+    sys.stdout.flush()

@@ -1,0 +1,159 @@
+"""The per-cycle log of ``uvms-rt`` (binary, little-endian) and the same log from Python.
+
+File format, version 1 (written by ``cpp/include/uvms/rt/ring_log.hpp`` and by
+:func:`write_rt_log`):
+
+- bytes 0-7: magic ``b"UVMSRTLG"``;
+- bytes 8-11: uint32 ``H``, the length of the header;
+- next ``H`` bytes: UTF-8 JSON ``{"format": "uvms-rt-log", "version": 1, "rows": N,
+  "n_links": n, "columns": [{"name", "dtype": "<f8" | "<i8", "width"}, ...], "meta": {...}}``;
+- then, for each column in header order, ``N x width`` values of its dtype (row-major).
+
+Row k is cycle k, what the controller saw and did: ``t`` and the state read (``p0_W``, ``Q0``,
+``nu0``, ``q``, ``qdot``), the end-effector reference at t (``p_ref``, ``Q_ref``), the inverse
+kinematics' output (``q_d``, ``qdot_d``), the command sent (``h0``, ``tau``), ``theta_hat`` after
+the update (body-major, 9 (n+1)), and the timings ``controller_ns``, ``plant_ns``,
+``wakeup_latency_ns``, ``period_ns`` and ``flags`` (bit 0 safe command, 1 state missing).
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import _core
+
+MAGIC = b"UVMSRTLG"
+
+#: Columns that depend on the run's timing, not on its numbers.
+TIMING_COLUMNS = ("controller_ns", "plant_ns", "wakeup_latency_ns", "period_ns", "flags")
+
+
+@dataclass
+class RtLog:
+    """A read log: ``columns[name]`` is an (N,) or (N, width) array; ``meta`` the writer's."""
+
+    columns: dict[str, np.ndarray]
+    meta: dict[str, Any] = field(default_factory=dict)
+    n_links: int = 0
+
+    @property
+    def rows(self) -> int:
+        return int(next(iter(self.columns.values())).shape[0]) if self.columns else 0
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.columns[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.columns
+
+
+def read_rt_log(path: str | Path) -> RtLog:
+    """Read a log written by ``uvms-rt --log`` or :func:`write_rt_log`."""
+    data = Path(path).read_bytes()
+    if data[:8] != MAGIC:
+        raise ValueError(f"{path}: not a uvms-rt log (magic {data[:8]!r})")
+    (hlen,) = struct.unpack_from("<I", data, 8)
+    header = json.loads(data[12 : 12 + hlen].decode("utf-8"))
+    if header.get("format") != "uvms-rt-log" or header.get("version") != 1:
+        raise ValueError(
+            f"{path}: unsupported log format {header.get('format')!r} "
+            f"version {header.get('version')!r}"
+        )
+    rows = int(header["rows"])
+    offset = 12 + hlen
+    cols: dict[str, np.ndarray] = {}
+    for c in header["columns"]:
+        dtype = np.dtype(c["dtype"])
+        width = int(c["width"])
+        count = rows * width
+        a = np.frombuffer(data, dtype=dtype, count=count, offset=offset).copy()
+        offset += count * dtype.itemsize
+        cols[c["name"]] = (
+            a if width == 1 and c["name"] in (*TIMING_COLUMNS, "t") else a.reshape(rows, width)
+        )
+    if offset != len(data):
+        raise ValueError(f"{path}: {len(data) - offset} trailing bytes (truncated header?)")
+    return RtLog(cols, dict(header.get("meta", {})), int(header["n_links"]))
+
+
+def write_rt_log(path: str | Path, log: RtLog) -> None:
+    """Write a log in the format above (columns in the order of the RT executable)."""
+    cols = []
+    blobs = []
+    for name, a in log.columns.items():
+        dtype = "<i8" if name in TIMING_COLUMNS else "<f8"
+        arr = np.ascontiguousarray(a, dtype=dtype)
+        width = 1 if arr.ndim == 1 else int(arr.shape[1])
+        cols.append({"name": name, "dtype": dtype, "width": width})
+        blobs.append(arr.tobytes())
+    header = {
+        "format": "uvms-rt-log",
+        "version": 1,
+        "rows": log.rows,
+        "n_links": log.n_links,
+        "columns": cols,
+        "meta": log.meta,
+    }
+    h = json.dumps(header).encode("utf-8")
+    Path(path).write_bytes(MAGIC + struct.pack("<I", len(h)) + h + b"".join(blobs))
+
+
+def run_closed_loop(cs: Any, name: str = "scenario") -> tuple[RtLog, float]:
+    """Run a case study's closed loop from Python (``ClosedLoop.run``, the same C++ code that
+    ``uvms-rt --mode lockstep`` steps) and return its log in the RT layout and the wall time.
+
+    ``ClosedLoop.run`` logs the state after each period; the RT log holds the state each cycle
+    read, so the state rows are shifted by one (row 0 is the initial state).
+    """
+    loop = _core.ClosedLoop(cs)
+    x0 = loop.state
+    n_steps = round(cs.duration / cs.dt)
+    t0 = time.perf_counter()
+    raw = loop.run(n_steps, 1)
+    wall = time.perf_counter() - t0
+    r0 = _core.case_study_trajectory(cs).evaluate(0.0)
+
+    def shifted(first: Any, rows: np.ndarray) -> np.ndarray:
+        head = np.asarray(first, dtype=float).reshape(1, -1)
+        return (
+            np.vstack([head, rows[:-1]]) if rows.ndim == 2 else np.concatenate([head[0], rows[:-1]])
+        )
+
+    n = len(x0.q)
+    zeros = np.zeros(n_steps, dtype=np.int64)
+    cols: dict[str, np.ndarray] = {
+        "t": np.concatenate([[0.0], raw["t"][:-1]]),
+        "p0_W": shifted(x0.p0_W, raw["p0_W"]),
+        "Q0": shifted(x0.Q0, raw["Q0"]),
+        "nu0": shifted(x0.nu0, raw["nu0"]),
+        "q": shifted(x0.q, raw["q"]),
+        "qdot": shifted(x0.qdot, raw["qdot"]),
+        "p_ref": shifted(r0.p, raw["p_e_d"]),
+        "Q_ref": shifted(r0.Q, raw["Q_e_d"]),
+        "q_d": raw["q_d"],
+        "qdot_d": raw["qdot_d"],
+        "h0": raw["h0"],
+        "tau": raw["tau"],
+        "theta_hat": raw["theta_hat"],
+    }
+    for c in TIMING_COLUMNS:
+        cols[c] = zeros.copy()
+    meta = {
+        "scenario": name,
+        "mode": "python",
+        "dt": cs.dt,
+        "rate_hz": 1.0 / cs.dt,
+        "plant_substeps": cs.plant_substeps,
+        "cycles": n_steps,
+        "writer": "uvms run",
+        "ee_position_error_final_m": float(np.linalg.norm(raw["e_p"][-1])) if n_steps else None,
+        "ee_orientation_error_final": float(np.linalg.norm(raw["e_o"][-1])) if n_steps else None,
+    }
+    return RtLog(cols, meta, n), wall

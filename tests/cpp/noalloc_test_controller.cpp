@@ -1,0 +1,190 @@
+// No heap allocation in the controller's real-time path (STYLE.md section 8, item 6):
+// AdaptiveController::step (feed-forward off and on, with saturation), InverseKinematics::step
+// (ArmOnly and WholeSystem), WaypointTrajectory::evaluate and ClosedLoop::step, on the paper's
+// case study and on a 12-link chain on the same vehicle.
+//
+// The guards (a counting replacement of the global operator new/delete, and Eigen's runtime
+// malloc guard with eigen_assert redefined so that it reports under NDEBUG) are defined in
+// noalloc_test_simulator.cpp; support/alloc_counter.hpp gives access to them and must be
+// included before any Eigen header.
+
+// clang-format off
+#include "support/alloc_counter.hpp"
+// clang-format on
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "support/random.hpp"
+#include "uvms/control/adaptive_controller.hpp"
+#include "uvms/control/inverse_kinematics.hpp"
+#include "uvms/control/trajectory.hpp"
+#include "uvms/model/case_study.hpp"
+#include "uvms/model/chain.hpp"
+#include "uvms/sim/case_study.hpp"
+#include "uvms/sim/closed_loop.hpp"
+#include "uvms/spatial/quaternion.hpp"
+
+namespace uvms {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kSteps = 50;  // steps per guarded run: enough to reach every branch repeatedly
+
+template <typename F>
+void expect_no_allocation(const std::string& what, F&& f) {
+  const test::AllocCounts c = test::count_allocations(f);
+  EXPECT_EQ(c.news, 0) << what << ": operator new called";
+  EXPECT_EQ(c.deletes, 0) << what << ": operator delete called";
+  EXPECT_EQ(c.eigen_mallocs, 0) << what << ": Eigen allocated (" << test::last_eigen_assert()
+                                << ")";
+}
+
+/// The paper's case study, and the same study with a 12-link chain on the same vehicle
+/// (Smart-3S rows repeated; a posture away from singularities).
+std::vector<CaseStudy> case_studies() {
+  std::vector<CaseStudy> out{paper_case_study()};
+  CaseStudy cs = paper_case_study();
+  cs.plant = nps_auv2_chain_parameters(12);
+  cs.nominal = cs.plant;
+  cs.nominal.environment.current_W.setZero();
+  cs.controller = paper_controller_config(ChainModel(cs.plant));
+  cs.initial = State(12);
+  for (int i = 0; i < 12; ++i) cs.initial.q[i] = 0.4 * std::sin(1.0 + i);
+  out.push_back(cs);
+  return out;
+}
+
+State moving_state(std::mt19937& rng, int n) {
+  State x(n);
+  x.p0_W = test::random_vector3(rng, -5.0, 5.0);
+  x.Q0 = quat_to_wxyz(test::random_unit_quaternion(rng));
+  x.nu0 = test::random_vector6(rng, -0.5, 0.5);
+  x.q = test::random_vector(rng, n, -kPi, kPi);
+  x.qdot = test::random_vector(rng, n, -0.5, 0.5);
+  return x;
+}
+
+Desired moving_desired(std::mt19937& rng, int n) {
+  Desired d(n);
+  d.p0_W = test::random_vector3(rng, -5.0, 5.0);
+  d.Q0 = quat_to_wxyz(test::random_unit_quaternion(rng));
+  d.nu0 = test::random_vector6(rng, -0.5, 0.5);
+  d.nu0_dot = test::random_vector6(rng, -0.5, 0.5);
+  d.q = test::random_vector(rng, n, -kPi, kPi);
+  d.qdot = test::random_vector(rng, n, -0.5, 0.5);
+  d.qddot = test::random_vector(rng, n, -0.5, 0.5);
+  return d;
+}
+
+// The guards must see an allocation when there is one, also in this translation unit (whose
+// eigen_assert comes from support/alloc_counter.hpp).
+std::vector<double> g_sink;
+
+TEST(NoAllocController, GuardsSeeAllocationsInThisTranslationUnit) {
+  const test::AllocCounts c = test::count_allocations([] { g_sink.assign(64, 1.0); });
+  EXPECT_GE(c.news, 1);
+  MatrixX m;
+  const test::AllocCounts d = test::count_allocations([&] { m.resize(6, 20); });
+  EXPECT_GE(d.eigen_mallocs, 1);
+  EXPECT_EQ(m.size(), 120);
+}
+
+TEST(NoAllocController, AdaptiveControllerStepDoesNotAllocate) {
+  std::mt19937 rng(test::kSeed);
+  for (const CaseStudy& cs : case_studies()) {
+    const ChainModel model(cs.plant);
+    const int n = model.n_links();
+    for (const bool feedforward : {false, true}) {
+      for (const bool saturate : {false, true}) {
+        ControllerConfig cfg = cs.controller;
+        cfg.feedforward = feedforward;
+        cfg.freeze_adaptation_when_saturated = saturate;
+        if (saturate) {
+          cfg.h0_max = Vector6::Constant(10.0);
+          cfg.tau_max = VectorX::Constant(n, 1.0);
+        }
+        AdaptiveController ctrl(model, cfg);
+        const State x = moving_state(rng, n);
+        const Desired d = moving_desired(rng, n);
+        const std::string what = model.parameters().name + " AdaptiveController::step (ff " +
+                                 std::to_string(feedforward) + ", saturation " +
+                                 std::to_string(saturate) + ")";
+        expect_no_allocation(what, [&] {
+          for (int k = 0; k < kSteps; ++k) ctrl.step(x, d, 1e-3);
+        });
+        EXPECT_TRUE(ctrl.h0().allFinite() && ctrl.tau().allFinite()) << what;
+        VectorX theta(kParamsPerBody * model.n_bodies());
+        expect_no_allocation(what + " theta_hat_into", [&] { ctrl.theta_hat_into(theta); });
+        EXPECT_TRUE(theta.allFinite()) << what;
+      }
+    }
+  }
+}
+
+TEST(NoAllocController, InverseKinematicsStepDoesNotAllocate) {
+  for (const CaseStudy& cs : case_studies()) {
+    const ChainModel model(cs.nominal);
+    const WaypointTrajectory traj = case_study_trajectory(cs);
+    for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
+      for (const double damping : {cs.ik.damping_max, 0.0}) {
+        IkConfig cfg = cs.ik;
+        cfg.mode = mode;
+        cfg.damping_max = damping;
+        cfg.sigma_threshold = 10.0;  // DLS branch always active when damping > 0
+        InverseKinematics ik(model, cfg);
+        ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+        const std::string what = model.parameters().name + " InverseKinematics::step (mode " +
+                                 std::to_string(static_cast<int>(mode)) + ", damping " +
+                                 std::to_string(damping) + ")";
+        double t = 1.0;
+        expect_no_allocation(what, [&] {
+          for (int k = 0; k < kSteps; ++k, t += 1e-3) (void)ik.step(traj.evaluate(t), 1e-3);
+        });
+        EXPECT_TRUE(ik.desired().qdot.allFinite()) << what;
+      }
+    }
+  }
+}
+
+TEST(NoAllocController, TrajectoryEvaluateDoesNotAllocate) {
+  const CaseStudy cs = paper_case_study();
+  const WaypointTrajectory traj = case_study_trajectory(cs);
+  double sum = 0.0;
+  expect_no_allocation("WaypointTrajectory::evaluate", [&] {
+    for (int k = 0; k < 2000; ++k) sum += traj.evaluate(0.01 * k).p.sum();  // through the hold
+  });
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(NoAllocController, ClosedLoopStepDoesNotAllocate) {
+  for (const CaseStudy& base : case_studies()) {
+    for (const bool feedforward : {false, true}) {
+      for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
+        CaseStudy cs = base;
+        cs.controller.feedforward = feedforward;
+        cs.ik.mode = mode;
+        ClosedLoop loop = make_closed_loop(cs);
+        const std::string what = cs.plant.name + " ClosedLoop::step (ff " +
+                                 std::to_string(feedforward) + ", mode " +
+                                 std::to_string(static_cast<int>(mode)) + ")";
+        expect_no_allocation(what, [&] {
+          for (int k = 0; k < kSteps; ++k) loop.step();
+        });
+        EXPECT_TRUE(loop.simulator().state().q.allFinite()) << what;
+        // run() allocates only its log, before the loop: a second run into the same log
+        ClosedLoopLog log;
+        loop.run(kSteps, log);
+        expect_no_allocation(what + " run() into a sized log", [&] { loop.run(kSteps, log); });
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uvms

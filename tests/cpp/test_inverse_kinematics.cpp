@@ -1,0 +1,431 @@
+// Tests of control/inverse_kinematics.hpp: the closed-loop inverse kinematics that turns the
+// end-effector reference into the desired motion of Sec. 3, by inversion of Eq. (7) with damped
+// least squares. Kinematics only (the IK is stepped alone): tracking of the paper's line task,
+// consistency of q_d, q̇_d, q̈_d, the commanded task acceleration against a finite-difference
+// J̇, the smallest singular value, the damping at the wrist singularity, the vehicle's motion in
+// the null space (WholeSystem mode), and the checks on bad input.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/SVD>
+#include <cmath>
+#include <iomanip>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "support/expect.hpp"
+#include "support/random.hpp"
+#include "uvms/control/inverse_kinematics.hpp"
+#include "uvms/control/trajectory.hpp"
+#include "uvms/dynamics/kinematics.hpp"
+#include "uvms/model/case_study.hpp"
+#include "uvms/model/chain.hpp"
+#include "uvms/sim/case_study.hpp"
+#include "uvms/spatial/quaternion.hpp"
+
+namespace uvms {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+constexpr double kDt = 1e-3;  // the case study's control period [s]
+
+// The bound on the CLIK task error after the initial transient. The position error
+// decays as exp(−K_p t), the attitude error as exp(−K_o t / 2) (ε̇̃ = −½ K_o η̃ ε̃), with
+// K_p = K_o = 20 1/s: 1 s is 10 time constants of the slower one.
+constexpr double kTaskTol = 1e-4;
+constexpr double kTransient = 1.0;
+
+// q_{k+1} = q_k + dt q̇_k + ½ dt² q̈_k: its central difference reproduces q̇_k up to
+// O(dt³ q⁗) ~ 1e-9 rad/s on this task.
+constexpr double kQdotFdTol = 1e-8;
+
+// Central difference of q̇_d against q̈_d: inside a travel O(dt² q⁗) plus the CLIK's O(dt²)
+// integration error, measured 1.5e-6 rad/s² at dt = 1 ms (6e-6 at 2 ms: second order).
+constexpr double kQddotFdTol = 1e-5;
+// At the waypoints the jerk of the quintic law jumps by 120/T³ · 0.35 m ~ 0.66 m/s³, and the
+// central difference of q̇ across the jump is off by up to ~|Δq⃛| dt / 4: measured 2.1e-4 rad/s².
+constexpr double kQddotFdTolAtWaypoints = 5e-4;
+
+// J̇ ζ by central differences of J_W along the desired motion with h = 1e-6: truncation
+// O(h² |J⃛| |ζ|) ~ 1e-12, rounding eps |J| |ζ| / h ~ 1e-10.
+constexpr double kTaskAccelerationTol = 1e-7;
+constexpr double kFdStep = 1e-6;
+
+// σ_min from the eigenvalues of J Jᵀ (‖J Jᵀ‖ ≲ 10): λ to ~1e-15, hence σ = √λ to ≤ 3e-8.
+constexpr double kSigmaTol = 1e-7;
+
+/// A value for RecordProperty, in scientific notation with 3 significant digits.
+std::string sci(double x) {
+  std::ostringstream os;
+  os << std::scientific << std::setprecision(2) << x;
+  return os.str();
+}
+
+/// Inertial Jacobian J_W of Eq. (7) at a configuration.
+MatrixX world_jacobian(const ChainModel& model, const Vector3& p0, const Vector4& Q0,
+                       const VectorX& q) {
+  ChainData data(model);
+  forward_kinematics(model, data, p0, Q0, q);
+  MatrixX J(6, model.nv());
+  jacobian_world(model, data, J);
+  return J;
+}
+
+/// End-effector pose at a configuration.
+Transform end_effector(const ChainModel& model, const Vector3& p0, const Vector4& Q0,
+                       const VectorX& q) {
+  ChainData data(model);
+  forward_kinematics(model, data, p0, Q0, q);
+  return data.T_W[model.n_links() + 1];
+}
+
+VectorX zeta_of(const Desired& d) {
+  VectorX z(6 + d.qdot.size());
+  z << d.nu0, d.qdot;
+  return z;
+}
+
+/// The CLIK's second-order task command at the desired state d for the reference r:
+/// [p̈_d + K_p (ṗ_d − ṗ_e); ω̇_d + K_o ε̇̃], Q̃ = Q_d ⊗ Q_e⁻¹, Q̃̇ = ½ {0, ω_d} ⊗ Q̃ − ½ Q̃ ⊗ {0, ω_e}.
+Vector6 task_acceleration_command(const ChainModel& model, const IkConfig& cfg, const Desired& d,
+                                  const PoseReference& r) {
+  const Vector6 v_e = world_jacobian(model, d.p0_W, d.Q0, d.q) * zeta_of(d);
+  const Vector4 Q_e = rotation_to_quat(end_effector(model, d.p0_W, d.Q0, d.q).R);
+  Vector4 Q_err = quat_multiply(r.Q, quat_conjugate(Q_e));
+  if (Q_err[0] < 0.0) Q_err = -Q_err;
+  Vector4 wd, we;
+  wd << 0.0, r.omega;
+  we << 0.0, v_e.tail<3>();
+  const Vector4 Q_err_dot = 0.5 * quat_multiply(wd, Q_err) - 0.5 * quat_multiply(Q_err, we);
+  Vector6 a;
+  a.head<3>() = r.a + cfg.K_p * (r.v - v_e.head<3>());
+  a.tail<3>() = r.omega_dot + cfg.K_o * Q_err_dot.tail<3>();
+  return a;
+}
+
+/// The end-effector acceleration [p̈_e; ω̇_e] (inertial) of the desired motion d:
+/// J_W ζ̇ + J̇_W ζ, with J̇_W ζ by central differences along ζ (p₀ + t R₀ v₀, Q₀ ⊗ exp(t ω₀),
+/// q + t q̇).
+Vector6 end_effector_acceleration(const ChainModel& model, const Desired& d) {
+  const VectorX zeta = zeta_of(d);
+  VectorX zeta_dot(zeta.size());
+  zeta_dot << d.nu0_dot, d.qddot;
+  const Matrix3 R0 = quat_to_rotation(d.Q0);
+  const auto J_at = [&](double t) {
+    return world_jacobian(model, d.p0_W + t * (R0 * d.nu0.head<3>()),
+                          quat_multiply(d.Q0, quat_exp(t * d.nu0.tail<3>())), d.q + t * d.qdot);
+  };
+  const MatrixX J_dot = (J_at(kFdStep) - J_at(-kFdStep)) / (2.0 * kFdStep);
+  return world_jacobian(model, d.p0_W, d.Q0, d.q) * zeta_dot + J_dot * zeta;
+}
+
+/// The CLIK command velocity [ṗ_d + K_p e_p; ω_d + K_o e_o] of the last step.
+Vector6 velocity_command(const InverseKinematics& ik, const PoseReference& r) {
+  Vector6 v;
+  v.head<3>() = r.v + ik.config().K_p * ik.task_error().head<3>();
+  v.tail<3>() = r.omega + ik.config().K_o * ik.task_error().tail<3>();
+  return v;
+}
+
+/// One IK run on a trajectory: the outputs, task errors and references of every step.
+struct IkRun {
+  std::vector<Desired> out;
+  std::vector<Vector6> error;
+  std::vector<PoseReference> ref;
+};
+
+IkRun run(InverseKinematics& ik, const WaypointTrajectory& traj, int steps) {
+  IkRun r;
+  for (int k = 0; k < steps; ++k) {
+    r.ref.push_back(traj.evaluate(k * kDt));
+    r.out.push_back(ik.step(r.ref.back(), kDt));
+    r.error.push_back(ik.task_error());
+  }
+  return r;
+}
+
+/// The message of the std::invalid_argument thrown by f ("" if none was thrown).
+template <typename F>
+std::string invalid_argument_message(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// Expects f to throw std::invalid_argument whose message starts with "field:".
+template <typename F>
+void expect_rejects(const std::string& field, F&& f) {
+  const std::string msg = invalid_argument_message(f);
+  EXPECT_EQ(msg.rfind(field + ":", 0), 0u)
+      << "expected a message naming '" << field << "', got '" << msg << "'";
+}
+
+TEST(InverseKinematics, ResetStartsFromTheActualConfiguration) {
+  // After reset the desired state is the actual one; a reference at rest at the current
+  // end-effector pose gives q̇_d = q̈_d = 0 and no task error.
+  const CaseStudy cs = paper_case_study();
+  const ChainModel model(cs.nominal);
+  InverseKinematics ik(model, cs.ik);
+  ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+  const Transform T = end_effector(model, cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+  const Pose pe = ik.end_effector_pose();
+  EXPECT_MATRIX_NEAR(pe.p, T.r, 0.0);
+  EXPECT_MATRIX_NEAR(quat_to_rotation(pe.Q), T.R, 1e-15);
+  PoseReference r;
+  r.p = pe.p;
+  r.Q = pe.Q;
+  const Desired& d = ik.step(r, kDt);
+  EXPECT_MATRIX_NEAR(d.q, cs.initial.q, 0.0);
+  EXPECT_MATRIX_NEAR(d.qdot, VectorX::Zero(6), 1e-14);
+  EXPECT_MATRIX_NEAR(d.qddot, VectorX::Zero(6), 1e-14);
+  EXPECT_MATRIX_NEAR(ik.task_error(), Vector6::Zero(), 1e-15);
+}
+
+TEST(InverseKinematics, ArmOnlyTracksThePaperLineTask) {
+  // The paper's task (35 cm line, 4 travels of 4 s, then a hold), started 0.05 rad away from
+  // the reference on every joint so that there is a transient: after 1 s the CLIK error is
+  // below 1e-4 m (and rad); the vehicle's desired pose is held exactly (ArmOnly).
+  const CaseStudy cs = paper_case_study();
+  const ChainModel model(cs.nominal);
+  const WaypointTrajectory traj = case_study_trajectory(cs);
+  InverseKinematics ik(model, cs.ik);
+  ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q + VectorX::Constant(6, 0.05));
+  const IkRun r = run(ik, traj, 18000);
+  EXPECT_GT(r.error.front().head<3>().norm(), 0.01) << "no initial transient";
+  double worst = 0.0;
+  for (std::size_t k = 0; k < r.out.size(); ++k) {
+    EXPECT_MATRIX_NEAR(r.out[k].p0_W, cs.initial.p0_W, 0.0) << "step " << k;
+    EXPECT_MATRIX_NEAR(r.out[k].Q0, cs.initial.Q0, 0.0) << "step " << k;
+    EXPECT_MATRIX_NEAR(r.out[k].nu0, Vector6::Zero(), 0.0) << "step " << k;
+    if (k * kDt < kTransient) continue;
+    worst = std::max(worst, r.error[k].cwiseAbs().maxCoeff());
+    ASSERT_LT(r.error[k].head<3>().norm(), kTaskTol) << "step " << k;
+    ASSERT_LT(r.error[k].tail<3>().norm(), kTaskTol) << "step " << k;
+  }
+  RecordProperty("max_task_error_after_transient", sci(worst));
+  // the desired configuration ends on the final waypoint
+  const Pose pe = ik.end_effector_pose();
+  EXPECT_LT((pe.p - traj.waypoints().back().p).norm(), kTaskTol);
+}
+
+TEST(InverseKinematics, ArmOnlyRatesMatchFiniteDifferences) {
+  // q̇_d against the central difference of q_d, and q̈_d against that of q̇_d, on the paper task
+  // (sample k compares with steps k ± 1).
+  const CaseStudy cs = paper_case_study();
+  const ChainModel model(cs.nominal);
+  const WaypointTrajectory traj = case_study_trajectory(cs);
+  InverseKinematics ik(model, cs.ik);
+  ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+  const IkRun r = run(ik, traj, 17000);
+  for (std::size_t k = 1; k + 1 < r.out.size(); ++k) {
+    const VectorX qdot_fd = (r.out[k + 1].q - r.out[k - 1].q) / (2.0 * kDt);
+    const VectorX qddot_fd = (r.out[k + 1].qdot - r.out[k - 1].qdot) / (2.0 * kDt);
+    // within two steps of a waypoint time (multiples of 4 s, including 0 and 16 s)
+    const double t = k * kDt;
+    const bool at_waypoint = std::abs(t - 4.0 * std::round(t / 4.0)) < 2.5 * kDt;
+    EXPECT_MATRIX_NEAR(r.out[k].qdot, qdot_fd, kQdotFdTol) << "step " << k;
+    EXPECT_MATRIX_NEAR(r.out[k].qddot, qddot_fd, at_waypoint ? kQddotFdTolAtWaypoints : kQddotFdTol)
+        << "step " << k;
+  }
+}
+
+TEST(InverseKinematics, ArmOnlyAccelerationsRealizeTheCommandedTaskAcceleration) {
+  // q̈_d solves J_m q̈ = a_cmd − J̇ ζ: the end-effector acceleration J_W ζ̇_d + J̇_W ζ_d of the
+  // desired motion (J̇ by finite differences) equals the CLIK command
+  // [p̈_d + K_p (ṗ_d − ṗ_e); ω̇_d + K_o ε̇̃].
+  const CaseStudy cs = paper_case_study();
+  const ChainModel model(cs.nominal);
+  const WaypointTrajectory traj = case_study_trajectory(cs);
+  InverseKinematics ik(model, cs.ik);
+  ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+  for (int k = 0; k < 16000; ++k) {
+    const PoseReference ref = traj.evaluate(k * kDt);
+    const Desired d = ik.step(ref, kDt);
+    if (k % 50 != 0) continue;
+    EXPECT_MATRIX_NEAR(end_effector_acceleration(model, d),
+                       task_acceleration_command(model, cs.ik, d, ref), kTaskAccelerationTol)
+        << "step " << k;
+  }
+}
+
+TEST(InverseKinematics, WholeSystemAccelerationsRealizeTheCommandedTaskAcceleration) {
+  // The same property with the vehicle in the inverted Jacobian: ζ̇_d = J⁺ (a_cmd − J̇ ζ_d), so
+  // J_W ζ̇_d + J̇_W ζ_d = a_cmd (J J⁺ = I away from singularities; the null-space term of the
+  // velocity solution is not differentiated, which changes ζ̇_d only within the null space).
+  CaseStudy cs = paper_case_study();
+  cs.ik.mode = IkMode::WholeSystem;
+  const ChainModel model(cs.nominal);
+  const WaypointTrajectory traj = case_study_trajectory(cs);
+  InverseKinematics ik(model, cs.ik);
+  ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+  int failures = 0;
+  for (int k = 0; k < 16000; ++k) {
+    const PoseReference ref = traj.evaluate(k * kDt);
+    const Desired d = ik.step(ref, kDt);
+    if (k % 50 != 0) continue;
+    const Vector6 acc = end_effector_acceleration(model, d);
+    const Vector6 cmd = task_acceleration_command(model, cs.ik, d, ref);
+    if ((acc - cmd).cwiseAbs().maxCoeff() > kTaskAccelerationTol && failures++ < 5) {
+      ADD_FAILURE() << "step " << k << ": end-effector acceleration " << acc.transpose()
+                    << " differs from the command " << cmd.transpose() << " by "
+                    << (acc - cmd).norm() << " (|cmd| = " << cmd.norm() << ")";
+    }
+  }
+  EXPECT_EQ(failures, 0) << "samples off the commanded task acceleration";
+}
+
+TEST(InverseKinematics, SigmaMinIsTheSmallestSingularValueOfTheInvertedJacobian) {
+  // ArmOnly inverts J_m (the 6 × n joint columns of J_W), WholeSystem the whole 6 × (6+n) J_W;
+  // sigma_min() against a JacobiSVD of the same matrix at random configurations.
+  const ChainModel model(paper_parameters());
+  std::mt19937 rng(test::kSeed);
+  for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
+    IkConfig cfg;
+    cfg.mode = mode;
+    for (int k = 0; k < 50; ++k) {
+      const Vector3 p0 = test::random_vector3(rng, -3.0, 3.0);
+      const Vector4 Q0 = quat_to_wxyz(test::random_unit_quaternion(rng));
+      const VectorX q = test::random_vector(rng, 6, -kPi, kPi);
+      InverseKinematics ik(model, cfg);
+      ik.reset(p0, Q0, q);
+      const Pose pe = ik.end_effector_pose();
+      PoseReference r;
+      r.p = pe.p;
+      r.Q = pe.Q;
+      (void)ik.step(r, kDt);
+      const MatrixX J = world_jacobian(model, p0, Q0, q);
+      const MatrixX Ji = mode == IkMode::ArmOnly ? MatrixX(J.rightCols(6)) : J;
+      const Eigen::JacobiSVD<MatrixX> svd(Ji);
+      EXPECT_NEAR(ik.sigma_min(), svd.singularValues()[5], kSigmaTol)
+          << "mode " << static_cast<int>(mode) << " sample " << k;
+    }
+  }
+}
+
+TEST(InverseKinematics, DampedLeastSquaresBoundsJointRatesAtTheWristSingularity) {
+  // q5 → 0 aligns the axes of joints 4 and 6: σ_min(J_m) ∝ q5. A reference velocity of 0.1
+  // (m/s, rad/s) along the lost direction u_min (left singular vector) at the current pose:
+  //  - damped (the default μ_max = σ₀ = 0.05): q̇ = J_mᵀ (J_m J_mᵀ + μ² I)⁻¹ v, with
+  //    μ² = μ_max² (1 − σ²/σ₀²) below σ₀, has gain σ/(σ² + μ²) = σ/σ₀² ≤ 1/σ₀ on every singular
+  //    direction (and 1/σ ≤ 1/σ₀ above σ₀): ‖q̇_d‖ ≤ ‖v_cmd‖ / σ₀ = 2 rad/s;
+  //  - undamped (damping_max = 0): ‖q̇_d‖ = 0.1 / σ_min, which blows up as q5 → 0.
+  const CaseStudy cs = paper_case_study();
+  const ChainModel model(cs.nominal);
+  const double speed = 0.1;
+  for (const double q5 : {0.3, 0.1, 0.03, 1e-2, 1e-3, 1e-4, 1e-5}) {
+    VectorX q = cs.initial.q;
+    q[4] = q5;
+    const MatrixX J = world_jacobian(model, cs.initial.p0_W, cs.initial.Q0, q);
+    const Eigen::JacobiSVD<MatrixX> svd(J.rightCols(6), Eigen::ComputeFullU);
+    const Vector6 u = svd.matrixU().col(5);
+    const double sigma = svd.singularValues()[5];
+    double qdot_damped = 0.0, qdot_undamped = 0.0;
+    for (const double damping_max : {cs.ik.damping_max, 0.0}) {
+      IkConfig cfg = cs.ik;
+      cfg.damping_max = damping_max;
+      InverseKinematics ik(model, cfg);
+      ik.reset(cs.initial.p0_W, cs.initial.Q0, q);
+      const Pose pe = ik.end_effector_pose();
+      PoseReference r;
+      r.p = pe.p;
+      r.Q = pe.Q;
+      r.v = speed * u.head<3>();
+      r.omega = speed * u.tail<3>();
+      const double qdot = ik.step(r, kDt).qdot.norm();
+      const double v_cmd = velocity_command(ik, r).norm();
+      if (damping_max > 0.0) {
+        qdot_damped = qdot;
+        EXPECT_LE(qdot, v_cmd / cfg.sigma_threshold * (1.0 + 1e-9)) << "q5 " << q5;
+        const double ratio = ik.sigma_min() / cfg.sigma_threshold;
+        const double mu = ratio < 1.0 ? damping_max * std::sqrt(1.0 - ratio * ratio) : 0.0;
+        EXPECT_NEAR(ik.damping(), mu, 1e-12) << "q5 " << q5;
+      } else {
+        qdot_undamped = qdot;
+        EXPECT_EQ(ik.damping(), 0.0) << "q5 " << q5;
+        // the exact inverse but for the 1e-12 regularisation of J Jᵀ: gain σ / (σ² + 1e-12)
+        const double expected = speed * sigma / (sigma * sigma + 1e-12);
+        EXPECT_NEAR(qdot, expected, 1e-3 * expected) << "q5 " << q5;
+      }
+    }
+    if (q5 <= 1e-4) {
+      EXPECT_GT(qdot_undamped, 1e3) << "q5 " << q5 << ": the undamped inverse should blow up";
+      EXPECT_GT(qdot_undamped, 500.0 * qdot_damped) << "q5 " << q5;
+    }
+  }
+  // q5 = 0 is exactly singular
+  VectorX q = cs.initial.q;
+  q[4] = 0.0;
+  const MatrixX J = world_jacobian(model, cs.initial.p0_W, cs.initial.Q0, q);
+  EXPECT_LT(Eigen::JacobiSVD<MatrixX>(J.rightCols(6)).singularValues()[5], 1e-12);
+}
+
+TEST(InverseKinematics, WholeSystemTracksTheTaskAndMovesTheVehicleInTheNullSpace) {
+  // WholeSystem: ζ_d = J⁺ v_cmd + (I − J⁺ J) ζ₂, ζ₂ the vehicle's pose regulation. The task
+  // velocity is met exactly (J_W ζ_d = v_cmd: the vehicle's regulation lives in the null
+  // space), the task error stays small, the vehicle helps during the motion, and since the task
+  // is feasible by the arm alone it returns to its hold pose in the final hold (K = 10 1/s;
+  // the null-space projection slows the return, measured 2e-5 m after 10 s).
+  CaseStudy cs = paper_case_study();
+  cs.ik.mode = IkMode::WholeSystem;
+  cs.ik.K_vehicle_p = 10.0;
+  cs.ik.K_vehicle_o = 10.0;
+  const ChainModel model(cs.nominal);
+  const WaypointTrajectory traj = case_study_trajectory(cs);
+  InverseKinematics ik(model, cs.ik);
+  ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+  double vehicle_excursion = 0.0;
+  for (int k = 0; k < 26000; ++k) {
+    const PoseReference ref = traj.evaluate(k * kDt);
+    const Desired d = ik.step(ref, kDt);
+    const VectorX zeta = zeta_of(d);
+    ASSERT_MATRIX_NEAR(world_jacobian(model, d.p0_W, d.Q0, d.q) * zeta, velocity_command(ik, ref),
+                       1e-9)
+        << "step " << k;
+    // first-order integration of the desired vehicle pose: O(dt) error, measured 3e-6 m
+    ASSERT_LT(ik.task_error().head<3>().norm(), 1e-5) << "step " << k;
+    ASSERT_LT(ik.task_error().tail<3>().norm(), 1e-5) << "step " << k;
+    vehicle_excursion = std::max(vehicle_excursion, (d.p0_W - cs.initial.p0_W).norm());
+  }
+  EXPECT_GT(vehicle_excursion, 0.01) << "the vehicle never moved: WholeSystem not exercised";
+  const Desired& d = ik.desired();
+  EXPECT_LT((d.p0_W - cs.initial.p0_W).norm(), 1e-4);
+  EXPECT_LT(quat_error(cs.initial.Q0, d.Q0).tail<3>().norm(), 1e-4);
+}
+
+TEST(InverseKinematics, BadInputIsRejectedNamingTheField) {
+  const ChainModel model(paper_parameters());
+  const auto with = [](auto edit) {
+    IkConfig c;
+    edit(c);
+    return c;
+  };
+  expect_rejects("ik.K_p", [&] {
+    const InverseKinematics bad(model, with([](IkConfig& c) { c.K_p = 0.0; }));
+  });
+  expect_rejects("ik.K_o", [&] {
+    const InverseKinematics bad(model, with([](IkConfig& c) { c.K_o = -1.0; }));
+  });
+  expect_rejects("ik.damping_max", [&] {
+    const InverseKinematics bad(model, with([](IkConfig& c) { c.damping_max = -0.1; }));
+  });
+  expect_rejects("ik.sigma_threshold", [&] {
+    const InverseKinematics bad(model, with([](IkConfig& c) { c.sigma_threshold = std::nan(""); }));
+  });
+  InverseKinematics ik(model, IkConfig{});
+  expect_rejects("q", [&] { ik.reset(Vector3::Zero(), quat_identity(), VectorX::Zero(5)); });
+  expect_rejects(
+      "q", [&] { ik.reset(Vector3::Zero(), quat_identity(), VectorX::Constant(6, std::nan(""))); });
+  expect_rejects("p0_W", [&] {
+    ik.reset(Vector3(0.0, std::nan(""), 0.0), quat_identity(), VectorX::Zero(6));
+  });
+}
+
+}  // namespace
+}  // namespace uvms

@@ -1,0 +1,162 @@
+// Scenario files (io/scenario.hpp): the paper's scenario round-trips exactly, the committed
+// scenarios/paper.yaml reproduces paper_case_study(), and every validation rule gives an error
+// naming the file, the key path and the value.
+
+#ifdef UVMS_HAVE_YAML
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "uvms/io/scenario.hpp"
+#include "uvms/sim/case_study.hpp"
+
+namespace {
+
+using uvms::load_scenario_string;
+
+std::string paper_yaml() { return uvms::scenario_to_yaml(uvms::paper_case_study(), "paper"); }
+
+std::string replace_first(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << "test bug: '" << from << "' not in the scenario";
+  if (pos != std::string::npos) s.replace(pos, from.size(), to);
+  return s;
+}
+
+/// Loading `text` as paper.yaml throws std::invalid_argument containing every fragment.
+void expect_error(const std::string& text, const std::vector<std::string>& fragments) {
+  try {
+    (void)load_scenario_string(text, "paper.yaml");
+    ADD_FAILURE() << "no error; expected: " << fragments.front();
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    for (const std::string& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << msg;
+    EXPECT_EQ(msg.rfind("paper.yaml: ", 0), 0u) << msg;
+  }
+}
+
+TEST(Scenario, PaperCaseStudyRoundTripsExactly) {
+  const uvms::CaseStudy cs = uvms::paper_case_study();
+  const uvms::Scenario sc = load_scenario_string(paper_yaml(), "paper.yaml");
+  EXPECT_TRUE(uvms::same_case_study(sc.cs, cs));
+  EXPECT_EQ(sc.name, "paper");
+  EXPECT_EQ(sc.mode, "realtime");
+  EXPECT_EQ(uvms::scenario_to_yaml(sc.cs, "paper"), paper_yaml());  // a fixed point
+}
+
+TEST(Scenario, LiteralKThetaReadingRoundTripsExactly) {
+  const uvms::CaseStudy cs = uvms::paper_case_study(uvms::KThetaReading::Literal);
+  const uvms::Scenario sc = load_scenario_string(uvms::scenario_to_yaml(cs), "x.yaml");
+  EXPECT_TRUE(uvms::same_case_study(sc.cs, cs));
+}
+
+TEST(Scenario, CommittedPaperFileReproducesTheCaseStudy) {
+  const std::string path = std::string(UVMS_SCENARIO_DIR) + "/paper.yaml";
+  const uvms::Scenario sc = uvms::load_scenario_file(path);
+  EXPECT_TRUE(uvms::same_case_study(sc.cs, uvms::paper_case_study()));
+  // the committed file is the writer's output under a comment header
+  std::ifstream in(path);
+  std::ostringstream os;
+  os << in.rdbuf();
+  const std::string text = os.str(), body = paper_yaml();
+  ASSERT_GE(text.size(), body.size());
+  EXPECT_EQ(text.substr(text.size() - body.size()), body);
+}
+
+TEST(Scenario, ChangedValueIsLoaded) {
+  const auto sc = load_scenario_string(
+      replace_first(paper_yaml(), "lambda_p0: 0.4", "lambda_p0: 0.5"), "paper.yaml");
+  EXPECT_EQ(sc.cs.controller.lambda_p0, 0.5);
+}
+
+TEST(Scenario, UnknownKeyIsNamed) {
+  expect_error(replace_first(paper_yaml(), "  lambda_p0: 0.4", "  lamda_p0: 0.4"),
+               {"controller.lamda_p0: unknown key", "(got lamda_p0)"});
+  expect_error(replace_first(paper_yaml(), "      adapt: true", "      adapt: true\n      Kv: 1"),
+               {"controller.bodies[0].Kv: unknown key"});
+}
+
+TEST(Scenario, MissingKeyIsNamed) {
+  expect_error(replace_first(paper_yaml(), "  lambda_o0: 0.6  # Eq. (10) [1/s]\n", ""),
+               {"controller.lambda_o0: missing key"});
+  expect_error(replace_first(paper_yaml(), "    volume: 5.45454", "    volumen: 5.45454"),
+               {"plant.vehicle.volumen: unknown key"});
+}
+
+TEST(Scenario, WrongSizeIsNamed) {
+  expect_error(replace_first(paper_yaml(), "lambda: [0.9, 0.9, 0.9, 0.9, 0.9, 0.9]",
+                             "lambda: [0.9, 0.9, 0.9, 0.9, 0.9]"),
+               {"controller.lambda: must have 6 entries", "[0.9, 0.9, 0.9, 0.9, 0.9]"});
+  expect_error(replace_first(paper_yaml(), "r_G: [0, 0, 0.061]", "r_G: [0, 0, 0.061, 1]"),
+               {"plant.vehicle.r_G: must have 3 entries", "[0, 0, 0.061, 1]"});
+}
+
+TEST(Scenario, NonFiniteNumberIsNamed) {
+  expect_error(replace_first(paper_yaml(), "mass: 5454.54", "mass: .nan"),
+               {"plant.vehicle.mass: must be finite", "(got .nan)"});
+  expect_error(replace_first(paper_yaml(), "K_p: 20", "K_p: .inf"),
+               {"ik.K_p: must be finite", "(got .inf)"});
+  expect_error(replace_first(paper_yaml(), "g: 9.81", "g: nine"),
+               {"plant.environment.g: must be a number", "'nine'"});
+}
+
+TEST(Scenario, NonPositiveMassIsNamed) {
+  expect_error(replace_first(paper_yaml(), "mass: 80", "mass: -80"),
+               {"paper.yaml: plant.links[0].mass: must be > 0", "(got -80)"});
+}
+
+TEST(Scenario, InertiaNotSpdIsNamed) {
+  expect_error(replace_first(paper_yaml(), "I_G: {diagonal: [100, 30, 100]}",
+                             "I_G: {diagonal: [100, -30, 100]}"),
+               {"plant.links[0].I_G: must be symmetric positive definite", "-30"});
+  expect_error(replace_first(paper_yaml(),
+                             "K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD\n"
+                             "      K_theta: {diagonal: [0.025",
+                             "K_v: {diagonal: [600, 600, 600, 800, 800, 0]}\n"
+                             "      K_theta: {diagonal: [0.025"),
+               {"paper.yaml: controller.bodies[1].K_v: must be symmetric positive definite"});
+}
+
+TEST(Scenario, QuaternionFarFromUnitIsNamed) {
+  expect_error(replace_first(paper_yaml(), "Q0: [1, 0, 0, 0]", "Q0: [1, 0.1, 0, 0]"),
+               {"initial.Q0: must be a unit quaternion", "(got [1, 0.1, 0, 0])"});
+}
+
+TEST(Scenario, RateAndStepOutOfRangeAreNamed) {
+  expect_error(replace_first(paper_yaml(), "dt: 0.001", "dt: 1e-7"),
+               {"run.dt: must be in", "(got 1e-7)"});
+  expect_error(replace_first(paper_yaml(), "dt: 0.001", "dt: 0"), {"run.dt", "(got 0)"});
+  expect_error(replace_first(paper_yaml(), "plant_substeps: 1", "plant_substeps: 0"),
+               {"run.plant_substeps: must be in [1, 1000]", "(got 0)"});
+  expect_error(replace_first(paper_yaml(), "duration: 60", "duration: -1"),
+               {"run.duration", "(got -1)"});
+  expect_error(replace_first(paper_yaml(), "mode: realtime", "mode: fast"),
+               {"run.mode: must be 'realtime' or 'lockstep'", "'fast'"});
+}
+
+TEST(Scenario, ModelChecksArePrefixedWithFileAndSection) {
+  expect_error(replace_first(paper_yaml(), "friction: 30", "friction: -30"),
+               {"paper.yaml: plant.joints[0].friction: must be >= 0", "(got -30)"});
+  expect_error(replace_first(paper_yaml(), "rho: 1000", "rho: -1000"),
+               {"paper.yaml: plant.environment.rho: must be >= 0", "(got -1000)"});
+}
+
+TEST(Scenario, FileErrors) {
+  try {
+    (void)uvms::load_scenario_file("/nonexistent/nope.yaml");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/nope.yaml: cannot open"), std::string::npos);
+  }
+  expect_error("plant: [1, 2\n", {"not valid YAML"});
+  expect_error("", {"empty scenario"});
+}
+
+}  // namespace
+
+#endif  // UVMS_HAVE_YAML

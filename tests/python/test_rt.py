@@ -1,0 +1,305 @@
+"""The fixed-rate executable uvms-rt (issue 4): the JSON interface, lockstep logs equal to the
+Python run bit for bit, real-time runs with overrun accounting, the UDP plant path against
+`uvms plant-server` (with injected loss and delay), the safe stop on a non-finite state, the
+watchdog, SIGINT, and scenario errors naming key and value."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import sysconfig
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import uvms
+from uvms.cli import main as uvms_main
+from uvms.rt_log import TIMING_COLUMNS
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "scenarios" / "paper.yaml"
+KEYS = ("controller_compute_ns", "plant_compute_ns", "wakeup_latency_ns", "period_ns")
+
+
+def _find_uvms_rt() -> str | None:
+    """$UVMS_RT, the one installed beside this Python, PATH, then the build trees."""
+    candidates = [
+        os.environ.get("UVMS_RT"),
+        str(Path(sysconfig.get_paths()["scripts"]) / "uvms-rt"),
+        shutil.which("uvms-rt"),
+        str(ROOT / "build" / "ctest" / "cpp" / "uvms-rt"),
+    ]
+    for c in candidates:
+        if c and Path(c).is_file() and os.access(c, os.X_OK):
+            return c
+    return None
+
+
+UVMS_RT = _find_uvms_rt()
+pytestmark = pytest.mark.skipif(UVMS_RT is None, reason="uvms-rt not built or installed")
+
+
+def rt(*args: str, timeout: float = 60.0) -> subprocess.CompletedProcess[str]:
+    assert UVMS_RT is not None
+    return subprocess.run(
+        [UVMS_RT, *args], capture_output=True, text=True, timeout=timeout, check=False
+    )
+
+
+def rt_json(*args: str) -> dict[str, Any]:
+    p = rt(*args, "--json")
+    assert p.returncode == 0, p.stderr
+    out: dict[str, Any] = json.loads(p.stdout)
+    return out
+
+
+class PlantServer:
+    """`uvms plant-server --port 0` in a subprocess; .port is the port it announced."""
+
+    def __init__(self, *extra: str) -> None:
+        self.proc = subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "uvms",
+                "plant-server",
+                "--port",
+                "0",
+                "--scenario",
+                str(PAPER),
+                "--idle-timeout",
+                "3",
+                "--max-runs",
+                "1",
+                *extra,
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        assert self.proc.stdout is not None
+        line = self.proc.stdout.readline()
+        assert "udp://127.0.0.1:" in line, line + self.proc.stderr.read()
+        self.port = int(line.rsplit(":", 1)[1])
+        self.url = f"udp://127.0.0.1:{self.port}"
+
+    def wait(self) -> int:
+        """Wait for the server to stop by itself; returns its exit status."""
+        self.proc.communicate(timeout=10)  # also closes the pipes
+        return self.proc.returncode
+
+    def __enter__(self) -> PlantServer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.proc.poll() is None:
+            self.proc.kill()
+        self.proc.communicate(timeout=10)
+
+
+def test_json_interface_lockstep():
+    s = rt_json(
+        "--scenario", str(PAPER), "--duration", "0.5", "--rate-hz", "1000", "--mode", "lockstep"
+    )
+    assert s["cycles"] == 500
+    assert s["overruns"] == 0
+    for k in KEYS:
+        assert set(s[k]) >= {"p50", "p99", "p999", "max"}, k
+    assert 0.0 <= s["ee_position_error_final_m"] < 0.1
+    assert s["stopped"] == "completed"
+
+
+def test_default_is_the_case_study():
+    a = rt_json("--duration", "0.2", "--mode", "lockstep")
+    b = rt_json("--scenario", str(PAPER), "--duration", "0.2", "--mode", "lockstep")
+    assert a["ee_position_error_final_m"] == b["ee_position_error_final_m"]
+    assert a["scenario"] == b["scenario"] == "paper"
+
+
+def test_lockstep_log_equals_python_run_bit_for_bit(tmp_path):
+    rt_log = tmp_path / "rt.uvmslog"
+    s = rt_json(
+        "--scenario", str(PAPER), "--duration", "2", "--mode", "lockstep", "--log", str(rt_log)
+    )
+    assert s["cycles"] == 2000
+    assert uvms_main(["run", str(PAPER), "--out", str(tmp_path / "py"), "--duration", "2"]) == 0
+    a = uvms.read_rt_log(rt_log)
+    b = uvms.read_rt_log(tmp_path / "py" / "log.uvmslog")
+    assert a.rows == b.rows == 2000
+    assert list(a.columns) == list(b.columns)
+    for name in a.columns:
+        if name in TIMING_COLUMNS:
+            continue
+        # bit for bit: compare the IEEE-754 patterns, not the values
+        assert np.array_equal(a[name].view(np.uint64), b[name].view(np.uint64)), name
+    # the same final error (Eigen's norm vs NumPy's: last-bit differences only)
+    assert s["ee_position_error_final_m"] == pytest.approx(
+        b.meta["ee_position_error_final_m"], rel=1e-12
+    )
+
+
+def test_realtime_1khz_accounts_overruns(tmp_path):
+    log = tmp_path / "rt.uvmslog"
+    s = rt_json(
+        "--scenario",
+        str(PAPER),
+        "--duration",
+        "0.5",
+        "--rate-hz",
+        "1000",
+        "--mode",
+        "realtime",
+        "--log",
+        str(log),
+    )
+    assert s["cycles"] == 500
+    assert isinstance(s["overruns"], int)
+    assert s["overruns"] >= 0
+    # every skipped grid point is an overrun: the wall time is (cycles - 1 + overruns) periods
+    assert s["wall_time_s"] == pytest.approx((499 + s["overruns"]) * 1e-3, abs=0.03)
+    assert s["period_ns"]["p50"] == pytest.approx(1e6, rel=0.05)
+    # the controller's compute time stays under 5 % of the period at p99
+    assert s["controller_compute_ns"]["p99"] < 0.05 * 1e6
+    t = uvms.read_rt_log(log)
+    assert t.rows == 500
+    assert np.all(t["controller_ns"] > 0)
+
+
+def test_realtime_log_matches_lockstep(tmp_path):
+    """In-process plant: wall-clock timing does not change the numbers (dt is nominal)."""
+    a, b = tmp_path / "rt.uvmslog", tmp_path / "ls.uvmslog"
+    rt_json("--duration", "0.3", "--mode", "realtime", "--log", str(a))
+    rt_json("--duration", "0.3", "--mode", "lockstep", "--log", str(b))
+    la, lb = uvms.read_rt_log(a), uvms.read_rt_log(b)
+    for name in ("q", "h0", "tau", "theta_hat"):
+        assert np.array_equal(la[name], lb[name]), name
+
+
+def test_udp_plant_server_1s():
+    with PlantServer() as server:
+        s = rt_json(
+            "--scenario",
+            str(PAPER),
+            "--duration",
+            "1",
+            "--plant",
+            server.url,
+            "--plant-timeout-ms",
+            "0.8",
+        )
+        assert server.wait() == 0  # bounded: stops by itself after the run
+    assert s["cycles"] == 1000
+    assert s["stopped"] == "completed"
+    assert s["states_missing"] <= 50
+    assert s["ee_position_error_final_m"] < 0.1
+
+
+def test_udp_injected_loss_and_delay():
+    with PlantServer("--drop", "0.03", "--delay-us", "1500", "--delay-prob", "0.02") as server:
+        s = rt_json(
+            "--scenario",
+            str(PAPER),
+            "--duration",
+            "1",
+            "--plant",
+            server.url,
+            "--plant-timeout-ms",
+            "0.5",
+        )
+        assert server.wait() == 0
+    assert s["cycles"] == 1000
+    assert s["stopped"] == "completed"
+    assert s["states_missing"] > 0  # reported
+    # the safe command when it must (the final read after the loop may miss one more)
+    assert abs(s["safe_commands"] - s["states_missing"]) <= 1
+    assert s["states_late"] > 0
+    assert s["period_ns"]["p50"] == pytest.approx(1e6, rel=0.05)  # the loop keeps its rate
+
+
+def test_watchdog_stops_when_the_plant_stops_answering():
+    with PlantServer("--drop", "1") as server:
+        p = rt("--duration", "2", "--plant", server.url, "--watchdog-ms", "50", "--json")
+        server.proc.kill()
+    assert p.returncode == 4, p.stderr
+    assert "watchdog: no state from the plant for 50 cycles" in p.stderr
+    assert json.loads(p.stdout)["stopped"] == "watchdog"
+
+
+def test_non_finite_state_triggers_the_safe_stop(tmp_path):
+    log = tmp_path / "f.uvmslog"
+    p = rt(
+        "--mode",
+        "lockstep",
+        "--duration",
+        "1",
+        "--inject-fault",
+        "nan-state@100",
+        "--log",
+        str(log),
+        "--json",
+    )
+    assert p.returncode == 3
+    assert "non-finite state (q[0] = nan) at cycle 100 (t = 0.1" in p.stderr
+    assert "safe command sent, loop stopped" in p.stderr
+    s = json.loads(p.stdout)
+    assert s["stopped"] == "fault"
+    assert s["cycles"] == 101
+    t = uvms.read_rt_log(log)
+    assert t["flags"][-1] & 1  # the safe command
+    assert np.all(t["h0"][-1] == 0.0)
+    assert np.all(t["tau"][-1] == 0.0)
+
+
+def test_non_finite_command_triggers_the_safe_stop():
+    p = rt("--mode", "lockstep", "--duration", "1", "--inject-fault", "nan-command@7")
+    assert p.returncode == 3
+    assert "non-finite command at cycle 7" in p.stderr
+
+
+def test_sigint_stops_cleanly(tmp_path):
+    assert UVMS_RT is not None
+    log = tmp_path / "s.uvmslog"
+    proc = subprocess.Popen(
+        [UVMS_RT, "--duration", "20", "--log", str(log), "--json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    time.sleep(0.4)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=10)
+    assert proc.returncode == 0, err
+    s = json.loads(out)
+    assert s["stopped"] == "signal"
+    assert 0 < s["cycles"] < 20000
+    assert uvms.read_rt_log(log).rows == s["cycles"]
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "fragment"),
+    [
+        ("mass: 80", "mass: -80", "plant.links[0].mass: must be > 0 (got -80)"),
+        ("lambda_p0: 0.4", "lambda_p0: 0.4\n  gain: 3", "controller.gain: unknown key"),
+        ("dt: 0.001", "dt: 1e-9", "run.dt: must be in"),
+        ("Q0: [1, 0, 0, 0]", "Q0: [1, 1, 0, 0]", "initial.Q0: must be a unit quaternion"),
+    ],
+)
+def test_bad_scenario_errors_name_key_and_value(tmp_path, old, new, fragment):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(PAPER.read_text().replace(old, new, 1))
+    p = rt("--scenario", str(bad), "--duration", "0.1", "--json")
+    assert p.returncode == 2
+    assert f"{bad}: {fragment}" in p.stderr
+    assert p.stdout == ""  # nothing ran
+
+
+def test_bad_arguments():
+    assert rt("--rate-hz", "0").returncode == 2
+    assert rt("--plant", "udp://10.0.0.1:5000").returncode == 2
+    assert "--help" in rt("--help").stdout

@@ -1,0 +1,110 @@
+"""Scenario files through the bindings (issue 4): the one C++ loader (io/scenario.hpp) serves
+Python; the shipped scenarios/paper.yaml is the case study; every bad value is an error naming
+the file, the key path and the value."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import uvms
+from uvms.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "scenarios" / "paper.yaml"
+
+
+def test_paper_file_is_the_case_study():
+    cs = uvms.load_scenario(str(PAPER))
+    assert uvms.same_case_study(cs, uvms.paper_case_study())
+    sc = uvms.load_scenario_file(str(PAPER))
+    assert sc.name == "paper"
+    assert sc.mode == "realtime"
+
+
+def test_dump_load_round_trip(tmp_path):
+    cs = uvms.paper_case_study(uvms.KThetaReading.Literal)
+    cfg = cs.controller
+    cfg.tau_max = np.full(6, 500.0)
+    cs.controller = cfg
+    cs.duration = 3.5
+    path = tmp_path / "literal.yaml"
+    uvms.dump_scenario(cs, str(path), "literal", "lockstep")
+    back = uvms.load_scenario_file(str(path))
+    assert uvms.same_case_study(back.cs, cs)
+    assert back.name == "literal"
+    assert back.mode == "lockstep"
+    assert uvms.scenario_to_yaml(back.cs, "literal", "lockstep") == path.read_text()
+
+
+def test_loaded_scenario_runs_like_the_built_in_case_study():
+    a = uvms.paper_case_study()
+    b = uvms.load_scenario(str(PAPER))
+    a.duration = b.duration = 0.2
+    la = uvms.ClosedLoop(a).run(200)
+    lb = uvms.ClosedLoop(b).run(200)
+    for k in la:
+        assert np.array_equal(la[k], lb[k]), k
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "fragments"),
+    [
+        ("lambda_p0: 0.4", "lamda_p0: 0.4", ["controller.lamda_p0: unknown key"]),
+        ("  lambda_o0: 0.6  # Eq. (10) [1/s]\n", "", ["controller.lambda_o0: missing key"]),
+        ("r_G: [0, 0, 0.061]", "r_G: [0, 0]", ["plant.vehicle.r_G: must have 3 entries", "[0, 0]"]),
+        ("mass: 5454.54", "mass: .nan", ["plant.vehicle.mass: must be finite", "(got .nan)"]),
+        ("mass: 80", "mass: 0", ["plant.links[0].mass: must be > 0", "(got 0)"]),
+        (
+            "I_G: {diagonal: [100, 30, 100]}",
+            "I_G: {diagonal: [100, 30, -1]}",
+            ["plant.links[0].I_G: must be symmetric positive definite", "-1"],
+        ),
+        (
+            "K_v: {diagonal: [9100, 9100, 9100, 9800, 9800, 9800]}",
+            "K_v: {diagonal: [9100, 9100, 9100, 9800, 9800, -9800]}",
+            ["controller.bodies[0].K_v: must be symmetric positive definite"],
+        ),
+        (
+            "Q0: [1, 0, 0, 0]",
+            "Q0: [0.9, 0, 0, 0]",
+            ["initial.Q0: must be a unit", "[0.9, 0, 0, 0]"],
+        ),
+        ("dt: 0.001", "dt: 2", ["run.dt: must be in", "(got 2)"]),
+        ("plant_substeps: 1", "plant_substeps: 5000", ["run.plant_substeps", "(got 5000)"]),
+    ],
+)
+def test_bad_values_are_named(tmp_path, old, new, fragments):
+    text = PAPER.read_text()
+    assert old in text
+    bad = tmp_path / "paper.yaml"
+    bad.write_text(text.replace(old, new, 1))
+    with pytest.raises(ValueError, match=r"paper\.yaml: ") as err:
+        uvms.load_scenario(str(bad))
+    for f in fragments:
+        assert f in str(err.value)
+
+
+def test_missing_file():
+    with pytest.raises(ValueError, match=r"nope\.yaml: cannot open"):
+        uvms.load_scenario("nope.yaml")
+
+
+def test_cli_run_writes_a_log(tmp_path, capsys):
+    assert main(["run", str(PAPER), "--out", str(tmp_path), "--duration", "0.05", "--json"]) == 0
+    log = uvms.read_rt_log(tmp_path / "log.uvmslog")
+    assert log.rows == 50
+    assert log["q"].shape == (50, 6)
+    assert log["theta_hat"].shape == (50, 63)
+    assert np.array_equal(log["q"][0], uvms.paper_case_study().initial.q)
+    assert (tmp_path / "summary.json").exists()
+    assert '"cycles": 50' in capsys.readouterr().out
+
+
+def test_cli_run_bad_scenario_is_an_error(tmp_path, capsys):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(PAPER.read_text().replace("mass: 80", "mass: -80", 1))
+    assert main(["run", str(bad), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "bad.yaml: plant.links[0].mass: must be > 0 (got -80)" in err
