@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # C++ tests in Debug under AddressSanitizer + UndefinedBehaviorSanitizer, with NaN-initialised
-# Eigen matrices and _GLIBCXX_ASSERTIONS (uvms_debug_checks). Build directory build/asan is reused.
+# Eigen matrices, Eigen's assertions and _GLIBCXX_ASSERTIONS (uvms_debug_checks). Debug here is
+# -O1 -g, not -O0: the checks are the same (no NDEBUG), and Eigen at -O0 makes one RK4 step of
+# the case study cost ~5 ms, which made this stage the slowest of CI. Build directory build/asan
+# is reused.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,6 +19,7 @@ if [[ ! -f "$build/CMakeCache.txt" ]] && command -v ninja >/dev/null 2>&1; then
 fi
 cmake -S . -B "$build" "${generator[@]}" \
   -DCMAKE_BUILD_TYPE=Debug \
+  "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" \
   -DUVMS_SANITIZE=address,undefined \
   -DUVMS_BUILD_TESTS=ON \
   -DUVMS_BUILD_APPS=OFF

@@ -27,11 +27,6 @@ void prop(py::class_<T>& cls, const char* name, M T::*pm, const char* doc) {
       name, [pm](const T& o) { return M(o.*pm); }, [pm](T& o, const M& v) { o.*pm = v; }, doc);
 }
 
-Desired desired_from(const ChainModel& model, const Desired& d) {
-  validate_desired(model.n_links(), d);
-  return d;
-}
-
 py::typing::Dict<py::str, py::array> log_to_dict(const ClosedLoopLog& log) {
   py::typing::Dict<py::str, py::array> out;
   out["t"] = log.t;
@@ -115,7 +110,8 @@ void bind_control(py::module_& m) {
           "compute",
           [](AdaptiveController& c, const State& x, const Desired& d) {
             validate_state(c.model(), x);
-            c.compute(x, desired_from(c.model(), d));
+            validate_desired(c.model().n_links(), d);
+            c.compute(x, d);
           },
           py::arg("x"), py::arg("d"), "Eqs. (10)-(15), (17), (18) without updating theta_hat.")
       .def(
@@ -129,8 +125,9 @@ void bind_control(py::module_& m) {
           "step",
           [](AdaptiveController& c, const State& x, const Desired& d, double dt) {
             validate_state(c.model(), x);
+            validate_desired(c.model().n_links(), d);
             detail::require_nonnegative("dt", dt);
-            c.step(x, desired_from(c.model(), d), dt);
+            c.step(x, d, dt);
             return py::make_tuple(Vector6(c.h0()), VectorX(c.tau()));
           },
           py::arg("x"), py::arg("d"), py::arg("dt"),
@@ -245,6 +242,9 @@ void bind_control(py::module_& m) {
   prop(ikc, "K_o", &IkConfig::K_o, "CLIK orientation gain [1/s].");
   prop(ikc, "damping_max", &IkConfig::damping_max, "Largest DLS damping.");
   prop(ikc, "sigma_threshold", &IkConfig::sigma_threshold, "DLS active below this sigma_min.");
+  prop(ikc, "exact_sigma_min", &IkConfig::exact_sigma_min,
+       "sigma_min(J) by an eigen-solver every step (the slow reference path) instead of tracking "
+       "it by inverse iteration (default False).");
   prop(ikc, "K_vehicle_p", &IkConfig::K_vehicle_p, "WholeSystem vehicle position gain [1/s].");
   prop(ikc, "K_vehicle_o", &IkConfig::K_vehicle_o, "WholeSystem vehicle attitude gain [1/s].");
   py::class_<InverseKinematics>(m, "InverseKinematics",

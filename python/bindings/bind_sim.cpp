@@ -104,8 +104,7 @@ void bind_sim(py::module_& m) {
           "step",
           [](Simulator& s, const ArrayD& h0, const ArrayD& tau) {
             const Vector6 h0v = to_vector<6>(h0, "h0");
-            const VectorX tauv = to_vectorx(tau, "tau", s.model().n_links());
-            s.step_checked(h0v, tauv);
+            s.step(h0v, view_vectorx(tau, "tau", s.model().n_links()));  // both checked
           },
           py::arg("h0"), py::arg("tau"),
           "One step of dt with h0 (6,) [N, N m] (vehicle body frame) and tau (n,) [N m or N] "

@@ -74,6 +74,16 @@ inline VectorX to_vectorx(const ArrayD& a, const std::string& name, Eigen::Index
   return v;
 }
 
+/// 1-D array of length n (n < 0: any length) → a view of its data (no copy: `a` must outlive
+/// it). For the per-step calls, where a heap copy would cost more than the check.
+inline Eigen::Map<const VectorX> view_vectorx(const ArrayD& a, const char* name, Eigen::Index n,
+                                              Finite finite = Finite::Check) {
+  if (a.ndim() != 1 || (n >= 0 && a.shape(0) != n)) shape_error(name, expected_str(n), a);
+  Eigen::Map<const VectorX> v(a.data(), a.shape(0));
+  if (finite == Finite::Check) uvms::detail::require_finite(name, v);
+  return v;
+}
+
 /// 1-D array of length N → fixed-size Eigen vector.
 template <int N>
 Eigen::Matrix<double, N, 1> to_vector(const ArrayD& a, const std::string& name,

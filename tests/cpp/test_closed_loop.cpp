@@ -38,7 +38,7 @@ std::string sci(double x) {
 }
 
 /// Largest row norm of a logged N × 3 error.
-double max_row_norm(const MatrixX& e, Eigen::Index from = 0, Eigen::Index to = -1) {
+double max_row_norm(const MatrixXr& e, Eigen::Index from = 0, Eigen::Index to = -1) {
   if (to < 0) to = e.rows();
   double m = 0.0;
   for (Eigen::Index r = from; r < to; ++r) m = std::max(m, e.row(r).norm());

@@ -309,6 +309,62 @@ TEST(InverseKinematics, SigmaMinIsTheSmallestSingularValueOfTheInvertedJacobian)
   }
 }
 
+TEST(InverseKinematics, TrackedSigmaMinFollowsTheExactOneThroughTheWristSingularity) {
+  // The default σ_min is tracked across steps by inverse iteration (two steps per control
+  // period from the previous direction); the reference path computes it exactly. Drive q5
+  // through 0 (the wrist singularity) and back at 1 rad/s and compare, every step, with the
+  // SVD of the Jacobian at the IK's own configuration. Where the damping depends on it
+  // (σ < 2 σ₀, σ₀ = 0.05) the tracked value must equal the exact one to 1e-9; elsewhere it is an
+  // upper bound within 1e-6 (it converges slowest when the smallest singular values are close,
+  // far from any singularity); the tracked and exact IKs command the same rates to 1e-9.
+  const CaseStudy cs = paper_case_study();
+  const ChainModel model(cs.nominal);
+  for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
+    IkConfig tracked = cs.ik, exact = cs.ik;
+    tracked.mode = exact.mode = mode;
+    exact.exact_sigma_min = true;
+    VectorX q = cs.initial.q;
+    q[4] = 0.4;
+    InverseKinematics ik_t(model, tracked), ik_e(model, exact);
+    ik_t.reset(cs.initial.p0_W, cs.initial.Q0, q);
+    ik_e.reset(cs.initial.p0_W, cs.initial.Q0, q);
+    // the reference: the end-effector motion of q5(t) = 0.4 − t (through 0 at t = 0.4 s)
+    const int steps = 800;
+    double worst_sigma = 0.0, worst_rate = 0.0, smallest = 1.0;
+    for (int k = 0; k < steps; ++k) {
+      const double t = k * kDt;
+      VectorX qr = cs.initial.q;
+      qr[4] = 0.4 - t;
+      InverseKinematics probe(model, tracked);
+      probe.reset(cs.initial.p0_W, cs.initial.Q0, qr);
+      const Pose p_ref = probe.end_effector_pose();
+      PoseReference r;
+      r.p = p_ref.p;
+      r.Q = p_ref.Q;
+      const Desired& d_t = ik_t.step(r, kDt);
+      const VectorX qdot_t = d_t.qdot;
+      const Desired& d_e = ik_e.step(r, kDt);
+      // σ_min at the configuration the step linearised at (before its integration)
+      const MatrixX J = world_jacobian(model, d_e.p0_W, d_e.Q0, d_e.q);
+      const MatrixX Ji = mode == IkMode::ArmOnly ? MatrixX(J.rightCols(6)) : J;
+      const double sigma = Eigen::JacobiSVD<MatrixX>(Ji).singularValues()[5];
+      smallest = std::min(smallest, sigma);
+      const double diff = ik_t.sigma_min() - ik_e.sigma_min();
+      if (sigma < 2.0 * tracked.sigma_threshold)
+        worst_sigma = std::max(worst_sigma, std::abs(diff));
+      ASSERT_GT(diff, -1e-12) << "step " << k << ": the tracked value is an upper bound";
+      ASSERT_LT(diff, 1e-6) << "step " << k;
+      ASSERT_NEAR(ik_e.sigma_min(), sigma, kSigmaTol) << "step " << k;
+      worst_rate = std::max(worst_rate, (qdot_t - d_e.qdot).norm() / (1.0 + d_e.qdot.norm()));
+    }
+    EXPECT_LT(worst_sigma, 1e-9) << "mode " << static_cast<int>(mode);
+    EXPECT_LT(worst_rate, 1e-9) << "mode " << static_cast<int>(mode);
+    if (mode == IkMode::ArmOnly) {
+      EXPECT_LT(smallest, 0.02) << "the run must reach the singularity";
+    }
+  }
+}
+
 TEST(InverseKinematics, DampedLeastSquaresBoundsJointRatesAtTheWristSingularity) {
   // q5 → 0 aligns the axes of joints 4 and 6: σ_min(J_m) ∝ q5. A reference velocity of 0.1
   // (m/s, rad/s) along the lost direction u_min (left singular vector) at the current pose:

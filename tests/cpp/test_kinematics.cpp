@@ -265,7 +265,7 @@ TEST(Kinematics, Eq7WorldJacobianIsBlockDiagonalRotationOfJ) {
     forward_kinematics(model, data, x.p0_W, x.Q0, x.q);
     MatrixX J_W(6, model.nv());
     jacobian_world(model, data, J_W);
-    const MatrixX J = data.J;
+    const MatrixX J = jacobian(model, data);
     const Matrix3& R_e = data.T_W[model.n_links() + 1].R;
     MatrixX expected(6, model.nv());
     expected.topRows<3>() = R_e * J.topRows<3>();

@@ -42,11 +42,20 @@ def _find_uvms_rt() -> str | None:
 
 
 UVMS_RT = _find_uvms_rt()
-pytestmark = pytest.mark.skipif(UVMS_RT is None, reason="uvms-rt not built or installed")
+
+
+def test_uvms_rt_is_installed_beside_the_interpreter() -> None:
+    # `pip install .` puts the executable in this environment's scripts directory (issue 4)
+    installed = Path(sysconfig.get_paths()["scripts"]) / "uvms-rt"
+    assert installed.is_file() and os.access(installed, os.X_OK), (
+        f"{installed} missing: `pip install .` must install uvms-rt"
+    )
+    p = subprocess.run([str(installed), "--help"], capture_output=True, text=True, check=False)
+    assert p.returncode == 0 and "--scenario" in p.stdout + p.stderr, p.stderr
 
 
 def rt(*args: str, timeout: float = 60.0) -> subprocess.CompletedProcess[str]:
-    assert UVMS_RT is not None
+    assert UVMS_RT is not None, "uvms-rt is neither installed nor built (pip install .)"
     return subprocess.run(
         [UVMS_RT, *args], capture_output=True, text=True, timeout=timeout, check=False
     )

@@ -24,6 +24,9 @@ using Matrix9 = Eigen::Matrix<double, 9, 9>;
 using Matrix69 = Eigen::Matrix<double, 6, 9>;
 using VectorX = Eigen::VectorXd;
 using MatrixX = Eigen::MatrixXd;
+using Matrix6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+/// Row-major dynamic matrix: the logs, written one row (sample) at a time.
+using MatrixXr = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /// Number of adapted parameters per body in the paper's minimum regressor, Eq. (14).
 inline constexpr int kParamsPerBody = 9;

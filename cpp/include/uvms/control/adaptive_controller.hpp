@@ -123,20 +123,41 @@ class BodyController {
  public:
   BodyController() = default;
   BodyController(const BodyGains& gains, const Vector9& theta_hat0)
-      : gains_(gains), K_theta_inv_(gains.K_theta.inverse()), theta_hat_(theta_hat0) {}
+      : gains_(gains),
+        K_theta_inv_(gains.K_theta.inverse()),
+        K_v_diag_(gains.K_v.diagonal()),
+        K_theta_inv_diag_(K_theta_inv_.diagonal()),
+        K_v_is_diagonal_(gains.K_v.isDiagonal(0.0)),
+        K_theta_is_diagonal_(gains.K_theta.isDiagonal(0.0)),
+        theta_hat_(theta_hat0) {
+    // a diagonal K_θ has the exactly diagonal inverse 1/k_jj (not the LU result's rounding)
+    if (K_theta_is_diagonal_) {
+      K_theta_inv_diag_ = gains.K_theta.diagonal().cwiseInverse();
+      K_theta_inv_ = K_theta_inv_diag_.asDiagonal();
+    }
+  }
 
   /// Required wrench, Eq. (13) with the minimum regressor (14): h_r = Y(R) θ̂ + K_v s.
+  /// A diagonal K_v (the paper's, Eq. (20)) takes 6 products instead of 36.
   [[nodiscard]] Vector6 required_wrench(const Matrix3& R_W, const Vector6& s) const noexcept {
     Vector6 h = regressor_times(R_W, theta_hat_);
-    h.noalias() += gains_.K_v * s;
+    if (K_v_is_diagonal_)
+      h += K_v_diag_.cwiseProduct(s);
+    else
+      h.noalias() += gains_.K_v * s;
     return h;
   }
 
   /// Update law, Eq. (16): θ̂̇ = K_θ⁻¹ Yᵀ s, integrated over dt (explicit Euler at the control
-  /// rate), then projected onto [theta_min, theta_max]. No-op when adaptation is off.
+  /// rate), then projected onto [theta_min, theta_max]. No-op when adaptation is off. A diagonal
+  /// K_θ (Eq. (20)) takes 9 products instead of 81.
   void update(const Matrix3& R_W, const Vector6& s, double dt) noexcept {
     if (!gains_.adapt) return;
-    theta_dot_.noalias() = K_theta_inv_ * regressor_transpose_times(R_W, s);
+    const Vector9 g = regressor_transpose_times(R_W, s);
+    if (K_theta_is_diagonal_)
+      theta_dot_ = K_theta_inv_diag_.cwiseProduct(g);
+    else
+      theta_dot_.noalias() = K_theta_inv_ * g;
     theta_hat_ += dt * theta_dot_;
     theta_hat_ = theta_hat_.cwiseMax(gains_.theta_min).cwiseMin(gains_.theta_max);
   }
@@ -149,6 +170,10 @@ class BodyController {
  private:
   BodyGains gains_;
   Matrix9 K_theta_inv_ = Matrix9::Identity();
+  Vector6 K_v_diag_ = Vector6::Ones();
+  Vector9 K_theta_inv_diag_ = Vector9::Ones();
+  bool K_v_is_diagonal_ = true;
+  bool K_theta_is_diagonal_ = true;
   Vector9 theta_hat_ = Vector9::Zero();
   Vector9 theta_dot_ = Vector9::Zero();
 };

@@ -36,6 +36,10 @@ struct IkConfig {
   double sigma_threshold = 0.05;  ///< DLS active when σ_min(J) < this
   double K_vehicle_p = 1.0;       ///< WholeSystem: vehicle position regulation [1/s]
   double K_vehicle_o = 1.0;       ///< WholeSystem: vehicle attitude regulation [1/s]
+  /// σ_min(J) for the damping: false (default) tracks the smallest singular direction from step
+  /// to step by inverse iteration on the factorization the step needs anyway [Maciejewski &
+  /// Klein 1988]; true computes it exactly with an eigen-solver (the slow reference path).
+  bool exact_sigma_min = false;
 
   void validate() const {
     detail::require_positive("ik.K_p", K_p);
@@ -57,14 +61,9 @@ class InverseKinematics {
         desired_(model_.n_links()),
         out_(model_.n_links()) {
     cfg_.validate();
-    const int n = model_.n_links(), nv = model_.nv();
-    J_W_ = MatrixX::Zero(6, nv);
-    J_pinv_ = MatrixX::Zero(nv, 6);
-    N_ = MatrixX::Zero(nv, nv);
-    zeta_ = VectorX::Zero(nv);
-    zeta_dot_ = VectorX::Zero(nv);
+    const int nv = model_.nv();
+    J_W_ = Matrix6X::Zero(6, nv);
     zeta2_ = VectorX::Zero(nv);
-    tmp_n_ = VectorX::Zero(n);
   }
 
   /// Start from the actual configuration: the desired state is set to it, and the vehicle's
@@ -84,6 +83,7 @@ class InverseKinematics {
     desired_.qdot.setZero();
     desired_.qddot.setZero();
     hold_ = Pose{p0_W, desired_.Q0};
+    have_direction_ = false;
   }
 
   /// End-effector pose of the desired configuration (forward kinematics of q_d).
@@ -98,6 +98,7 @@ class InverseKinematics {
   /// desired configuration over dt for the next call. O(n), no allocation.
   const Desired& step(const PoseReference& r, double dt) noexcept {
     const int n = model_.n_links();
+    const bool whole = cfg_.mode == IkMode::WholeSystem;
     forward_kinematics(model_, data_, desired_.p0_W, desired_.Q0, desired_.q);
     jacobian_world(model_, data_, J_W_);
     const Transform& Te = data_.T_W[n + 1];
@@ -111,29 +112,28 @@ class InverseKinematics {
     v_cmd.head<3>() = r.v + cfg_.K_p * error_.head<3>();
     v_cmd.tail<3>() = r.omega + cfg_.K_o * error_.tail<3>();
 
-    if (cfg_.mode == IkMode::ArmOnly) {
+    // One damped factorization of J Jᵀ + μ² I serves the velocity and the acceleration solves.
+    // ArmOnly inverts J_m (the joint columns); WholeSystem inverts all of J.
+    factor(whole ? 0 : 6);
+    if (!whole) {
       // q̇_d = J_m^# (v_cmd − J_v ν_d,0), vehicle holding its pose (ν_d,0 = 0)
-      const Matrix6 JJt = J_W_.rightCols(n) * J_W_.rightCols(n).transpose();
-      const Matrix6 A = damped(JJt);
-      const Eigen::LLT<Matrix6> llt(A);
-      const Vector6 y = llt.solve(v_cmd);
+      const Vector6 y = llt_.solve(v_cmd);
       desired_.qdot.noalias() = J_W_.rightCols(n).transpose() * y;
       desired_.nu0.setZero();
     } else {
-      // ζ_d = J^# v_cmd + (I − J^# J) ζ₂, ζ₂ = vehicle pose regulation (secondary task)
-      const Matrix6 JJt = J_W_ * J_W_.transpose();
-      const Eigen::LLT<Matrix6> llt(damped(JJt));
-      J_pinv_.noalias() = J_W_.transpose() * llt.solve(Matrix6::Identity());
-      N_.setIdentity();
-      N_.noalias() -= J_pinv_ * J_W_;
+      // ζ_d = J^# v_cmd + (I − J^# J) ζ₂ = ζ₂ + J^# (v_cmd − J ζ₂), J^# = Jᵀ (J Jᵀ + μ² I)⁻¹,
+      // ζ₂ = the vehicle's pose regulation (secondary task)
       zeta2_.setZero();
       const Matrix3 R0 = quat_to_rotation(desired_.Q0);
       zeta2_.head<3>() = cfg_.K_vehicle_p * (R0.transpose() * (hold_.p - desired_.p0_W));
       zeta2_.segment<3>(3) = cfg_.K_vehicle_o * quat_error(desired_.Q0, hold_.Q).tail<3>();
-      zeta_.noalias() = J_pinv_ * v_cmd;
-      zeta_.noalias() += N_ * zeta2_;
-      desired_.nu0 = zeta_.head<6>();
-      desired_.qdot = zeta_.tail(n);
+      Vector6 v_res = v_cmd;
+      v_res.noalias() -= J_W_ * zeta2_;
+      const Vector6 y = llt_.solve(v_res);
+      desired_.nu0 = zeta2_.head<6>();
+      desired_.nu0.noalias() += J_W_.leftCols<6>().transpose() * y;
+      desired_.qdot = zeta2_.tail(n);
+      desired_.qdot.noalias() += J_W_.rightCols(n).transpose() * y;
     }
     // accelerations: a_cmd − J̇ ζ_d, with J̇ ζ_d the end-effector acceleration at q̈ = 0
     forward_velocity(model_, data_, desired_.nu0, desired_.qdot);
@@ -162,22 +162,20 @@ class InverseKinematics {
     Vector6 a_cmd;
     a_cmd.head<3>() = r.a + cfg_.K_p * (r.v - v_e_W) - a_bias_W.head<3>();
     a_cmd.tail<3>() = r.omega_dot + cfg_.K_o * Q_err_dot.tail<3>() - a_bias_W.tail<3>();
-    if (cfg_.mode == IkMode::ArmOnly) {
-      const Matrix6 JJt = J_W_.rightCols(n) * J_W_.rightCols(n).transpose();
-      const Eigen::LLT<Matrix6> llt(damped(JJt));
-      const Vector6 y = llt.solve(a_cmd);
+    {
+      const Vector6 y = llt_.solve(a_cmd);
       desired_.qddot.noalias() = J_W_.rightCols(n).transpose() * y;
-      desired_.nu0_dot.setZero();
-    } else {
-      // null-space term's derivative neglected (ζ̇₂ ≈ 0): documented approximation
-      zeta_dot_.noalias() = J_pinv_ * a_cmd;
-      desired_.nu0_dot = zeta_dot_.head<6>();
-      desired_.qddot = zeta_dot_.tail(n);
+      if (whole) {
+        // null-space term's derivative neglected (ζ̇₂ ≈ 0): documented approximation
+        desired_.nu0_dot.noalias() = J_W_.leftCols<6>().transpose() * y;
+      } else {
+        desired_.nu0_dot.setZero();
+      }
     }
     out_ = desired_;
     // integrate the desired configuration for the next step (2nd order in dt)
     desired_.q += dt * desired_.qdot + (0.5 * dt * dt) * desired_.qddot;
-    if (cfg_.mode == IkMode::WholeSystem) {
+    if (whole) {
       const Matrix3 R0 = quat_to_rotation(desired_.Q0);
       desired_.p0_W += dt * (R0 * desired_.nu0.head<3>());
       desired_.Q0 = quat_multiply(desired_.Q0, quat_exp(dt * desired_.nu0.tail<3>()));
@@ -196,18 +194,75 @@ class InverseKinematics {
   [[nodiscard]] const IkConfig& config() const noexcept { return cfg_; }
 
  private:
-  /// J Jᵀ + μ² I with μ² = μ_max² (1 − (σ_min/σ₀)²) when σ_min < σ₀ (damped least squares).
-  Matrix6 damped(const Matrix6& JJt) noexcept {
-    const Eigen::SelfAdjointEigenSolver<Matrix6> es(JJt, Eigen::EigenvaluesOnly);
-    const double lambda_min = std::max(0.0, es.eigenvalues()[0]);
-    sigma_min_ = std::sqrt(lambda_min);
+  /// Factor A = J_c J_cᵀ + μ² I into llt_, J_c = the columns of J_W_ from `first_col` on, with
+  /// the damping μ² = μ_max² (1 − (σ_min/σ₀)²) when σ_min(J_c) < σ₀ (damped least squares).
+  ///
+  /// σ_min comes from the smallest eigenpair of J_c J_cᵀ. By default it is tracked across steps
+  /// (J moves little in one control period) by inverse iteration with the factorization itself:
+  /// A is first factored with the previous μ, two inverse-iteration steps from the previous
+  /// direction give the Rayleigh quotient λ ≥ λ_min(A), hence σ_min² = λ − μ_prev²; A is
+  /// re-factored only when μ changes. The first step after reset() takes the exact eigenpair.
+  /// The estimate is an upper bound; it converges fastest where it matters, near a singularity
+  /// (ratio (σ₁² + μ²)/(σ₂² + μ²) per iteration). exact_sigma_min = true uses a 6 × 6
+  /// eigen-solver every step instead.
+  void factor(int first_col) noexcept {
+    Matrix6 JJt = Matrix6::Zero();
+    for (int c = first_col; c < J_W_.cols(); ++c) {
+      const Vector6 j = J_W_.col(c);
+      JJt.noalias() += j * j.transpose();
+    }
     const double s0 = cfg_.sigma_threshold;
+    if (cfg_.exact_sigma_min) {
+      const Eigen::SelfAdjointEigenSolver<Matrix6> es(JJt, Eigen::EigenvaluesOnly);
+      sigma_min_ = std::sqrt(std::max(0.0, es.eigenvalues()[0]));
+      set_damping(s0);
+      refactor(JJt);
+      return;
+    }
+    if (!have_direction_) {
+      // cold start (first step after reset): the exact smallest eigenpair, once
+      const Eigen::SelfAdjointEigenSolver<Matrix6> es(JJt);
+      direction_ = es.eigenvectors().col(0);
+      sigma_min_ = std::sqrt(std::max(0.0, es.eigenvalues()[0]));
+      have_direction_ = true;
+      set_damping(s0);
+      refactor(JJt);
+      return;
+    }
+    refactor(JJt);  // with the previous μ
+    const double mu2_prev = mu_ * mu_ + kRegularization;
+    iterate(kWarmIterations);
+    sigma_min_ = std::sqrt(std::max(0.0, lambda_ - mu2_prev));
+    const double mu_prev = mu_;
+    set_damping(s0);
+    if (mu_ != mu_prev) refactor(JJt);
+  }
+
+  /// `k` steps of inverse iteration on A (factored in llt_) from direction_; lambda_ is the
+  /// Rayleigh quotient of the last iterate, an upper bound of λ_min(A).
+  void iterate(int k) noexcept {
+    for (int it = 0; it < k; ++it) {
+      const Vector6 w = llt_.solve(direction_);
+      const double ww = w.squaredNorm();
+      // Rayleigh quotient of A at w: wᵀ A w / wᵀ w = wᵀ direction_ / wᵀ w (A w = direction_)
+      lambda_ = w.dot(direction_) / ww;
+      direction_ = w / std::sqrt(ww);
+    }
+  }
+
+  void set_damping(double s0) noexcept {
     const double ratio = s0 > 0.0 ? sigma_min_ / s0 : 1.0;
     mu_ = ratio < 1.0 ? cfg_.damping_max * std::sqrt(1.0 - ratio * ratio) : 0.0;
-    Matrix6 A = JJt;
-    A.diagonal().array() += mu_ * mu_ + 1e-12;
-    return A;
   }
+
+  void refactor(const Matrix6& JJt) noexcept {
+    Matrix6 A = JJt;
+    A.diagonal().array() += mu_ * mu_ + kRegularization;
+    llt_.compute(A);
+  }
+
+  static constexpr double kRegularization = 1e-12;  // keeps A > 0 at an exact singularity
+  static constexpr int kWarmIterations = 2;
 
   ChainModel model_;
   IkConfig cfg_;
@@ -215,8 +270,12 @@ class InverseKinematics {
   Desired desired_;
   Desired out_;
   Pose hold_;
-  MatrixX J_W_, J_pinv_, N_;
-  VectorX zeta_, zeta_dot_, zeta2_, tmp_n_;
+  Matrix6X J_W_;
+  VectorX zeta2_;
+  Eigen::LLT<Matrix6> llt_;
+  Vector6 direction_ = Vector6::Zero();  // smallest singular direction (left) of J, tracked
+  bool have_direction_ = false;
+  double lambda_ = 0.0;
   Vector6 error_ = Vector6::Zero();
   double sigma_min_ = 0.0;
   double mu_ = 0.0;

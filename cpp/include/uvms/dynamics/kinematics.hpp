@@ -70,13 +70,32 @@ inline const MatrixX& jacobian(const ChainModel& model, ChainData& data) noexcep
 }
 
 /// The Jacobian of Eq. (7) in inertial form: [ṗ_e; ω_e] (both in the inertial frame) = J_W ζ,
-/// J_W = blockdiag(R_e, R_e) J. Needs forward_kinematics(); writes `J_W` (6 × (6+n)).
-inline void jacobian_world(const ChainModel& model, ChainData& data,
-                           Eigen::Ref<MatrixX> J_W) noexcept {
-  const MatrixX& J = jacobian(model, data);
-  const Matrix3& R_e = data.T_W[model.n_links() + 1].R;
-  J_W.topRows<3>().noalias() = R_e * J.topRows<3>();
-  J_W.bottomRows<3>().noalias() = R_e * J.bottomRows<3>();
+/// J_W = blockdiag(R_e, R_e) J, computed directly in the inertial frame (one 3 × 3 rotation and
+/// one cross product per column, no frame inversions):
+///     vehicle:  ṗ_e = R₀ v₀ + (R₀ ω₀) × (p_e − p₀),  ω_e = R₀ ω₀
+///     joint i:  ω = R_i ω_z,  ṗ_e = R_i v_z + ω × (p_e − o_i)   for the axis z_{i-1}^i = [v_z;
+///     ω_z]
+/// Needs forward_kinematics(); writes `J_W` (6 × (6+n), any Eigen matrix of that size).
+template <typename Derived>
+inline void jacobian_world(const ChainModel& model, const ChainData& data,
+                           const Eigen::MatrixBase<Derived>& J_W_out) noexcept {
+  // Eigen's idiom for writing through a MatrixBase argument (see "Writing Functions Taking Eigen
+  // Types as Parameters" in its documentation)
+  Eigen::MatrixBase<Derived>& J_W = const_cast<Eigen::MatrixBase<Derived>&>(J_W_out);
+  const int n = model.n_links();
+  const Vector3& p_e = data.T_W[n + 1].r;
+  const Matrix3& R0 = data.T_W[0].R;
+  J_W.template block<3, 3>(0, 0) = R0;
+  J_W.template block<3, 3>(0, 3).noalias() = -skew(p_e - data.T_W[0].r) * R0;
+  J_W.template block<3, 3>(3, 0).setZero();
+  J_W.template block<3, 3>(3, 3) = R0;
+  for (int i = 1; i <= n; ++i) {
+    const Transform& T = data.T_W[i];
+    const Vector6& z = model.joint_axis(i);
+    const Vector3 w = T.R * z.tail<3>();
+    J_W.template block<3, 1>(0, 5 + i) = T.R * z.head<3>() + w.cross(p_e - T.r);
+    J_W.template block<3, 1>(3, 5 + i) = w;
+  }
 }
 
 }  // namespace uvms

@@ -43,18 +43,24 @@ struct ChainParameters {
   Transform tool;                       ///< end-effector frame n+1 in frame n
 };
 
-/// Standard-DH transform of frame i in frame i-1 for the joint value q (without the mount).
-[[nodiscard]] inline Transform dh_transform(const JointParameters& j, double q) noexcept {
+/// Standard-DH transform of frame i in frame i-1 for the joint value q (without the mount),
+/// given ca = cos α and sa = sin α (constant: ChainModel computes them once).
+[[nodiscard]] inline Transform dh_transform(const JointParameters& j, double q, double ca,
+                                            double sa) noexcept {
   const double theta = j.theta + (j.type == JointType::Revolute ? q : 0.0);
   const double d = j.d + (j.type == JointType::Prismatic ? q : 0.0);
   const double ct = std::cos(theta), st = std::sin(theta);
-  const double ca = std::cos(j.alpha), sa = std::sin(j.alpha);
   Transform X;
   X.R << ct, -st * ca, st * sa,  //
       st, ct * ca, -ct * sa,     //
       0.0, sa, ca;
   X.r << j.a * ct, j.a * st, d;
   return X;
+}
+
+/// Standard-DH transform of frame i in frame i-1 for the joint value q (without the mount).
+[[nodiscard]] inline Transform dh_transform(const JointParameters& j, double q) noexcept {
+  return dh_transform(j, q, std::cos(j.alpha), std::sin(j.alpha));
 }
 
 /// The validated, immutable model. Build once; share between workspaces and threads.
@@ -74,6 +80,8 @@ class ChainModel {
     bodies_.reserve(n + 1);
     bodies_.emplace_back(p.vehicle, p.environment, "vehicle");
     axes_.assign(n + 1, Vector6::Zero());
+    cos_alpha_.assign(n + 1, 1.0);
+    sin_alpha_.assign(n + 1, 0.0);
     for (int i = 1; i <= n; ++i) {
       const JointParameters& j = p.joints[i - 1];
       const std::string jp = "joints[" + std::to_string(i - 1) + "]";
@@ -86,6 +94,8 @@ class ChainModel {
       // z_{i-1}^i of Eq. (2): joint axis z_{i-1} through o_{i-1}, constant in frame i for DH.
       // In frame i: z = [0, sin α, cos α], o_{i-1} − o_i = −[a, d sin α, d cos α].
       const double sa = std::sin(j.alpha), ca = std::cos(j.alpha);
+      cos_alpha_[i] = ca;
+      sin_alpha_[i] = sa;
       const Vector3 z(0.0, sa, ca);
       if (j.type == JointType::Revolute) {
         const Vector3 p_im1_i(j.a, j.d * sa, j.d * ca);  // o_{i-1} → o_i in frame i
@@ -112,7 +122,7 @@ class ChainModel {
 
   /// Transform of frame i in frame i-1 at joint value q_i (the mount is included for i = 1).
   [[nodiscard]] Transform joint_transform(int i, double q_i) const noexcept {
-    const Transform A = dh_transform(params_.joints[i - 1], q_i);
+    const Transform A = dh_transform(params_.joints[i - 1], q_i, cos_alpha_[i], sin_alpha_[i]);
     return i == 1 ? params_.mount * A : A;
   }
 
@@ -128,6 +138,7 @@ class ChainModel {
   ChainParameters params_;
   std::vector<BodyModel> bodies_;
   std::vector<Vector6> axes_;
+  std::vector<double> cos_alpha_, sin_alpha_;  // of each joint's DH α, index i = 1..n
 };
 
 /// The state of the floating-base chain (paper Sec. 2): vehicle position in the inertial frame,

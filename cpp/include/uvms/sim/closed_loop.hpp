@@ -19,30 +19,31 @@
 
 namespace uvms {
 
-/// Everything recorded by a closed-loop run, one row per logged control period.
+/// Everything recorded by a closed-loop run, one row per logged control period (row-major:
+/// recording a period writes contiguous memory).
 struct ClosedLoopLog {
-  VectorX t;            ///< [s]
-  MatrixX p0_W;         ///< vehicle position (N × 3)
-  MatrixX Q0;           ///< vehicle attitude [η, ε] (N × 4)
-  MatrixX nu0;          ///< vehicle twist (N × 6)
-  MatrixX q, qdot;      ///< joints (N × n)
-  MatrixX q_d, qdot_d;  ///< desired joints from the inverse kinematics (N × n)
-  MatrixX p_e, p_e_d;   ///< end-effector position, actual and desired (N × 3)
-  MatrixX Q_e, Q_e_d;   ///< end-effector attitude, actual and desired (N × 4)
-  MatrixX e_p;          ///< end-effector position error p_d,e − p_e, inertial (N × 3)
-  MatrixX e_o;          ///< end-effector orientation error: ε of Q_e⁻¹ ⊗ Q_d,e (N × 3)
-  MatrixX h0;           ///< vehicle generalized force, Eq. (18) (N × 6)
-  MatrixX tau;          ///< joint torques, Eq. (17) (N × n)
-  MatrixX theta_hat;    ///< θ̂ of every body, body-major (N × 9(n+1))
+  VectorX t;             ///< [s]
+  MatrixXr p0_W;         ///< vehicle position (N × 3)
+  MatrixXr Q0;           ///< vehicle attitude [η, ε] (N × 4)
+  MatrixXr nu0;          ///< vehicle twist (N × 6)
+  MatrixXr q, qdot;      ///< joints (N × n)
+  MatrixXr q_d, qdot_d;  ///< desired joints from the inverse kinematics (N × n)
+  MatrixXr p_e, p_e_d;   ///< end-effector position, actual and desired (N × 3)
+  MatrixXr Q_e, Q_e_d;   ///< end-effector attitude, actual and desired (N × 4)
+  MatrixXr e_p;          ///< end-effector position error p_d,e − p_e, inertial (N × 3)
+  MatrixXr e_o;          ///< end-effector orientation error: ε of Q_e⁻¹ ⊗ Q_d,e (N × 3)
+  MatrixXr h0;           ///< vehicle generalized force, Eq. (18) (N × 6)
+  MatrixXr tau;          ///< joint torques, Eq. (17) (N × n)
+  MatrixXr theta_hat;    ///< θ̂ of every body, body-major (N × 9(n+1))
   Eigen::Index rows = 0;
 
   void resize(Eigen::Index N, int n) {
     rows = N;
     t.resize(N);
-    for (MatrixX* m : {&p0_W, &p_e, &p_e_d, &e_p, &e_o}) m->resize(N, 3);
-    for (MatrixX* m : {&Q0, &Q_e, &Q_e_d}) m->resize(N, 4);
-    for (MatrixX* m : {&nu0, &h0}) m->resize(N, 6);
-    for (MatrixX* m : {&q, &qdot, &q_d, &qdot_d, &tau}) m->resize(N, n);
+    for (MatrixXr* m : {&p0_W, &p_e, &p_e_d, &e_p, &e_o}) m->resize(N, 3);
+    for (MatrixXr* m : {&Q0, &Q_e, &Q_e_d}) m->resize(N, 4);
+    for (MatrixXr* m : {&nu0, &h0}) m->resize(N, 6);
+    for (MatrixXr* m : {&q, &qdot, &q_d, &qdot_d, &tau}) m->resize(N, n);
     theta_hat.resize(N, kParamsPerBody * (n + 1));
   }
 };

@@ -16,13 +16,14 @@
 namespace uvms {
 
 /// Trajectory of a run, one row per sample (the initial state and then one row per step).
+/// Row-major, so that recording a sample writes contiguous memory.
 struct SimLog {
-  VectorX t;     ///< (N+1) [s]
-  MatrixX p0_W;  ///< (N+1) × 3 [m]
-  MatrixX Q0;    ///< (N+1) × 4, [η, ε]
-  MatrixX nu0;   ///< (N+1) × 6
-  MatrixX q;     ///< (N+1) × n
-  MatrixX qdot;  ///< (N+1) × n
+  VectorX t;      ///< (N+1) [s]
+  MatrixXr p0_W;  ///< (N+1) × 3 [m]
+  MatrixXr Q0;    ///< (N+1) × 4, [η, ε]
+  MatrixXr nu0;   ///< (N+1) × 6
+  MatrixXr q;     ///< (N+1) × n
+  MatrixXr qdot;  ///< (N+1) × n
 
   void resize(Eigen::Index rows, int n) {
     t.resize(rows);

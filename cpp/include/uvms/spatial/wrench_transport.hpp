@@ -75,12 +75,39 @@ struct Transform {
 }
 
 /// U M Uᵀ for a symmetric 6x6 M of frame i+1: the same inertia seen in frame i about o_i.
+///
+/// Structured, without forming U (about half the flops of the two dense 6 × 6 products):
+/// U = T(r) blockdiag(R, R) with T(r) = [I 0; S(r) I]. With M = [A B; Bᵀ C], first the rotation,
+/// A' = R A Rᵀ, B' = R B Rᵀ, C' = R C Rᵀ, then the shift, with P = B' − A' S(r):
+///     U M Uᵀ = | A'   P                     |
+///              | Pᵀ   C' + S(r) P + (S(r) B')ᵀ |
+/// (A' S = −(S A')ᵀ as A' is symmetric; S X is the cross product r × each column of X).
+/// M must be symmetric: the lower-left block is not read.
 [[nodiscard]] inline Matrix6 transport_inertia(const Transform& X, const Matrix6& M) noexcept {
-  const Matrix6 U = wrench_transport(X.R, X.r);
-  Matrix6 UM;
-  UM.noalias() = U * M;
+  const Matrix3& R = X.R;
+  const Vector3& r = X.r;
+  Matrix3 tmp;
+  Matrix3 A, B, C;
+  tmp.noalias() = R * M.topLeftCorner<3, 3>();
+  A.noalias() = tmp * R.transpose();
+  tmp.noalias() = R * M.topRightCorner<3, 3>();
+  B.noalias() = tmp * R.transpose();
+  tmp.noalias() = R * M.bottomRightCorner<3, 3>();
+  C.noalias() = tmp * R.transpose();
+  // S(r) X, column by column
+  const auto cross_cols = [&r](const Matrix3& Y) {
+    Matrix3 Z;
+    Z.col(0) = r.cross(Y.col(0));
+    Z.col(1) = r.cross(Y.col(1));
+    Z.col(2) = r.cross(Y.col(2));
+    return Z;
+  };
+  const Matrix3 P = B + cross_cols(A).transpose();  // B' − A' S = B' + (S A')ᵀ
   Matrix6 out;
-  out.noalias() = UM * U.transpose();
+  out.topLeftCorner<3, 3>() = A;
+  out.topRightCorner<3, 3>() = P;
+  out.bottomLeftCorner<3, 3>() = P.transpose();
+  out.bottomRightCorner<3, 3>() = C + cross_cols(P) + cross_cols(B).transpose();
   return out;
 }
 
