@@ -47,11 +47,11 @@ UVMS_RT = _find_uvms_rt()
 def test_uvms_rt_is_installed_beside_the_interpreter() -> None:
     # `pip install .` puts the executable in this environment's scripts directory (issue 4)
     installed = Path(sysconfig.get_paths()["scripts"]) / "uvms-rt"
-    assert installed.is_file() and os.access(installed, os.X_OK), (
-        f"{installed} missing: `pip install .` must install uvms-rt"
-    )
+    assert installed.is_file(), f"{installed} missing: `pip install .` must install uvms-rt"
+    assert os.access(installed, os.X_OK), f"{installed} is not executable"
     p = subprocess.run([str(installed), "--help"], capture_output=True, text=True, check=False)
-    assert p.returncode == 0 and "--scenario" in p.stdout + p.stderr, p.stderr
+    assert p.returncode == 0, p.stderr
+    assert "--scenario" in p.stdout + p.stderr
 
 
 def rt(*args: str, timeout: float = 60.0) -> subprocess.CompletedProcess[str]:
