@@ -138,8 +138,8 @@ std::vector<int> chain_lengths(bool quick) {
 // ------------------------------------------------------------------------------------------------
 // Flop count of AdaptiveController::step (compute + adapt) by analysis, paper configuration
 // (feed-forward off, adaptation on for every body, no finite saturation limits). Multiplies and
-// adds counted one flop each, from the code as written (K_v s and K_θ⁻¹ Yᵀ s as the dense 6×6
-// and 9×9 products they are); operations on the structural zeros and ones of Identity()/skew()
+// adds counted one flop each, from the code as written (K_v s and K_θ⁻¹ Yᵀ s take the diagonal
+// path: Eq. (20)'s gains are diagonal, see BodyController); operations on the structural zeros and ones of Identity()/skew()
 // and comparisons (clamps, projection, the quaternion sign test) are not counted; sin/cos are
 // listed apart (2 sincos per link in dh_transform) and not counted as flops. Primitives:
 // cross product 9, 3×3 matrix-vector 15, 3×3 matrix-matrix 45, Transform composition 63,
@@ -173,11 +173,11 @@ const std::vector<FlopBlock>& control_step_flop_blocks() {
       {"s_q", "Eq. (12): s_q = qdot_ref - qdot", 0, 1, 0},
       {"s", "Eq. (12): s = nu_ref - nu", 0, 0, 6},
       {"regressor_times", "Eq. (13)-(14): Y(R) theta_hat", 0, 0, 42},
-      {"K_v_s", "Eq. (13): += K_v s (6x6 dense)", 0, 0, 72},
+      {"K_v_s", "Eq. (13): += K_v s (diagonal K_v)", 0, 0, 12},
       {"transport_wrench", "Eq. (15): U h_c,i+1 and the sum", 0, 48, 0},
       {"tau", "Eq. (17): z^T h_c (6-vector dot)", 0, 11, 0},
       {"regressor_transpose_times", "Eq. (16): Y(R)^T s", 0, 0, 39},
-      {"K_theta_inv", "Eq. (16): K_theta^-1 (Y^T s) (9x9 dense)", 0, 0, 153},
+      {"K_theta_inv", "Eq. (16): K_theta^-1 (Y^T s) (diagonal K_theta)", 0, 0, 9},
       {"theta_euler", "Eq. (16): theta_hat += dt theta_dot", 0, 0, 18},
   };
   return blocks;

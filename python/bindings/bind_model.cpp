@@ -338,9 +338,11 @@ void bind_model(py::module_& m) {
           [](ChainParameters& p, const std::vector<BodyParameters>& l) { p.links = l; },
           "Link bodies 1..n, each in its DH frame: a list of copies; assign a whole list.");
 
-  m.def("dh_transform", &dh_transform, py::arg("j"), py::arg("q"),
-        "Standard-DH transform A_i of frame i in frame i-1 at joint value q [rad or m] "
-        "(Sec. 2).");
+  m.def(
+      "dh_transform", [](const JointParameters& j, double q) { return dh_transform(j, q); },
+      py::arg("j"), py::arg("q"),
+      "Standard-DH transform A_i of frame i in frame i-1 at joint value q [rad or m] "
+      "(Sec. 2).");
 
   py::class_<ChainModel>(m, "ChainModel",
                          "The validated, immutable UVMS model of Sec. 2 (vehicle + n links).")

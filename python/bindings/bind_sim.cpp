@@ -18,6 +18,7 @@ using uvms::bind::ArrayD;
 using uvms::bind::to_matrixx;
 using uvms::bind::to_vector;
 using uvms::bind::to_vectorx;
+using uvms::bind::view_vectorx;
 
 namespace {
 

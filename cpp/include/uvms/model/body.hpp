@@ -94,11 +94,9 @@ struct BodyModel {
     Vector6 b = force_cross(nu, M_RB * nu);
     // C_A(ν_r) ν_r = ν_r ×* (M_A ν_r)   (Fossen's skew form, relative velocity)
     b += force_cross(nu_rel, params.M_A * nu_rel);
-    // M_A (ν̇_r − ν̇) = M_A [ω × Rᵀ v_c; 0]
-    Vector6 dnu;
-    dnu.head<3>() = nu.tail<3>().cross(vc_b);
-    dnu.tail<3>().setZero();
-    b.noalias() += params.M_A * dnu;
+    // M_A (ν̇_r − ν̇) = M_A [ω × Rᵀ v_c; 0] (only M_A's first three columns meet it)
+    const Vector3 dv = nu.tail<3>().cross(vc_b);
+    b.noalias() += params.M_A.leftCols<3>() * dv;
     // D(ν_r) ν_r and g(R): minus the damping and restoring wrenches on the body
     b -= damping_wrench(params.damping, nu_rel);
     b -= restoring_wrench(R_W, weight, buoyancy, params.r_G, params.r_B);
