@@ -139,10 +139,11 @@ std::vector<int> chain_lengths(bool quick) {
 // Flop count of AdaptiveController::step (compute + adapt) by analysis, paper configuration
 // (feed-forward off, adaptation on for every body, no finite saturation limits). Multiplies and
 // adds counted one flop each, from the code as written (K_v s and K_θ⁻¹ Yᵀ s take the diagonal
-// path: Eq. (20)'s gains are diagonal, see BodyController); operations on the structural zeros and ones of Identity()/skew()
-// and comparisons (clamps, projection, the quaternion sign test) are not counted; sin/cos are
-// listed apart (2 sincos per link in dh_transform) and not counted as flops. Primitives:
-// cross product 9, 3×3 matrix-vector 15, 3×3 matrix-matrix 45, Transform composition 63,
+// path: Eq. (20)'s gains are diagonal, see BodyController); operations on the structural zeros
+// and ones of Identity()/skew() and comparisons (clamps, projection, the quaternion sign test)
+// are not counted; sin/cos are listed apart (1 sincos per link in dh_transform: cos/sin α are
+// cached by ChainModel) and not counted as flops. Primitives: cross product 9, 3×3
+// matrix-vector 15, 3×3 matrix-matrix 45, Transform composition 63,
 // transport_twist / transport_wrench 42 each. bench/README.md explains every entry.
 
 struct FlopBlock {
@@ -156,7 +157,7 @@ struct FlopBlock {
 const std::vector<FlopBlock>& control_step_flop_blocks() {
   static const std::vector<FlopBlock> blocks = {
       {"fk_vehicle_rotation", "forward_kinematics: quat_to_rotation(Q0)", 41, 0, 0},
-      {"fk_dh_transform", "forward_kinematics: dh_transform (+ 2 sincos per link)", 0, 7, 0},
+      {"fk_dh_transform", "forward_kinematics: dh_transform (+ 1 sincos per link)", 0, 7, 0},
       {"fk_mount", "forward_kinematics: mount * A_1", 63, 0, 0},
       {"fk_compose", "forward_kinematics: T_W[i] = T_W[i-1] * X[i]", 0, 63, 0},
       {"fk_tool", "forward_kinematics: T_W[n+1] = T_W[n] * tool", 63, 0, 0},
@@ -932,9 +933,9 @@ int main(int argc, char** argv) {
   for (std::size_t mi = 0; mi < models.size(); ++mi) {
     const Models& m = *models[mi];
     j << "    " << jstr(m.name) << ": {\"n_links\": " << m.n
-      << ", \"control_step_flops\": " << control_step_flops(m.n)
-      << ", \"sincos_calls\": " << 2 * m.n << ", \"control_step_vs_flop_bound\": {"
-      << jsummary(uvms_bench::summarize(bound_runs[mi])) << "}";
+      << ", \"control_step_flops\": " << control_step_flops(m.n) << ", \"sincos_calls\": " << m.n
+      << ", \"control_step_vs_flop_bound\": {" << jsummary(uvms_bench::summarize(bound_runs[mi]))
+      << "}";
     for (std::size_t r = 0; r < model_ratio_defs.size(); ++r)
       if (!model_ratio_runs[mi][r].empty())
         j << ", " << jstr(model_ratio_defs[r].name) << ": {"
