@@ -37,6 +37,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -81,6 +82,34 @@ inline std::string yaml_number(double x) {
   return std::string(buf, res.ptr);
 }
 
+/// A string as a YAML scalar that reads back to the same bytes: plain when it is a simple word,
+/// else double-quoted with \\, \" and control characters escaped (bytes >= 0x80 kept as they are).
+inline std::string yaml_string(const std::string& v) {
+  auto word_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  };
+  bool plain = !v.empty() && (std::isalpha(static_cast<unsigned char>(v[0])) || v[0] == '_') &&
+               v != "null" && v != "Null" && v != "NULL";
+  for (const char c : v) plain = plain && word_char(c);
+  if (plain) return v;
+  std::string s = "\"";
+  for (const char c : v) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      s += '\\';
+      s += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      const char* hex = "0123456789abcdef";
+      s += "\\x";
+      s += hex[u >> 4];
+      s += hex[u & 15];
+    } else {
+      s += c;
+    }
+  }
+  return s + "\"";
+}
+
 /// Reads YAML nodes into model types; every error names source: path and the value.
 class ScenarioReader {
  public:
@@ -95,24 +124,16 @@ class ScenarioReader {
     fail(path, what, show(n));
   }
 
-  /// Compact one-line rendering of a node for messages.
+  /// Compact one-line rendering of a node for messages, cut to about kShowMax characters and
+  /// kShowDepth levels ("..." marks the cut). Bounded because YAML aliases can make a node graph
+  /// cyclic (`&a [*a]`) or exponentially large when unfolded.
   static std::string show(const YAML::Node& n) {
-    if (!n.IsDefined() || n.IsNull()) return "null";
-    if (n.IsScalar()) return n.Scalar();
     std::string s;
-    if (n.IsSequence()) {
-      s = "[";
-      for (std::size_t k = 0; k < n.size(); ++k) s += (k ? ", " : "") + show(n[k]);
-      return s + "]";
-    }
-    s = "{";
-    bool first = true;
-    for (const auto& kv : n) {
-      s += (first ? "" : ", ") + kv.first.Scalar() + ": " + show(kv.second);
-      first = false;
-    }
-    return s + "}";
+    show_into(n, 0, s);
+    return s;
   }
+  static constexpr std::size_t kShowMax = 200;
+  static constexpr int kShowDepth = 6;
 
   /// Check that n is a mapping whose keys are all in required ∪ optional and that every
   /// required key is there.
@@ -307,6 +328,54 @@ class ScenarioReader {
   const std::string& source() const noexcept { return src_; }
 
  private:
+  static void show_into(const YAML::Node& n, int depth, std::string& s) {
+    if (s.size() > kShowMax) return;
+    if (!n.IsDefined() || n.IsNull()) {
+      s += "null";
+    } else if (n.IsScalar()) {
+      // control characters (NUL would cut the message short in C and Python) as \xNN
+      for (const char c : n.Scalar().substr(0, kShowMax)) {
+        const auto u = static_cast<unsigned char>(c);
+        if (u >= 0x20 && u != 0x7f) {
+          s += c;
+        } else {
+          const char* hex = "0123456789abcdef";
+          s += "\\x";
+          s += hex[u >> 4];
+          s += hex[u & 15];
+        }
+      }
+    } else if (depth >= kShowDepth) {
+      s += "...";
+    } else if (n.IsSequence()) {
+      s += "[";
+      for (std::size_t k = 0; k < n.size(); ++k) {
+        if (k) s += ", ";
+        if (s.size() > kShowMax) {
+          s += "...";
+          break;
+        }
+        show_into(n[k], depth + 1, s);
+      }
+      s += "]";
+    } else {
+      s += "{";
+      bool first = true;
+      for (const auto& kv : n) {
+        if (!first) s += ", ";
+        first = false;
+        if (s.size() > kShowMax) {
+          s += "...";
+          break;
+        }
+        show_into(kv.first, depth + 1, s);
+        s += ": ";
+        show_into(kv.second, depth + 1, s);
+      }
+      s += "}";
+    }
+  }
+
   static bool parse_double(const std::string& text, double& x) {
     std::string s = text;
     bool neg = false;
@@ -638,7 +707,7 @@ class ScenarioWriter {
   }
 
   void body(int ind, const BodyParameters& b) {
-    scalar(ind, "name", b.name);
+    scalar(ind, "name", yaml_string(b.name));
     num(ind, "mass", b.mass, "[kg], > 0");
     vec(ind, "r_G", b.r_G, "centre of gravity, body frame [m]");
     mat(ind, "I_G", b.I_G, "inertia about the CoG [kg m^2], SPD");
@@ -659,7 +728,7 @@ class ScenarioWriter {
   }
 
   void chain(int ind, const ChainParameters& c) {
-    scalar(ind, "name", c.name);
+    scalar(ind, "name", yaml_string(c.name));
     key(ind, "environment");
     environment(ind + 2, c.environment);
     key(ind, "vehicle", "body 0");
@@ -673,7 +742,10 @@ class ScenarioWriter {
       mat(ind + 2, "R", c.tool.R);
       vec(ind + 2, "r", c.tool.r, "[m]");
     }
-    key(ind, "joints", "standard DH: A_i = Rz(theta + q) Tz(d) Tx(a) Rx(alpha) [m, rad]");
+    // an empty block would read back as null: write an empty list
+    if (c.joints.empty()) scalar(ind, "joints", "[]", "no joints: the vehicle alone");
+    if (!c.joints.empty())
+      key(ind, "joints", "standard DH: A_i = Rz(theta + q) Tz(d) Tx(a) Rx(alpha) [m, rad]");
     for (const JointParameters& j : c.joints) {
       os_ << pad(ind + 2)
           << "- {type: " << (j.type == JointType::Revolute ? "revolute" : "prismatic")
@@ -681,7 +753,8 @@ class ScenarioWriter {
           << ", d: " << yaml_number(j.d) << ", theta: " << yaml_number(j.theta)
           << ", friction: " << yaml_number(j.friction) << "}\n";
     }
-    key(ind, "links", "bodies 1..n, each in its DH frame");
+    if (c.links.empty()) scalar(ind, "links", "[]");
+    if (!c.links.empty()) key(ind, "links", "bodies 1..n, each in its DH frame");
     for (const BodyParameters& b : c.links) {
       os_ << pad(ind + 2) << "-\n";
       body(ind + 4, b);
@@ -708,7 +781,7 @@ class ScenarioWriter {
   w.comment(0, "moment], quaternions [eta, eps] scalar first, body 0 = vehicle, 1..n = links.");
   w.comment(0, "A matrix is a list of rows or {diagonal: [...]}; .inf means no limit.");
   w.scalar(0, "uvms_scenario", "1");
-  w.scalar(0, "name", name);
+  w.scalar(0, "name", detail::yaml_string(name));
   w.blank();
   w.comment(0,
             "--- the simulated system ---------------------------------------------------------");
@@ -791,7 +864,7 @@ class ScenarioWriter {
   w.num(2, "dt", cs.dt, "control period [s], in [1e-5, 1]");
   w.scalar(2, "plant_substeps", std::to_string(cs.plant_substeps), "plant RK4 steps per period");
   w.num(2, "duration", cs.duration, "[s]");
-  w.scalar(2, "mode", mode, "uvms-rt default: realtime or lockstep");
+  w.scalar(2, "mode", detail::yaml_string(mode), "uvms-rt default: realtime or lockstep");
   return w.str();
 }
 

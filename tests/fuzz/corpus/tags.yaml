@@ -1,0 +1,2 @@
+uvms_scenario: !!int 1
+name: !!binary aGVsbG8=

@@ -1,0 +1,1 @@
+uvms_scenario: 1
