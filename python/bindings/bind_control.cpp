@@ -5,6 +5,8 @@
 
 #include <pybind11/typing.h>
 
+#include <cmath>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -17,6 +19,9 @@
 #include "uvms/sim/closed_loop.hpp"
 
 using namespace uvms;
+using uvms::bind::ArrayD;
+using uvms::bind::to_matrix;
+using uvms::bind::to_vector;
 
 namespace {
 
@@ -25,6 +30,25 @@ template <typename T, typename M>
 void prop(py::class_<T>& cls, const char* name, M T::*pm, const char* doc) {
   cls.def_property(
       name, [pm](const T& o) { return M(o.*pm); }, [pm](T& o, const M& v) { o.*pm = v; }, doc);
+}
+
+/// Every field of an end-effector reference finite and Q a unit quaternion (ValueError naming
+/// `name`.field): the inverse kinematics would otherwise turn them into NaN desired motion.
+void check_reference(const PoseReference& r, const std::string& name) {
+  detail::require_finite(name + ".p", r.p);
+  detail::require_finite(name + ".v", r.v);
+  detail::require_finite(name + ".a", r.a);
+  detail::require_finite(name + ".Q", r.Q);
+  if (std::abs(r.Q.norm() - 1.0) > 1e-6)
+    detail::fail(name + ".Q", "must be a unit quaternion [eta, eps] (norm within 1e-6 of 1)",
+                 detail::format_value(r.Q));
+  detail::require_finite(name + ".omega", r.omega);
+  detail::require_finite(name + ".omega_dot", r.omega_dot);
+}
+
+/// Doubles per logged period of a closed-loop run, twice: the C++ log and its NumPy copies.
+long long closed_loop_log_width(int n) {
+  return 2LL * (1 + 3 + 4 + 6 + 5 * n + 3 * 4 + 4 * 2 + 6 + 9 * (n + 1));
 }
 
 py::typing::Dict<py::str, py::array> log_to_dict(const ClosedLoopLog& log) {
@@ -54,16 +78,22 @@ py::typing::Dict<py::str, py::array> log_to_dict(const ClosedLoopLog& log) {
 void bind_control(py::module_& m) {
   // regressor, Eq. (14)
   m.def(
-      "regressor", [](const Matrix3& R_W) { return regressor(R_W); }, py::arg("R_W"),
-      "Minimum regressor Y(R) of Eq. (14), body-frame form (uses R^T), shape (6, 9).");
+      "regressor", [](const ArrayD& R_W) { return regressor(to_matrix<3, 3>(R_W, "R_W")); },
+      py::arg("R_W"),
+      "Minimum regressor Y(R) of Eq. (14), body-frame form (uses R^T), R_W (3, 3) -> (6, 9).");
   m.def(
       "regressor_times",
-      [](const Matrix3& R_W, const Vector9& theta) { return regressor_times(R_W, theta); },
-      py::arg("R_W"), py::arg("theta"), "Y(R) theta of Eq. (14), shape (6,).");
+      [](const ArrayD& R_W, const ArrayD& theta) {
+        return regressor_times(to_matrix<3, 3>(R_W, "R_W"), to_vector<9>(theta, "theta"));
+      },
+      py::arg("R_W"), py::arg("theta"), "Y(R) theta of Eq. (14); R_W (3, 3), theta (9,) -> (6,).");
   m.def(
       "regressor_transpose_times",
-      [](const Matrix3& R_W, const Vector6& s) { return regressor_transpose_times(R_W, s); },
-      py::arg("R_W"), py::arg("s"), "Y(R)^T s, the direction of the update law (16), (9,).");
+      [](const ArrayD& R_W, const ArrayD& s) {
+        return regressor_transpose_times(to_matrix<3, 3>(R_W, "R_W"), to_vector<6>(s, "s"));
+      },
+      py::arg("R_W"), py::arg("s"),
+      "Y(R)^T s, the direction of the update law (16); R_W (3, 3), s (6,) -> (9,).");
 
   // gains and configuration
   py::class_<BodyGains> bg(m, "BodyGains", "Gains of one body's controller, Eqs. (13), (16).");
@@ -93,7 +123,9 @@ void bind_control(py::module_& m) {
       "Raise ValueError naming the field if the configuration does not fit n links.");
 
   py::class_<Desired> des(m, "Desired", "Desired vehicle and joint motion (IK output).");
-  des.def(py::init<>()).def(py::init<int>(), py::arg("n"));
+  des.def(py::init<>())
+      .def(py::init([](int n) { return Desired(uvms::bind::check_links("n", n)); }), py::arg("n"),
+           "Desired motion at rest for n joints, n in [0, 9999].");
   prop(des, "p0_W", &Desired::p0_W, "p_d,0 (3,) [m], inertial.");
   prop(des, "Q0", &Desired::Q0, "Q_d,0 = [eta, eps] (4,).");
   prop(des, "nu0", &Desired::nu0, "nu_d,0 in the desired vehicle frame (6,).");
@@ -218,9 +250,17 @@ void bind_control(py::module_& m) {
                                  "Pose waypoints joined with the quintic law, then held.")
       .def(py::init<std::vector<Pose>, std::vector<double>>(), py::arg("waypoints"),
            py::arg("durations"))
-      .def_static("line", &WaypointTrajectory::line, py::arg("start"), py::arg("displacement"),
-                  py::arg("n_travels"), py::arg("travel_time"),
-                  "The paper's task: a line travelled n_travels times, alternating direction.")
+      .def_static(
+          "line",
+          [](const Pose& start, const ArrayD& displacement, int n_travels, double travel_time) {
+            // the scenario loader's limit: beyond it the waypoints would take the memory
+            if (n_travels > 1000000)
+              detail::fail("n_travels", "must be in [1, 1000000]", std::to_string(n_travels));
+            return WaypointTrajectory::line(start, to_vector<3>(displacement, "displacement"),
+                                            n_travels, travel_time);
+          },
+          py::arg("start"), py::arg("displacement"), py::arg("n_travels"), py::arg("travel_time"),
+          "The paper's task: a line travelled n_travels times, alternating direction.")
       .def_property_readonly("duration", &WaypointTrajectory::duration, "[s]")
       .def_property_readonly("waypoints", &WaypointTrajectory::waypoints, "A copy.")
       .def(
@@ -250,13 +290,20 @@ void bind_control(py::module_& m) {
   py::class_<InverseKinematics>(m, "InverseKinematics",
                                 "Closed-loop inverse kinematics of Eq. (7) with DLS.")
       .def(py::init<const ChainModel&, const IkConfig&>(), py::arg("model"), py::arg("config"))
-      .def("reset", &InverseKinematics::reset, py::arg("p0_W"), py::arg("Q0"), py::arg("q"),
-           "Start from the actual configuration (the vehicle pose to hold is this one).")
+      .def(
+          "reset",
+          [](InverseKinematics& ik, const ArrayD& p0_W, const ArrayD& Q0, const ArrayD& q) {
+            const int n = static_cast<int>(ik.desired().q.size());
+            ik.reset(to_vector<3>(p0_W, "p0_W"), uvms::bind::to_unit_quat(Q0, "Q0"),
+                     uvms::bind::to_vectorx(q, "q", n));
+          },
+          py::arg("p0_W"), py::arg("Q0"), py::arg("q"),
+          "Start from the actual configuration (the vehicle pose to hold is this one); p0_W "
+          "(3,) [m], Q0 (4,) unit, q (n,).")
       .def(
           "step",
           [](InverseKinematics& ik, const PoseReference& r, double dt) {
-            detail::require_finite("reference.p", r.p);
-            detail::require_finite("reference.Q", r.Q);
+            check_reference(r, "r");
             detail::require_nonnegative("dt", dt);
             return Desired(ik.step(r, dt));
           },
@@ -289,9 +336,15 @@ void bind_control(py::module_& m) {
   prop(cs, "duration", &CaseStudy::duration, "Run length [s].");
   m.def("paper_case_study", &paper_case_study, py::arg("reading") = KThetaReading::AdaptationGain,
         "The paper's case study (Sec. 4), with the gains of Eq. (20).");
-  m.def("paper_controller_config", &paper_controller_config, py::arg("model"),
-        py::arg("estimate_factor") = 1.3, py::arg("reading") = KThetaReading::AdaptationGain,
-        "The gains of Eq. (20) and initial estimates for a model.");
+  m.def(
+      "paper_controller_config",
+      [](const ChainModel& model, double estimate_factor, KThetaReading reading) {
+        return paper_controller_config(
+            model, uvms::bind::to_finite(estimate_factor, "estimate_factor"), reading);
+      },
+      py::arg("model"), py::arg("estimate_factor") = 1.3,
+      py::arg("reading") = KThetaReading::AdaptationGain,
+      "The gains of Eq. (20) and initial estimates for a model.");
   m.def("true_restoring_parameters", &true_restoring_parameters, py::arg("model"),
         "True theta of Eq. (14) of every body with no current, n+1 arrays (9,).");
   m.def("case_study_trajectory", &case_study_trajectory, py::arg("cs"),
@@ -311,6 +364,8 @@ void bind_control(py::module_& m) {
           [](ClosedLoop& loop, Eigen::Index n_steps, int log_every) {
             if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
             if (log_every < 1) detail::fail("log_every", "must be >= 1", std::to_string(log_every));
+            uvms::bind::check_log_size("n_steps", n_steps / log_every,
+                                       closed_loop_log_width(loop.simulator().model().n_links()));
             ClosedLoopLog log;
             {
               py::gil_scoped_release release;

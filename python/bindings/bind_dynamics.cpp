@@ -41,8 +41,15 @@ void bind_dynamics(py::module_& m) {
   using namespace uvms;
 
   // --- kinematics.hpp --------------------------------------------------------------------------
-  m.def("twist_transport_matrix", &twist_transport_matrix, py::arg("X"),
-        "Twist transport U^T of Eq. (2) (6, 6) for X = frame b in frame a: twists a -> b.");
+  m.def(
+      "twist_transport_matrix",
+      [](const Transform& X) {
+        detail::require_finite("X.R", X.R);
+        detail::require_finite("X.r", X.r);
+        return twist_transport_matrix(X);
+      },
+      py::arg("X"),
+      "Twist transport U^T of Eq. (2) (6, 6) for X = frame b in frame a: twists a -> b.");
   m.def(
       "forward_kinematics",
       [](const ChainModel& model, const State& state) {

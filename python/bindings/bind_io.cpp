@@ -11,6 +11,19 @@
 #include "uvms/io/scenario.hpp"
 #endif
 
+namespace {
+
+/// A file name or source name without NUL bytes: the C++ messages start with it, and Python
+/// would cut them at the first NUL (an empty message for "\0...").
+const std::string& checked_name(const std::string& s, const char* what) {
+  if (s.find('\0') != std::string::npos)
+    throw std::invalid_argument(std::string(what) + ": must not contain a NUL byte (got " +
+                                std::to_string(s.size()) + " bytes)");
+  return s;
+}
+
+}  // namespace
+
 void bind_io(py::module_& m) {
   using namespace uvms;
 #ifdef UVMS_HAVE_YAML
@@ -20,25 +33,35 @@ void bind_io(py::module_& m) {
           "cs", [](const Scenario& s) { return CaseStudy(s.cs); }, "The CaseStudy. A copy.")
       .def_readonly("name", &Scenario::name, "The scenario's name.")
       .def_readonly("mode", &Scenario::mode, "Default uvms-rt mode: 'realtime' or 'lockstep'.");
-  m.def("load_scenario_file", &load_scenario_file, py::arg("path"),
-        "Load a YAML scenario file; ValueError naming file, key path and value on a bad one.");
+  m.def(
+      "load_scenario_file",
+      [](const std::string& path) { return load_scenario_file(checked_name(path, "path")); },
+      py::arg("path"),
+      "Load a YAML scenario file; ValueError naming file, key path and value on a bad one.");
   m.def(
       "load_scenario",
-      [](const std::string& path) { return CaseStudy(load_scenario_file(path).cs); },
+      [](const std::string& path) {
+        return CaseStudy(load_scenario_file(checked_name(path, "path")).cs);
+      },
       py::arg("path"), "The CaseStudy of a YAML scenario file (see load_scenario_file).");
   m.def(
       "load_scenario_string",
       [](const std::string& text, const std::string& source) {
-        return load_scenario_string(text, source);
+        return load_scenario_string(text, checked_name(source, "source"));
       },
       py::arg("text"), py::arg("source") = "<string>",
       "Parse a scenario from YAML text; `source` names it in error messages.");
   m.def("scenario_to_yaml", &scenario_to_yaml, py::arg("cs"), py::arg("name") = "scenario",
         py::arg("mode") = "realtime",
         "The scenario as commented YAML text; loading it gives back cs exactly.");
-  m.def("dump_scenario", &dump_scenario_file, py::arg("cs"), py::arg("path"),
-        py::arg("name") = "scenario", py::arg("mode") = "realtime",
-        "Write a CaseStudy as a YAML scenario file (exact round trip).");
+  m.def(
+      "dump_scenario",
+      [](const CaseStudy& cs, const std::string& path, const std::string& name,
+         const std::string& mode) {
+        dump_scenario_file(cs, checked_name(path, "path"), name, mode);
+      },
+      py::arg("cs"), py::arg("path"), py::arg("name") = "scenario", py::arg("mode") = "realtime",
+      "Write a CaseStudy as a YAML scenario file (exact round trip).");
   m.def("same_case_study", &same_case_study, py::arg("a"), py::arg("b"),
         "Exact equality of two case studies (every number compared with ==).");
 #else

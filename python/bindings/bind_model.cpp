@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bind_util.hpp"
@@ -339,7 +340,15 @@ void bind_model(py::module_& m) {
           "Link bodies 1..n, each in its DH frame: a list of copies; assign a whole list.");
 
   m.def(
-      "dh_transform", [](const JointParameters& j, double q) { return dh_transform(j, q); },
+      "dh_transform",
+      [](const JointParameters& j, double q) {
+        for (const auto& [name, v] : {std::pair<const char*, double>{"j.a", j.a},
+                                      {"j.alpha", j.alpha},
+                                      {"j.d", j.d},
+                                      {"j.theta", j.theta}})
+          detail::require_finite(name, v);
+        return dh_transform(j, uvms::bind::to_finite(q, "q"));
+      },
       py::arg("j"), py::arg("q"),
       "Standard-DH transform A_i of frame i in frame i-1 at joint value q [rad or m] "
       "(Sec. 2).");
@@ -391,8 +400,7 @@ void bind_model(py::module_& m) {
   // all keyword-only with conversions, so lists would be refused by an overloaded keyword form.
   st.def(py::init([](std::optional<int> n, const OptArray& p0_W, const OptArray& Q0,
                      const OptArray& nu0, const OptArray& q, const OptArray& qdot) {
-           if (n && *n < 0)
-             throw std::invalid_argument("n: must be >= 0 (got " + std::to_string(*n) + ")");
+           if (n) uvms::bind::check_links("n", *n);
            State x;
            if (p0_W) x.p0_W = to_vector<3>(*p0_W, "p0_W", Finite::Allow);
            if (Q0) x.Q0 = to_vector<4>(*Q0, "Q0", Finite::Allow);
@@ -442,16 +450,29 @@ void bind_model(py::module_& m) {
       "smart3s_link_body",
       [](int k, double rho) {
         if (k < 0) throw std::invalid_argument("k: must be >= 0 (got " + std::to_string(k) + ")");
+        detail::require_nonnegative("rho", rho);
         return smart3s_link_body(k, rho);
       },
       py::arg("k"), py::arg("rho"),
       "Link k >= 0 (rows cyclic, 0..5) of the Smart-3S-like arm (Simurv 4.0), simplified drag "
       "(Sec. 4), in "
       "water of density rho [kg/m^3].");
-  m.def("nps_auv2_body", &nps_auv2_body, py::arg("rho"),
-        "The NPS AUV II vehicle at hover (Sec. 4) [Healey1993] in water of density rho.");
-  m.def("nps_auv2_chain_parameters", &nps_auv2_chain_parameters, py::arg("n_links"),
-        "NPS AUV II with n_links >= 0 Smart-3S-like links (cyclic); n = 6 is the paper's arm.");
+  m.def(
+      "nps_auv2_body",
+      [](double rho) {
+        detail::require_nonnegative("rho", rho);
+        return nps_auv2_body(rho);
+      },
+      py::arg("rho"),
+      "The NPS AUV II vehicle at hover (Sec. 4) [Healey1993] in water of density rho >= 0.");
+  m.def(
+      "nps_auv2_chain_parameters",
+      [](int n_links) {
+        return nps_auv2_chain_parameters(uvms::bind::check_links("n_links", n_links));
+      },
+      py::arg("n_links"),
+      "NPS AUV II with n_links in [0, 9999] Smart-3S-like links (cyclic); n = 6 is the paper's "
+      "arm.");
   m.def("paper_parameters", &paper_parameters,
         "The paper's case study (Sec. 4): NPS AUV II + six-joint arm, current of Eq. (19).");
   m.def("make_dry", &make_dry, py::arg("p"),

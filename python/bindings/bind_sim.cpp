@@ -118,6 +118,9 @@ void bind_sim(py::module_& m) {
                                           ")");
             const Vector6 h0v = to_vector<6>(h0, "h0");
             const VectorX tauv = to_vectorx(tau, "tau", s.model().n_links());
+            // t, p0_W, Q0, nu0, q, qdot per sample, in C++ then in NumPy
+            uvms::bind::check_log_size("n_steps", n_steps + 1,
+                                       2LL * (14 + 2 * s.model().n_links()));
             SimLog log;
             {
               py::gil_scoped_release release;

@@ -3,6 +3,7 @@
 /// matrix U of Eqs. (1)-(2), spatial cross products and the Transform type.
 
 #include <optional>
+#include <string>
 
 #include "bind_util.hpp"
 #include "uvms/spatial/quaternion.hpp"
@@ -13,6 +14,17 @@ using uvms::bind::ArrayD;
 using uvms::bind::Finite;
 using uvms::bind::to_matrix;
 using uvms::bind::to_vector;
+
+namespace {
+
+/// A Transform argument with finite entries (Transform itself is plain data).
+const uvms::Transform& checked(const uvms::Transform& X, const std::string& name) {
+  uvms::detail::require_finite(name + ".R", X.R);
+  uvms::detail::require_finite(name + ".r", X.r);
+  return X;
+}
+
+}  // namespace
 
 void bind_spatial(py::module_& m) {
   using namespace uvms;
@@ -112,21 +124,23 @@ void bind_spatial(py::module_& m) {
       "and r (3,) [m]; U maps wrenches i+1 -> i (1), U^T twists i -> i+1 (2).");
   m.def(
       "transport_wrench",
-      [](const Transform& X, const ArrayD& h) { return transport_wrench(X, to_vector<6>(h, "h")); },
+      [](const Transform& X, const ArrayD& h) {
+        return transport_wrench(checked(X, "X"), to_vector<6>(h, "h"));
+      },
       py::arg("X"), py::arg("h"),
       "U h of Eq. (1): wrench h (6,) [N, N m] of frame i+1 in frame i (X: i+1 in i), moment "
       "about o_i.");
   m.def(
       "transport_twist",
       [](const Transform& X, const ArrayD& nu) {
-        return transport_twist(X, to_vector<6>(nu, "nu"));
+        return transport_twist(checked(X, "X"), to_vector<6>(nu, "nu"));
       },
       py::arg("X"), py::arg("nu"),
       "U^T nu of Eq. (2): twist nu (6,) [m/s, rad/s] of frame i seen at o_{i+1} in frame i+1.");
   m.def(
       "transport_inertia",
       [](const Transform& X, const ArrayD& M) {
-        return transport_inertia(X, to_matrix<6, 6>(M, "M"));
+        return transport_inertia(checked(X, "X"), to_matrix<6, 6>(M, "M"));
       },
       py::arg("X"), py::arg("M"), "U M U^T: inertia M (6, 6) of frame i+1 seen in frame i.");
   m.def(

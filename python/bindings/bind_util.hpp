@@ -8,9 +8,12 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -120,6 +123,44 @@ Eigen::Matrix<double, R, C> to_matrix(const ArrayD& a, const std::string& name,
 inline double to_finite(double x, const std::string& name) {
   uvms::detail::require_finite(name, x);
   return x;
+}
+
+/// A unit quaternion [eta, eps] (4,): finite, norm within 1e-6 of 1 (the rule of validate_state).
+inline Vector4 to_unit_quat(const ArrayD& a, const std::string& name) {
+  const Vector4 q = to_vector<4>(a, name);
+  if (std::abs(q.norm() - 1.0) > 1e-6)
+    uvms::detail::fail(name, "must be a unit quaternion [eta, eps] (norm within 1e-6 of 1)",
+                       uvms::detail::format_value(q));
+  return q;
+}
+
+/// Largest joint count accepted where Python gives a size (State(n), Desired(n), ...): the
+/// largest that parameters_by_name('paper_chain_N') reaches. Beyond it a size is a typo, and
+/// the allocation would take the machine's memory instead of raising.
+inline constexpr int kMaxLinks = 9999;
+
+/// A joint count n in [0, kMaxLinks]; ValueError naming `name` otherwise.
+inline int check_links(const std::string& name, long long n) {
+  if (n < 0 || n > kMaxLinks)
+    uvms::detail::fail(name, "must be in [0, " + std::to_string(kMaxLinks) + "]",
+                       std::to_string(n));
+  return static_cast<int>(n);
+}
+
+/// ValueError naming `name` when a log of rows x cols doubles would not fit in this machine's
+/// physical memory (bad_alloc, or the OOM killer, otherwise).
+inline void check_log_size(const std::string& name, long long rows, long long cols) {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGE_SIZE);
+  const double limit = pages > 0 && page > 0 ? static_cast<double>(pages) * page : 1e12;
+  const double bytes = static_cast<double>(rows) * static_cast<double>(cols) * sizeof(double);
+  if (bytes > limit)
+    uvms::detail::fail(name,
+                       "its log would need " + uvms::detail::format_value(bytes / 1e9) +
+                           " GB, more than the machine's memory (" +
+                           uvms::detail::format_value(limit / 1e9) +
+                           " GB); run in chunks or log less often",
+                       std::to_string(rows) + " rows");
 }
 
 }  // namespace uvms::bind

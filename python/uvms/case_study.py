@@ -11,6 +11,7 @@ PNG and ``metrics.json``. The same in a few lines::
 from __future__ import annotations
 
 import json
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -272,6 +273,12 @@ def run_paper(
     progress: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
     """Run the case study, the comparison runs, write the figures and ``metrics.json``."""
+    if duration is not None:
+        if isinstance(duration, bool) or not isinstance(duration, int | float):
+            kind = type(duration).__name__
+            raise TypeError(f"duration: must be a number of seconds (got {kind})")
+        if not (math.isfinite(duration) and duration > 0.0):
+            raise ValueError(f"duration: must be finite and > 0 s (got {duration})")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda _msg: None)

@@ -59,32 +59,41 @@ def read_rt_log(path: str | Path) -> RtLog:
     data = Path(path).read_bytes()
     if data[:8] != MAGIC:
         raise ValueError(f"{path}: not a uvms-rt log (magic {data[:8]!r})")
-    (hlen,) = struct.unpack_from("<I", data, 8)
-    header = json.loads(data[12 : 12 + hlen].decode("utf-8"))
-    if header.get("format") != "uvms-rt-log" or header.get("version") != 1:
-        raise ValueError(
-            f"{path}: unsupported log format {header.get('format')!r} "
-            f"version {header.get('version')!r}"
-        )
-    rows = int(header["rows"])
-    offset = 12 + hlen
-    cols: dict[str, np.ndarray] = {}
-    for c in header["columns"]:
-        dtype = np.dtype(c["dtype"])
-        width = int(c["width"])
-        count = rows * width
-        a = np.frombuffer(data, dtype=dtype, count=count, offset=offset).copy()
-        offset += count * dtype.itemsize
-        cols[c["name"]] = (
-            a if width == 1 and c["name"] in (*TIMING_COLUMNS, "t") else a.reshape(rows, width)
-        )
+    try:
+        (hlen,) = struct.unpack_from("<I", data, 8)
+        header = json.loads(data[12 : 12 + hlen].decode("utf-8"))
+        if not isinstance(header, dict):
+            raise TypeError("the header is not a JSON object")
+        if header.get("format") != "uvms-rt-log" or header.get("version") != 1:
+            raise ValueError(
+                f"unsupported log format {header.get('format')!r} version {header.get('version')!r}"
+            )
+        rows = int(header["rows"])
+        n_links = int(header["n_links"])
+        offset = 12 + hlen
+        cols: dict[str, np.ndarray] = {}
+        for c in header["columns"]:
+            dtype = np.dtype(c["dtype"])
+            width = int(c["width"])
+            if rows < 0 or width < 1:
+                raise ValueError(f"column {c['name']!r}: rows {rows}, width {width}")
+            count = rows * width
+            a = np.frombuffer(data, dtype=dtype, count=count, offset=offset).copy()
+            offset += count * dtype.itemsize
+            cols[c["name"]] = (
+                a if width == 1 and c["name"] in (*TIMING_COLUMNS, "t") else a.reshape(rows, width)
+            )
+    except (struct.error, KeyError, TypeError, ValueError, AttributeError) as e:
+        raise ValueError(f"{path}: not a readable uvms-rt log ({type(e).__name__}: {e})") from e
     if offset != len(data):
         raise ValueError(f"{path}: {len(data) - offset} trailing bytes (truncated header?)")
-    return RtLog(cols, dict(header.get("meta", {})), int(header["n_links"]))
+    return RtLog(cols, dict(header.get("meta", {})), n_links)
 
 
 def write_rt_log(path: str | Path, log: RtLog) -> None:
     """Write a log in the format above (columns in the order of the RT executable)."""
+    if not isinstance(log, RtLog):
+        raise TypeError(f"log: must be an RtLog (got {type(log).__name__})")
     cols = []
     blobs = []
     for name, a in log.columns.items():
@@ -112,6 +121,8 @@ def run_closed_loop(cs: Any, name: str = "scenario") -> tuple[RtLog, float]:
     ``ClosedLoop.run`` logs the state after each period; the RT log holds the state each cycle
     read, so the state rows are shifted by one (row 0 is the initial state).
     """
+    if not isinstance(cs, _core.CaseStudy):
+        raise TypeError(f"cs: must be a CaseStudy (got {type(cs).__name__})")
     loop = _core.ClosedLoop(cs)
     x0 = loop.state
     n_steps = round(cs.duration / cs.dt)

@@ -169,7 +169,7 @@ def test_bad_states_are_rejected_everywhere(paper_model, mutate, field, consumer
 
 
 def test_state_constructor_checks():
-    with pytest.raises(ValueError, match="n: must be >= 0"):
+    with pytest.raises(ValueError, match=r"n: must be in \[0, 9999\] \(got -1\)"):
         uvms.State(-1)
     with pytest.raises(ValueError, match=r"q: must have shape \(3,\) \(got shape \(2,\)\)"):
         uvms.State(3, q=[0.0, 0.0])

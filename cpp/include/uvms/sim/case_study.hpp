@@ -111,9 +111,11 @@ enum class KThetaReading {
   return cs;
 }
 
-/// The trajectory of a case study: the line from the initial end-effector pose.
+/// The trajectory of a case study: the line from the initial end-effector pose. Throws
+/// std::invalid_argument (validate_state) when cs.initial does not fit cs.nominal.
 [[nodiscard]] inline WaypointTrajectory case_study_trajectory(const CaseStudy& cs) {
   const ChainModel model(cs.nominal);
+  validate_state(model, cs.initial);  // sizes, finiteness, unit Q0: before any kinematics
   ChainData data(model);
   forward_kinematics(model, data, cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
   const Transform& T = data.T_W[model.n_links() + 1];
