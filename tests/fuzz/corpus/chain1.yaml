@@ -1,0 +1,125 @@
+# uvms scenario (format 1): one closed-loop study, read by uvms-rt and by Python
+# (uvms.load_scenario) through the same C++ loader, cpp/include/uvms/io/scenario.hpp.
+# Conventions: NED inertial frame, twists [linear; angular], wrenches [force;
+# moment], quaternions [eta, eps] scalar first, body 0 = vehicle, 1..n = links.
+# A matrix is a list of rows or {diagonal: [...]}; .inf means no limit.
+uvms_scenario: 1
+name: chain1
+
+# --- the simulated system ---------------------------------------------------------
+plant:
+  name: paper_chain_1
+  environment:
+    rho: 1000  # water density [kg/m^3]
+    g: 9.81  # [m/s^2]
+    current_W: [0.1, 0.3, 0]  # ocean current, inertial NED [m/s]
+  vehicle:  # body 0
+    name: vehicle
+    mass: 5454.54  # [kg], > 0
+    r_G: [0, 0, 0.061]  # centre of gravity, body frame [m]
+    I_G:  # inertia about the CoG [kg m^2], SPD
+      - [2017.70365666, 13.58, 13.58]
+      - [13.58, 13566.70365666, 13.58]
+      - [13.58, 13.58, 13587]
+    volume: 5.45454  # displaced volume [m^3], > 0
+    r_B: [0, 0, 0]  # centre of buoyancy [m]
+    M_A:  # added mass about the origin, symmetric PSD
+      - [565.7, 0, 0, 0, 0, 0]
+      - [0, 4094.1, 0, -47.34, 0, -473.4]
+      - [0, 0, 17865.2, 0, 2682.8, 0]
+      - [0, -47.34, 0, 2091, 0, 71.09]
+      - [0, 0, 2682.8, 0, 35546.6, 0]
+      - [0, -473.4, 0, 71.09, 0, 7109.3]
+    damping:
+      D_lin: {diagonal: [100, 400, 400, 2170, 1500, 1500]}  # linear damping [N s/m, N m s]
+      D_quad: [54.1, 702, 843, 0, 3921, 3267]  # diagonal quadratic damping
+      drag_norm: 0  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
+      r_D: [0, 0, 0]  # damping reference point [m]
+  mount:  # arm base (DH frame 0) in the vehicle frame
+    R: {diagonal: [1, 1, 1]}
+    r: [0, 0, 1.5]  # [m]
+  joints:  # standard DH: A_i = Rz(theta + q) Tz(d) Tx(a) Rx(alpha) [m, rad]
+    - {type: revolute, a: 0.15, alpha: -1.5707963267948966, d: 0, theta: 0, friction: 30}
+  links:  # bodies 1..n, each in its DH frame
+    -
+      name: link1
+      mass: 80  # [kg], > 0
+      r_G: [-0.15, 0.425, 0]  # centre of gravity, body frame [m]
+      I_G: {diagonal: [100, 30, 100]}  # inertia about the CoG [kg m^2], SPD
+      volume: 0.10681415022205297  # displaced volume [m^3], > 0
+      r_B: [-0.15, 0.425, 0]  # centre of buoyancy [m]
+      M_A:  # added mass about the origin, symmetric PSD
+        - [106.81415022205297, 0, 0, 0, 0, -45.39601384437251]
+        - [0, 8, 0, 0, 0, -1.2]
+        - [0, 0, 106.81415022205297, 45.39601384437251, 16.022122533307947, 0]
+        - [0, 0, 45.39601384437251, 26.863305883858317, 6.809402076655877, 0]
+        - [0, 0, 16.022122533307947, 6.809402076655877, 2.403318379996192, 0]
+        - [-45.39601384437251, -1.2, 0, 0, 0, 27.043305883858316]
+      damping:
+        D_lin: {diagonal: [0.4, 0.4, 0.4, 0, 0, 0]}  # linear damping [N s/m, N m s]
+        D_quad: [0, 0, 0, 0, 0, 0]  # diagonal quadratic damping
+        drag_norm: 300  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
+        r_D: [-0.15, 0.425, 0]  # damping reference point [m]
+
+# --- the controller's model (kinematics and feed-forward dynamics) -------------------
+nominal:  # the plant's parameters, with this environment
+  from_plant: true
+  environment:
+    rho: 1000  # water density [kg/m^3]
+    g: 9.81  # [m/s^2]
+    current_W: [0.1, 0.3, 0]  # ocean current, inertial NED [m/s]
+
+# --- the modular adaptive controller, Eqs. (10)-(18) --------------------------------
+controller:
+  lambda_p0: 0.4  # Eq. (10) [1/s]
+  lambda_o0: 0.6  # Eq. (10) [1/s]
+  lambda: [0.9]  # lambda_i, i = 1..n, Eq. (10) [1/s]
+  feedforward: false  # add the nominal model's M nu_ref_dot + C nu_ref + D terms
+  freeze_adaptation_when_saturated: false
+  h0_max: [.inf, .inf, .inf, .inf, .inf, .inf]  # |h0| limits [N, N m]; commands are saturated to them
+  tau_max: [.inf]  # |tau| limits [N m]
+  bodies:  # n + 1 entries: the vehicle, then the links
+    # body 0: vehicle
+    -
+      K_v: {diagonal: [9100, 9100, 9100, 9800, 9800, 9800]}  # Eq. (13), SPD
+      K_theta: {diagonal: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01]}  # Eq. (16) (the law uses its inverse), SPD
+      adapt: true  # integrate Eq. (16)
+      theta_hat0: [0, 0, 4243.26666582, 0, 0, 0, 0, 0, 0]  # initial estimates, Eq. (14)
+    # body 1: link 1
+    -
+      K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
+      K_theta: {diagonal: [0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025]}  # Eq. (16) (the law uses its inverse), SPD
+      adapt: true  # integrate Eq. (16)
+      theta_hat0: [51.29412866727624, -145.3333645572826, 0, 0, 0, 341.9608577818415, 0, 0, 0]  # initial estimates, Eq. (14)
+
+# --- closed-loop inverse kinematics --------------------------------------------------
+ik:
+  mode: arm_only
+  K_p: 20  # [1/s]
+  K_o: 20  # [1/s]
+  damping_max: 0.05  # largest DLS damping
+  sigma_threshold: 0.05  # DLS active below this sigma_min
+  K_vehicle_p: 1  # whole_system only [1/s]
+  K_vehicle_o: 1  # whole_system only [1/s]
+
+# --- the task: a line from the initial end-effector pose, out and back ---------------
+task:
+  type: line
+  displacement: [0, 0.35, 0]  # inertial [m]
+  n_travels: 4
+  travel_time: 4  # [s] each, quintic time law
+
+# --- initial state ------------------------------------------------------------------
+initial:
+  p0_W: [0, 0, 0]  # [m]
+  Q0: [1, 0, 0, 0]  # [eta, eps], unit
+  nu0: [0, 0, 0, 0, 0, 0]  # body twist
+  q: [0]  # [rad]
+  qdot: [0]  # [rad/s]
+
+# --- run -----------------------------------------------------------------------------
+run:
+  dt: 0.001  # control period [s], in [1e-5, 1]
+  plant_substeps: 1  # plant RK4 steps per period
+  duration: 1  # [s]
+  mode: lockstep  # uvms-rt default: realtime or lockstep
