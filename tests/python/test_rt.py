@@ -297,6 +297,9 @@ def test_sigint_stops_cleanly(tmp_path):
         ("lambda_p0: 0.4", "lambda_p0: 0.4\n  gain: 3", "controller.gain: unknown key"),
         ("dt: 0.001", "dt: 1e-9", "run.dt: must be in"),
         ("Q0: [1, 0, 0, 0]", "Q0: [1, 1, 0, 0]", "initial.Q0: must be a unit quaternion"),
+        ("Q0: [1, 0, 0, 0]", "Q0: [0, 0, 0, 0]", "initial.Q0: must be a unit quaternion"),
+        ("q: [0, -0.5", "q: [.nan, -0.5", "initial.q[0]: must be finite (got .nan)"),
+        ("mass: 80", "mass: .inf", "plant.links[0].mass: must be finite (got .inf)"),
     ],
 )
 def test_bad_scenario_errors_name_key_and_value(tmp_path, old, new, fragment):
