@@ -16,16 +16,19 @@ seconds="${1:-60}"
 build=build/fuzz
 
 # --- clang and its runtimes (Debian: clang + libclang-rt-N-dev), only when missing ------------
-if ! command -v clang++ >/dev/null 2>&1 ||
-  ! echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, long) { return 0; }' |
-  clang++ -x c++ -fsanitize=fuzzer,address,undefined -o /dev/null - >/dev/null 2>&1; then
+fuzzer_links() {
+  echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, long) { return 0; }' |
+    clang++ -x c++ -fsanitize=fuzzer,address,undefined -o /dev/null - >/dev/null 2>&1
+}
+if ! command -v clang++ >/dev/null 2>&1 || ! fuzzer_links; then
   sudo=()
   [[ $(id -u) -ne 0 ]] && command -v sudo >/dev/null 2>&1 && sudo=(sudo)
-  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
-  ver="$(apt-cache search --names-only '^libclang-rt-[0-9]+-dev$' | sed -E 's/^libclang-rt-([0-9]+)-dev.*/\1/' |
-    sort -n | tail -1)"
-  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-    clang ${ver:+"libclang-rt-$ver-dev"} libyaml-cpp-dev libeigen3-dev cmake
+  apt=("${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get)
+  "${apt[@]}" update
+  "${apt[@]}" install -y --no-install-recommends clang libyaml-cpp-dev libeigen3-dev cmake
+  # the runtimes of clang's own major version (bookworm: clang 14, libclang-rt-14-dev)
+  major="$(clang++ --version | sed -nE 's/.*clang version ([0-9]+).*/\1/p' | head -1)"
+  fuzzer_links || "${apt[@]}" install -y --no-install-recommends "libclang-rt-${major}-dev"
 fi
 
 # --- build ------------------------------------------------------------------------------------
