@@ -47,6 +47,9 @@ struct ControllerConfig {
   Vector6 h0_max = Vector6::Constant(std::numeric_limits<double>::infinity());  ///< |h₀| limits
   VectorX tau_max;                                ///< |τ_i| limits (n); +inf = none
   bool freeze_adaptation_when_saturated = false;  ///< hold θ̂ while an output is saturated
+  /// Slow adaptation: while an output is saturated, Eq. (16) is integrated over this fraction
+  /// of dt, in [0, 1] (1 = unchanged, 0 = freeze; freeze_adaptation_when_saturated wins).
+  double adaptation_scale_when_saturated = 1.0;
 
   /// Throws std::invalid_argument naming the field for a configuration that does not fit an
   /// n-link chain or holds a bad gain.
@@ -81,6 +84,9 @@ struct ControllerConfig {
       fail("tau_max", "must have size n = " + std::to_string(n), std::to_string(tau_max.size()));
     if ((tau_max.array().isNaN()).any() || (tau_max.array() <= 0.0).any())
       fail("tau_max", "entries must be > 0 (inf for no limit)", format_value(tau_max));
+    if (!(adaptation_scale_when_saturated >= 0.0 && adaptation_scale_when_saturated <= 1.0))
+      fail("adaptation_scale_when_saturated", "must be in [0, 1]",
+           format_value(adaptation_scale_when_saturated));
   }
 };
 
@@ -300,10 +306,25 @@ class AdaptiveController {
     saturated_ = saturated_ || h0_ != h0_unsat_;
   }
 
-  /// Eq. (16) for every body over dt, with the s and R of the last compute().
+  /// Eq. (16) for every body over dt, with the s and R of the last compute(); while saturated,
+  /// frozen or over adaptation_scale_when_saturated · dt, as configured.
   void adapt(double dt) noexcept {
-    if (saturated_ && cfg_.freeze_adaptation_when_saturated) return;
+    if (saturated_) {
+      if (cfg_.freeze_adaptation_when_saturated || cfg_.adaptation_scale_when_saturated == 0.0)
+        return;
+      dt *= cfg_.adaptation_scale_when_saturated;
+    }
     for (int i = 0; i < model_.n_bodies(); ++i) bodies_[i].update(data_.T_W[i].R, s_[i], dt);
+  }
+
+  /// Replace the output limits |h₀| ≤ h0_max and |τ| ≤ tau_max (validated as in
+  /// ControllerConfig::validate; outside the control step: allocates).
+  void set_output_limits(const Vector6& h0_max, const VectorX& tau_max) {
+    ControllerConfig c = cfg_;
+    c.h0_max = h0_max;
+    c.tau_max = tau_max;
+    c.validate(model_.n_links());
+    cfg_ = std::move(c);
   }
 
   /// Vehicle generalized force h_c,0 of Eq. (18), saturated (body frame) [N, N m].
