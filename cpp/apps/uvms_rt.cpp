@@ -407,9 +407,9 @@ class Runner {
     if (!safe) {
       const std::int64_t t0 = real_.now();
       loop_.control(x_, t_);
-      const AdaptiveController& ctrl = loop_.controller();
-      h0_cmd_ = ctrl.h0().cwiseMax(-h0_max_).cwiseMin(h0_max_);
-      tau_cmd_ = ctrl.tau().cwiseMax(-tau_max_).cwiseMin(tau_max_);
+      // the controller's command through the scenario's actuator faults (sim/faults.hpp)
+      h0_cmd_ = loop_.h0_command().cwiseMax(-h0_max_).cwiseMin(h0_max_);
+      tau_cmd_ = loop_.tau_command().cwiseMax(-tau_max_).cwiseMin(tau_max_);
       tm.controller_ns = real_.now() - t0;
       if (inject_nan_command_ && c.cycle == args_.fault_cycle)
         h0_cmd_[0] = std::numeric_limits<double>::quiet_NaN();

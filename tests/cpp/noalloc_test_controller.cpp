@@ -186,5 +186,41 @@ TEST(NoAllocController, ClosedLoopStepDoesNotAllocate) {
   }
 }
 
+TEST(NoAllocController, FaultedClosedLoopStepDoesNotAllocate) {
+  // every fault of sim/faults.hpp at once, the timed ones inside the run
+  CaseStudy cs = paper_case_study();
+  const int n = static_cast<int>(cs.initial.q.size());
+  FaultConfig& f = cs.faults;
+  f.noise_p0_W.setConstant(0.02);
+  f.noise_attitude.setConstant(0.002);
+  f.noise_nu0.setConstant(0.01);
+  f.noise_q = VectorX::Constant(n, 1e-4);
+  f.noise_qdot = VectorX::Constant(n, 1e-3);
+  f.delay_periods = 3;
+  f.h0_max.setConstant(2000.0);
+  f.tau_max = VectorX::Constant(n, 300.0);
+  f.lost_vehicle_direction = 2;
+  f.lost_vehicle_direction_time = 0.01;
+  f.lost_joint = n;
+  f.lost_joint_time = 0.02;
+  f.payload_mass = 20.0;
+  f.payload_volume = 0.01;
+  f.payload_time = 0.005;
+  f.current_step_W = Vector3(0.3, 0.0, 0.0);
+  f.current_step_time = 0.015;
+  f.buoyancy_error = 0.02;
+  f.buoyancy_error_time = 0.0;
+  cs.controller.adaptation_scale_when_saturated = 0.1;
+  ClosedLoop loop = make_closed_loop(cs);
+  expect_no_allocation("faulted ClosedLoop::step", [&] {
+    for (int k = 0; k < kSteps; ++k) loop.step();
+  });
+  EXPECT_EQ(loop.faults().plant_events_applied(), 3);
+  EXPECT_TRUE(loop.simulator().state().q.allFinite());
+  // reset undoes the plant events (allocation allowed: outside the loop)
+  loop.reset(cs.initial);
+  EXPECT_EQ(loop.faults().plant_events_applied(), 0);
+}
+
 }  // namespace
 }  // namespace uvms

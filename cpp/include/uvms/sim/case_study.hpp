@@ -31,6 +31,7 @@
 #include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/faults.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -48,6 +49,7 @@ struct CaseStudy {
   double dt = 1e-3;  ///< control period [s]
   int plant_substeps = 1;
   double duration = 60.0;  ///< [s]
+  FaultConfig faults;      ///< faults injected into the loop (none by default; sim/faults.hpp)
 };
 
 /// The true θ of Eq. (14) for every body of a model, with no current (case_study_data.md §3).
@@ -129,7 +131,7 @@ enum class KThetaReading {
   const ChainModel nominal(cs.nominal);
   const AdaptiveController ctrl(nominal, cs.controller);
   const InverseKinematics ik(nominal, cs.ik);
-  ClosedLoop loop(plant, ctrl, ik, case_study_trajectory(cs), cs.dt, cs.plant_substeps);
+  ClosedLoop loop(plant, ctrl, ik, case_study_trajectory(cs), cs.dt, cs.plant_substeps, cs.faults);
   loop.reset(cs.initial);
   return loop;
 }

@@ -2,7 +2,8 @@
 /// @file
 /// The closed loop of the paper's Sec. 4: end-effector trajectory → inverse kinematics →
 /// the modular adaptive controller (Eqs. (10)-(18)) → the plant simulator, at a fixed control
-/// period with an integer number of plant steps per period, and a preallocated log.
+/// period with an integer number of plant steps per period, and a preallocated log; with the
+/// faults of sim/faults.hpp injected between the halves (sensors, actuators, plant).
 
 #include <cmath>
 #include <string>
@@ -13,6 +14,7 @@
 #include "uvms/detail/validate.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/sim/faults.hpp"
 #include "uvms/sim/simulator.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/types.hpp"
@@ -32,8 +34,8 @@ struct ClosedLoopLog {
   MatrixXr Q_e, Q_e_d;   ///< end-effector attitude, actual and desired (N × 4)
   MatrixXr e_p;          ///< end-effector position error p_d,e − p_e, inertial (N × 3)
   MatrixXr e_o;          ///< end-effector orientation error: ε of Q_e⁻¹ ⊗ Q_d,e (N × 3)
-  MatrixXr h0;           ///< vehicle generalized force, Eq. (18) (N × 6)
-  MatrixXr tau;          ///< joint torques, Eq. (17) (N × n)
+  MatrixXr h0;           ///< vehicle generalized force applied, Eq. (18) and faults (N × 6)
+  MatrixXr tau;          ///< joint torques applied, Eq. (17) and faults (N × n)
   MatrixXr theta_hat;    ///< θ̂ of every body, body-major (N × 9(n+1))
   Eigen::Index rows = 0;
 
@@ -53,9 +55,11 @@ class ClosedLoop {
  public:
   /// @param dt_control     control period [s]
   /// @param plant_substeps plant steps per control period (plant step = dt_control / substeps)
+  /// @param faults         faults injected into the loop (none by default); actuator limits
+  ///                       are installed in the controller (the tighter of its own and these)
   ClosedLoop(const ChainModel& plant, const AdaptiveController& controller,
              const InverseKinematics& ik, const WaypointTrajectory& trajectory, double dt_control,
-             int plant_substeps = 1)
+             int plant_substeps = 1, const FaultConfig& faults = FaultConfig())
       : sim_(plant, check_dt(dt_control) / check_substeps(plant_substeps)),
         ctrl_(controller),
         ik_(ik),
@@ -63,37 +67,56 @@ class ClosedLoop {
         dt_(dt_control),
         substeps_(plant_substeps),
         theta_(VectorX::Zero(kParamsPerBody * plant.n_bodies())),
-        tau_hold_(VectorX::Zero(plant.n_links())) {
+        tau_cmd_(VectorX::Zero(plant.n_links())),
+        faults_(faults, plant) {
     if (controller.model().n_links() != plant.n_links() || ik.desired().q.size() != plant.n_links())
       detail::fail("controller", "must be built for the plant's number of links",
                    std::to_string(controller.model().n_links()));
+    if (faults_.config().has_saturation()) {
+      const ControllerConfig& c = ctrl_.config();
+      ctrl_.set_output_limits(c.h0_max.cwiseMin(faults_.config().h0_max),
+                              c.tau_max.cwiseMin(faults_.config().tau_max));
+    }
     ik_.reset(sim_.state().p0_W, sim_.state().Q0, sim_.state().q);
   }
 
-  /// Set the plant state and restart the inverse kinematics from it (time set to 0).
+  /// Set the plant state and restart the inverse kinematics from it (time set to 0); the
+  /// faults restart too (noise from its seed, empty delay line, plant before its faults).
   void reset(const State& x) {
     sim_.set_state(x);
     sim_.set_time(0.0);
+    faults_.reset(sim_);
     ik_.reset(x.p0_W, x.Q0, x.q);
   }
 
   /// One control period: reference → IK → control law → plant. No allocation.
-  /// Exactly control(state, time) then actuate(h0, τ): the RT executable calls the two halves
-  /// around its plant interface, so its lockstep runs equal this loop bit for bit.
+  /// Exactly control(state, time) then actuate(h0_command(), tau_command()): the RT executable
+  /// calls the two halves around its plant interface, so its lockstep runs equal this loop bit
+  /// for bit.
   void step() noexcept {
     control(sim_.state(), sim_.time());
-    const Vector6 h0 = ctrl_.h0();
-    tau_hold_ = ctrl_.tau();
-    actuate(h0, tau_hold_);
+    const Vector6 h0 = h0_cmd_;
+    actuate(h0, tau_cmd_);
   }
 
-  /// The controller half of step(): the reference at time t, the IK step and the control law
-  /// (with the update of θ̂) at the measured state x; read controller().h0() and tau().
+  /// The controller half of step(): the plant faults due at time t (applied to this loop's
+  /// simulator), the reference at t, the IK step and the control law (with the update of θ̂)
+  /// at the measured state (x through the sensor faults); then the command the actuators apply
+  /// (the controller's through the actuator faults): read h0_command() and tau_command().
   void control(const State& x, double t) noexcept {
+    faults_.plant_events(t, sim_);
+    const State& x_meas = faults_.measure(x);
     ref_ = traj_.evaluate(t);
     const Desired& d = ik_.step(ref_, dt_);
-    ctrl_.step(x, d, dt_);
+    ctrl_.step(x_meas, d, dt_);
+    faults_.command(t, ctrl_.h0(), ctrl_.tau(), h0_cmd_, tau_cmd_);
   }
+
+  /// The command of the last control(): the controller's output after the actuator faults.
+  [[nodiscard]] const Vector6& h0_command() const noexcept { return h0_cmd_; }
+  [[nodiscard]] const VectorX& tau_command() const noexcept { return tau_cmd_; }
+  /// The fault machinery (configuration, plant events applied).
+  [[nodiscard]] const FaultInjector& faults() const noexcept { return faults_; }
 
   /// The plant half of step(): plant_substeps simulator steps with h₀ and τ held.
   void actuate(const Vector6& h0, const Eigen::Ref<const VectorX>& tau) noexcept {
@@ -165,8 +188,8 @@ class ClosedLoop {
     log.Q_e_d.row(r) = ref.Q.transpose();
     log.e_p.row(r) = (ref.p - T.r).transpose();
     log.e_o.row(r) = quat_error(Q_e, ref.Q).tail<3>().transpose();
-    log.h0.row(r) = ctrl_.h0().transpose();
-    log.tau.row(r) = ctrl_.tau().transpose();
+    log.h0.row(r) = h0_cmd_.transpose();
+    log.tau.row(r) = tau_cmd_.transpose();
     ctrl_.theta_hat_into(theta_);
     log.theta_hat.row(r) = theta_.transpose();
   }
@@ -179,7 +202,9 @@ class ClosedLoop {
   double dt_;
   int substeps_;
   VectorX theta_;
-  VectorX tau_hold_;
+  Vector6 h0_cmd_ = Vector6::Zero();
+  VectorX tau_cmd_;
+  FaultInjector faults_;
 };
 
 }  // namespace uvms

@@ -4,8 +4,10 @@
 /// step (RK4 by default, 1 kHz default rate) with the vehicle's generalized force h₀ and the
 /// joint torques τ as inputs, and a preallocated trajectory log for runs of many steps.
 
+#include <cassert>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "uvms/detail/validate.hpp"
 #include "uvms/dynamics/newton_euler.hpp"
@@ -78,6 +80,14 @@ class Simulator {
     validate_state(model_, x);
     state_ = x;
     state_.Q0 /= state_.Q0.norm();
+  }
+
+  /// Exchange the simulated model with `other` (a plant fault: payload, current, buoyancy; see
+  /// sim/faults.hpp). Swapping never allocates; the state, time and workspaces are kept.
+  /// @pre other has the same structure (number of links, joint types), checked by the caller.
+  void swap_model(ChainModel& other) noexcept {
+    assert(other.n_links() == model_.n_links());
+    std::swap(model_, other);
   }
 
   /// One step of dt with h₀ (6, vehicle body frame [N, N m]) and τ (n [N m]) held over the step.
