@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "uvms/io/scenario.hpp"
 #include "uvms/sim/case_study.hpp"
+#include "uvms/sim/faults.hpp"
 
 namespace {
 
@@ -144,6 +146,76 @@ TEST(Scenario, ModelChecksArePrefixedWithFileAndSection) {
                {"paper.yaml: plant.joints[0].friction: must be >= 0", "(got -30)"});
   expect_error(replace_first(paper_yaml(), "rho: 1000", "rho: -1000"),
                {"paper.yaml: plant.environment.rho: must be >= 0", "(got -1000)"});
+}
+
+/// The paper's case study with every field of FaultConfig set (sim/faults.hpp).
+uvms::CaseStudy faulted_case_study() {
+  uvms::CaseStudy cs = uvms::paper_case_study();
+  uvms::FaultConfig& f = cs.faults;
+  f.seed = 18446744073709551615ULL;  // 2^64 − 1: the whole range of the seed
+  f.noise_p0_W << 0.02, 0.02, 0.03;
+  f.noise_attitude.setConstant(0.0017453292519943296);
+  f.noise_nu0 << 0.01, 0.01, 0.01, 1e-3, 1e-3, 1e-3;
+  f.noise_q = uvms::VectorX::Constant(6, 1e-4);
+  f.noise_qdot = uvms::VectorX::Constant(6, 1e-3);
+  f.delay_periods = 5;
+  f.h0_max << 2000, 2000, 3000, 2000, 3000, std::numeric_limits<double>::infinity();
+  f.tau_max = uvms::VectorX::Constant(6, 300.0);
+  f.lost_vehicle_direction = 2;
+  f.lost_vehicle_direction_time = 20.0;
+  f.lost_joint = 6;
+  f.lost_joint_time = 25.5;
+  f.payload_mass = 20.0;
+  f.payload_volume = 0.01;
+  f.payload_time = 20.0;
+  f.current_step_W << 0.3, 0.3, 0.0;
+  f.current_step_time = 30.0;
+  f.buoyancy_error = 0.02;
+  f.buoyancy_error_time = 0.0;
+  cs.controller.adaptation_scale_when_saturated = 0.1;
+  return cs;
+}
+
+TEST(Scenario, FaultsRoundTripExactly) {
+  const uvms::CaseStudy cs = faulted_case_study();
+  const std::string text = uvms::scenario_to_yaml(cs, "faulted");
+  EXPECT_NE(text.find("\nfaults:\n"), std::string::npos);
+  const uvms::Scenario sc = load_scenario_string(text, "faulted.yaml");
+  EXPECT_TRUE(uvms::same_case_study(sc.cs, cs));
+  EXPECT_EQ(uvms::scenario_to_yaml(sc.cs, "faulted"), text);
+  // no fault: no faults section (paper.yaml is unchanged)
+  EXPECT_EQ(paper_yaml().find("faults:"), std::string::npos);
+  uvms::CaseStudy other = cs;
+  other.faults.payload_time = 21.0;
+  EXPECT_FALSE(uvms::same_case_study(other, cs));
+}
+
+TEST(Scenario, FaultErrorsNameKeyAndValue) {
+  const std::string base = paper_yaml() + "\nfaults:\n";
+  expect_error(base + "  payload_mas: 20\n", {"faults.payload_mas: unknown key", "payload_mass"});
+  expect_error(base + "  noise_q: [1, 2]\n", {"faults.noise_q: must have 6 entries", "[1, 2]"});
+  expect_error(base + "  noise_p0_W: [0, .nan, 0]\n", {"faults.noise_p0_W[1]: must be finite"});
+  expect_error(base + "  noise_nu0: [0, 0, 0, 0, 0, -1]\n",
+               {"paper.yaml: faults.noise_nu0: entries must be >= 0"});
+  expect_error(base + "  delay_periods: -2\n", {"faults.delay_periods: must be in [0, 10000]"});
+  expect_error(base + "  seed: -1\n", {"faults.seed: must be an integer", "'-1'"});
+  expect_error(base + "  lost_joint: 7\n", {"faults.lost_joint: must be in [1, 6]", "(got 7)"});
+  expect_error(base + "  lost_vehicle_direction: 6\n", {"faults.lost_vehicle_direction"});
+  expect_error(base + "  payload_time: -1\n",
+               {"paper.yaml: faults.payload_time: must be >= 0", "(got -1)"});
+  expect_error(base + "  payload_mass: .inf\n", {"faults.payload_mass: must be finite"});
+  expect_error(base + "  buoyancy_error: -1\n", {"faults.buoyancy_error: must be in (-1, 1]"});
+  expect_error(base + "  tau_max: [1, 1, 1, 1, 1, 0]\n", {"faults.tau_max: entries must be > 0"});
+  expect_error(base + "  current_step_W: [0, 0]\n", {"faults.current_step_W: must have 3"});
+  expect_error(base + "  - 1\n", {"faults: must be a mapping"});
+  expect_error(replace_first(paper_yaml(), "  freeze_adaptation_when_saturated: false\n",
+                             "  freeze_adaptation_when_saturated: false\n"
+                             "  adaptation_scale_when_saturated: 2\n"),
+               {"controller.adaptation_scale_when_saturated: must be in [0, 1]", "(got 2)"});
+  // an empty section and never-times load as no fault
+  const uvms::Scenario sc =
+      load_scenario_string(base + "  payload_time: .inf\n  payload_mass: 3\n", "paper.yaml");
+  EXPECT_FALSE(sc.cs.faults.any());
 }
 
 TEST(Scenario, FileErrors) {

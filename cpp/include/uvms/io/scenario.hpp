@@ -19,13 +19,19 @@
 ///   plant:    CHAIN           # the simulated system
 ///   nominal:  CHAIN | {from_plant: true, environment: ENV}   # the controller's model
 ///   controller: {lambda_p0, lambda_o0, lambda[n], feedforward, freeze_adaptation_when_saturated,
-///                h0_max[6], tau_max[n], bodies: [n+1 × {K_v 6×6, K_theta 9×9, adapt,
-///                theta_hat0[9], theta_min[9]?, theta_max[9]?}]}
+///                adaptation_scale_when_saturated?, h0_max[6], tau_max[n], bodies: [n+1 × {K_v 6×6,
+///                K_theta 9×9, adapt, theta_hat0[9], theta_min[9]?, theta_max[9]?}]}
 ///   ik:   {mode: arm_only|whole_system, K_p, K_o, damping_max, sigma_threshold, K_vehicle_p,
 ///          K_vehicle_o}
 ///   task: {type: line, displacement[3], n_travels, travel_time}
 ///   initial: {p0_W[3], Q0[4] (η, ε), nu0[6], q[n], qdot[n]}
 ///   run:  {dt, plant_substeps, duration, mode: realtime|lockstep}
+///   faults?: {seed?, noise_p0_W[3]?, noise_attitude[3]?, noise_nu0[6]?, noise_q[n]?,
+///             noise_qdot[n]?, delay_periods?, h0_max[6]?, tau_max[n]?, lost_vehicle_direction?,
+///             lost_vehicle_direction_time?, lost_joint?, lost_joint_time?, payload_mass?,
+///             payload_volume?, payload_time?, current_step_W[3]?, current_step_time?,
+///             buoyancy_error?, buoyancy_error_time?}   (FaultConfig of sim/faults.hpp: every
+///             key optional, times .inf = never; written only when a fault is set)
 ///   CHAIN = {name, environment: {rho, g, current_W[3]}, vehicle: BODY, mount: {R 3×3, r[3]},
 ///            tool: {R, r}?, joints: [n × {type: revolute|prismatic, a, alpha, d, theta,
 ///            friction}], links: [n × BODY]}
@@ -53,6 +59,7 @@
 #include "uvms/control/inverse_kinematics.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/sim/case_study.hpp"
+#include "uvms/sim/faults.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -401,11 +408,93 @@ class ScenarioReader {
   std::string src_;
 };
 
+/// The optional `faults:` section (see @file); FaultConfig::validate runs on it afterwards.
+inline FaultConfig read_faults(const ScenarioReader& rd, const YAML::Node& f, int n) {
+  const std::string p = "faults";
+  rd.check_map(f, p, {},
+               {"seed",
+                "noise_p0_W",
+                "noise_attitude",
+                "noise_nu0",
+                "noise_q",
+                "noise_qdot",
+                "delay_periods",
+                "h0_max",
+                "tau_max",
+                "lost_vehicle_direction",
+                "lost_vehicle_direction_time",
+                "lost_joint",
+                "lost_joint_time",
+                "payload_mass",
+                "payload_volume",
+                "payload_time",
+                "current_step_W",
+                "current_step_time",
+                "buoyancy_error",
+                "buoyancy_error_time"});
+  FaultConfig c;
+  const auto path = [&](const char* k) { return ScenarioReader::join(p, k); };
+  if (f["seed"]) {
+    const YAML::Node& sn = f["seed"];
+    if (!sn.IsScalar()) rd.fail_node(path("seed"), "must be an integer in [0, 2^64)", sn);
+    const std::string& t = sn.Scalar();
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), c.seed);
+    if (res.ec != std::errc() || res.ptr != t.data() + t.size())
+      rd.fail(path("seed"), "must be an integer in [0, 2^64)", "'" + t + "'");
+  }
+  if (f["noise_p0_W"]) c.noise_p0_W = rd.fixed<3>(f["noise_p0_W"], path("noise_p0_W"));
+  if (f["noise_attitude"])
+    c.noise_attitude = rd.fixed<3>(f["noise_attitude"], path("noise_attitude"));
+  if (f["noise_nu0"]) c.noise_nu0 = rd.fixed<6>(f["noise_nu0"], path("noise_nu0"));
+  if (f["noise_q"]) c.noise_q = rd.vector(f["noise_q"], path("noise_q"), n);
+  if (f["noise_qdot"]) c.noise_qdot = rd.vector(f["noise_qdot"], path("noise_qdot"), n);
+  if (f["delay_periods"])
+    c.delay_periods =
+        rd.integer(f["delay_periods"], path("delay_periods"), 0, FaultConfig::kMaxDelayPeriods);
+  if (f["h0_max"]) c.h0_max = rd.fixed<6>(f["h0_max"], path("h0_max"), true);
+  if (f["tau_max"]) c.tau_max = rd.vector(f["tau_max"], path("tau_max"), n, true);
+  const auto time = [&](const char* k, double& t) {
+    if (f[k]) t = rd.number(f[k], path(k), true);
+  };
+  if (f["lost_vehicle_direction"])
+    c.lost_vehicle_direction =
+        rd.integer(f["lost_vehicle_direction"], path("lost_vehicle_direction"), 0, 5);
+  time("lost_vehicle_direction_time", c.lost_vehicle_direction_time);
+  if (f["lost_joint"]) c.lost_joint = rd.integer(f["lost_joint"], path("lost_joint"), 1, n);
+  time("lost_joint_time", c.lost_joint_time);
+  if (f["payload_mass"]) c.payload_mass = rd.number(f["payload_mass"], path("payload_mass"));
+  if (f["payload_volume"])
+    c.payload_volume = rd.number(f["payload_volume"], path("payload_volume"));
+  time("payload_time", c.payload_time);
+  if (f["current_step_W"])
+    c.current_step_W = rd.fixed<3>(f["current_step_W"], path("current_step_W"));
+  time("current_step_time", c.current_step_time);
+  if (f["buoyancy_error"])
+    c.buoyancy_error = rd.number(f["buoyancy_error"], path("buoyancy_error"));
+  time("buoyancy_error_time", c.buoyancy_error_time);
+  rd.prefixed("", [&] { c.validate(n); });
+  return c;
+}
+
 // --- equality (exact, used by tests and by the writer's nominal shortcut) ----------------------
 
 template <typename A, typename B>
 bool same(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
+}
+
+inline bool same_faults(const FaultConfig& a, const FaultConfig& b) {
+  return a.seed == b.seed && same(a.noise_p0_W, b.noise_p0_W) &&
+         same(a.noise_attitude, b.noise_attitude) && same(a.noise_nu0, b.noise_nu0) &&
+         same(a.noise_q, b.noise_q) && same(a.noise_qdot, b.noise_qdot) &&
+         a.delay_periods == b.delay_periods && same(a.h0_max, b.h0_max) &&
+         same(a.tau_max, b.tau_max) && a.lost_vehicle_direction == b.lost_vehicle_direction &&
+         a.lost_vehicle_direction_time == b.lost_vehicle_direction_time &&
+         a.lost_joint == b.lost_joint && a.lost_joint_time == b.lost_joint_time &&
+         a.payload_mass == b.payload_mass && a.payload_volume == b.payload_volume &&
+         a.payload_time == b.payload_time && same(a.current_step_W, b.current_step_W) &&
+         a.current_step_time == b.current_step_time && a.buoyancy_error == b.buoyancy_error &&
+         a.buoyancy_error_time == b.buoyancy_error_time;
 }
 
 inline bool same_body(const BodyParameters& a, const BodyParameters& b) {
@@ -454,6 +543,7 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
   if (c.lambda_p0 != d.lambda_p0 || c.lambda_o0 != d.lambda_o0 || !same(c.lambda, d.lambda) ||
       c.feedforward != d.feedforward || !same(c.h0_max, d.h0_max) || !same(c.tau_max, d.tau_max) ||
       c.freeze_adaptation_when_saturated != d.freeze_adaptation_when_saturated ||
+      c.adaptation_scale_when_saturated != d.adaptation_scale_when_saturated ||
       c.bodies.size() != d.bodies.size() || c.theta_hat0.size() != d.theta_hat0.size())
     return false;
   for (std::size_t i = 0; i < c.bodies.size(); ++i) {
@@ -473,7 +563,8 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
   return same(x.p0_W, y.p0_W) && same(x.Q0, y.Q0) && same(x.nu0, y.nu0) && same(x.q, y.q) &&
          same(x.qdot, y.qdot) && same(a.line_displacement, b.line_displacement) &&
          a.n_travels == b.n_travels && a.travel_time == b.travel_time && a.dt == b.dt &&
-         a.plant_substeps == b.plant_substeps && a.duration == b.duration;
+         a.plant_substeps == b.plant_substeps && a.duration == b.duration &&
+         detail::same_faults(a.faults, b.faults);
 }
 
 /// Parse a scenario from YAML text; `source` names it in error messages (a file name).
@@ -490,7 +581,8 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
     throw std::invalid_argument(source + ": empty scenario (expected a mapping)");
   rd.check_map(
       root, "",
-      {"uvms_scenario", "name", "plant", "nominal", "controller", "ik", "task", "initial", "run"});
+      {"uvms_scenario", "name", "plant", "nominal", "controller", "ik", "task", "initial", "run"},
+      {"faults"});
   rd.integer(root["uvms_scenario"], "uvms_scenario", 1, 1);
   Scenario sc;
   sc.name = rd.string(root["name"], "name");
@@ -519,7 +611,8 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
     const std::string p = "controller";
     rd.check_map(c, p,
                  {"lambda_p0", "lambda_o0", "lambda", "feedforward",
-                  "freeze_adaptation_when_saturated", "h0_max", "tau_max", "bodies"});
+                  "freeze_adaptation_when_saturated", "h0_max", "tau_max", "bodies"},
+                 {"adaptation_scale_when_saturated"});
     ControllerConfig& cc = cs.controller;
     cc.lambda_p0 = rd.number(c["lambda_p0"], p + ".lambda_p0");
     cc.lambda_o0 = rd.number(c["lambda_o0"], p + ".lambda_o0");
@@ -527,6 +620,9 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
     cc.feedforward = rd.boolean(c["feedforward"], p + ".feedforward");
     cc.freeze_adaptation_when_saturated =
         rd.boolean(c["freeze_adaptation_when_saturated"], p + ".freeze_adaptation_when_saturated");
+    if (c["adaptation_scale_when_saturated"])
+      cc.adaptation_scale_when_saturated =
+          rd.number(c["adaptation_scale_when_saturated"], p + ".adaptation_scale_when_saturated");
     cc.h0_max = rd.fixed<6>(c["h0_max"], p + ".h0_max", true);
     cc.tau_max = rd.vector(c["tau_max"], p + ".tau_max", n, true);
     const YAML::Node bs = c["bodies"];
@@ -636,6 +732,8 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
     if (sc.mode != "realtime" && sc.mode != "lockstep")
       rd.fail("run.mode", "must be 'realtime' or 'lockstep'", "'" + sc.mode + "'");
   }
+
+  if (root["faults"]) cs.faults = detail::read_faults(rd, root["faults"], n);
 
   // the models' own checks on the whole thing (messages prefixed with file and section)
   rd.prefixed("plant.", [&] { const ChainModel m(cs.plant); });
@@ -811,6 +909,9 @@ class ScenarioWriter {
            "add the nominal model's M nu_ref_dot + C nu_ref + D terms");
   w.scalar(2, "freeze_adaptation_when_saturated",
            c.freeze_adaptation_when_saturated ? "true" : "false");
+  if (c.adaptation_scale_when_saturated != 1.0)
+    w.num(2, "adaptation_scale_when_saturated", c.adaptation_scale_when_saturated,
+          "Eq. (16) over this fraction of dt while saturated, in [0, 1]");
   w.vec(2, "h0_max", c.h0_max, "|h0| limits [N, N m]; commands are saturated to them");
   w.vec(2, "tau_max", c.tau_max, "|tau| limits [N m]");
   w.key(2, "bodies", "n + 1 entries: the vehicle, then the links");
@@ -865,6 +966,49 @@ class ScenarioWriter {
   w.scalar(2, "plant_substeps", std::to_string(cs.plant_substeps), "plant RK4 steps per period");
   w.num(2, "duration", cs.duration, "[s]");
   w.scalar(2, "mode", detail::yaml_string(mode), "uvms-rt default: realtime or lockstep");
+  const FaultConfig& f = cs.faults;
+  const FaultConfig none;
+  if (!detail::same_faults(f, none)) {
+    w.blank();
+    w.comment(0,
+              "--- faults injected into the loop (sim/faults.hpp); times: .inf = never ----------");
+    w.key(0, "faults");
+    if (f.seed != none.seed) w.scalar(2, "seed", std::to_string(f.seed), "noise generator");
+    if (!detail::same(f.noise_p0_W, none.noise_p0_W))
+      w.vec(2, "noise_p0_W", f.noise_p0_W, "std dev of the position, inertial [m]");
+    if (!detail::same(f.noise_attitude, none.noise_attitude))
+      w.vec(2, "noise_attitude", f.noise_attitude, "std dev about the body axes [rad]");
+    if (!detail::same(f.noise_nu0, none.noise_nu0))
+      w.vec(2, "noise_nu0", f.noise_nu0, "std dev of the body twist [m/s, rad/s]");
+    if (f.noise_q.size() > 0) w.vec(2, "noise_q", f.noise_q, "std dev [rad]");
+    if (f.noise_qdot.size() > 0) w.vec(2, "noise_qdot", f.noise_qdot, "std dev [rad/s]");
+    if (f.delay_periods != 0)
+      w.scalar(2, "delay_periods", std::to_string(f.delay_periods), "measurement delay");
+    if (!detail::same(f.h0_max, none.h0_max))
+      w.vec(2, "h0_max", f.h0_max, "actuator limits [N, N m]");
+    if (f.tau_max.size() > 0) w.vec(2, "tau_max", f.tau_max, "actuator limits [N m]");
+    if (f.lost_vehicle_direction != none.lost_vehicle_direction)
+      w.scalar(2, "lost_vehicle_direction", std::to_string(f.lost_vehicle_direction),
+               "index of h0, [force; moment]");
+    if (f.lost_vehicle_direction_time != none.lost_vehicle_direction_time)
+      w.num(2, "lost_vehicle_direction_time", f.lost_vehicle_direction_time, "[s]");
+    if (f.lost_joint != none.lost_joint)
+      w.scalar(2, "lost_joint", std::to_string(f.lost_joint), "1..n");
+    if (f.lost_joint_time != none.lost_joint_time)
+      w.num(2, "lost_joint_time", f.lost_joint_time, "[s]");
+    if (f.payload_mass != none.payload_mass) w.num(2, "payload_mass", f.payload_mass, "[kg]");
+    if (f.payload_volume != none.payload_volume)
+      w.num(2, "payload_volume", f.payload_volume, "[m^3]");
+    if (f.payload_time != none.payload_time) w.num(2, "payload_time", f.payload_time, "[s]");
+    if (!detail::same(f.current_step_W, none.current_step_W))
+      w.vec(2, "current_step_W", f.current_step_W, "new current, inertial [m/s]");
+    if (f.current_step_time != none.current_step_time)
+      w.num(2, "current_step_time", f.current_step_time, "[s]");
+    if (f.buoyancy_error != none.buoyancy_error)
+      w.num(2, "buoyancy_error", f.buoyancy_error, "relative error of the vehicle volume");
+    if (f.buoyancy_error_time != none.buoyancy_error_time)
+      w.num(2, "buoyancy_error_time", f.buoyancy_error_time, "[s]");
+  }
   return w.str();
 }
 
