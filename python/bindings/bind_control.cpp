@@ -118,6 +118,9 @@ void bind_control(py::module_& m) {
   prop(cc, "tau_max", &ControllerConfig::tau_max, "Saturation |tau| (n,) [N m]; inf = none.");
   prop(cc, "freeze_adaptation_when_saturated", &ControllerConfig::freeze_adaptation_when_saturated,
        "Hold theta_hat while saturated.");
+  prop(cc, "adaptation_scale_when_saturated", &ControllerConfig::adaptation_scale_when_saturated,
+       "While saturated, integrate Eq. (16) over this fraction of dt, in [0, 1] (1 = unchanged, "
+       "0 = freeze).");
   cc.def(
       "validate", [](const ControllerConfig& c, int n) { c.validate(n); }, py::arg("n"),
       "Raise ValueError naming the field if the configuration does not fit n links.");
@@ -334,6 +337,7 @@ void bind_control(py::module_& m) {
   prop(cs, "dt", &CaseStudy::dt, "Control period [s].");
   prop(cs, "plant_substeps", &CaseStudy::plant_substeps, "Plant steps per control period.");
   prop(cs, "duration", &CaseStudy::duration, "Run length [s].");
+  prop(cs, "faults", &CaseStudy::faults, "FaultConfig injected into the loop (a copy).");
   m.def("paper_case_study", &paper_case_study, py::arg("reading") = KThetaReading::AdaptationGain,
         "The paper's case study (Sec. 4), with the gains of Eq. (20).");
   m.def(
@@ -352,9 +356,9 @@ void bind_control(py::module_& m) {
 
   py::class_<ClosedLoop>(m, "ClosedLoop", "Trajectory, IK, controller and plant, stepped together.")
       .def(py::init<const ChainModel&, const AdaptiveController&, const InverseKinematics&,
-                    const WaypointTrajectory&, double, int>(),
+                    const WaypointTrajectory&, double, int, const FaultConfig&>(),
            py::arg("plant"), py::arg("controller"), py::arg("ik"), py::arg("trajectory"),
-           py::arg("dt_control"), py::arg("plant_substeps") = 1)
+           py::arg("dt_control"), py::arg("plant_substeps") = 1, py::arg("faults") = FaultConfig())
       .def(py::init([](const CaseStudy& c) { return make_closed_loop(c); }), py::arg("cs"),
            "The closed loop of a case study, set to its initial state.")
       .def("reset", &ClosedLoop::reset, py::arg("x"), "Set the plant state; restart the IK.")
@@ -386,5 +390,17 @@ void bind_control(py::module_& m) {
           "h0", [](ClosedLoop& l) { return Vector6(l.controller().h0()); }, "Last h0 (6,).")
       .def_property_readonly(
           "tau", [](ClosedLoop& l) { return VectorX(l.controller().tau()); }, "Last tau (n,).")
+      .def_property_readonly(
+          "h0_command", [](ClosedLoop& l) { return Vector6(l.h0_command()); },
+          "Last h0 applied to the plant (after the actuator faults) (6,).")
+      .def_property_readonly(
+          "tau_command", [](ClosedLoop& l) { return VectorX(l.tau_command()); },
+          "Last tau applied to the plant (after the actuator faults) (n,).")
+      .def_property_readonly(
+          "faults", [](ClosedLoop& l) { return FaultConfig(l.faults().config()); },
+          "The FaultConfig in use (a copy; sizes filled in).")
+      .def_property_readonly(
+          "plant_faults_applied", [](ClosedLoop& l) { return l.faults().plant_events_applied(); },
+          "Number of plant faults (payload, current step, buoyancy error) applied so far.")
       .def("end_effector_pose", &ClosedLoop::end_effector_pose, "Plant end-effector pose.");
 }

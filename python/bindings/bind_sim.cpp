@@ -2,15 +2,18 @@
 /// Bindings of cpp/include/uvms/sim/: the fixed-step integrators and the plant Simulator.
 /// run() and run_inputs() convert and check every argument with the GIL held, then release it
 /// for the C++ loop (STYLE.md §6), and return the trajectory as a dict of NumPy arrays (copies
-/// owned by NumPy). step() keeps the GIL: releasing it would cost more than the step.
+/// owned by NumPy). step() keeps the GIL: releasing it would cost more than the step. FaultConfig
+/// (sim/faults.hpp) is plain data: ClosedLoop validates it (ValueError naming faults.<field>).
 
 #include <pybind11/typing.h>
 
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "bind_util.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/sim/faults.hpp"
 #include "uvms/sim/integrator.hpp"
 #include "uvms/sim/simulator.hpp"
 
@@ -63,6 +66,52 @@ void bind_sim(py::module_& m) {
       .value("RK4", Integrator::RK4, "Classical 4th-order Runge-Kutta (default), 'rk4'.")
       .value("SemiImplicitEuler", Integrator::SemiImplicitEuler,
              "Semi-implicit Euler (1st order), 'semi_implicit_euler'.");
+  py::class_<FaultConfig> fc(
+      m, "FaultConfig",
+      "Faults injected into a ClosedLoop (sim/faults.hpp): sensor noise and delay, actuator "
+      "limits, a lost vehicle direction or joint, a payload, a current step, a buoyancy error. "
+      "All off by default; a timed fault is active iff its time is finite (inf = never). Plain "
+      "data: ClosedLoop validates it. Attributes are copies: set them on a FaultConfig, then "
+      "assign it (cs.faults = f).");
+  fc.def(py::init<>());
+  auto rw = [&fc](const char* name, auto pm, const char* doc) {
+    using M = std::remove_reference_t<decltype(std::declval<FaultConfig&>().*pm)>;
+    fc.def_property(
+        name, [pm](const FaultConfig& o) { return M(o.*pm); },
+        [pm](FaultConfig& o, const M& v) { o.*pm = v; }, doc);
+  };
+  rw("noise_p0_W", &FaultConfig::noise_p0_W, "Std dev of the vehicle position (3,) [m].");
+  rw("noise_attitude", &FaultConfig::noise_attitude,
+     "Std dev of a small rotation about the body axes (3,) [rad].");
+  rw("noise_nu0", &FaultConfig::noise_nu0, "Std dev of the vehicle twist (6,) [m/s, rad/s].");
+  rw("noise_q", &FaultConfig::noise_q, "Std dev of q (n,) or empty [rad].");
+  rw("noise_qdot", &FaultConfig::noise_qdot, "Std dev of qdot (n,) or empty [rad/s].");
+  rw("seed", &FaultConfig::seed, "Seed of the noise (mt19937_64 + Box-Muller).");
+  rw("delay_periods", &FaultConfig::delay_periods, "Measurement delay [control periods], >= 0.");
+  rw("h0_max", &FaultConfig::h0_max, "Actuator limits |h0| (6,) [N, N m]; inf = none.");
+  rw("tau_max", &FaultConfig::tau_max, "Actuator limits |tau| (n,) or empty [N m].");
+  rw("lost_vehicle_direction", &FaultConfig::lost_vehicle_direction,
+     "Index 0..5 of the h0 entry lost ([force; moment]).");
+  rw("lost_vehicle_direction_time", &FaultConfig::lost_vehicle_direction_time,
+     "From then on that entry of h0 is 0 [s].");
+  rw("lost_joint", &FaultConfig::lost_joint, "Joint 1..n whose torque is lost.");
+  rw("lost_joint_time", &FaultConfig::lost_joint_time, "From then on its torque is 0 [s].");
+  rw("payload_mass", &FaultConfig::payload_mass, "Payload mass at the end effector [kg].");
+  rw("payload_volume", &FaultConfig::payload_volume, "Payload displaced volume [m^3].");
+  rw("payload_time", &FaultConfig::payload_time, "Time the payload is picked up [s].");
+  rw("current_step_W", &FaultConfig::current_step_W, "The new current, inertial (3,) [m/s].");
+  rw("current_step_time", &FaultConfig::current_step_time, "Time of the current step [s].");
+  rw("buoyancy_error", &FaultConfig::buoyancy_error,
+     "Relative error of the plant vehicle's volume (the plant's is (1 + e) x nominal).");
+  rw("buoyancy_error_time", &FaultConfig::buoyancy_error_time,
+     "Time the buoyancy error appears [s] (0: from the start).");
+  fc.def("any", &FaultConfig::any, "True if any fault is set.");
+  fc.def(
+      "validate", [](const FaultConfig& f, int n) { f.validate(n); }, py::arg("n"),
+      "Raise ValueError naming faults.<field> and the value for a bad configuration.");
+  fc.def_property_readonly_static(
+      "kNever", [](const py::object&) { return FaultConfig::kNever; }, "inf: a time for never.");
+
   m.def("integrator_from_string", &integrator_from_string, py::arg("s"),
         "Parse 'rk4' / 'semi_implicit_euler'; ValueError otherwise.");
 

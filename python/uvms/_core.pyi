@@ -24,6 +24,7 @@ __all__: list[str] = [
     "Damping",
     "Desired",
     "Environment",
+    "FaultConfig",
     "IkConfig",
     "IkMode",
     "Integrator",
@@ -96,26 +97,6 @@ __all__: list[str] = [
     "validate_state",
     "wrench_transport",
 ]
-
-class Scenario:
-    """
-    A loaded scenario file: the case study and run options.
-    """
-    @property
-    def cs(self) -> CaseStudy:
-        """
-        The CaseStudy. A copy.
-        """
-    @property
-    def mode(self) -> str:
-        """
-        Default uvms-rt mode: 'realtime' or 'lockstep'.
-        """
-    @property
-    def name(self) -> str:
-        """
-        The scenario's name.
-        """
 
 class Transform:
     """
@@ -685,6 +666,180 @@ class Integrator:
     @property
     def value(self) -> int: ...
 
+class FaultConfig:
+    """
+    Faults injected into a ClosedLoop (sim/faults.hpp): sensor noise and delay, actuator limits, a lost vehicle direction or joint, a payload, a current step, a buoyancy error. All off by default; a timed fault is active iff its time is finite (inf = never). Plain data: ClosedLoop validates it. Attributes are copies: set them on a FaultConfig, then assign it (cs.faults = f).
+    """
+
+    kNever: typing.ClassVar[float]
+    def __init__(self) -> None: ...
+    def any(self) -> bool:
+        """
+        True if any fault is set.
+        """
+    def validate(self, n: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        Raise ValueError naming faults.<field> and the value for a bad configuration.
+        """
+    @property
+    def buoyancy_error(self) -> float:
+        """
+        Relative error of the plant vehicle's volume (the plant's is (1 + e) x nominal).
+        """
+    @buoyancy_error.setter
+    def buoyancy_error(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def buoyancy_error_time(self) -> float:
+        """
+        Time the buoyancy error appears [s] (0: from the start).
+        """
+    @buoyancy_error_time.setter
+    def buoyancy_error_time(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def current_step_W(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        The new current, inertial (3,) [m/s].
+        """
+    @current_step_W.setter
+    def current_step_W(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
+    ) -> None: ...
+    @property
+    def current_step_time(self) -> float:
+        """
+        Time of the current step [s].
+        """
+    @current_step_time.setter
+    def current_step_time(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def delay_periods(self) -> int:
+        """
+        Measurement delay [control periods], >= 0.
+        """
+    @delay_periods.setter
+    def delay_periods(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def h0_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        Actuator limits |h0| (6,) [N, N m]; inf = none.
+        """
+    @h0_max.setter
+    def h0_max(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]
+    ) -> None: ...
+    @property
+    def lost_joint(self) -> int:
+        """
+        Joint 1..n whose torque is lost.
+        """
+    @lost_joint.setter
+    def lost_joint(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def lost_joint_time(self) -> float:
+        """
+        From then on its torque is 0 [s].
+        """
+    @lost_joint_time.setter
+    def lost_joint_time(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def lost_vehicle_direction(self) -> int:
+        """
+        Index 0..5 of the h0 entry lost ([force; moment]).
+        """
+    @lost_vehicle_direction.setter
+    def lost_vehicle_direction(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def lost_vehicle_direction_time(self) -> float:
+        """
+        From then on that entry of h0 is 0 [s].
+        """
+    @lost_vehicle_direction_time.setter
+    def lost_vehicle_direction_time(
+        self, arg1: typing.SupportsFloat | typing.SupportsIndex
+    ) -> None: ...
+    @property
+    def noise_attitude(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Std dev of a small rotation about the body axes (3,) [rad].
+        """
+    @noise_attitude.setter
+    def noise_attitude(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
+    ) -> None: ...
+    @property
+    def noise_nu0(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        Std dev of the vehicle twist (6,) [m/s, rad/s].
+        """
+    @noise_nu0.setter
+    def noise_nu0(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]
+    ) -> None: ...
+    @property
+    def noise_p0_W(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Std dev of the vehicle position (3,) [m].
+        """
+    @noise_p0_W.setter
+    def noise_p0_W(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
+    ) -> None: ...
+    @property
+    def noise_q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Std dev of q (n,) or empty [rad].
+        """
+    @noise_q.setter
+    def noise_q(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
+    ) -> None: ...
+    @property
+    def noise_qdot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Std dev of qdot (n,) or empty [rad/s].
+        """
+    @noise_qdot.setter
+    def noise_qdot(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
+    ) -> None: ...
+    @property
+    def payload_mass(self) -> float:
+        """
+        Payload mass at the end effector [kg].
+        """
+    @payload_mass.setter
+    def payload_mass(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def payload_time(self) -> float:
+        """
+        Time the payload is picked up [s].
+        """
+    @payload_time.setter
+    def payload_time(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def payload_volume(self) -> float:
+        """
+        Payload displaced volume [m^3].
+        """
+    @payload_volume.setter
+    def payload_volume(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def seed(self) -> int:
+        """
+        Seed of the noise (mt19937_64 + Box-Muller).
+        """
+    @seed.setter
+    def seed(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def tau_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Actuator limits |tau| (n,) or empty [N m].
+        """
+    @tau_max.setter
+    def tau_max(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
+    ) -> None: ...
+
 class Simulator:
     """
     Fixed-step UVMS plant simulator (paper Sec. 2 dynamics, Eq. (3) per body) with inputs h0 (6,) [N, N m] on the vehicle and tau (n,) on the joints.
@@ -846,6 +1001,15 @@ class ControllerConfig:
         """
         Raise ValueError naming the field if the configuration does not fit n links.
         """
+    @property
+    def adaptation_scale_when_saturated(self) -> float:
+        """
+        While saturated, integrate Eq. (16) over this fraction of dt, in [0, 1] (1 = unchanged, 0 = freeze).
+        """
+    @adaptation_scale_when_saturated.setter
+    def adaptation_scale_when_saturated(
+        self, arg1: typing.SupportsFloat | typing.SupportsIndex
+    ) -> None: ...
     @property
     def bodies(self) -> list[BodyGains]:
         """
@@ -1414,6 +1578,13 @@ class CaseStudy:
     @duration.setter
     def duration(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
+    def faults(self) -> FaultConfig:
+        """
+        FaultConfig injected into the loop (a copy).
+        """
+    @faults.setter
+    def faults(self, arg1: FaultConfig) -> None: ...
+    @property
     def ik(self) -> IkConfig:
         """
         IkConfig.
@@ -1485,6 +1656,7 @@ class ClosedLoop:
         trajectory: WaypointTrajectory,
         dt_control: typing.SupportsFloat | typing.SupportsIndex,
         plant_substeps: typing.SupportsInt | typing.SupportsIndex = 1,
+        faults: FaultConfig = ...,
     ) -> None: ...
     @typing.overload
     def __init__(self, cs: CaseStudy) -> None:
@@ -1503,7 +1675,7 @@ class ClosedLoop:
         self,
         n_steps: typing.SupportsInt | typing.SupportsIndex,
         log_every: typing.SupportsInt | typing.SupportsIndex = 1,
-    ) -> dict:
+    ) -> dict[str, numpy.ndarray]:
         """
         Run n_steps control periods in C++ without the GIL; returns a dict of arrays.
         """
@@ -1517,9 +1689,24 @@ class ClosedLoop:
         Control period [s].
         """
     @property
+    def faults(self) -> FaultConfig:
+        """
+        The FaultConfig in use (a copy; sizes filled in).
+        """
+    @property
     def h0(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
         """
         Last h0 (6,).
+        """
+    @property
+    def h0_command(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        Last h0 applied to the plant (after the actuator faults) (6,).
+        """
+    @property
+    def plant_faults_applied(self) -> int:
+        """
+        Number of plant faults (payload, current step, buoyancy error) applied so far.
         """
     @property
     def state(self) -> State:
@@ -1532,6 +1719,11 @@ class ClosedLoop:
         Last tau (n,).
         """
     @property
+    def tau_command(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Last tau applied to the plant (after the actuator faults) (n,).
+        """
+    @property
     def theta_hat(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
         theta_hat (n+1, 9). A copy.
@@ -1540,6 +1732,26 @@ class ClosedLoop:
     def time(self) -> float:
         """
         [s]
+        """
+
+class Scenario:
+    """
+    A loaded scenario file: the case study and run options.
+    """
+    @property
+    def cs(self) -> CaseStudy:
+        """
+        The CaseStudy. A copy.
+        """
+    @property
+    def mode(self) -> str:
+        """
+        Default uvms-rt mode: 'realtime' or 'lockstep'.
+        """
+    @property
+    def name(self) -> str:
+        """
+        The scenario's name.
         """
 
 def body_bias(
@@ -1675,9 +1887,9 @@ def kinetic_energy(model: ChainModel, state: State) -> float:
     Kinetic energy of the bodies and their added fluid, sum 1/2 nu^T M_RB nu + 1/2 nu_r^T M_A nu_r [J].
     """
 
-def load_scenario_string(text: str, source: str = "<string>") -> Scenario:
+def load_scenario(path: str) -> CaseStudy:
     """
-    Parse a scenario from YAML text; `source` names it in error messages.
+    The CaseStudy of a YAML scenario file (see load_scenario_file).
     """
 
 def load_scenario_file(path: str) -> Scenario:
@@ -1685,9 +1897,9 @@ def load_scenario_file(path: str) -> Scenario:
     Load a YAML scenario file; ValueError naming file, key path and value on a bad one.
     """
 
-def load_scenario(path: str) -> CaseStudy:
+def load_scenario_string(text: str, source: str = "<string>") -> Scenario:
     """
-    The CaseStudy of a YAML scenario file (see load_scenario_file).
+    Parse a scenario from YAML text; `source` names it in error messages.
     """
 
 def make_dry(p: ChainParameters) -> ChainParameters:
@@ -1865,14 +2077,14 @@ def rotation_to_quat(
     Unit quaternion [eta, eps] (eta >= 0, scalar first) of a rotation R (3, 3).
     """
 
-def scenario_to_yaml(cs: CaseStudy, name: str = "scenario", mode: str = "realtime") -> str:
-    """
-    The scenario as commented YAML text; loading it gives back cs exactly.
-    """
-
 def same_case_study(a: CaseStudy, b: CaseStudy) -> bool:
     """
     Exact equality of two case studies (every number compared with ==).
+    """
+
+def scenario_to_yaml(cs: CaseStudy, name: str = "scenario", mode: str = "realtime") -> str:
+    """
+    The scenario as commented YAML text; loading it gives back cs exactly.
     """
 
 def shift_inertia(

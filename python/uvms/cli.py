@@ -1,5 +1,6 @@
 """The ``uvms`` command: ``uvms paper --out DIR`` reproduces the paper's case study (Sec. 4);
-``uvms run SCENARIO --out DIR`` runs a scenario file's closed loop and writes its log;
+``uvms run SCENARIO --out DIR`` runs a scenario file's closed loop (with its faults) and writes
+its log; ``uvms faults --out DIR`` writes the fault table of the README (issue 6);
 ``uvms plant-server --port PORT --scenario FILE`` serves the simulator to ``uvms-rt`` over UDP."""
 
 from __future__ import annotations
@@ -98,6 +99,32 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _faults(args: argparse.Namespace) -> int:
+    from .faults import FAULT_NAMES, fault_table, run_faults, write_fault_scenarios
+
+    for name in args.only or ():
+        if name not in FAULT_NAMES:
+            raise ValueError(
+                f"--only: unknown fault (got {name!r}); known: {', '.join(FAULT_NAMES)}"
+            )
+    if args.scenarios:
+        for path in write_fault_scenarios(args.scenarios):
+            print(f"wrote {path}")
+        return 0
+
+    def say(msg: str) -> None:
+        if not args.quiet:
+            print(f"uvms faults: {msg}", file=sys.stderr, flush=True)
+
+    rows = run_faults(args.out, args.only, args.duration, say)
+    if args.json:
+        print(json.dumps(rows))
+    else:
+        print(fault_table(rows))
+        print(f"wrote {args.out}/faults.md and {args.out}/faults.json")
+    return 0
+
+
 def _plant_server(args: argparse.Namespace) -> int:
     from .plant_server import announce, serve
 
@@ -172,6 +199,15 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--rate-hz", type=_positive_float, default=None, help="control rate [Hz]")
     r.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     r.set_defaults(func=_run)
+
+    f = sub.add_parser("faults", help="run the case study with each fault; write the fault table")
+    f.add_argument("--out", default="out/faults", help="output directory (default out/faults)")
+    f.add_argument("--duration", type=_positive_float, default=None, help="run length [s]")
+    f.add_argument("--only", nargs="+", default=None, metavar="FAULT", help="run these faults")
+    f.add_argument("--scenarios", default=None, metavar="DIR", help="write the scenario files only")
+    f.add_argument("--json", action="store_true", help="print the rows as JSON on stdout")
+    f.add_argument("--quiet", action="store_true", help="no progress messages")
+    f.set_defaults(func=_faults)
 
     s = sub.add_parser("plant-server", help="serve the simulator to uvms-rt over UDP on 127.0.0.1")
     s.add_argument("--port", type=_port, required=True, help="UDP port (0: any free port)")

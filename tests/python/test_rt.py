@@ -153,6 +153,44 @@ def test_lockstep_log_equals_python_run_bit_for_bit(tmp_path):
     )
 
 
+def test_lockstep_with_faults_equals_python_run_bit_for_bit(tmp_path):
+    # every fault that acts through ClosedLoop::control (sim/faults.hpp), early in a 1 s run
+    cs = uvms.paper_case_study()
+    f = uvms.FaultConfig()
+    f.noise_p0_W = [0.02, 0.02, 0.02]
+    f.noise_q = [1e-4] * 6
+    f.delay_periods = 3
+    f.h0_max = [3000.0] * 6
+    f.lost_vehicle_direction = 1
+    f.lost_vehicle_direction_time = 0.3
+    f.lost_joint = 6
+    f.lost_joint_time = 0.4
+    f.payload_mass = 20.0
+    f.payload_volume = 0.01
+    f.payload_time = 0.5
+    f.current_step_W = [0.3, 0.3, 0.0]
+    f.current_step_time = 0.6
+    f.buoyancy_error = 0.02
+    f.buoyancy_error_time = 0.0
+    cs.faults = f
+    cs.duration = 1.0
+    scenario = tmp_path / "faulted.yaml"
+    uvms.dump_scenario(cs, str(scenario), "faulted", "lockstep")
+    rt_log = tmp_path / "rt.uvmslog"
+    s = rt_json("--scenario", str(scenario), "--log", str(rt_log))
+    assert s["cycles"] == 1000
+    assert uvms_main(["run", str(scenario), "--out", str(tmp_path / "py")]) == 0
+    a = uvms.read_rt_log(rt_log)
+    b = uvms.read_rt_log(tmp_path / "py" / "log.uvmslog")
+    assert a.rows == b.rows == 1000
+    for name in a.columns:
+        if name in TIMING_COLUMNS:
+            continue
+        assert np.array_equal(a[name].view(np.uint64), b[name].view(np.uint64)), name
+    assert np.all(a["tau"][400:, 5] == 0.0)
+    assert np.all(a["h0"][300:, 1] == 0.0)
+
+
 def test_realtime_1khz_accounts_overruns(tmp_path):
     log = tmp_path / "rt.uvmslog"
     s = rt_json(
