@@ -108,3 +108,41 @@ def test_cli_run_bad_scenario_is_an_error(tmp_path, capsys):
     assert main(["run", str(bad), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert "bad.yaml: plant.links[0].mass: must be > 0 (got -80)" in err
+
+
+@pytest.mark.parametrize(
+    ("section", "fragments"),
+    [
+        ("  payload_mas: 20\n", ["faults.payload_mas: unknown key"]),
+        ("  noise_qdot: [0.001, 0.001]\n", ["faults.noise_qdot: must have 6 entries"]),
+        ("  lost_joint: 0\n", ["faults.lost_joint: must be in [1, 6]", "(got 0)"]),
+        ("  current_step_time: -3\n", ["faults.current_step_time: must be >= 0", "(got -3)"]),
+        ("  noise_attitude: [0, .inf, 0]\n", ["faults.noise_attitude[1]: must be finite"]),
+    ],
+)
+def test_bad_fault_values_are_named(tmp_path, section, fragments):
+    bad = tmp_path / "paper.yaml"
+    bad.write_text(PAPER.read_text() + "\nfaults:\n" + section)
+    with pytest.raises(ValueError, match=r"paper\.yaml: ") as err:
+        uvms.load_scenario(str(bad))
+    for f in fragments:
+        assert f in str(err.value)
+
+
+def test_faults_round_trip_and_run_from_the_cli(tmp_path):
+    cs = uvms.paper_case_study()
+    f = uvms.FaultConfig()
+    f.seed = 7
+    f.noise_q = np.full(6, 1e-4)
+    f.lost_joint = 3
+    f.lost_joint_time = 0.01
+    cs.faults = f
+    cs.duration = 0.03
+    path = tmp_path / "faulted.yaml"
+    uvms.dump_scenario(cs, str(path), "faulted")
+    assert "\nfaults:\n" in path.read_text()
+    assert uvms.same_case_study(uvms.load_scenario(str(path)), cs)
+    assert main(["run", str(path), "--out", str(tmp_path / "o")]) == 0
+    log = uvms.read_rt_log(tmp_path / "o" / "log.uvmslog")
+    assert np.all(log["tau"][11:, 2] == 0.0)
+    assert np.all(log["tau"][:10, 2] != 0.0)
