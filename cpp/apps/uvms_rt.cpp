@@ -8,6 +8,9 @@
 ///   uvms-rt [--scenario FILE] [--duration S] [--rate-hz R] [--mode realtime|lockstep]
 ///           [--plant sim|udp://127.0.0.1:PORT] [--log FILE] [--rt off|try|require] [--json]
 ///
+/// The scenario's faults (sim/faults.hpp) act inside ClosedLoop::control: sensor faults on the
+/// state read, actuator faults on the command sent, plant faults on the in-process simulator
+/// only (an external plant over UDP is not changed).
 /// Safety: commands are saturated to the scenario's h0_max / tau_max before they are sent; a
 /// non-finite state or command sends the safe command (zero wrench and torques), stops the loop
 /// and exits 3 with a message saying what and when; the watchdog stops the loop (exit 4) when
