@@ -1464,6 +1464,13 @@ class IkConfig:
     @damping_max.setter
     def damping_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
+    def exact_sigma_min(self) -> bool:
+        """
+        sigma_min(J) by an eigen-solver every step (the slow reference path) instead of tracking it by inverse iteration (default False).
+        """
+    @exact_sigma_min.setter
+    def exact_sigma_min(self, arg1: bool) -> None: ...
+    @property
     def mode(self) -> IkMode:
         """
         IkMode.ArmOnly (paper) or IkMode.WholeSystem.
