@@ -620,6 +620,9 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "ControllerConfig.validate": on(
         st.builds(lambda: uvms.paper_controller_config(PAPER_MODEL)), "validate", I(6, 6)
     ),
+    "FaultConfig": simple(uvms.FaultConfig),
+    "FaultConfig.any": on(st.builds(uvms.FaultConfig), "any"),
+    "FaultConfig.validate": on(st.builds(uvms.FaultConfig), "validate", I(6, 6)),
     "Desired": lambda draw: call(draw, uvms.Desired, I(0, 8)),
     "AdaptiveController": simple(
         uvms.AdaptiveController,
