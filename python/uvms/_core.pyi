@@ -1092,7 +1092,10 @@ class Desired:
     @typing.overload
     def __init__(self) -> None: ...
     @typing.overload
-    def __init__(self, n: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    def __init__(self, n: typing.SupportsInt | typing.SupportsIndex) -> None:
+        """
+        Desired motion at rest for n joints, n in [0, 9999].
+        """
     @property
     def Q0(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
@@ -1361,7 +1364,7 @@ class WaypointTrajectory:
     @staticmethod
     def line(
         start: Pose,
-        displacement: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"],
+        displacement: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
         n_travels: typing.SupportsInt | typing.SupportsIndex,
         travel_time: typing.SupportsFloat | typing.SupportsIndex,
     ) -> WaypointTrajectory:
@@ -1496,12 +1499,12 @@ class InverseKinematics:
         """
     def reset(
         self,
-        p0_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"],
-        Q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"],
-        q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"],
+        p0_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        Q0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
     ) -> None:
         """
-        Start from the actual configuration (the vehicle pose to hold is this one).
+        Start from the actual configuration (the vehicle pose to hold is this one); p0_W (3,) [m], Q0 (4,) unit, q (n,).
         """
     def step(self, r: PoseReference, dt: typing.SupportsFloat | typing.SupportsIndex) -> Desired:
         """
@@ -1931,14 +1934,14 @@ def motion_cross(
 
 def nps_auv2_body(rho: typing.SupportsFloat | typing.SupportsIndex) -> BodyParameters:
     """
-    The NPS AUV II vehicle at hover (Sec. 4) [Healey1993] in water of density rho.
+    The NPS AUV II vehicle at hover (Sec. 4) [Healey1993] in water of density rho >= 0.
     """
 
 def nps_auv2_chain_parameters(
     n_links: typing.SupportsInt | typing.SupportsIndex,
 ) -> ChainParameters:
     """
-    NPS AUV II with n_links >= 0 Smart-3S-like links (cyclic); n = 6 is the paper's arm.
+    NPS AUV II with n_links in [0, 9999] Smart-3S-like links (cyclic); n = 6 is the paper's arm.
     """
 
 def paper_case_study(reading: KThetaReading = KThetaReading.AdaptationGain) -> CaseStudy:
@@ -2026,26 +2029,26 @@ def quintic(
     """
 
 def regressor(
-    R_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"],
+    R_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
 ) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 9]"]:
     """
-    Minimum regressor Y(R) of Eq. (14), body-frame form (uses R^T), shape (6, 9).
+    Minimum regressor Y(R) of Eq. (14), body-frame form (uses R^T), R_W (3, 3) -> (6, 9).
     """
 
 def regressor_times(
-    R_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"],
-    theta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[9, 1]"],
+    R_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    theta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
 ) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
     """
-    Y(R) theta of Eq. (14), shape (6,).
+    Y(R) theta of Eq. (14); R_W (3, 3), theta (9,) -> (6,).
     """
 
 def regressor_transpose_times(
-    R_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"],
-    s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"],
+    R_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
 ) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 1]"]:
     """
-    Y(R)^T s, the direction of the update law (16), (9,).
+    Y(R)^T s, the direction of the update law (16); R_W (3, 3), s (6,) -> (9,).
     """
 
 def relative_twist(
