@@ -288,6 +288,15 @@ void bind_control(py::module_& m) {
   prop(ikc, "exact_sigma_min", &IkConfig::exact_sigma_min,
        "sigma_min(J) by an eigen-solver every step (the slow reference path) instead of tracking "
        "it by inverse iteration (default False).");
+  prop(ikc, "max_error_p", &IkConfig::max_error_p,
+       "Norm the position error is clamped to in the CLIK feedback [m] (inf: none).");
+  prop(ikc, "max_error_o", &IkConfig::max_error_o,
+       "Norm the attitude error (eps) is clamped to in the CLIK feedback (inf: none).");
+  prop(ikc, "qdot_max", &IkConfig::qdot_max,
+       "Largest |qdot_d,i| (and |nu_d,0| entries in WholeSystem); larger rates are scaled down "
+       "uniformly (inf: none).");
+  prop(ikc, "qddot_max", &IkConfig::qddot_max,
+       "Largest |qddot_d,i| (and |nu_dot_d,0| entries in WholeSystem), as qdot_max.");
   prop(ikc, "K_vehicle_p", &IkConfig::K_vehicle_p, "WholeSystem vehicle position gain [1/s].");
   prop(ikc, "K_vehicle_o", &IkConfig::K_vehicle_o, "WholeSystem vehicle attitude gain [1/s].");
   py::class_<InverseKinematics>(m, "InverseKinematics",
@@ -318,7 +327,9 @@ void bind_control(py::module_& m) {
           "[p_d - p_e; eps of Q_d Q_e^-1] of the last step (6,).")
       .def_property_readonly("sigma_min", &InverseKinematics::sigma_min,
                              "Smallest singular value of the inverted Jacobian.")
-      .def_property_readonly("damping", &InverseKinematics::damping, "DLS damping used.");
+      .def_property_readonly("damping", &InverseKinematics::damping, "DLS damping used.")
+      .def_property_readonly("rate_limited", &InverseKinematics::rate_limited,
+                             "Whether the last step scaled qdot_d or qddot_d to the limits.");
 
   // the closed loop and the case study
   py::enum_<KThetaReading>(m, "KThetaReading", "How Eq. (20)'s K_theta enters Eq. (16).")

@@ -1474,12 +1474,40 @@ class IkConfig:
     @exact_sigma_min.setter
     def exact_sigma_min(self, arg1: bool) -> None: ...
     @property
+    def max_error_o(self) -> float:
+        """
+        Norm the attitude error (eps) is clamped to in the CLIK feedback (inf: none).
+        """
+    @max_error_o.setter
+    def max_error_o(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def max_error_p(self) -> float:
+        """
+        Norm the position error is clamped to in the CLIK feedback [m] (inf: none).
+        """
+    @max_error_p.setter
+    def max_error_p(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
     def mode(self) -> IkMode:
         """
         IkMode.ArmOnly (paper) or IkMode.WholeSystem.
         """
     @mode.setter
     def mode(self, arg1: IkMode) -> None: ...
+    @property
+    def qddot_max(self) -> float:
+        """
+        Largest |qddot_d,i| (and |nu_dot_d,0| entries in WholeSystem), as qdot_max.
+        """
+    @qddot_max.setter
+    def qddot_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def qdot_max(self) -> float:
+        """
+        Largest |qdot_d,i| (and |nu_d,0| entries in WholeSystem); larger rates are scaled down uniformly (inf: none).
+        """
+    @qdot_max.setter
+    def qdot_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def sigma_threshold(self) -> float:
         """
@@ -1514,6 +1542,11 @@ class InverseKinematics:
     def damping(self) -> float:
         """
         DLS damping used.
+        """
+    @property
+    def rate_limited(self) -> bool:
+        """
+        Whether the last step scaled qdot_d or qddot_d to the limits.
         """
     @property
     def sigma_min(self) -> float:

@@ -10,6 +10,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -386,6 +387,8 @@ TEST(InverseKinematics, DampedLeastSquaresBoundsJointRatesAtTheWristSingularity)
     for (const double damping_max : {cs.ik.damping_max, 0.0}) {
       IkConfig cfg = cs.ik;
       cfg.damping_max = damping_max;
+      // the DLS alone: no rate limits (they are tested apart)
+      cfg.qdot_max = cfg.qddot_max = std::numeric_limits<double>::infinity();
       InverseKinematics ik(model, cfg);
       ik.reset(cs.initial.p0_W, cs.initial.Q0, q);
       const Pose pe = ik.end_effector_pose();
@@ -420,6 +423,74 @@ TEST(InverseKinematics, DampedLeastSquaresBoundsJointRatesAtTheWristSingularity)
   q[4] = 0.0;
   const MatrixX J = world_jacobian(model, cs.initial.p0_W, cs.initial.Q0, q);
   EXPECT_LT(Eigen::JacobiSVD<MatrixX>(J.rightCols(6)).singularValues()[5], 1e-12);
+}
+
+TEST(InverseKinematics, ErrorClampAndRateLimitsBoundTheOutputsOutOfTheWorkspace) {
+  // A reference 2.5 m away (the arm reaches ~1.5 m): the DLS bounds the gain of the inverse,
+  // not the command v_d + K e, so without the clamp and the limits q̇_d grows with the
+  // unreachable error (ArmOnly); with them |q̇_d,i| ≤ qdot_max and |q̈_d,i| ≤ qddot_max, and the
+  // direction of q̇_d is kept (the same vector, scaled).
+  const CaseStudy cs = paper_case_study();
+  const ChainModel model(cs.nominal);
+  for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
+    IkConfig limited = cs.ik, free = cs.ik;
+    limited.mode = free.mode = mode;
+    free.max_error_p = free.max_error_o = free.qdot_max = free.qddot_max =
+        std::numeric_limits<double>::infinity();
+    InverseKinematics ik_l(model, limited), ik_f(model, free), ik_clamp_only(model, [&] {
+      IkConfig c = free;
+      c.max_error_p = limited.max_error_p;
+      c.max_error_o = limited.max_error_o;
+      return c;
+    }());
+    for (InverseKinematics* ik : {&ik_l, &ik_f, &ik_clamp_only})
+      ik->reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+    PoseReference r;
+    const Pose pe = ik_l.end_effector_pose();
+    r.p = pe.p + Vector3(2.5, 0.0, 0.0);
+    r.Q = pe.Q;
+    double worst_qdot = 0.0, worst_qddot = 0.0, free_qdot = 0.0;
+    bool was_limited = false;
+    for (int k = 0; k < 3000; ++k) {
+      const Desired& d = ik_l.step(r, kDt);
+      ASSERT_TRUE(d.qdot.allFinite() && d.qddot.allFinite()) << "step " << k;
+      worst_qdot = std::max(worst_qdot, d.qdot.cwiseAbs().maxCoeff());
+      worst_qddot = std::max(worst_qddot, d.qddot.cwiseAbs().maxCoeff());
+      if (mode == IkMode::WholeSystem) {
+        worst_qdot = std::max(worst_qdot, d.nu0.cwiseAbs().maxCoeff());
+        worst_qddot = std::max(worst_qddot, d.nu0_dot.cwiseAbs().maxCoeff());
+      }
+      was_limited = was_limited || ik_l.rate_limited();
+      free_qdot = std::max(free_qdot, ik_f.step(r, kDt).qdot.cwiseAbs().maxCoeff());
+    }
+    EXPECT_LE(worst_qdot, limited.qdot_max * (1.0 + 1e-12)) << "mode " << static_cast<int>(mode);
+    EXPECT_LE(worst_qddot, limited.qddot_max * (1.0 + 1e-12)) << "mode " << static_cast<int>(mode);
+    EXPECT_TRUE(was_limited);
+    // ArmOnly: without the clamp and the limits the rates blow up (WholeSystem: the vehicle
+    // brings the reference into reach, the free rates stay finite-sized but above the limit)
+    EXPECT_GT(free_qdot, (mode == IkMode::ArmOnly ? 10.0 : 2.0) * limited.qdot_max)
+        << "mode " << static_cast<int>(mode);
+    // one step from one state: the limited q̇_d is the clamp-only one, scaled
+    ik_l.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+    ik_clamp_only.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+    const VectorX a = ik_l.step(r, kDt).qdot;
+    const VectorX b = ik_clamp_only.step(r, kDt).qdot;
+    EXPECT_NEAR(a.normalized().dot(b.normalized()), 1.0, 1e-12);
+  }
+  // in range (the case study) nothing is limited: the outputs are those of the free IK
+  IkConfig free = cs.ik;
+  free.max_error_p = free.max_error_o = free.qdot_max = free.qddot_max =
+      std::numeric_limits<double>::infinity();
+  InverseKinematics ik_l(model, cs.ik), ik_f(model, free);
+  ik_l.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+  ik_f.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+  const WaypointTrajectory traj = case_study_trajectory(cs);
+  for (int k = 0; k < 8000; k += 1) {
+    const PoseReference r = traj.evaluate(k * kDt);
+    const VectorX a = ik_l.step(r, kDt).qdot;
+    ASSERT_FALSE(ik_l.rate_limited()) << "step " << k;
+    ASSERT_EQ(a, ik_f.step(r, kDt).qdot) << "step " << k;
+  }
 }
 
 TEST(InverseKinematics, WholeSystemTracksTheTaskAndMovesTheVehicleInTheNullSpace) {
@@ -471,6 +542,18 @@ TEST(InverseKinematics, BadInputIsRejectedNamingTheField) {
   expect_rejects("ik.damping_max", [&] {
     const InverseKinematics bad(model, with([](IkConfig& c) { c.damping_max = -0.1; }));
   });
+  for (const char* f : {"ik.max_error_p", "ik.max_error_o", "ik.qdot_max", "ik.qddot_max"}) {
+    expect_rejects(f, [&] {
+      const InverseKinematics bad(model, with([&](IkConfig& c) {
+                                    const std::string name = f;
+                                    double& v = name == "ik.max_error_p"   ? c.max_error_p
+                                                : name == "ik.max_error_o" ? c.max_error_o
+                                                : name == "ik.qdot_max"    ? c.qdot_max
+                                                                           : c.qddot_max;
+                                    v = 0.0;
+                                  }));
+    });
+  }
   expect_rejects("ik.sigma_threshold", [&] {
     const InverseKinematics bad(model, with([](IkConfig& c) { c.sigma_threshold = std::nan(""); }));
   });

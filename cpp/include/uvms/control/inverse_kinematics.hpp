@@ -13,6 +13,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/trajectory.hpp"
@@ -36,6 +37,14 @@ struct IkConfig {
   double sigma_threshold = 0.05;  ///< DLS active when σ_min(J) < this
   double K_vehicle_p = 1.0;       ///< WholeSystem: vehicle position regulation [1/s]
   double K_vehicle_o = 1.0;       ///< WholeSystem: vehicle attitude regulation [1/s]
+  /// Bounds that keep the outputs finite-sized when the reference leaves the workspace (the DLS
+  /// bounds the gain of the inverse, not the command v_d + K e, which grows with an unreachable
+  /// error e): the CLIK feedback uses the task error clamped to these norms, and q̇_d, q̈_d are
+  /// scaled down uniformly (direction kept) when a component exceeds its limit. +inf = none.
+  double max_error_p = 0.1;  ///< [m]
+  double max_error_o = 0.2;  ///< on ‖ε‖ of the attitude error
+  double qdot_max = 2.0;     ///< largest |q̇_d,i| [rad/s or m/s] (and |ν_d,0| in WholeSystem)
+  double qddot_max = 20.0;   ///< largest |q̈_d,i| [rad/s² or m/s²] (and |ν̇_d,0|)
   /// σ_min(J) for the damping: false (default) tracks the smallest singular direction from step
   /// to step by inverse iteration on the factorization the step needs anyway [Maciejewski &
   /// Klein 1988]; true computes it exactly with an eigen-solver (the slow reference path).
@@ -48,6 +57,11 @@ struct IkConfig {
     detail::require_nonnegative("ik.sigma_threshold", sigma_threshold);
     detail::require_nonnegative("ik.K_vehicle_p", K_vehicle_p);
     detail::require_nonnegative("ik.K_vehicle_o", K_vehicle_o);
+    for (const auto& [name, v] : {std::pair<const char*, double>{"ik.max_error_p", max_error_p},
+                                  {"ik.max_error_o", max_error_o},
+                                  {"ik.qdot_max", qdot_max},
+                                  {"ik.qddot_max", qddot_max}})
+      if (!(v > 0.0)) detail::fail(name, "must be > 0 (inf for no limit)", detail::format_value(v));
   }
 };
 
@@ -109,8 +123,8 @@ class InverseKinematics {
     error_.head<3>() = r.p - Te.r;
     error_.tail<3>() = Q_err.tail<3>();
     Vector6 v_cmd;
-    v_cmd.head<3>() = r.v + cfg_.K_p * error_.head<3>();
-    v_cmd.tail<3>() = r.omega + cfg_.K_o * error_.tail<3>();
+    v_cmd.head<3>() = r.v + cfg_.K_p * clamp_norm(error_.head<3>(), cfg_.max_error_p);
+    v_cmd.tail<3>() = r.omega + cfg_.K_o * clamp_norm(error_.tail<3>(), cfg_.max_error_o);
 
     // One damped factorization of J Jᵀ + μ² I serves the velocity and the acceleration solves.
     // ArmOnly inverts J_m (the joint columns); WholeSystem inverts all of J.
@@ -135,6 +149,7 @@ class InverseKinematics {
       desired_.qdot = zeta2_.tail(n);
       desired_.qdot.noalias() += J_W_.rightCols(n).transpose() * y;
     }
+    limited_ = limit(desired_.qdot, desired_.nu0, whole, cfg_.qdot_max);
     // accelerations: a_cmd − J̇ ζ_d, with J̇ ζ_d the end-effector acceleration at q̈ = 0
     forward_velocity(model_, data_, desired_.nu0, desired_.qdot);
     const Vector6 nu_e = end_effector_twist(model_, data_);
@@ -172,6 +187,7 @@ class InverseKinematics {
         desired_.nu0_dot.setZero();
       }
     }
+    limited_ = limit(desired_.qddot, desired_.nu0_dot, whole, cfg_.qddot_max) || limited_;
     out_ = desired_;
     // integrate the desired configuration for the next step (2nd order in dt)
     desired_.q += dt * desired_.qdot + (0.5 * dt * dt) * desired_.qddot;
@@ -192,6 +208,8 @@ class InverseKinematics {
   [[nodiscard]] double sigma_min() const noexcept { return sigma_min_; }
   [[nodiscard]] double damping() const noexcept { return mu_; }
   [[nodiscard]] const IkConfig& config() const noexcept { return cfg_; }
+  /// Whether the last step scaled q̇_d or q̈_d down to IkConfig::qdot_max / qddot_max.
+  [[nodiscard]] bool rate_limited() const noexcept { return limited_; }
 
  private:
   /// Factor A = J_c J_cᵀ + μ² I into llt_, J_c = the columns of J_W_ from `first_col` on, with
@@ -250,6 +268,23 @@ class InverseKinematics {
     }
   }
 
+  static Vector3 clamp_norm(const Vector3& e, double max_norm) noexcept {
+    const double n = e.norm();
+    return n > max_norm ? Vector3(e * (max_norm / n)) : e;
+  }
+
+  /// Scale joint (and, in WholeSystem, vehicle) rates down uniformly so that no component
+  /// exceeds `max_abs`; returns whether it did.
+  static bool limit(VectorX& joint, Vector6& vehicle, bool whole, double max_abs) noexcept {
+    double m = joint.size() > 0 ? joint.cwiseAbs().maxCoeff() : 0.0;
+    if (whole) m = std::max(m, vehicle.cwiseAbs().maxCoeff());
+    if (!(m > max_abs)) return false;
+    const double k = max_abs / m;
+    joint *= k;
+    if (whole) vehicle *= k;
+    return true;
+  }
+
   void set_damping(double s0) noexcept {
     const double ratio = s0 > 0.0 ? sigma_min_ / s0 : 1.0;
     mu_ = ratio < 1.0 ? cfg_.damping_max * std::sqrt(1.0 - ratio * ratio) : 0.0;
@@ -275,6 +310,7 @@ class InverseKinematics {
   Eigen::LLT<Matrix6> llt_;
   Vector6 direction_ = Vector6::Zero();  // smallest singular direction (left) of J, tracked
   bool have_direction_ = false;
+  bool limited_ = false;
   double lambda_ = 0.0;
   Vector6 error_ = Vector6::Zero();
   double sigma_min_ = 0.0;
