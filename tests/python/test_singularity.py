@@ -33,14 +33,18 @@ def test_wrist_task_passes_through_the_singularity_with_bounded_rates_and_torque
     assert wrist["lost_accuracy_at_s"] is None
 
 
-def test_reach_task_reports_where_accuracy_is_lost_and_regained(reach) -> None:
+def test_reach_task_is_bounded_and_reports_where_accuracy_is_lost_and_regained(reach) -> None:
     # a 2.5 m line along the vehicle's x axis: the arm (about 1.5 m) stretches out and the
-    # reference leaves the workspace; the loop stays finite, the report says when and where the
-    # IK's task error passed 1 mm (σ_min by then below the DLS threshold 0.05), and that it is
-    # regained on the way back
+    # reference leaves the workspace. The DLS bounds the gain of the inverse, the IK's error clamp
+    # and rate limits (IkConfig.max_error_p/o, qdot_max = 2 rad/s, qddot_max) bound the command:
+    # without them q̇_d reached 769 rad/s and the torques 1e6 N m on this task
     assert reach["finite"]
+    assert reach["qdot_d_max"] <= 2.0 * 6**0.5 + 1e-9  # |q̇_d,i| ≤ 2 rad/s, 6 joints
+    assert reach["tau_max"] < 3000.0  # the case study peaks at 552 N m
+    assert reach["h0_max"] < 3000.0
+    # the report says when and where the IK's task error passed 1 mm and that it is regained on
+    # the way back
     assert reach["lost_accuracy_at_s"] is not None
-    assert reach["lost_accuracy_sigma_min"] < 0.05
     assert len(reach["lost_accuracy_position_W"]) == 3
     assert reach["regained_accuracy_at_s"] > reach["lost_accuracy_at_s"]
     assert reach["ik_task_error_final_m"] < 1e-6

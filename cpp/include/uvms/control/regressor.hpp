@@ -23,11 +23,10 @@ namespace uvms {
 ///
 /// @param R_W  body orientation (body → inertial).
 [[nodiscard]] inline Matrix69 regressor(const Matrix3& R_W) noexcept {
-  const Matrix3 Rt = R_W.transpose();
   Matrix69 Y = Matrix69::Zero();
-  Y.block<3, 3>(0, 3) = Rt;
-  Y.block<3, 3>(3, 0) = skew(Rt.col(2));  // S(Rᵀ z)
-  Y.block<3, 3>(3, 6) = Rt;
+  Y.block<3, 3>(0, 3) = R_W.transpose();
+  Y.block<3, 3>(3, 0) = skew(R_W.row(2).transpose());  // S(Rᵀ z): Rᵀ z is R's last row
+  Y.block<3, 3>(3, 6) = R_W.transpose();
   return Y;
 }
 
