@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # C++ tests in Debug under AddressSanitizer + UndefinedBehaviorSanitizer, with NaN-initialised
-# Eigen matrices, Eigen's assertions and _GLIBCXX_ASSERTIONS (uvms_debug_checks), at CMake's
-# Debug -O0 -g. (-O1 would run the tests ~10x faster, but compiles slower: measured on the
-# heaviest test file under ASan, 150 s at -O0 -g, 217 s at -O1 -g1 and more at -O1 -g, and the
-# build dominates this stage.) Build directory build/asan is reused.
+# Eigen matrices, Eigen's assertions and _GLIBCXX_ASSERTIONS (uvms_debug_checks), compiled at
+# -O1 -g1 (line tables for the sanitizers' stack traces). -O0 compiled ~30 % faster but ran the
+# suite ~10x slower: in CI (2 cores) its ctest took 670 s, three closed-loop tests 200 s each.
+# Build directory build/asan is reused.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,6 +19,7 @@ if [[ ! -f "$build/CMakeCache.txt" ]] && command -v ninja >/dev/null 2>&1; then
 fi
 cmake -S . -B "$build" "${generator[@]}" \
   -DCMAKE_BUILD_TYPE=Debug \
+  "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
   -DUVMS_SANITIZE=address,undefined \
   -DUVMS_BUILD_TESTS=ON \
   -DUVMS_BUILD_APPS=OFF

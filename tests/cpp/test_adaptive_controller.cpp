@@ -28,7 +28,7 @@
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/wrench_transport.hpp"
 
-namespace uvms {
+namespace uvms::adaptive_controller_test {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -613,4 +613,4 @@ TEST(AdaptiveController, DesiredValidationNamesTheField) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::adaptive_controller_test

@@ -10,7 +10,7 @@
 #include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
 
-namespace uvms {
+namespace uvms::case_study_test {
 namespace {
 
 // The reference table rounds B − W to 0.1 N (case_study_data.md §3); half a newton covers it
@@ -126,4 +126,4 @@ TEST(CaseStudy, ParametersByNameRejectsUnknownNamesNamingThem) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::case_study_test

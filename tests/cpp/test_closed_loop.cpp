@@ -25,7 +25,7 @@
 #include "uvms/sim/simulator.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
-namespace uvms {
+namespace uvms::closed_loop_test {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -395,4 +395,4 @@ TEST(ClosedLoop, BadArgumentsAreRejectedNamingTheField) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::closed_loop_test

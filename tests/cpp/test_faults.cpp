@@ -20,7 +20,7 @@
 #include "uvms/sim/faults.hpp"
 #include "uvms/sim/simulator.hpp"
 
-namespace uvms {
+namespace uvms::faults_test {
 namespace {
 
 constexpr int kN = 6;  // links of the paper's arm
@@ -305,4 +305,4 @@ TEST(Faults, ShortCaseStudyWithEveryFaultStaysFiniteAndBounded) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::faults_test

@@ -9,6 +9,7 @@
 
 #include "uvms/rt/fixed_rate_loop.hpp"
 
+namespace fixed_rate_loop_test {
 namespace {
 
 using uvms::rt::CycleInfo;
@@ -145,3 +146,4 @@ TEST(FixedRateLoop, MonotonicClockKeepsTheRate) {
 }
 
 }  // namespace
+}  // namespace fixed_rate_loop_test

@@ -19,7 +19,7 @@
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/wrench_transport.hpp"
 
-namespace uvms {
+namespace uvms::hydrodynamics_test {
 namespace {
 
 constexpr int kSamples = 100;
@@ -486,4 +486,4 @@ TEST(Current, SecTwoDynamicsInAUniformCurrentAreGalileanInvariant) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::hydrodynamics_test

@@ -27,7 +27,7 @@
 #include "uvms/sim/case_study.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
-namespace uvms {
+namespace uvms::inverse_kinematics_test {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -567,4 +567,4 @@ TEST(InverseKinematics, BadInputIsRejectedNamingTheField) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::inverse_kinematics_test

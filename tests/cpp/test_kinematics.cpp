@@ -17,7 +17,7 @@
 #include "uvms/model/chain.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
-namespace uvms {
+namespace uvms::kinematics_test {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -308,4 +308,4 @@ TEST(Kinematics, Eq2JointAxisIsTheTwistOfAUnitJointRate) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::kinematics_test

@@ -19,7 +19,7 @@
 #include "uvms/model/chain.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
-namespace uvms {
+namespace uvms::newton_euler_test {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -372,4 +372,4 @@ TEST(NewtonEuler, Eq1KnownValueVehicleSuppliesTheCentripetalForceOfASpinningLink
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::newton_euler_test

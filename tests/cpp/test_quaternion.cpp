@@ -13,7 +13,7 @@
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/skew.hpp"
 
-namespace uvms {
+namespace uvms::quaternion_test {
 namespace {
 
 constexpr int kSamples = 100;
@@ -212,4 +212,4 @@ TEST(QuatExp, IsUnitAndContinuousThroughTheSmallAngleBranch) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::quaternion_test

@@ -17,7 +17,7 @@
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/skew.hpp"
 
-namespace uvms {
+namespace uvms::regressor_test {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -147,4 +147,4 @@ TEST(Regressor, Eq14IsLinearInTheParameters) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::regressor_test

@@ -17,6 +17,7 @@
 #include "uvms/sim/case_study.hpp"
 #include "uvms/sim/faults.hpp"
 
+namespace scenario_test {
 namespace {
 
 using uvms::load_scenario_string;
@@ -230,5 +231,6 @@ TEST(Scenario, FileErrors) {
 }
 
 }  // namespace
+}  // namespace scenario_test
 
 #endif  // UVMS_HAVE_YAML

@@ -8,7 +8,7 @@
 #include "support/random.hpp"
 #include "uvms/spatial/skew.hpp"
 
-namespace uvms {
+namespace uvms::skew_test {
 namespace {
 
 constexpr int kSamples = 100;
@@ -71,4 +71,4 @@ TEST(Unskew, ReturnsTheSkewPartOfAGeneralMatrix) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::skew_test

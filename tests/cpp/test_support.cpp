@@ -13,7 +13,7 @@
 #include "support/numdiff.hpp"
 #include "support/random.hpp"
 
-namespace uvms::test {
+namespace uvms::test::support_test {
 namespace {
 
 constexpr int kSamples = 100;
@@ -121,4 +121,4 @@ TEST(ExpectMatrixNear, FailsOnLargeDifferenceShapeMismatchAndNaN) {
 }
 
 }  // namespace
-}  // namespace uvms::test
+}  // namespace uvms::test::support_test

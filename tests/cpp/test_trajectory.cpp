@@ -15,7 +15,7 @@
 #include "uvms/control/trajectory.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
-namespace uvms {
+namespace uvms::trajectory_test {
 namespace {
 
 // Central differences with h = 1e-6 on O(1)-O(10) signals whose third derivatives are at most
@@ -263,4 +263,4 @@ TEST(Trajectory, BadInputIsRejectedNamingTheField) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::trajectory_test

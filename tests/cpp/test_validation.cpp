@@ -13,7 +13,7 @@
 #include "uvms/model/chain.hpp"
 #include "uvms/sim/simulator.hpp"
 
-namespace uvms {
+namespace uvms::validation_test {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -222,4 +222,4 @@ TEST(Validation, ModelNameAndIntegratorNameAreChecked) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::validation_test

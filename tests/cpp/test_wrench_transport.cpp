@@ -11,7 +11,7 @@
 #include "uvms/spatial/skew.hpp"
 #include "uvms/spatial/wrench_transport.hpp"
 
-namespace uvms {
+namespace uvms::wrench_transport_test {
 namespace {
 
 constexpr int kSamples = 100;
@@ -235,4 +235,4 @@ TEST(ShiftInertia, OfTheCentroidalInertiaIsTheRigidBodyMassMatrix) {
 }
 
 }  // namespace
-}  // namespace uvms
+}  // namespace uvms::wrench_transport_test

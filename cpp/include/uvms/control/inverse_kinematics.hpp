@@ -78,6 +78,10 @@ class InverseKinematics {
     const int nv = model_.nv();
     J_W_ = Matrix6X::Zero(6, nv);
     zeta2_ = VectorX::Zero(nv);
+    // Eigen's LLT leaves its status uninitialised until compute(): factor I so that copying an
+    // InverseKinematics that has not stepped yet (ClosedLoop takes one by value) reads no
+    // indeterminate value (UBSan: "invalid value for type ComputationInfo").
+    llt_.compute(Matrix6::Identity());
   }
 
   /// Start from the actual configuration: the desired state is set to it, and the vehicle's
