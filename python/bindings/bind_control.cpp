@@ -51,25 +51,25 @@ long long closed_loop_log_width(int n) {
   return 2LL * (1 + 3 + 4 + 6 + 5 * n + 3 * 4 + 4 * 2 + 6 + 9 * (n + 1));
 }
 
-py::typing::Dict<py::str, py::array> log_to_dict(const ClosedLoopLog& log) {
+py::typing::Dict<py::str, py::array> log_to_dict(ClosedLoopLog&& log) {
   py::typing::Dict<py::str, py::array> out;
-  out["t"] = log.t;
-  out["p0_W"] = log.p0_W;
-  out["Q0"] = log.Q0;
-  out["nu0"] = log.nu0;
-  out["q"] = log.q;
-  out["qdot"] = log.qdot;
-  out["q_d"] = log.q_d;
-  out["qdot_d"] = log.qdot_d;
-  out["p_e"] = log.p_e;
-  out["p_e_d"] = log.p_e_d;
-  out["Q_e"] = log.Q_e;
-  out["Q_e_d"] = log.Q_e_d;
-  out["e_p"] = log.e_p;
-  out["e_o"] = log.e_o;
-  out["h0"] = log.h0;
-  out["tau"] = log.tau;
-  out["theta_hat"] = log.theta_hat;
+  out["t"] = py::cast(std::move(log.t));
+  out["p0_W"] = py::cast(std::move(log.p0_W));
+  out["Q0"] = py::cast(std::move(log.Q0));
+  out["nu0"] = py::cast(std::move(log.nu0));
+  out["q"] = py::cast(std::move(log.q));
+  out["qdot"] = py::cast(std::move(log.qdot));
+  out["q_d"] = py::cast(std::move(log.q_d));
+  out["qdot_d"] = py::cast(std::move(log.qdot_d));
+  out["p_e"] = py::cast(std::move(log.p_e));
+  out["p_e_d"] = py::cast(std::move(log.p_e_d));
+  out["Q_e"] = py::cast(std::move(log.Q_e));
+  out["Q_e_d"] = py::cast(std::move(log.Q_e_d));
+  out["e_p"] = py::cast(std::move(log.e_p));
+  out["e_o"] = py::cast(std::move(log.e_o));
+  out["h0"] = py::cast(std::move(log.h0));
+  out["tau"] = py::cast(std::move(log.tau));
+  out["theta_hat"] = py::cast(std::move(log.theta_hat));
   return out;
 }
 
@@ -386,7 +386,7 @@ void bind_control(py::module_& m) {
               py::gil_scoped_release release;
               loop.run(n_steps, log, log_every);
             }
-            return log_to_dict(log);
+            return log_to_dict(std::move(log));
           },
           py::arg("n_steps"), py::arg("log_every") = 1,
           "Run n_steps control periods in C++ without the GIL; returns a dict of arrays.")

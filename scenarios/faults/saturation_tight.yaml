@@ -248,6 +248,10 @@ ik:
   sigma_threshold: 0.05  # DLS active below this sigma_min
   K_vehicle_p: 1  # whole_system only [1/s]
   K_vehicle_o: 1  # whole_system only [1/s]
+  max_error_p: 0.1  # CLIK feedback error clamp [m]; .inf = none
+  max_error_o: 0.2  # on |eps| of the attitude error; .inf = none
+  qdot_max: 2  # largest |qdot_d,i| [rad/s]; .inf = none
+  qddot_max: 20  # largest |qddot_d,i| [rad/s^2]; .inf = none
 
 # --- the task: a line from the initial end-effector pose, out and back ---------------
 task:

@@ -31,6 +31,9 @@
 namespace uvms::adaptive_controller_test {
 namespace {
 
+using test::expect_rejects;
+using test::invalid_argument_message;
+
 constexpr double kPi = 3.14159265358979323846;
 
 // Σ J_iᵀ h_r,i against the recursion (15): the same products summed in another order, with lever
@@ -186,25 +189,6 @@ VectorX generalized_force(const AdaptiveController& c) {
 /// of 1..12 links.
 ChainParameters sample_chain(std::mt19937& rng, int k, int n_paper) {
   return k < n_paper ? paper_parameters() : random_chain(rng, 1 + k % 12);
-}
-
-/// The message of the std::invalid_argument thrown by f ("" if none was thrown).
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-/// Expects f to throw std::invalid_argument whose message starts with "field:".
-template <typename F>
-void expect_rejects(const std::string& field, F&& f) {
-  const std::string msg = invalid_argument_message(f);
-  EXPECT_EQ(msg.rfind(field + ":", 0), 0u)
-      << "expected a message naming '" << field << "', got '" << msg << "'";
 }
 
 TEST(AdaptiveController, Eq15Eq17Eq18EqualTheJacobianTransposeSum) {

@@ -28,14 +28,11 @@
 namespace uvms::closed_loop_test {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using test::expect_rejects;
+using test::invalid_argument_message;
+using test::sci;
 
-/// A value for RecordProperty, in scientific notation with 3 significant digits.
-std::string sci(double x) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(2) << x;
-  return os.str();
-}
+constexpr double kPi = 3.14159265358979323846;
 
 /// Largest row norm of a logged N × 3 error.
 double max_row_norm(const MatrixXr& e, Eigen::Index from = 0, Eigen::Index to = -1) {
@@ -57,25 +54,6 @@ CaseStudy exact_feedforward_case(double dt) {
   for (BodyGains& g : cs.controller.bodies) g.adapt = false;
   cs.dt = dt;
   return cs;
-}
-
-/// The message of the std::invalid_argument thrown by f ("" if none was thrown).
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-/// Expects f to throw std::invalid_argument whose message starts with "field:".
-template <typename F>
-void expect_rejects(const std::string& field, F&& f) {
-  const std::string msg = invalid_argument_message(f);
-  EXPECT_EQ(msg.rfind(field + ":", 0), 0u)
-      << "expected a message naming '" << field << "', got '" << msg << "'";
 }
 
 TEST(ClosedLoop, Eq16StationKeepingAtEquilibriumStaysPut) {

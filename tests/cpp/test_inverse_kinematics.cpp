@@ -30,6 +30,10 @@
 namespace uvms::inverse_kinematics_test {
 namespace {
 
+using test::expect_rejects;
+using test::invalid_argument_message;
+using test::sci;
+
 constexpr double kPi = 3.14159265358979323846;
 
 constexpr double kDt = 1e-3;  // the case study's control period [s]
@@ -58,13 +62,6 @@ constexpr double kFdStep = 1e-6;
 
 // σ_min from the eigenvalues of J Jᵀ (‖J Jᵀ‖ ≲ 10): λ to ~1e-15, hence σ = √λ to ≤ 3e-8.
 constexpr double kSigmaTol = 1e-7;
-
-/// A value for RecordProperty, in scientific notation with 3 significant digits.
-std::string sci(double x) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(2) << x;
-  return os.str();
-}
 
 /// Inertial Jacobian J_W of Eq. (7) at a configuration.
 MatrixX world_jacobian(const ChainModel& model, const Vector3& p0, const Vector4& Q0,
@@ -147,25 +144,6 @@ IkRun run(InverseKinematics& ik, const WaypointTrajectory& traj, int steps) {
     r.error.push_back(ik.task_error());
   }
   return r;
-}
-
-/// The message of the std::invalid_argument thrown by f ("" if none was thrown).
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-/// Expects f to throw std::invalid_argument whose message starts with "field:".
-template <typename F>
-void expect_rejects(const std::string& field, F&& f) {
-  const std::string msg = invalid_argument_message(f);
-  EXPECT_EQ(msg.rfind(field + ":", 0), 0u)
-      << "expected a message naming '" << field << "', got '" << msg << "'";
 }
 
 TEST(InverseKinematics, ResetStartsFromTheActualConfiguration) {

@@ -77,6 +77,45 @@ TEST(Scenario, ChangedValueIsLoaded) {
   EXPECT_EQ(sc.cs.controller.lambda_p0, 0.5);
 }
 
+TEST(Scenario, IkLimitsAreOptionalAcceptInfinityAndRoundTrip) {
+  // absent: IkConfig's defaults
+  std::string text = paper_yaml();
+  for (const char* line :
+       {"  max_error_p: 0.1", "  max_error_o: 0.2", "  qdot_max: 2", "  qddot_max: 20"}) {
+    const auto start = text.find(line);
+    ASSERT_NE(start, std::string::npos) << line;
+    text.erase(start, text.find('\n', start) + 1 - start);
+  }
+  const uvms::IkConfig defaults;
+  const uvms::Scenario bare = load_scenario_string(text, "paper.yaml");
+  EXPECT_EQ(bare.cs.ik.max_error_p, defaults.max_error_p);
+  EXPECT_EQ(bare.cs.ik.qddot_max, defaults.qddot_max);
+  EXPECT_FALSE(bare.cs.ik.exact_sigma_min);
+  // changed, .inf for "no limit", and the exact σ_min path: loaded, and written back exactly
+  uvms::CaseStudy cs = uvms::paper_case_study();
+  cs.ik.max_error_p = 0.25;
+  cs.ik.max_error_o = std::numeric_limits<double>::infinity();
+  cs.ik.qdot_max = 1.5;
+  cs.ik.qddot_max = std::numeric_limits<double>::infinity();
+  cs.ik.exact_sigma_min = true;
+  const std::string yaml = uvms::scenario_to_yaml(cs, "limits");
+  EXPECT_NE(yaml.find("  max_error_o: .inf"), std::string::npos) << yaml;
+  const uvms::Scenario sc = load_scenario_string(yaml, "limits.yaml");
+  EXPECT_TRUE(uvms::same_case_study(sc.cs, cs));
+  EXPECT_EQ(sc.cs.ik.qdot_max, 1.5);
+  EXPECT_TRUE(sc.cs.ik.exact_sigma_min);
+  EXPECT_FALSE(uvms::same_case_study(sc.cs, uvms::paper_case_study()));
+  // bad values name the key and the value
+  expect_error(replace_first(paper_yaml(), "  qdot_max: 2", "  qdot_max: 0"),
+               {"ik.qdot_max", "must be > 0", "0"});
+  expect_error(replace_first(paper_yaml(), "  max_error_p: 0.1", "  max_error_p: .nan"),
+               {"ik.max_error_p", "finite"});
+  expect_error(replace_first(paper_yaml(), "  qddot_max: 20", "  qddot_max: -1"),
+               {"ik.qddot_max", "-1"});
+  expect_error(replace_first(paper_yaml(), "  qdot_max: 2", "  qdot_max: 2\n  exact_sigma_min: 3"),
+               {"ik.exact_sigma_min"});
+}
+
 TEST(Scenario, UnknownKeyIsNamed) {
   expect_error(replace_first(paper_yaml(), "  lambda_p0: 0.4", "  lamda_p0: 0.4"),
                {"controller.lamda_p0: unknown key", "(got lamda_p0)"});

@@ -18,6 +18,9 @@
 namespace uvms::trajectory_test {
 namespace {
 
+using test::expect_rejects;
+using test::invalid_argument_message;
+
 // Central differences with h = 1e-6 on O(1)-O(10) signals whose third derivatives are at most
 // ~500 (the quintic law on T = 0.5 s): truncation ≤ 500 h²/6 ~ 1e-10, rounding ~eps·10/h ~ 2e-9.
 constexpr double kFdStep = 1e-6;
@@ -50,25 +53,6 @@ WaypointTrajectory rotating_trajectory() {
   wps[2].p = Vector3(0.2, -1.4, 0.9);
   wps[2].Q = quat_multiply(wps[1].Q, quat_from_axis_angle(Vector3(-0.2, 0.1, 1.0), 2.5));
   return WaypointTrajectory(wps, {1.5, 0.8});
-}
-
-/// The message of the std::invalid_argument thrown by f ("" if none was thrown).
-template <typename F>
-std::string invalid_argument_message(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
-
-/// Expects f to throw std::invalid_argument whose message starts with "field:".
-template <typename F>
-void expect_rejects(const std::string& field, F&& f) {
-  const std::string msg = invalid_argument_message(f);
-  EXPECT_EQ(msg.rfind(field + ":", 0), 0u)
-      << "expected a message naming '" << field << "', got '" << msg << "'";
 }
 
 TEST(Trajectory, QuinticLawKnownValues) {

@@ -38,6 +38,29 @@ def test_dump_load_round_trip(tmp_path):
     assert uvms.scenario_to_yaml(back.cs, "literal", "lockstep") == path.read_text()
 
 
+def test_ik_limits_are_scenario_keys(tmp_path):
+    """The IK's clamp and rate limits (IkConfig.max_error_p/o, qdot_max, qddot_max) and the
+    exact-σ_min switch go through the file; .inf means no limit; 0 is refused by name."""
+    cs = uvms.paper_case_study()
+    ik = cs.ik
+    ik.qdot_max = 0.75
+    ik.max_error_o = float("inf")
+    ik.exact_sigma_min = True
+    cs.ik = ik
+    path = tmp_path / "limits.yaml"
+    uvms.dump_scenario(cs, str(path), "limits")
+    text = path.read_text()
+    assert "  qdot_max: 0.75" in text and "  max_error_o: .inf" in text
+    back = uvms.load_scenario(str(path))
+    assert back.ik.qdot_max == 0.75
+    assert back.ik.max_error_o == float("inf")
+    assert back.ik.exact_sigma_min
+    assert uvms.same_case_study(back, cs)
+    path.write_text(text.replace("  qdot_max: 0.75", "  qdot_max: 0"))
+    with pytest.raises(ValueError, match=r"limits\.yaml: ik\.qdot_max.*must be > 0"):
+        uvms.load_scenario(str(path))
+
+
 def test_loaded_scenario_runs_like_the_built_in_case_study():
     a = uvms.paper_case_study()
     b = uvms.load_scenario(str(PAPER))

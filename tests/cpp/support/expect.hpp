@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Matrix assertions for GoogleTest: EXPECT_MATRIX_NEAR / ASSERT_MATRIX_NEAR.
+/// Matrix assertions for GoogleTest: EXPECT_MATRIX_NEAR / ASSERT_MATRIX_NEAR; expect_rejects
+/// for the std::invalid_argument that names a field; sci for RecordProperty values.
 ///
 /// Both sides may be any Eigen dense expression (fixed or dynamic size, any real scalar); they
 /// are evaluated to Eigen::MatrixXd. On failure the message shows both matrices, their shapes
@@ -11,7 +12,10 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace uvms::test {
 
@@ -77,6 +81,33 @@ template <typename DerivedA, typename DerivedB>
 }
 
 }  // namespace detail
+
+/// The message of the std::invalid_argument thrown by f ("" if none was thrown).
+template <typename F>
+std::string invalid_argument_message(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// Expects f to throw std::invalid_argument whose message starts with "field:".
+template <typename F>
+void expect_rejects(const std::string& field, F&& f) {
+  const std::string msg = invalid_argument_message(f);
+  EXPECT_EQ(msg.rfind(field + ":", 0), 0u)
+      << "expected a message naming '" << field << "', got '" << msg << "'";
+}
+
+/// A value for RecordProperty, in scientific notation with 3 significant digits.
+inline std::string sci(double x) {
+  std::ostringstream os;
+  os << std::scientific << std::setprecision(2) << x;
+  return os.str();
+}
+
 }  // namespace uvms::test
 
 /// Non-fatal: every coefficient of `a` is within `tol` of `b` (same shape required).

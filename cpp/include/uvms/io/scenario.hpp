@@ -22,7 +22,8 @@
 ///                adaptation_scale_when_saturated?, h0_max[6], tau_max[n], bodies: [n+1 × {K_v 6×6,
 ///                K_theta 9×9, adapt, theta_hat0[9], theta_min[9]?, theta_max[9]?}]}
 ///   ik:   {mode: arm_only|whole_system, K_p, K_o, damping_max, sigma_threshold, K_vehicle_p,
-///          K_vehicle_o}
+///          K_vehicle_o, max_error_p?, max_error_o?, qdot_max?, qddot_max?, exact_sigma_min?}
+///          (limits > 0, .inf = none; defaults those of IkConfig)
 ///   task: {type: line, displacement[3], n_travels, travel_time}
 ///   initial: {p0_W[3], Q0[4] (η, ε), nu0[6], q[n], qdot[n]}
 ///   run:  {dt, plant_substeps, duration, mode: realtime|lockstep}
@@ -557,7 +558,9 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
   const IkConfig &p = a.ik, &q = b.ik;
   if (p.mode != q.mode || p.K_p != q.K_p || p.K_o != q.K_o || p.damping_max != q.damping_max ||
       p.sigma_threshold != q.sigma_threshold || p.K_vehicle_p != q.K_vehicle_p ||
-      p.K_vehicle_o != q.K_vehicle_o)
+      p.K_vehicle_o != q.K_vehicle_o || p.max_error_p != q.max_error_p ||
+      p.max_error_o != q.max_error_o || p.qdot_max != q.qdot_max || p.qddot_max != q.qddot_max ||
+      p.exact_sigma_min != q.exact_sigma_min)
     return false;
   const State &x = a.initial, &y = b.initial;
   return same(x.p0_W, y.p0_W) && same(x.Q0, y.Q0) && same(x.nu0, y.nu0) && same(x.q, y.q) &&
@@ -662,7 +665,8 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
     const YAML::Node k = root["ik"];
     rd.check_map(
         k, "ik",
-        {"mode", "K_p", "K_o", "damping_max", "sigma_threshold", "K_vehicle_p", "K_vehicle_o"});
+        {"mode", "K_p", "K_o", "damping_max", "sigma_threshold", "K_vehicle_p", "K_vehicle_o"},
+        {"max_error_p", "max_error_o", "qdot_max", "qddot_max", "exact_sigma_min"});
     const std::string mode = rd.string(k["mode"], "ik.mode");
     if (mode == "arm_only") {
       cs.ik.mode = IkMode::ArmOnly;
@@ -677,6 +681,14 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
     cs.ik.sigma_threshold = rd.number(k["sigma_threshold"], "ik.sigma_threshold");
     cs.ik.K_vehicle_p = rd.number(k["K_vehicle_p"], "ik.K_vehicle_p");
     cs.ik.K_vehicle_o = rd.number(k["K_vehicle_o"], "ik.K_vehicle_o");
+    for (const auto& [key, field] :
+         {std::pair<const char*, double*>{"max_error_p", &cs.ik.max_error_p},
+          {"max_error_o", &cs.ik.max_error_o},
+          {"qdot_max", &cs.ik.qdot_max},
+          {"qddot_max", &cs.ik.qddot_max}})
+      if (k[key]) *field = rd.number(k[key], std::string("ik.") + key, /*allow_inf=*/true);
+    if (k["exact_sigma_min"])
+      cs.ik.exact_sigma_min = rd.boolean(k["exact_sigma_min"], "ik.exact_sigma_min");
     rd.prefixed("", [&] { cs.ik.validate(); });
   }
 
@@ -941,6 +953,11 @@ class ScenarioWriter {
   w.num(2, "sigma_threshold", cs.ik.sigma_threshold, "DLS active below this sigma_min");
   w.num(2, "K_vehicle_p", cs.ik.K_vehicle_p, "whole_system only [1/s]");
   w.num(2, "K_vehicle_o", cs.ik.K_vehicle_o, "whole_system only [1/s]");
+  w.num(2, "max_error_p", cs.ik.max_error_p, "CLIK feedback error clamp [m]; .inf = none");
+  w.num(2, "max_error_o", cs.ik.max_error_o, "on |eps| of the attitude error; .inf = none");
+  w.num(2, "qdot_max", cs.ik.qdot_max, "largest |qdot_d,i| [rad/s]; .inf = none");
+  w.num(2, "qddot_max", cs.ik.qddot_max, "largest |qddot_d,i| [rad/s^2]; .inf = none");
+  if (cs.ik.exact_sigma_min) w.scalar(2, "exact_sigma_min", "true");
   w.blank();
   w.comment(
       0, "--- the task: a line from the initial end-effector pose, out and back ---------------");
