@@ -50,7 +50,8 @@ def test_ik_limits_are_scenario_keys(tmp_path):
     path = tmp_path / "limits.yaml"
     uvms.dump_scenario(cs, str(path), "limits")
     text = path.read_text()
-    assert "  qdot_max: 0.75" in text and "  max_error_o: .inf" in text
+    assert "  qdot_max: 0.75" in text
+    assert "  max_error_o: .inf" in text
     back = uvms.load_scenario(str(path))
     assert back.ik.qdot_max == 0.75
     assert back.ik.max_error_o == float("inf")
