@@ -210,6 +210,7 @@ class AdaptiveController {
     s_q_ = VectorX::Zero(n);
     tau_ = VectorX::Zero(n);
     tau_unsat_ = VectorX::Zero(n);
+    qdot_meas_ = VectorX::Zero(n);
   }
 
   [[nodiscard]] const ChainModel& model() const noexcept { return model_; }
@@ -223,10 +224,24 @@ class AdaptiveController {
   }
 
   /// Eqs. (10)-(15), (17), (18) without touching θ̂.
+  ///
+  /// One forward pass carries s_i = ν_ref,i − ν_i itself: Eqs. (2) and (10) are linear in the
+  /// twist, so their difference obeys the same recursion, s_i = U_iᵀ s_{i−1} + s_q,i z_{i−1}^i,
+  /// from s_0 = ν_ref,0 − ν_0. Neither ν_i nor ν_ref,i is needed for Eqs. (12)-(18), and only
+  /// the body rotations R_i are (not the positions). The feed-forward, which needs ν_i, ν_ref,i
+  /// and ν̇_ref,i, runs the full recursions; without it nu_ref() computes ν_ref,i on demand.
   void compute(const State& x, const Desired& d) noexcept {
     const int n = model_.n_links();
-    forward_kinematics(model_, data_, x.p0_W, x.Q0, x.q);
-    forward_velocity(model_, data_, x.nu0, x.qdot);
+    const bool ff = cfg_.feedforward;
+    nu0_meas_ = x.nu0;
+    qdot_meas_ = x.qdot;
+    nu_ref_current_ = ff;
+    if (ff) {
+      forward_kinematics(model_, data_, x.p0_W, x.Q0, x.q);
+      forward_velocity(model_, data_, x.nu0, x.qdot);
+    } else {
+      data_.T_W[0].R = quat_to_rotation(x.Q0);  // the rest in the forward pass below
+    }
     const Matrix3& R0 = data_.T_W[0].R;
 
     // e₀ = [R₀ᵀ p̃₀; ε̃₀], Q̃₀ = Q₀⁻¹ ⊗ Q_d,0   (11)
@@ -240,11 +255,13 @@ class AdaptiveController {
     nu_d0.head<3>() = R_err * d.nu0.head<3>();
     nu_d0.tail<3>() = R_err * d.nu0.tail<3>();
 
-    // ν_ref,0 = ν_d,0 + Λ₀ e₀   (10)
+    // ν_ref,0 = ν_d,0 + Λ₀ e₀   (10);  s₀ = ν_ref,0 − ν₀   (12)
     nu_ref_[0].head<3>() = nu_d0.head<3>() + cfg_.lambda_p0 * e0_.head<3>();
     nu_ref_[0].tail<3>() = nu_d0.tail<3>() + cfg_.lambda_o0 * e0_.tail<3>();
+    s_[0] = nu_ref_[0] - x.nu0;
+    h_r_[0] = bodies_[0].required_wrench(R0, s_[0]);
 
-    if (cfg_.feedforward) {
+    if (ff) {
       // analytic ν̇_ref,0 = ν̇_d,0 + Λ₀ ė₀ (only needed by the feed-forward)
       const Vector3 w0 = x.nu0.tail<3>();
       const Vector3 wd = d.nu0.tail<3>();  // desired frame
@@ -263,28 +280,35 @@ class AdaptiveController {
       const Vector4 Q_err_dot = -0.5 * quat_multiply(w0q, Q_err) + 0.5 * quat_multiply(Q_err, wdq);
       nu_ref_dot_[0].head<3>() = nu_d0_dot.head<3>() + cfg_.lambda_p0 * e_p_dot;
       nu_ref_dot_[0].tail<3>() = nu_d0_dot.tail<3>() + cfg_.lambda_o0 * Q_err_dot.tail<3>();
+      h_r_[0] += feedforward_wrench(0);
     }
 
-    // forward: q̇_ref,i = q̇_d,i + λ_i q̃_i;  ν_ref,i = U_iᵀ ν_ref,i-1 + q̇_ref,i z_{i-1}^i   (10)
+    // forward: q̇_ref,i = q̇_d,i + λ_i q̃_i (10);  s_q,i = q̇_ref,i − q̇_i (12);
+    // s_i = U_iᵀ s_{i−1} + s_q,i z_{i−1}^i;  h_r,i = Y(R_i) θ̂_i + K_v,i s_i (+ feed-forward) (13)
     for (int i = 1; i <= n; ++i) {
+      const Vector6& z = model_.joint_axis(i);
+      if (!ff) {
+        data_.X[i] = model_.joint_transform(i, x.q[i - 1]);
+        data_.T_W[i].R.noalias() = data_.T_W[i - 1].R * data_.X[i].R;
+      }
+      const Transform& X = data_.X[i];
       const double q_err = d.q[i - 1] - x.q[i - 1];
       qdot_ref_[i - 1] = d.qdot[i - 1] + cfg_.lambda[i - 1] * q_err;
-      nu_ref_[i] = transport_twist(data_.X[i], nu_ref_[i - 1]);
-      if (cfg_.feedforward) {
+      s_q_[i - 1] = qdot_ref_[i - 1] - x.qdot[i - 1];
+      s_[i] = transport_twist(X, s_[i - 1]);
+      s_[i] += s_q_[i - 1] * z;
+      h_r_[i] = bodies_[i].required_wrench(data_.T_W[i].R, s_[i]);
+      if (ff) {
+        // ν_ref,i = U_iᵀ ν_ref,i−1 + q̇_ref,i z_i   (10)
         // ν̇_ref,i = U_iᵀ ν̇_ref,i-1 + (U_iᵀ ν_ref,i-1) × z_i q̇_i + z_i q̈_ref,i
         qddot_ref_[i - 1] = d.qddot[i - 1] + cfg_.lambda[i - 1] * (d.qdot[i - 1] - x.qdot[i - 1]);
-        nu_ref_dot_[i] = transport_twist(data_.X[i], nu_ref_dot_[i - 1]);
-        nu_ref_dot_[i] += motion_cross(nu_ref_[i], x.qdot[i - 1] * model_.joint_axis(i));
-        nu_ref_dot_[i] += qddot_ref_[i - 1] * model_.joint_axis(i);
+        nu_ref_[i] = transport_twist(X, nu_ref_[i - 1]);
+        nu_ref_dot_[i] = transport_twist(X, nu_ref_dot_[i - 1]);
+        nu_ref_dot_[i] += motion_cross(nu_ref_[i], x.qdot[i - 1] * z);
+        nu_ref_dot_[i] += qddot_ref_[i - 1] * z;
+        nu_ref_[i] += qdot_ref_[i - 1] * z;
+        h_r_[i] += feedforward_wrench(i);
       }
-      nu_ref_[i] += qdot_ref_[i - 1] * model_.joint_axis(i);
-      s_q_[i - 1] = qdot_ref_[i - 1] - x.qdot[i - 1];  // (12)
-    }
-    // s_i = ν_ref,i − ν_i   (12);  h_r,i = Y θ̂ + K_v s (+ feed-forward)   (13)
-    for (int i = 0; i <= n; ++i) {
-      s_[i] = nu_ref_[i] - data_.nu[i];
-      h_r_[i] = bodies_[i].required_wrench(data_.T_W[i].R, s_[i]);
-      if (cfg_.feedforward) h_r_[i] += feedforward_wrench(i);
     }
     // backward: h_c,i = h_r,i + U_{i+1} h_c,i+1   (15);  τ_i = z_{i-1}^iᵀ h_c,i   (17)
     saturated_ = false;
@@ -338,8 +362,21 @@ class AdaptiveController {
   [[nodiscard]] bool saturated() const noexcept { return saturated_; }
   /// Vehicle error e₀ of Eq. (11).
   [[nodiscard]] const Vector6& e0() const noexcept { return e0_; }
-  /// Reference twists ν_ref,i of Eq. (10) and their derivatives (feed-forward only).
-  [[nodiscard]] const std::vector<Vector6>& nu_ref() const noexcept { return nu_ref_; }
+  /// Reference twists ν_ref,i of Eq. (10) at the last compute(). Without the feed-forward,
+  /// computed here on first call after compute(), as s_i + ν_i (ν_i by Eq. (2)).
+  [[nodiscard]] const std::vector<Vector6>& nu_ref() const noexcept {
+    if (!nu_ref_current_) {
+      Vector6 nu = nu0_meas_;
+      for (int i = 1; i <= model_.n_links(); ++i) {
+        nu = transport_twist(data_.X[i], nu);
+        nu += qdot_meas_[i - 1] * model_.joint_axis(i);
+        nu_ref_[i] = s_[i] + nu;
+      }
+      nu_ref_current_ = true;
+    }
+    return nu_ref_;
+  }
+  /// Their derivatives ν̇_ref,i (computed with the feed-forward only).
   [[nodiscard]] const std::vector<Vector6>& nu_ref_dot() const noexcept { return nu_ref_dot_; }
   /// s_i of Eq. (12), h_r,i of Eq. (13), h_c,i of Eq. (15).
   [[nodiscard]] const std::vector<Vector6>& s() const noexcept { return s_; }
@@ -392,8 +429,11 @@ class AdaptiveController {
   ControllerConfig cfg_;
   ChainData data_;
   std::vector<BodyController> bodies_;
-  std::vector<Vector6> nu_ref_, nu_ref_dot_, s_, h_r_, h_c_;
-  VectorX qdot_ref_, qddot_ref_, s_q_, tau_, tau_unsat_;
+  mutable std::vector<Vector6> nu_ref_;  // ν_ref,0 always; i ≥ 1 filled by nu_ref() on demand
+  mutable bool nu_ref_current_ = false;
+  std::vector<Vector6> nu_ref_dot_, s_, h_r_, h_c_;
+  VectorX qdot_ref_, qddot_ref_, s_q_, tau_, tau_unsat_, qdot_meas_;
+  Vector6 nu0_meas_ = Vector6::Zero();
   Vector6 e0_ = Vector6::Zero();
   Vector6 h0_ = Vector6::Zero();
   Vector6 h0_unsat_ = Vector6::Zero();
