@@ -3,12 +3,16 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 
+#include "support/random.hpp"
+#include "uvms/detail/validate.hpp"
 #include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/sim/simulator.hpp"
@@ -219,6 +223,39 @@ TEST(Validation, ModelNameAndIntegratorNameAreChecked) {
   EXPECT_EQ(integrator_from_string("rk4"), Integrator::RK4);
   EXPECT_EQ(integrator_from_string("semi_implicit_euler"), Integrator::SemiImplicitEuler);
   expect_rejects([] { (void)nps_auv2_chain_parameters(-2); }, "n_links", "-2");
+}
+
+TEST(Validation, JacobiSmallestEigenvalueMatchesEigensSolver) {
+  // symmetric_min_eigenvalue (cyclic Jacobi, used by every SPD check) against Eigen's
+  // SelfAdjointEigenSolver: random symmetric matrices of the sizes the models use (3, 6, 9) and
+  // others, definite, indefinite, rank-deficient, diagonal and with clustered eigenvalues.
+  std::mt19937 rng(20261213);
+  for (const int n : {1, 2, 3, 4, 6, 9, 12}) {
+    for (int k = 0; k < 50; ++k) {
+      Eigen::MatrixXd A = test::random_vector(rng, n * n, -1.0, 1.0).reshaped(n, n);
+      A = (0.5 * (A + A.transpose())).eval();
+      if (k % 5 == 1) A = (A * A.transpose()).eval();  // semidefinite
+      if (k % 5 == 2 && n > 1) {                       // rank-deficient: λ_min = 0
+        const Eigen::MatrixXd B =
+            test::random_vector(rng, n * (n - 1), -1.0, 1.0).reshaped(n, n - 1);
+        A = B * B.transpose();
+      }
+      if (k % 5 == 3) A = test::random_vector(rng, n, -5.0, 5.0).asDiagonal();
+      if (k % 5 == 4) A = Eigen::MatrixXd::Identity(n, n) + 1e-9 * A;  // clustered
+      A *= std::pow(10.0, (k % 7) - 3);                                // scales 1e-3 .. 1e3
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A, Eigen::EigenvaluesOnly);
+      const double want = es.eigenvalues().minCoeff();
+      const double scale = std::max(1e-300, es.eigenvalues().cwiseAbs().maxCoeff());
+      EXPECT_NEAR(detail::symmetric_min_eigenvalue(A), want, 1e-13 * scale)
+          << "n " << n << " sample " << k << "\n"
+          << A;
+    }
+  }
+  EXPECT_EQ(detail::symmetric_min_eigenvalue(Eigen::MatrixXd(0, 0)), 0.0);
+  // only the upper triangle is read
+  Eigen::Matrix3d U;
+  U << 2, 1, 0, 99, 2, 0, -7, 5, 3;
+  EXPECT_NEAR(detail::symmetric_min_eigenvalue(U), 1.0, 1e-14);  // eig([[2,1],[1,2]]) ∪ {3}
 }
 
 }  // namespace

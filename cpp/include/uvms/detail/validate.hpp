@@ -4,7 +4,6 @@
 /// Each throws std::invalid_argument with a message naming the field and the offending value.
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -60,6 +59,49 @@ void require_nonnegative(const std::string& field, const Eigen::DenseBase<Derive
   if ((x.derived().array() < 0.0).any()) fail(field, "entries must be >= 0", format_value(x));
 }
 
+/// Smallest eigenvalue of a symmetric matrix (the lower triangle is ignored), by cyclic Jacobi
+/// rotations [Golub & Van Loan, Matrix Computations, §8.5]. For the small matrices that
+/// validation sees (3 × 3 to 9 × 9, a handful per model) this is as accurate as a QR-based
+/// solver and, being a few plain loops, far cheaper to compile than Eigen's
+/// SelfAdjointEigenSolver, which every translation unit would otherwise instantiate.
+inline double symmetric_min_eigenvalue(Eigen::MatrixXd A) {
+  const Eigen::Index n = A.rows();
+  if (n == 0) return 0.0;
+  for (Eigen::Index p = 0; p < n; ++p)
+    for (Eigen::Index q = p + 1; q < n; ++q) A(q, p) = A(p, q);
+  const double scale2 = A.squaredNorm();
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    double off2 = 0.0;
+    for (Eigen::Index p = 0; p < n; ++p)
+      for (Eigen::Index q = p + 1; q < n; ++q) off2 += A(p, q) * A(p, q);
+    if (!(off2 > 1e-34 * scale2)) break;  // off-diagonal ≤ 1e-17 ‖A‖: the diagonal is converged
+    for (Eigen::Index p = 0; p < n; ++p) {
+      for (Eigen::Index q = p + 1; q < n; ++q) {
+        const double apq = A(p, q);
+        if (apq == 0.0) continue;
+        // the rotation J(p, q, θ) with Jᵀ A J zero at (p, q): t = tan θ, the smaller root
+        const double theta = (A(q, q) - A(p, p)) / (2.0 * apq);
+        const double t =
+            std::abs(theta) > 1e150
+                ? 0.5 / theta
+                : std::copysign(1.0, theta) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        for (Eigen::Index k = 0; k < n; ++k) {  // A ← A J (columns p, q)
+          const double akp = A(k, p), akq = A(k, q);
+          A(k, p) = c * akp - s * akq;
+          A(k, q) = s * akp + c * akq;
+        }
+        for (Eigen::Index k = 0; k < n; ++k) {  // A ← Jᵀ A (rows p, q)
+          const double apk = A(p, k), aqk = A(q, k);
+          A(p, k) = c * apk - s * aqk;
+          A(q, k) = s * apk + c * aqk;
+        }
+      }
+    }
+  }
+  return A.diagonal().minCoeff();
+}
+
 /// Symmetric within a relative tolerance, and with eigenvalues ≥ −tol·scale (semidefinite) or
 /// > tol·scale (definite).
 template <typename Derived>
@@ -70,9 +112,7 @@ void require_symmetric_psd(const std::string& field, const Eigen::MatrixBase<Der
   const double tol = 1e-9 * scale;
   if ((M - M.transpose()).cwiseAbs().maxCoeff() > tol)
     fail(field, "must be symmetric", format_value(M));
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Eigen::MatrixXd(M.derived()),
-                                                    Eigen::EigenvaluesOnly);
-  const double min_eig = es.eigenvalues().minCoeff();
+  const double min_eig = symmetric_min_eigenvalue(Eigen::MatrixXd(M.derived()));
   if (definite ? !(min_eig > tol) : !(min_eig >= -tol))
     fail(field,
          std::string("must be symmetric positive ") + (definite ? "definite" : "semidefinite") +
