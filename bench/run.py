@@ -145,8 +145,8 @@ def kernel_table(result: Result, columns: list[tuple[str, str]]) -> list[str]:
 
 
 def cmake_build(target: str = "uvms_bench_dynamics", apps: bool = False) -> None:
-    """Configure (reusing build/bench) and build a benchmark executable in Release (with
-    ``apps``, also configure the uvms-rt executable, for the rt section)."""
+    """Configure (reusing build/bench) and build the benchmark executables, and ``target``, in
+    Release (with ``apps``, also configure the uvms-rt executable, for the rt section)."""
     cmd = ["cmake", "-S", str(REPO), "-B", str(BUILD_DIR)]
     if not (BUILD_DIR / "CMakeCache.txt").exists() and shutil.which("ninja"):
         cmd += ["-G", "Ninja"]  # the generator of an existing build dir cannot change
@@ -160,7 +160,10 @@ def cmake_build(target: str = "uvms_bench_dynamics", apps: bool = False) -> None
     ]
     print("+ " + " ".join(cmd), file=sys.stderr)
     subprocess.run(cmd, check=True, stdout=sys.stderr)
-    build = ["cmake", "--build", str(BUILD_DIR), "--target", target]
+    # both benchmark executables in one build (one translation unit each, compiled in
+    # parallel; a no-op once built), plus the requested target
+    targets = sorted({"uvms_bench_dynamics", "uvms_bench_controller", target})
+    build = ["cmake", "--build", str(BUILD_DIR), "--parallel", "--target", *targets]
     print("+ " + " ".join(build), file=sys.stderr)
     subprocess.run(build, check=True, stdout=sys.stderr)
 

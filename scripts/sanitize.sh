@@ -3,6 +3,7 @@
 # Eigen matrices, Eigen's assertions and _GLIBCXX_ASSERTIONS (uvms_debug_checks), compiled at
 # -O1 -g1 (line tables for the sanitizers' stack traces). -O0 compiled ~30 % faster but ran the
 # suite ~10x slower: in CI (2 cores) its ctest took 670 s, three closed-loop tests 200 s each.
+# The header self-containment check is left to the Release build (scripts/test.sh).
 # Build directory build/asan is reused.
 set -euo pipefail
 
@@ -22,6 +23,7 @@ cmake -S . -B "$build" "${generator[@]}" \
   "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" \
   -DUVMS_SANITIZE=address,undefined \
   -DUVMS_BUILD_TESTS=ON \
+  -DUVMS_HEADER_CHECK=OFF \
   -DUVMS_BUILD_APPS=OFF
 cmake --build "$build" -j2
 ctest --test-dir "$build" --output-on-failure -j2
