@@ -358,6 +358,28 @@ TEST(DampingWrench, Eq3OpposesMotion) {
   }
 }
 
+TEST(BodyModel, StructuredPathsEqualTheDenseProducts) {
+  // BodyModel::rigid_body_momentum against M_RB ν, and BodyModel::damping (D_lin's diagonal path
+  // when D_lin is diagonal, the dense one otherwise) against damping_wrench with the full D_lin.
+  std::mt19937 rng(test::kSeed);
+  const Environment env;
+  for (int k = 0; k < kSamples; ++k) {
+    BodyParameters p;
+    p.mass = 10.0 + 40.0 * (k % 3);
+    p.r_G = test::random_vector3(rng, -0.5, 0.5);
+    p.I_G = test::random_spd3(rng, 1.0, 10.0);
+    p.damping = random_damping(rng);
+    if (k % 2 == 0) p.damping.D_lin = Matrix6(p.damping.D_lin.diagonal().asDiagonal());
+    const BodyModel body(p, env, "body");
+    EXPECT_EQ(body.D_lin_is_diagonal, k % 2 == 0) << "sample " << k;
+    const Vector6 nu = test::random_vector6(rng, -2.0, 2.0);
+    EXPECT_MATRIX_NEAR(body.rigid_body_momentum(nu), body.M_RB * nu, 1e-12 * (1.0 + p.mass))
+        << "sample " << k;
+    const Vector6 dense = damping_wrench(p.damping, nu);
+    EXPECT_MATRIX_NEAR(body.damping(nu), dense, 1e-12 * (1.0 + dense.norm())) << "sample " << k;
+  }
+}
+
 TEST(DampingWrench, Eq3QuadraticTermScalesQuadraticallyAndLinearTermLinearly) {
   std::mt19937 rng(test::kSeed);
   for (int k = 0; k < kSamples; ++k) {

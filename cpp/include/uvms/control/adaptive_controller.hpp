@@ -421,7 +421,7 @@ class AdaptiveController {
     dnu.head<3>() = nu.tail<3>().cross(vc_b);
     dnu.tail<3>().setZero();
     h.noalias() += b.params.M_A * dnu;
-    h -= damping_wrench(b.params.damping, nu_rel);
+    h -= b.damping(nu_rel);
     return h;
   }
 

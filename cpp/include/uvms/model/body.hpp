@@ -57,6 +57,9 @@ struct BodyModel {
   Matrix6 M = Matrix6::Identity();     ///< M_RB + M_A: the inertia used by the recursions
   double weight = 0.0;                 ///< W = m g [N]
   double buoyancy = 0.0;               ///< B = ρ Δ g [N]
+  Matrix3 I_O = Matrix3::Identity();   ///< rotational inertia about the origin (M_RB's corner)
+  Vector6 D_lin_diagonal = Vector6::Zero();  ///< D_lin's diagonal, used when it is diagonal
+  bool D_lin_is_diagonal = true;             ///< (the paper's is: 6 products instead of 36)
 
   BodyModel() = default;
   BodyModel(const BodyParameters& p, const Environment& env, const std::string& prefix)
@@ -68,6 +71,25 @@ struct BodyModel {
     detail::require_symmetric_psd(prefix + " total inertia M_RB + M_A", M, true);
     weight = p.mass * env.g;
     buoyancy = env.rho * p.volume * env.g;
+    I_O = M_RB.bottomRightCorner<3, 3>();
+    D_lin_diagonal = p.damping.D_lin.diagonal();
+    D_lin_is_diagonal = Matrix6(p.damping.D_lin.diagonal().asDiagonal()) == p.damping.D_lin;
+  }
+
+  /// M_RB ν without the 6 × 6 product: [m (v − r_G × ω); m r_G × v + I_O ω] (45 flops, not 66).
+  [[nodiscard]] Vector6 rigid_body_momentum(const Vector6& nu) const noexcept {
+    const Vector3 v = nu.head<3>(), w = nu.tail<3>();
+    Vector6 h;
+    h.head<3>() = params.mass * (v - params.r_G.cross(w));
+    h.tail<3>().noalias() = I_O * w;
+    h.tail<3>() += params.mass * params.r_G.cross(v);
+    return h;
+  }
+
+  /// damping_wrench(params.damping, ν_r), with D_lin's diagonal path when it is diagonal.
+  [[nodiscard]] Vector6 damping(const Vector6& nu_rel) const noexcept {
+    return D_lin_is_diagonal ? damping_wrench(params.damping, nu_rel, D_lin_diagonal)
+                             : damping_wrench(params.damping, nu_rel);
   }
 
   /// The true 9 parameters of the paper's regressor, Eq. (14), for this body in a current that
@@ -91,14 +113,14 @@ struct BodyModel {
     Vector6 nu_rel = nu;
     nu_rel.head<3>() -= vc_b;
     // C_RB(ν) ν = ν ×* (M_RB ν)
-    Vector6 b = force_cross(nu, M_RB * nu);
+    Vector6 b = force_cross(nu, rigid_body_momentum(nu));
     // C_A(ν_r) ν_r = ν_r ×* (M_A ν_r)   (Fossen's skew form, relative velocity)
     b += force_cross(nu_rel, params.M_A * nu_rel);
     // M_A (ν̇_r − ν̇) = M_A [ω × Rᵀ v_c; 0] (only M_A's first three columns meet it)
     const Vector3 dv = nu.tail<3>().cross(vc_b);
     b.noalias() += params.M_A.leftCols<3>() * dv;
     // D(ν_r) ν_r and g(R): minus the damping and restoring wrenches on the body
-    b -= damping_wrench(params.damping, nu_rel);
+    b -= damping(nu_rel);
     b -= restoring_wrench(R_W, weight, buoyancy, params.r_G, params.r_B);
     return b;
   }

@@ -40,18 +40,36 @@ struct Damping {
   return nu_rel;
 }
 
-/// Damping wrench −D(ν_r) ν_r about the body origin (sign: the force on the body, it opposes the
-/// relative motion, so ν_rᵀ w ≤ 0 whenever D_lin's symmetric part is semidefinite).
-[[nodiscard]] inline Vector6 damping_wrench(const Damping& d, const Vector6& nu_rel) noexcept {
-  Vector6 nu_D = nu_rel;
-  nu_D.head<3>() += nu_rel.tail<3>().cross(d.r_D);
-  Vector6 w;
-  w.noalias() = -(d.D_lin * nu_D);
+namespace detail {
+/// −(quadratic terms) at r_D, transported to the origin, added to w = −D_lin ν_D (see Damping).
+inline Vector6 finish_damping(const Damping& d, const Vector6& nu_D, Vector6 w) noexcept {
   w.array() -= d.D_quad.array() * nu_D.array().abs() * nu_D.array();
   w.head<3>() -= (d.drag_norm * nu_D.head<3>().norm()) * nu_D.head<3>();
   // transport the wrench from r_D to the origin: moment += r_D × f
   w.tail<3>() += d.r_D.cross(w.head<3>());
   return w;
+}
+inline Vector6 damping_point_twist(const Damping& d, const Vector6& nu_rel) noexcept {
+  Vector6 nu_D = nu_rel;
+  nu_D.head<3>() += nu_rel.tail<3>().cross(d.r_D);
+  return nu_D;
+}
+}  // namespace detail
+
+/// Damping wrench −D(ν_r) ν_r about the body origin (sign: the force on the body, it opposes the
+/// relative motion, so ν_rᵀ w ≤ 0 whenever D_lin's symmetric part is semidefinite).
+[[nodiscard]] inline Vector6 damping_wrench(const Damping& d, const Vector6& nu_rel) noexcept {
+  const Vector6 nu_D = detail::damping_point_twist(d, nu_rel);
+  Vector6 w;
+  w.noalias() = -(d.D_lin * nu_D);
+  return detail::finish_damping(d, nu_D, w);
+}
+
+/// The same for a diagonal D_lin, given as its diagonal `D_lin_diagonal` (d.D_lin is not read).
+[[nodiscard]] inline Vector6 damping_wrench(const Damping& d, const Vector6& nu_rel,
+                                            const Vector6& D_lin_diagonal) noexcept {
+  const Vector6 nu_D = detail::damping_point_twist(d, nu_rel);
+  return detail::finish_damping(d, nu_D, -D_lin_diagonal.cwiseProduct(nu_D));
 }
 
 /// Restoring wrench of gravity and buoyancy on the body, about its origin, in its frame
