@@ -17,6 +17,12 @@ endif()
 find_package(pybind11 CONFIG REQUIRED)
 
 file(GLOB UVMS_BINDING_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp")
+# No link-time optimisation: pybind11_add_module adds -flto unless CMAKE_INTERPROCEDURAL_OPTIMIZATION
+# is defined, and with it the 60 s case study ran at 87-88x real time against 94-96x without
+# (ClosedLoop.run, 5 runs each, same machine and sources). A cache value set by the user wins.
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
 pybind11_add_module(_core ${UVMS_BINDING_SOURCES})
 target_link_libraries(_core PRIVATE uvms::uvms uvms_warnings)
 # Unity build, as for the C++ tests (tests/cpp/CMakeLists.txt): the binding files share the
