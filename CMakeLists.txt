@@ -81,6 +81,7 @@ target_compile_definitions(uvms_debug_checks INTERFACE
 
 # --- Install: headers + CMake package, all COMPONENT dev --------------------------------------
 include(GNUInstallDirs)
+include("${PROJECT_SOURCE_DIR}/cmake/UvmsUnity.cmake")
 include(CMakePackageConfigHelpers)
 set(UVMS_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/uvms")
 

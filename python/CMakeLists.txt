@@ -29,14 +29,7 @@ target_link_libraries(_core PRIVATE uvms::uvms uvms_warnings)
 # engine's inline code and pybind11's templates; two translation units, files dealt alternately.
 option(UVMS_BINDINGS_UNITY "Compile the bindings as two unity translation units" ON)
 if(UVMS_BINDINGS_UNITY)
-  set_target_properties(_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
-  set(_uvms_index 0)
-  foreach(_uvms_src IN LISTS UVMS_BINDING_SOURCES)
-    math(EXPR _uvms_group "${_uvms_index} % 2")
-    set_property(SOURCE "${_uvms_src}" TARGET_DIRECTORY _core
-      PROPERTY UNITY_GROUP "uvms_core_${_uvms_group}")
-    math(EXPR _uvms_index "${_uvms_index} + 1")
-  endforeach()
+  uvms_unity_groups(_core uvms_core ${UVMS_BINDING_SOURCES})
 endif()
 
 # Optional YAML scenario loading. yaml-cpp is a shared library in cmeel-yaml-cpp, installed at

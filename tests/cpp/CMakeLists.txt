@@ -21,14 +21,7 @@ gtest_discover_tests(uvms_tests DISCOVERY_TIMEOUT 60)
 # translation unit. -DUVMS_TEST_UNITY=OFF compiles one file per translation unit.
 option(UVMS_TEST_UNITY "Compile the C++ tests as two unity translation units" ON)
 if(UVMS_TEST_UNITY)
-  set_target_properties(uvms_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
-  set(_uvms_index 0)
-  foreach(_uvms_src IN LISTS UVMS_TEST_SOURCES)
-    math(EXPR _uvms_group "${_uvms_index} % 2")
-    set_property(SOURCE "${_uvms_src}" TARGET_DIRECTORY uvms_tests
-      PROPERTY UNITY_GROUP "uvms_tests_${_uvms_group}")
-    math(EXPR _uvms_index "${_uvms_index} + 1")
-  endforeach()
+  uvms_unity_groups(uvms_tests uvms_tests ${UVMS_TEST_SOURCES})
 endif()
 
 # Scenario files (io/scenario.hpp) need yaml-cpp: linked when found, else test_scenario.cpp and
