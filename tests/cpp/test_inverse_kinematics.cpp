@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <cmath>
 #include <iomanip>
@@ -21,6 +22,7 @@
 #include "support/random.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
 #include "uvms/control/trajectory.hpp"
+#include "uvms/detail/small_cholesky.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
@@ -144,6 +146,56 @@ IkRun run(InverseKinematics& ik, const WaypointTrajectory& traj, int steps) {
     r.error.push_back(ik.task_error());
   }
   return r;
+}
+
+TEST(SmallCholesky, SolvesLikeEigensLltFromWellToBadlyConditioned) {
+  // detail::SmallCholesky<6> (the IK's factorisation of J Jᵀ + μ² I) against Eigen::LLT and
+  // against the residual A x − b, for A = G Gᵀ + δ I with G of rank 6, 4 and 1 (the rank of an
+  // arm Jacobian away from, at and far past a singularity) and δ from 1 down to the IK's 1e-12
+  std::mt19937 rng(test::kSeed);
+  std::normal_distribution<double> gauss;
+  for (const int rank : {6, 4, 1}) {
+    for (const double delta : {1.0, 1e-4, 1e-8, 1e-12}) {
+      for (int k = 0; k < 20; ++k) {
+        Eigen::Matrix<double, 6, Eigen::Dynamic> G(6, rank);
+        for (Eigen::Index c = 0; c < G.size(); ++c) G.data()[c] = gauss(rng);
+        Matrix6 A = G * G.transpose();
+        A.diagonal().array() += delta;
+        Vector6 b;
+        for (int c = 0; c < 6; ++c) b[c] = gauss(rng);
+        detail::SmallCholesky<6> chol;
+        ASSERT_TRUE(chol.compute(A)) << "rank " << rank << " delta " << delta;
+        EXPECT_TRUE(chol.ok());
+        const Vector6 x = chol.solve(b);
+        const Vector6 x_eigen = Eigen::LLT<Matrix6>(A).solve(b);
+        // both backward stable: relative agreement to ε κ(A), κ ≤ ‖A‖ / δ
+        const double kappa = A.norm() / delta;
+        EXPECT_LE((x - x_eigen).norm(), 1e-14 * kappa * x_eigen.norm())
+            << "rank " << rank << " delta " << delta << " sample " << k;
+        EXPECT_LE((A * x - b).norm(), 1e-13 * A.norm() * x.norm())
+            << "rank " << rank << " delta " << delta << " sample " << k;
+      }
+    }
+  }
+}
+
+TEST(SmallCholesky, ReportsAMatrixThatIsNotPositiveDefinite) {
+  // an indefinite matrix, a singular one and a NaN: ok() is false and the solve is NaN (no
+  // silent finite garbage); a later good matrix factors again
+  Matrix6 indefinite = Matrix6::Identity();
+  indefinite(3, 3) = -1.0;
+  Matrix6 singular = Matrix6::Identity();
+  singular(5, 5) = 0.0;
+  Matrix6 nan = Matrix6::Identity();
+  nan(2, 1) = nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  detail::SmallCholesky<6> chol;
+  for (const Matrix6* A : {&indefinite, &singular, &nan}) {
+    EXPECT_FALSE(chol.compute(*A));
+    EXPECT_FALSE(chol.ok());
+    EXPECT_TRUE(chol.solve(Vector6::Ones()).array().isNaN().any());
+  }
+  EXPECT_TRUE(chol.compute(2.0 * Matrix6::Identity()));
+  EXPECT_MATRIX_NEAR(chol.solve(Vector6::Ones()), Vector6::Constant(0.5), 1e-15);
 }
 
 TEST(InverseKinematics, ResetStartsFromTheActualConfiguration) {

@@ -84,6 +84,50 @@ TEST(Quaternion, RotationMatchesEigenAngleAxis) {
   }
 }
 
+TEST(Quaternion, RotationToQuatMatchesEigenOnEveryBranchOfShepperd) {
+  // rotation_to_quat picks its pivot from the trace or the largest diagonal entry: rotations by
+  // angles near π about axes near x, y and z take each of the four branches (and the trace = −1
+  // boundary at exactly π), compared with Eigen's Quaterniond(Matrix3) as the oracle
+  const auto oracle = [](const Matrix3& R) {
+    Eigen::Quaterniond q(R);
+    q.normalize();
+    if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+    return Vector4(q.w(), q.x(), q.y(), q.z());
+  };
+  std::mt19937 rng(test::kSeed);
+  std::uniform_real_distribution<double> tilt(-0.2, 0.2);
+  int branches[4] = {0, 0, 0, 0};
+  for (int k = 0; k < 400; ++k) {
+    const int axis_index = k % 4;  // 3 = a random axis at a random angle (trace branch mostly)
+    Vector3 axis;
+    double angle;
+    if (axis_index == 3) {
+      random_axis_angle(rng, axis, angle);
+    } else {
+      axis = Vector3::Unit(axis_index) + Vector3(tilt(rng), tilt(rng), tilt(rng));
+      axis.normalize();
+      angle = k < 12 ? kPi : kPi - 0.3 * std::abs(tilt(rng));
+    }
+    const Matrix3 R = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    const Vector4 q = rotation_to_quat(R);
+    const Vector4 expected = oracle(R);
+    // at exactly π, η = 0 and the sign of ε is arbitrary: compare the rotation there
+    if (std::abs(expected[0]) < 1e-9) {
+      EXPECT_MATRIX_NEAR(quat_to_rotation(q), R, kRotTol) << "sample " << k;
+    } else {
+      EXPECT_MATRIX_NEAR(q, expected, kRotTol) << "sample " << k;
+    }
+    EXPECT_NEAR(q.norm(), 1.0, 1e-15) << "sample " << k;
+    const double t = R.trace();
+    const int branch = t > 0.0                                         ? 0
+                       : (R(0, 0) > R(1, 1) && R(0, 0) > R(2, 2)) ? 1
+                       : R(1, 1) > R(2, 2)                            ? 2
+                                                                      : 3;
+    ++branches[branch];
+  }
+  for (int b = 0; b < 4; ++b) EXPECT_GT(branches[b], 50) << "branch " << b;
+}
+
 TEST(Quaternion, RotationToQuatRoundTripsWithPositiveScalar) {
   std::mt19937 rng(test::kSeed);
   for (int k = 0; k < kSamples; ++k) {

@@ -146,12 +146,19 @@ class BodyController {
   /// Required wrench, Eq. (13) with the minimum regressor (14): h_r = Y(R) θ̂ + K_v s.
   /// A diagonal K_v (the paper's, Eq. (20)) takes 6 products instead of 36.
   [[nodiscard]] Vector6 required_wrench(const Matrix3& R_W, const Vector6& s) const noexcept {
-    Vector6 h = regressor_times(R_W, theta_hat_);
-    if (K_v_is_diagonal_)
-      h += K_v_diag_.cwiseProduct(s);
-    else
-      h.noalias() += gains_.K_v * s;
+    Vector6 h;
+    required_wrench(R_W, s, h);
     return h;
+  }
+  /// The same, written into h (coefficient by coefficient, like the regressor product: see
+  /// transport_wrench); h must not alias s.
+  void required_wrench(const Matrix3& R_W, const Vector6& s, Vector6& h) const noexcept {
+    regressor_times(R_W, theta_hat_, h);
+    if (K_v_is_diagonal_) {
+      for (int k = 0; k < 6; ++k) h[k] += K_v_diag_[k] * s[k];
+    } else {
+      h.noalias() += gains_.K_v * s;
+    }
   }
 
   /// Update law, Eq. (16): θ̂̇ = K_θ⁻¹ Yᵀ s, integrated over dt (explicit Euler at the control
@@ -160,12 +167,14 @@ class BodyController {
   void update(const Matrix3& R_W, const Vector6& s, double dt) noexcept {
     if (!gains_.adapt) return;
     const Vector9 g = regressor_transpose_times(R_W, s);
-    if (K_theta_is_diagonal_)
-      theta_dot_ = K_theta_inv_diag_.cwiseProduct(g);
-    else
+    if (K_theta_is_diagonal_) {
+      for (int k = 0; k < 9; ++k) theta_dot_[k] = K_theta_inv_diag_[k] * g[k];  // by coefficients
+    } else {
       theta_dot_.noalias() = K_theta_inv_ * g;
-    theta_hat_ += dt * theta_dot_;
-    theta_hat_ = theta_hat_.cwiseMax(gains_.theta_min).cwiseMin(gains_.theta_max);
+    }
+    for (int k = 0; k < 9; ++k)
+      theta_hat_[k] = std::min(std::max(theta_hat_[k] + dt * theta_dot_[k], gains_.theta_min[k]),
+                               gains_.theta_max[k]);
   }
 
   [[nodiscard]] const Vector9& theta_hat() const noexcept { return theta_hat_; }
@@ -259,7 +268,7 @@ class AdaptiveController {
     nu_ref_[0].head<3>() = nu_d0.head<3>() + cfg_.lambda_p0 * e0_.head<3>();
     nu_ref_[0].tail<3>() = nu_d0.tail<3>() + cfg_.lambda_o0 * e0_.tail<3>();
     s_[0] = nu_ref_[0] - x.nu0;
-    h_r_[0] = bodies_[0].required_wrench(R0, s_[0]);
+    bodies_[0].required_wrench(R0, s_[0], h_r_[0]);
 
     if (ff) {
       // analytic ν̇_ref,0 = ν̇_d,0 + Λ₀ ė₀ (only needed by the feed-forward)
@@ -288,16 +297,15 @@ class AdaptiveController {
     for (int i = 1; i <= n; ++i) {
       const Vector6& z = model_.joint_axis(i);
       if (!ff) {
-        data_.X[i] = model_.joint_transform(i, x.q[i - 1]);
-        data_.T_W[i].R.noalias() = data_.T_W[i - 1].R * data_.X[i].R;
+        model_.joint_transform(i, x.q[i - 1], data_.X[i]);
+        multiply3(data_.T_W[i - 1].R, data_.X[i].R, data_.T_W[i].R);
       }
       const Transform& X = data_.X[i];
       const double q_err = d.q[i - 1] - x.q[i - 1];
       qdot_ref_[i - 1] = d.qdot[i - 1] + cfg_.lambda[i - 1] * q_err;
       s_q_[i - 1] = qdot_ref_[i - 1] - x.qdot[i - 1];
-      s_[i] = transport_twist(X, s_[i - 1]);
-      s_[i] += s_q_[i - 1] * z;
-      h_r_[i] = bodies_[i].required_wrench(data_.T_W[i].R, s_[i]);
+      propagate_twist(X, s_[i - 1], s_q_[i - 1], z, s_[i]);
+      bodies_[i].required_wrench(data_.T_W[i].R, s_[i], h_r_[i]);
       if (ff) {
         // ν_ref,i = U_iᵀ ν_ref,i−1 + q̇_ref,i z_i   (10)
         // ν̇_ref,i = U_iᵀ ν̇_ref,i-1 + (U_iᵀ ν_ref,i-1) × z_i q̇_i + z_i q̈_ref,i
@@ -313,10 +321,15 @@ class AdaptiveController {
     // backward: h_c,i = h_r,i + U_{i+1} h_c,i+1   (15);  τ_i = z_{i-1}^iᵀ h_c,i   (17)
     saturated_ = false;
     for (int i = n; i >= 0; --i) {
-      h_c_[i] = h_r_[i];
-      if (i < n) h_c_[i] += transport_wrench(data_.X[i + 1], h_c_[i + 1]);
+      if (i < n)
+        propagate_wrench(h_r_[i], data_.X[i + 1], h_c_[i + 1], h_c_[i]);
+      else
+        h_c_[i] = h_r_[i];
       if (i > 0) {
-        double t = model_.joint_axis(i).dot(h_c_[i]);
+        const Vector6& z = model_.joint_axis(i);
+        const Vector6& h = h_c_[i];
+        double t = ((z[0] * h[0] + z[1] * h[1]) + (z[2] * h[2] + z[3] * h[3])) +
+                   (z[4] * h[4] + z[5] * h[5]);  // z_iᵀ h_c,i, by coefficients
         if (cfg_.feedforward) t += model_.joint(i).friction * qdot_ref_[i - 1];
         tau_unsat_[i - 1] = t;
         const double lim = cfg_.tau_max[i - 1];

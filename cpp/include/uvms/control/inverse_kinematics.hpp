@@ -9,7 +9,6 @@
 ///    regulation is a secondary task in its null space, so the vehicle may help.
 /// Outputs q_d, q̇_d, q̈_d (and the vehicle's desired motion) in real time; O(n), no allocation.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -17,6 +16,7 @@
 
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/trajectory.hpp"
+#include "uvms/detail/small_cholesky.hpp"
 #include "uvms/detail/validate.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/chain.hpp"
@@ -78,10 +78,6 @@ class InverseKinematics {
     const int nv = model_.nv();
     J_W_ = Matrix6X::Zero(6, nv);
     zeta2_ = VectorX::Zero(nv);
-    // Eigen's LLT leaves its status uninitialised until compute(): factor I so that copying an
-    // InverseKinematics that has not stepped yet (ClosedLoop takes one by value) reads no
-    // indeterminate value (UBSan: "invalid value for type ComputationInfo").
-    llt_.compute(Matrix6::Identity());
   }
 
   /// Start from the actual configuration: the desired state is set to it, and the vehicle's
@@ -228,11 +224,17 @@ class InverseKinematics {
   /// (ratio (σ₁² + μ²)/(σ₂² + μ²) per iteration). exact_sigma_min = true uses a 6 × 6
   /// eigen-solver every step instead.
   void factor(int first_col) noexcept {
-    Matrix6 JJt = Matrix6::Zero();
+    // lower triangle of J_c J_cᵀ, coefficient by coefficient (see transport_wrench), mirrored
+    double acc[21] = {};
     for (int c = first_col; c < J_W_.cols(); ++c) {
-      const Vector6 j = J_W_.col(c);
-      JJt.noalias() += j * j.transpose();
+      const double* j = J_W_.col(c).data();
+      int k = 0;
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b <= a; ++b) acc[k++] += j[a] * j[b];
     }
+    Matrix6 JJt;
+    for (int a = 0, k = 0; a < 6; ++a)
+      for (int b = 0; b <= a; ++b, ++k) JJt(a, b) = JJt(b, a) = acc[k];
     const double s0 = cfg_.sigma_threshold;
     if (cfg_.exact_sigma_min) {
       const Eigen::SelfAdjointEigenSolver<Matrix6> es(JJt, Eigen::EigenvaluesOnly);
@@ -311,7 +313,7 @@ class InverseKinematics {
   Pose hold_;
   Matrix6X J_W_;
   VectorX zeta2_;
-  Eigen::LLT<Matrix6> llt_;
+  detail::SmallCholesky<6> llt_;  // factors I at construction: a copy reads no indeterminate value
   Vector6 direction_ = Vector6::Zero();  // smallest singular direction (left) of J, tracked
   bool have_direction_ = false;
   bool limited_ = false;

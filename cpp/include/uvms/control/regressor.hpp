@@ -30,25 +30,46 @@ namespace uvms {
   return Y;
 }
 
-/// Y(R) θ without forming Y (the same product, 27 multiply-adds).
+/// Y(R) θ without forming Y (the same product, 27 multiply-adds), written into w (coefficient
+/// by coefficient, see transport_wrench in spatial/wrench_transport.hpp).
+inline void regressor_times(const Matrix3& R_W, const Vector9& theta, Vector6& w) noexcept {
+  const Matrix3& R = R_W;
+  // Rᵀ z = R's last row
+  const double z0 = R(2, 0), z1 = R(2, 1), z2 = R(2, 2);
+  w[0] = R(0, 0) * theta[3] + R(1, 0) * theta[4] + R(2, 0) * theta[5];
+  w[1] = R(0, 1) * theta[3] + R(1, 1) * theta[4] + R(2, 1) * theta[5];
+  w[2] = R(0, 2) * theta[3] + R(1, 2) * theta[4] + R(2, 2) * theta[5];
+  w[3] = R(0, 0) * theta[6] + R(1, 0) * theta[7] + R(2, 0) * theta[8] +
+         (z1 * theta[2] - z2 * theta[1]);
+  w[4] = R(0, 1) * theta[6] + R(1, 1) * theta[7] + R(2, 1) * theta[8] +
+         (z2 * theta[0] - z0 * theta[2]);
+  w[5] = R(0, 2) * theta[6] + R(1, 2) * theta[7] + R(2, 2) * theta[8] +
+         (z0 * theta[1] - z1 * theta[0]);
+}
+
+/// The same, returned.
 [[nodiscard]] inline Vector6 regressor_times(const Matrix3& R_W, const Vector9& theta) noexcept {
-  const Vector3 z_b = R_W.transpose().col(2);
   Vector6 w;
-  w.head<3>().noalias() = R_W.transpose() * theta.segment<3>(3);
-  w.tail<3>().noalias() = R_W.transpose() * theta.segment<3>(6);
-  w.tail<3>() += z_b.cross(theta.head<3>());
+  regressor_times(R_W, theta, w);
   return w;
 }
 
 /// Y(R)ᵀ s without forming Y: the direction of the update law, Eq. (16).
 [[nodiscard]] inline Vector9 regressor_transpose_times(const Matrix3& R_W,
                                                        const Vector6& s) noexcept {
-  const Vector3 z_b = R_W.transpose().col(2);
+  const Matrix3& R = R_W;
+  const double z0 = R(2, 0), z1 = R(2, 1), z2 = R(2, 2);
   Vector9 g;
   // S(Rᵀz)ᵀ s_m = −(Rᵀz) × s_m = s_m × Rᵀz
-  g.head<3>() = s.tail<3>().cross(z_b);
-  g.segment<3>(3).noalias() = R_W * s.head<3>();
-  g.segment<3>(6).noalias() = R_W * s.tail<3>();
+  g[0] = s[4] * z2 - s[5] * z1;
+  g[1] = s[5] * z0 - s[3] * z2;
+  g[2] = s[3] * z1 - s[4] * z0;
+  g[3] = R(0, 0) * s[0] + R(0, 1) * s[1] + R(0, 2) * s[2];
+  g[4] = R(1, 0) * s[0] + R(1, 1) * s[1] + R(1, 2) * s[2];
+  g[5] = R(2, 0) * s[0] + R(2, 1) * s[1] + R(2, 2) * s[2];
+  g[6] = R(0, 0) * s[3] + R(0, 1) * s[4] + R(0, 2) * s[5];
+  g[7] = R(1, 0) * s[3] + R(1, 1) * s[4] + R(1, 2) * s[5];
+  g[8] = R(2, 0) * s[3] + R(2, 1) * s[4] + R(2, 2) * s[5];
   return g;
 }
 

@@ -26,11 +26,11 @@ inline void forward_kinematics(const ChainModel& model, ChainData& data, const V
   data.T_W[0].R = quat_to_rotation(Q0);
   data.T_W[0].r = p0_W;
   for (int i = 1; i <= n; ++i) {
-    data.X[i] = model.joint_transform(i, q[i - 1]);
-    data.T_W[i] = data.T_W[i - 1] * data.X[i];
+    model.joint_transform(i, q[i - 1], data.X[i]);
+    compose(data.T_W[i - 1], data.X[i], data.T_W[i]);
   }
   data.X[n + 1] = model.parameters().tool;
-  data.T_W[n + 1] = data.T_W[n] * data.X[n + 1];
+  compose(data.T_W[n], data.X[n + 1], data.T_W[n + 1]);
 }
 
 /// Body twists ν_i^i, i = 0..n, by the forward recursion (2). Needs forward_kinematics().
@@ -40,8 +40,7 @@ inline void forward_velocity(const ChainModel& model, ChainData& data, const Vec
   data.nu[0] = nu0;
   for (int i = 1; i <= model.n_links(); ++i) {
     // ν_{i} = U_iᵀ ν_{i-1} + q̇_i z_{i-1}^i   (2)
-    data.nu[i] = transport_twist(data.X[i], data.nu[i - 1]);
-    data.nu[i] += qdot[i - 1] * model.joint_axis(i);
+    propagate_twist(data.X[i], data.nu[i - 1], qdot[i - 1], model.joint_axis(i), data.nu[i]);
   }
 }
 

@@ -45,16 +45,31 @@ struct ChainParameters {
 
 /// Standard-DH transform of frame i in frame i-1 for the joint value q (without the mount),
 /// given ca = cos α and sa = sin α (constant: ChainModel computes them once).
-[[nodiscard]] inline Transform dh_transform(const JointParameters& j, double q, double ca,
-                                            double sa) noexcept {
+/// Writes into X (coefficient by coefficient, see transport_wrench in wrench_transport.hpp).
+inline void dh_transform(const JointParameters& j, double q, double ca, double sa,
+                         Transform& X) noexcept {
   const double theta = j.theta + (j.type == JointType::Revolute ? q : 0.0);
   const double d = j.d + (j.type == JointType::Prismatic ? q : 0.0);
   const double ct = std::cos(theta), st = std::sin(theta);
+  X.R(0, 0) = ct;
+  X.R(1, 0) = st;
+  X.R(2, 0) = 0.0;
+  X.R(0, 1) = -st * ca;
+  X.R(1, 1) = ct * ca;
+  X.R(2, 1) = sa;
+  X.R(0, 2) = st * sa;
+  X.R(1, 2) = -ct * sa;
+  X.R(2, 2) = ca;
+  X.r[0] = j.a * ct;
+  X.r[1] = j.a * st;
+  X.r[2] = d;
+}
+
+/// The same, returned.
+[[nodiscard]] inline Transform dh_transform(const JointParameters& j, double q, double ca,
+                                            double sa) noexcept {
   Transform X;
-  X.R << ct, -st * ca, st * sa,  //
-      st, ct * ca, -ct * sa,     //
-      0.0, sa, ca;
-  X.r << j.a * ct, j.a * st, d;
+  dh_transform(j, q, ca, sa, X);
   return X;
 }
 
@@ -122,8 +137,20 @@ class ChainModel {
 
   /// Transform of frame i in frame i-1 at joint value q_i (the mount is included for i = 1).
   [[nodiscard]] Transform joint_transform(int i, double q_i) const noexcept {
-    const Transform A = dh_transform(params_.joints[i - 1], q_i, cos_alpha_[i], sin_alpha_[i]);
-    return i == 1 ? params_.mount * A : A;
+    Transform X;
+    joint_transform(i, q_i, X);
+    return X;
+  }
+  /// The same, written into X (no temporary: see dh_transform).
+  void joint_transform(int i, double q_i, Transform& X) const noexcept {
+    const JointParameters& j = params_.joints[i - 1];
+    if (i == 1) {
+      Transform A;
+      dh_transform(j, q_i, cos_alpha_[i], sin_alpha_[i], A);
+      compose(params_.mount, A, X);
+    } else {
+      dh_transform(j, q_i, cos_alpha_[i], sin_alpha_[i], X);
+    }
   }
 
  private:

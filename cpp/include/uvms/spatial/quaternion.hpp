@@ -28,28 +28,68 @@ namespace uvms {
 [[nodiscard]] inline Vector4 quat_identity() noexcept { return Vector4(1.0, 0.0, 0.0, 0.0); }
 
 /// Rotation matrix R of a unit quaternion [η, ε]: R = (η² − εᵀε) I + 2 ε εᵀ + 2 η S(ε).
+/// Coefficient by coefficient (see transport_wrench in wrench_transport.hpp).
 [[nodiscard]] inline Matrix3 quat_to_rotation(const Vector4& q) noexcept {
-  const double eta = q[0];
-  const Vector3 eps = q.tail<3>();
-  Matrix3 R = (eta * eta - eps.squaredNorm()) * Matrix3::Identity();
-  R.noalias() += 2.0 * eps * eps.transpose();
-  R.noalias() += 2.0 * eta * skew(eps);
+  const double eta = q[0], x = q[1], y = q[2], z = q[3];
+  const double d = eta * eta - (x * x + y * y + z * z);
+  const double x2 = 2.0 * x, y2 = 2.0 * y, z2 = 2.0 * z;
+  const double ex = eta * x2, ey = eta * y2, ez = eta * z2;
+  Matrix3 R;
+  R(0, 0) = d + x2 * x;
+  R(1, 0) = x2 * y + ez;
+  R(2, 0) = x2 * z - ey;
+  R(0, 1) = x2 * y - ez;
+  R(1, 1) = d + y2 * y;
+  R(2, 1) = y2 * z + ex;
+  R(0, 2) = x2 * z + ey;
+  R(1, 2) = y2 * z - ex;
+  R(2, 2) = d + z2 * z;
   return R;
 }
 
-/// Unit quaternion [η, ε] (η ≥ 0) of a rotation matrix.
+/// Unit quaternion [η, ε] (η ≥ 0) of a rotation matrix, by Shepperd's method (the largest of
+/// 4η², 4ε_x², 4ε_y², 4ε_z² taken from the diagonal, the rest from the off-diagonal sums and
+/// differences), normalised; coefficient by coefficient (see transport_wrench).
 [[nodiscard]] inline Vector4 rotation_to_quat(const Matrix3& R) noexcept {
-  Eigen::Quaterniond q(R);
-  q.normalize();
-  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  return quat_to_wxyz(q);
+  const double t = R(0, 0) + R(1, 1) + R(2, 2);
+  double w, x, y, z;
+  if (t > 0.0) {
+    const double s = 2.0 * std::sqrt(t + 1.0);  // 4 η
+    w = 0.25 * s;
+    x = (R(2, 1) - R(1, 2)) / s;
+    y = (R(0, 2) - R(2, 0)) / s;
+    z = (R(1, 0) - R(0, 1)) / s;
+  } else if (R(0, 0) > R(1, 1) && R(0, 0) > R(2, 2)) {
+    const double s = 2.0 * std::sqrt(1.0 + R(0, 0) - R(1, 1) - R(2, 2));  // 4 |ε_x|
+    w = (R(2, 1) - R(1, 2)) / s;
+    x = 0.25 * s;
+    y = (R(0, 1) + R(1, 0)) / s;
+    z = (R(0, 2) + R(2, 0)) / s;
+  } else if (R(1, 1) > R(2, 2)) {
+    const double s = 2.0 * std::sqrt(1.0 + R(1, 1) - R(0, 0) - R(2, 2));  // 4 |ε_y|
+    w = (R(0, 2) - R(2, 0)) / s;
+    x = (R(0, 1) + R(1, 0)) / s;
+    y = 0.25 * s;
+    z = (R(1, 2) + R(2, 1)) / s;
+  } else {
+    const double s = 2.0 * std::sqrt(1.0 + R(2, 2) - R(0, 0) - R(1, 1));  // 4 |ε_z|
+    w = (R(1, 0) - R(0, 1)) / s;
+    x = (R(0, 2) + R(2, 0)) / s;
+    y = (R(1, 2) + R(2, 1)) / s;
+    z = 0.25 * s;
+  }
+  double k = 1.0 / std::sqrt(w * w + x * x + y * y + z * z);
+  if (w < 0.0) k = -k;
+  return Vector4(k * w, k * x, k * y, k * z);
 }
 
 /// Quaternion product a ⊗ b, scalar first: {η_a η_b − ε_aᵀε_b, η_a ε_b + η_b ε_a + ε_a × ε_b}.
 [[nodiscard]] inline Vector4 quat_multiply(const Vector4& a, const Vector4& b) noexcept {
   Vector4 c;
-  c[0] = a[0] * b[0] - a.tail<3>().dot(b.tail<3>());
-  c.tail<3>() = a[0] * b.tail<3>() + b[0] * a.tail<3>() + a.tail<3>().cross(b.tail<3>());
+  c[0] = a[0] * b[0] - (a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
+  c[1] = a[0] * b[1] + b[0] * a[1] + (a[2] * b[3] - a[3] * b[2]);
+  c[2] = a[0] * b[2] + b[0] * a[2] + (a[3] * b[1] - a[1] * b[3]);
+  c[3] = a[0] * b[3] + b[0] * a[3] + (a[1] * b[2] - a[2] * b[1]);
   return c;
 }
 

@@ -15,13 +15,7 @@ struct Transform {
   Vector3 r = Vector3::Zero();
 
   /// Composition: (this ∘ other) maps frame c (other's child) into this frame a.
-  [[nodiscard]] Transform operator*(const Transform& other) const noexcept {
-    Transform t;
-    t.R.noalias() = R * other.R;
-    t.r.noalias() = R * other.r;
-    t.r += r;
-    return t;
-  }
+  [[nodiscard]] Transform operator*(const Transform& other) const noexcept;
   /// Inverse transform (a in b).
   [[nodiscard]] Transform inverse() const noexcept {
     Transform t;
@@ -37,6 +31,37 @@ struct Transform {
     return T;
   }
 };
+
+/// C = A B for 3 × 3 matrices, coefficient by coefficient (see transport_wrench); C may alias
+/// A or B.
+inline void multiply3(const Matrix3& A, const Matrix3& B, Matrix3& C) noexcept {
+  double c[9];
+  for (int col = 0; col < 3; ++col) {
+    const double b0 = B(0, col), b1 = B(1, col), b2 = B(2, col);
+    c[3 * col + 0] = A(0, 0) * b0 + A(0, 1) * b1 + A(0, 2) * b2;
+    c[3 * col + 1] = A(1, 0) * b0 + A(1, 1) * b1 + A(1, 2) * b2;
+    c[3 * col + 2] = A(2, 0) * b0 + A(2, 1) * b1 + A(2, 2) * b2;
+  }
+  for (int k = 0; k < 9; ++k) C.data()[k] = c[k];
+}
+
+/// out = a ∘ b (frame c of b, in frame a of a); out may alias a or b.
+inline void compose(const Transform& a, const Transform& b, Transform& out) noexcept {
+  const Matrix3& R = a.R;
+  const double r0 = R(0, 0) * b.r[0] + R(0, 1) * b.r[1] + R(0, 2) * b.r[2] + a.r[0];
+  const double r1 = R(1, 0) * b.r[0] + R(1, 1) * b.r[1] + R(1, 2) * b.r[2] + a.r[1];
+  const double r2 = R(2, 0) * b.r[0] + R(2, 1) * b.r[1] + R(2, 2) * b.r[2] + a.r[2];
+  multiply3(a.R, b.R, out.R);
+  out.r[0] = r0;
+  out.r[1] = r1;
+  out.r[2] = r2;
+}
+
+inline Transform Transform::operator*(const Transform& other) const noexcept {
+  Transform t;
+  compose(*this, other, t);
+  return t;
+}
 
 /// Wrench transport matrix U_{i+1}^i (defined below Eq. (2)).
 ///
@@ -56,21 +81,43 @@ struct Transform {
 }
 
 /// U h without forming U: wrench h of frame i+1 expressed in frame i, moment about o_i, Eq. (1).
+///
+/// Written coefficient by coefficient: Eigen would treat the 3-vector halves partly as SSE2
+/// packets and partly as scalars, and the mixed-width stores and loads of the temporaries stall
+/// store-to-load forwarding in the recursions (measured: the control step 0.72 -> 0.55 µs with
+/// the primitives of this file and regressor.hpp in this form).
 [[nodiscard]] inline Vector6 transport_wrench(const Transform& X, const Vector6& h) noexcept {
+  const Matrix3& R = X.R;
+  const Vector3& r = X.r;
+  const double f0 = R(0, 0) * h[0] + R(0, 1) * h[1] + R(0, 2) * h[2];
+  const double f1 = R(1, 0) * h[0] + R(1, 1) * h[1] + R(1, 2) * h[2];
+  const double f2 = R(2, 0) * h[0] + R(2, 1) * h[1] + R(2, 2) * h[2];
   Vector6 out;
-  out.head<3>().noalias() = X.R * h.head<3>();
-  out.tail<3>().noalias() = X.R * h.tail<3>();
-  out.tail<3>() += X.r.cross(out.head<3>());
+  out[0] = f0;
+  out[1] = f1;
+  out[2] = f2;
+  out[3] = R(0, 0) * h[3] + R(0, 1) * h[4] + R(0, 2) * h[5] + (r[1] * f2 - r[2] * f1);
+  out[4] = R(1, 0) * h[3] + R(1, 1) * h[4] + R(1, 2) * h[5] + (r[2] * f0 - r[0] * f2);
+  out[5] = R(2, 0) * h[3] + R(2, 1) * h[4] + R(2, 2) * h[5] + (r[0] * f1 - r[1] * f0);
   return out;
 }
 
 /// Uᵀ ν without forming U: twist ν of frame i seen at o_{i+1}, in frame i+1, Eq. (2):
-///     v_{i+1} = Rᵀ (v_i + ω_i × r),   ω_{i+1} = Rᵀ ω_i.
+///     v_{i+1} = Rᵀ (v_i + ω_i × r),   ω_{i+1} = Rᵀ ω_i
+/// (coefficient by coefficient, see transport_wrench).
 [[nodiscard]] inline Vector6 transport_twist(const Transform& X, const Vector6& nu) noexcept {
+  const Matrix3& R = X.R;
+  const Vector3& r = X.r;
+  const double v0 = nu[0] + (nu[4] * r[2] - nu[5] * r[1]);
+  const double v1 = nu[1] + (nu[5] * r[0] - nu[3] * r[2]);
+  const double v2 = nu[2] + (nu[3] * r[1] - nu[4] * r[0]);
   Vector6 out;
-  const Vector3 v = nu.head<3>() + nu.tail<3>().cross(X.r);
-  out.head<3>().noalias() = X.R.transpose() * v;
-  out.tail<3>().noalias() = X.R.transpose() * nu.tail<3>();
+  out[0] = R(0, 0) * v0 + R(1, 0) * v1 + R(2, 0) * v2;
+  out[1] = R(0, 1) * v0 + R(1, 1) * v1 + R(2, 1) * v2;
+  out[2] = R(0, 2) * v0 + R(1, 2) * v1 + R(2, 2) * v2;
+  out[3] = R(0, 0) * nu[3] + R(1, 0) * nu[4] + R(2, 0) * nu[5];
+  out[4] = R(0, 1) * nu[3] + R(1, 1) * nu[4] + R(2, 1) * nu[5];
+  out[5] = R(0, 2) * nu[3] + R(1, 2) * nu[4] + R(2, 2) * nu[5];
   return out;
 }
 
@@ -120,6 +167,54 @@ inline void propagate_twist(const Matrix6& U_i_ip1, const Vector6& nu_i, double 
   // ν_{i+1} = Uᵀ ν_i + q̇_{i+1} z_i^{i+1}   (2)
   nu_ip1.noalias() = U_i_ip1.transpose() * nu_i;
   nu_ip1 += qdot_ip1 * axis_ip1;
+}
+
+/// Eq. (2) in one pass without forming U: ν_{i+1} = Uᵀ ν_i + q̇_{i+1} z_i^{i+1}, with the
+/// transform X of frame i+1 in frame i, written into `nu_ip1` (which may alias nu_i). Coefficient
+/// by coefficient and straight into the destination: a returned temporary copied by packets
+/// would stall on its scalar stores (see transport_wrench).
+inline void propagate_twist(const Transform& X, const Vector6& nu_i, double qdot_ip1,
+                            const Vector6& axis_ip1, Vector6& nu_ip1) noexcept {
+  const Matrix3& R = X.R;
+  const Vector3& r = X.r;
+  const double v0 = nu_i[0] + (nu_i[4] * r[2] - nu_i[5] * r[1]);
+  const double v1 = nu_i[1] + (nu_i[5] * r[0] - nu_i[3] * r[2]);
+  const double v2 = nu_i[2] + (nu_i[3] * r[1] - nu_i[4] * r[0]);
+  const Vector6& z = axis_ip1;
+  const double w0 = R(0, 0) * nu_i[3] + R(1, 0) * nu_i[4] + R(2, 0) * nu_i[5] + qdot_ip1 * z[3];
+  const double w1 = R(0, 1) * nu_i[3] + R(1, 1) * nu_i[4] + R(2, 1) * nu_i[5] + qdot_ip1 * z[4];
+  const double w2 = R(0, 2) * nu_i[3] + R(1, 2) * nu_i[4] + R(2, 2) * nu_i[5] + qdot_ip1 * z[5];
+  Vector6& out = nu_ip1;
+  out[0] = R(0, 0) * v0 + R(1, 0) * v1 + R(2, 0) * v2 + qdot_ip1 * z[0];
+  out[1] = R(0, 1) * v0 + R(1, 1) * v1 + R(2, 1) * v2 + qdot_ip1 * z[1];
+  out[2] = R(0, 2) * v0 + R(1, 2) * v1 + R(2, 2) * v2 + qdot_ip1 * z[2];
+  out[3] = w0;
+  out[4] = w1;
+  out[5] = w2;
+}
+
+/// Eq. (1) / (15) in one pass without forming U: out = h_own + U h_child, the wrench h_child of
+/// frame i+1 moved to frame i (moment about o_i) and added to h_own (coefficient by coefficient,
+/// straight into `out`, which may alias h_own or h_child).
+inline void propagate_wrench(const Vector6& h_own, const Transform& X, const Vector6& h_child,
+                             Vector6& out) noexcept {
+  const Matrix3& R = X.R;
+  const Vector3& r = X.r;
+  const Vector6& h = h_child;
+  const double f0 = R(0, 0) * h[0] + R(0, 1) * h[1] + R(0, 2) * h[2];
+  const double f1 = R(1, 0) * h[0] + R(1, 1) * h[1] + R(1, 2) * h[2];
+  const double f2 = R(2, 0) * h[0] + R(2, 1) * h[1] + R(2, 2) * h[2];
+  const double m0 = R(0, 0) * h[3] + R(0, 1) * h[4] + R(0, 2) * h[5] + (r[1] * f2 - r[2] * f1);
+  const double m1 = R(1, 0) * h[3] + R(1, 1) * h[4] + R(1, 2) * h[5] + (r[2] * f0 - r[0] * f2);
+  const double m2 = R(2, 0) * h[3] + R(2, 1) * h[4] + R(2, 2) * h[5] + (r[0] * f1 - r[1] * f0);
+  const double o0 = h_own[0] + f0, o1 = h_own[1] + f1, o2 = h_own[2] + f2;
+  const double o3 = h_own[3] + m0, o4 = h_own[4] + m1, o5 = h_own[5] + m2;
+  out[0] = o0;
+  out[1] = o1;
+  out[2] = o2;
+  out[3] = o3;
+  out[4] = o4;
+  out[5] = o5;
 }
 
 /// Motion cross product ν × m in [linear; angular] order:
