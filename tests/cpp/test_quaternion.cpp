@@ -119,10 +119,10 @@ TEST(Quaternion, RotationToQuatMatchesEigenOnEveryBranchOfShepperd) {
     }
     EXPECT_NEAR(q.norm(), 1.0, 1e-15) << "sample " << k;
     const double t = R.trace();
-    const int branch = t > 0.0                                         ? 0
+    const int branch = t > 0.0                                    ? 0
                        : (R(0, 0) > R(1, 1) && R(0, 0) > R(2, 2)) ? 1
-                       : R(1, 1) > R(2, 2)                            ? 2
-                                                                      : 3;
+                       : R(1, 1) > R(2, 2)                        ? 2
+                                                                  : 3;
     ++branches[branch];
   }
   for (int b = 0; b < 4; ++b) EXPECT_GT(branches[b], 50) << "branch " << b;
