@@ -380,6 +380,43 @@ TEST(BodyModel, StructuredPathsEqualTheDenseProducts) {
   }
 }
 
+TEST(BodyModel, Eq3BiasEqualsTheSumOfItsDenseTerms) {
+  // BodyModel::bias (one pass, coefficient by coefficient) against its terms formed apart with
+  // the dense matrices: C_RB(ν) ν + C_A(ν_r) ν_r + M_A [ω × Rᵀv_c; 0] − w_D(ν_r) − g_w(R), for
+  // random bodies (full M_A, damping with both D_lin paths, drag, offset r_D), attitudes and
+  // currents
+  std::mt19937 rng(test::kSeed);
+  Environment env;
+  for (int k = 0; k < kSamples; ++k) {
+    BodyParameters p;
+    p.mass = 10.0 + 40.0 * (k % 3);
+    p.r_G = test::random_vector3(rng, -0.5, 0.5);
+    p.r_B = test::random_vector3(rng, -0.5, 0.5);
+    p.I_G = test::random_spd3(rng, 1.0, 10.0);
+    p.volume = 0.01 * (1 + k % 4);
+    p.M_A = test::random_spd6(rng, 0.01, 30.0);
+    p.damping = random_damping(rng);
+    if (k % 2 == 0) p.damping.D_lin = Matrix6(p.damping.D_lin.diagonal().asDiagonal());
+    if (k % 5 == 0) p.damping.drag_norm = 0.0;
+    const BodyModel body(p, env, "body");
+    const Matrix3 R = test::random_rotation(rng);
+    const Vector3 v_c = test::random_vector3(rng, -1.0, 1.0);
+    const Vector6 nu = test::random_vector6(rng, -2.0, 2.0);
+    const Vector6 nu_r = relative_twist(nu, R, v_c);
+    Vector6 dnu = Vector6::Zero();
+    dnu.head<3>() = nu.tail<3>().cross(R.transpose() * v_c);
+    const Vector6 expected = coriolis_matrix(body.M_RB, nu) * nu +
+                             coriolis_matrix(p.M_A, nu_r) * nu_r + p.M_A * dnu -
+                             damping_wrench(p.damping, nu_r) -
+                             restoring_wrench(R, body.weight, body.buoyancy, p.r_G, p.r_B);
+    const Vector6 b = body.bias(nu, R, v_c);
+    EXPECT_MATRIX_NEAR(b, expected, 1e-12 * (1.0 + expected.norm())) << "sample " << k;
+    Vector6 into;
+    body.bias(nu, R, v_c, into);
+    EXPECT_MATRIX_NEAR(into, b, 0.0) << "sample " << k;
+  }
+}
+
 TEST(DampingWrench, Eq3QuadraticTermScalesQuadraticallyAndLinearTermLinearly) {
   std::mt19937 rng(test::kSeed);
   for (int k = 0; k < kSamples; ++k) {

@@ -109,9 +109,63 @@ TEST(WrenchTransport, Eq2PropagateTwistAddsTheJointTwist) {
     const Vector6 nu = test::random_vector6(rng);
     const Vector6 axis = test::random_vector6(rng);
     const double qdot = rate(rng);
+    const Matrix6 U = wrench_transport(X.R, X.r);
+    const Vector6 expected = U.transpose() * nu + qdot * axis;
     Vector6 out;
-    propagate_twist(wrench_transport(X.R, X.r), nu, qdot, axis, out);
-    EXPECT_MATRIX_NEAR(out, transport_twist(X, nu) + qdot * axis, kTransportTol) << "sample " << k;
+    propagate_twist(U, nu, qdot, axis, out);
+    EXPECT_MATRIX_NEAR(out, expected, kTransportTol) << "sample " << k;
+    // the fused form through the transform, into a separate output and in place
+    propagate_twist(X, nu, qdot, axis, out);
+    EXPECT_MATRIX_NEAR(out, expected, kTransportTol) << "sample " << k;
+    Vector6 in_place = nu;
+    propagate_twist(X, in_place, qdot, axis, in_place);
+    EXPECT_MATRIX_NEAR(in_place, expected, kTransportTol) << "sample " << k;
+  }
+}
+
+TEST(WrenchTransport, Eq1PropagateWrenchAddsTheTransportedChildWrench) {
+  // h_own + U h_child against the formed U, into a separate output and aliasing either input
+  std::mt19937 rng(test::kSeed);
+  for (int k = 0; k < kSamples; ++k) {
+    const Transform X = random_transform(rng);
+    const Vector6 own = test::random_vector6(rng);
+    const Vector6 child = test::random_vector6(rng);
+    const Vector6 expected = own + wrench_transport(X.R, X.r) * child;
+    Vector6 out;
+    propagate_wrench(own, X, child, out);
+    EXPECT_MATRIX_NEAR(out, expected, kTransportTol) << "sample " << k;
+    Vector6 a = own;
+    propagate_wrench(a, X, child, a);
+    EXPECT_MATRIX_NEAR(a, expected, kTransportTol) << "sample " << k;
+    Vector6 b = child;
+    propagate_wrench(own, X, b, b);
+    EXPECT_MATRIX_NEAR(b, expected, kTransportTol) << "sample " << k;
+  }
+}
+
+TEST(WrenchTransport, ComposeAndMultiply3MatchEigensProductsAlsoInPlace) {
+  std::mt19937 rng(test::kSeed);
+  for (int k = 0; k < kSamples; ++k) {
+    const Transform a = random_transform(rng);
+    const Transform b = random_transform(rng);
+    Transform expected;
+    expected.R = a.R * b.R;
+    expected.r = a.R * b.r + a.r;
+    Transform out;
+    compose(a, b, out);
+    EXPECT_MATRIX_NEAR(out.R, expected.R, kTransportTol) << "sample " << k;
+    EXPECT_MATRIX_NEAR(out.r, expected.r, kTransportTol) << "sample " << k;
+    Transform lhs = a;
+    compose(lhs, b, lhs);
+    EXPECT_MATRIX_NEAR(lhs.R, expected.R, kTransportTol) << "sample " << k;
+    EXPECT_MATRIX_NEAR(lhs.r, expected.r, kTransportTol) << "sample " << k;
+    Transform rhs = b;
+    compose(a, rhs, rhs);
+    EXPECT_MATRIX_NEAR(rhs.R, expected.R, kTransportTol) << "sample " << k;
+    EXPECT_MATRIX_NEAR(rhs.r, expected.r, kTransportTol) << "sample " << k;
+    Matrix3 C = b.R;
+    multiply3(a.R, C, C);
+    EXPECT_MATRIX_NEAR(C, expected.R, kTransportTol) << "sample " << k;
   }
 }
 
@@ -140,6 +194,11 @@ TEST(WrenchTransport, TransportInertiaEqualsUMUTransposeAndKeepsKineticEnergy) {
     const Vector6 nu = test::random_vector6(rng);
     const Vector6 nu_ip1 = transport_twist(X, nu);
     EXPECT_NEAR(nu.dot(M_i * nu), nu_ip1.dot(M * nu_ip1), kTransportTol) << "sample " << k;
+    // the accumulating form adds to what is there (composite and articulated inertias)
+    const Matrix6 base = test::random_spd6(rng, 0.1, 5.0);
+    Matrix6 acc = base;
+    add_transported_inertia(X, M, acc);
+    EXPECT_MATRIX_NEAR(acc, base + U * M * U.transpose(), kTransportTol) << "sample " << k;
   }
 }
 

@@ -23,7 +23,7 @@ inline void compute_bias_terms(const ChainModel& model, ChainData& data,
                                const Eigen::Ref<const VectorX>& qdot) noexcept {
   const Vector3& vc = model.environment().current_W;
   for (int i = 0; i < model.n_bodies(); ++i) {
-    data.bias[i] = model.body(i).bias(data.nu[i], data.T_W[i].R, vc);
+    model.body(i).bias(data.nu[i], data.T_W[i].R, vc, data.bias[i]);
     if (i > 0) data.c[i] = motion_cross(data.nu[i], qdot[i - 1] * model.joint_axis(i));
   }
 }
@@ -53,7 +53,7 @@ inline const VectorX& inverse_dynamics(const ChainModel& model, ChainData& data,
   for (int i = n; i >= 0; --i) {
     data.h[i].noalias() = model.body(i).M * data.nu_dot[i];
     data.h[i] += data.bias[i];
-    if (i < n) data.h[i] += transport_wrench(data.X[i + 1], data.h[i + 1]);
+    if (i < n) propagate_wrench(data.h[i], data.X[i + 1], data.h[i + 1], data.h[i]);
     if (i > 0)
       data.generalized_force[5 + i] =
           model.joint_axis(i).dot(data.h[i]) + model.joint(i).friction * x.qdot[i - 1];
@@ -70,7 +70,7 @@ inline const MatrixX& mass_matrix(const ChainModel& model, ChainData& data,
   forward_kinematics(model, data, x.p0_W, x.Q0, x.q);
   for (int i = 0; i <= n; ++i) data.IA[i] = model.body(i).M;
   // composite inertias, tip to base: I^c_{i-1} += U_i I^c_i U_iᵀ
-  for (int i = n; i >= 1; --i) data.IA[i - 1] += transport_inertia(data.X[i], data.IA[i]);
+  for (int i = n; i >= 1; --i) add_transported_inertia(data.X[i], data.IA[i], data.IA[i - 1]);
   data.H.topLeftCorner<6, 6>() = data.IA[0];
   for (int i = 1; i <= n; ++i) {
     Vector6 F = data.IA[i] * model.joint_axis(i);
@@ -111,8 +111,8 @@ inline void forward_dynamics(const ChainModel& model, ChainData& data, const Sta
     Vector6 pa = data.pA[i];
     pa.noalias() += Ia * data.c[i];
     pa += (data.u[i] * data.D_inv[i]) * data.UA[i];
-    data.IA[i - 1] += transport_inertia(data.X[i], Ia);
-    data.pA[i - 1] += transport_wrench(data.X[i], pa);
+    add_transported_inertia(data.X[i], Ia, data.IA[i - 1]);
+    propagate_wrench(data.pA[i - 1], data.X[i], pa, data.pA[i - 1]);
   }
   // base: I^A_0 ν̇₀ = h₀ − p^A_0
   const Eigen::LLT<Matrix6> llt(data.IA[0]);

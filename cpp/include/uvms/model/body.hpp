@@ -10,6 +10,7 @@
 /// velocity of a body rotating in a constant current [Fossen1994, Sec. 3.4 / Fossen2011 Ch. 8].
 /// The same code serves the vehicle and every link (the modularity of the paper).
 
+#include <cmath>
 #include <string>
 
 #include "uvms/detail/validate.hpp"
@@ -60,6 +61,7 @@ struct BodyModel {
   Matrix3 I_O = Matrix3::Identity();   ///< rotational inertia about the origin (M_RB's corner)
   Vector6 D_lin_diagonal = Vector6::Zero();  ///< D_lin's diagonal, used when it is diagonal
   bool D_lin_is_diagonal = true;             ///< (the paper's is: 6 products instead of 36)
+  Vector3 restoring_arm = Vector3::Zero();   ///< W r_G − B r_B [N m]: g(R)'s moment arm
 
   BodyModel() = default;
   BodyModel(const BodyParameters& p, const Environment& env, const std::string& prefix)
@@ -72,6 +74,7 @@ struct BodyModel {
     weight = p.mass * env.g;
     buoyancy = env.rho * p.volume * env.g;
     I_O = M_RB.bottomRightCorner<3, 3>();
+    restoring_arm = weight * p.r_G - buoyancy * p.r_B;
     D_lin_diagonal = p.damping.D_lin.diagonal();
     D_lin_is_diagonal = Matrix6(p.damping.D_lin.diagonal().asDiagonal()) == p.damping.D_lin;
   }
@@ -109,20 +112,100 @@ struct BodyModel {
   /// @param current_W  current velocity in the inertial frame
   [[nodiscard]] Vector6 bias(const Vector6& nu, const Matrix3& R_W,
                              const Vector3& current_W) const noexcept {
-    const Vector3 vc_b = R_W.transpose() * current_W;
-    Vector6 nu_rel = nu;
-    nu_rel.head<3>() -= vc_b;
-    // C_RB(ν) ν = ν ×* (M_RB ν)
-    Vector6 b = force_cross(nu, rigid_body_momentum(nu));
-    // C_A(ν_r) ν_r = ν_r ×* (M_A ν_r)   (Fossen's skew form, relative velocity)
-    b += force_cross(nu_rel, params.M_A * nu_rel);
-    // M_A (ν̇_r − ν̇) = M_A [ω × Rᵀ v_c; 0] (only M_A's first three columns meet it)
-    const Vector3 dv = nu.tail<3>().cross(vc_b);
-    b.noalias() += params.M_A.leftCols<3>() * dv;
-    // D(ν_r) ν_r and g(R): minus the damping and restoring wrenches on the body
-    b -= damping(nu_rel);
-    b -= restoring_wrench(R_W, weight, buoyancy, params.r_G, params.r_B);
+    Vector6 b;
+    bias(nu, R_W, current_W, b);
     return b;
+  }
+
+  /// The same, written into `out` (which must not alias nu). One pass coefficient by
+  /// coefficient (see transport_wrench in wrench_transport.hpp): the terms in order are
+  ///     ν ×* (M_RB ν) + ν_r ×* (M_A ν_r) + M_A [ω × Rᵀv_c; 0] − w_D(ν_r) − g_w(R)
+  /// with w_D the damping wrench (damping_wrench) and g_w the restoring one (restoring_wrench).
+  void bias(const Vector6& nu, const Matrix3& R_W, const Vector3& current_W,
+            Vector6& out) const noexcept {
+    const Matrix3& R = R_W;
+    const Vector3& c = current_W;
+    const double v0 = nu[0], v1 = nu[1], v2 = nu[2], w0 = nu[3], w1 = nu[4], w2 = nu[5];
+    // Rᵀ v_c and ν_r = [v − Rᵀ v_c; ω]
+    const double c0 = R(0, 0) * c[0] + R(1, 0) * c[1] + R(2, 0) * c[2];
+    const double c1 = R(0, 1) * c[0] + R(1, 1) * c[1] + R(2, 1) * c[2];
+    const double c2 = R(0, 2) * c[0] + R(1, 2) * c[1] + R(2, 2) * c[2];
+    const double r[6] = {v0 - c0, v1 - c1, v2 - c2, w0, w1, w2};
+    // M_RB ν = [m (v − r_G × ω); m r_G × v + I_O ω]
+    const double m = params.mass;
+    const Vector3& g = params.r_G;
+    const double p0 = m * (v0 - (g[1] * w2 - g[2] * w1));
+    const double p1 = m * (v1 - (g[2] * w0 - g[0] * w2));
+    const double p2 = m * (v2 - (g[0] * w1 - g[1] * w0));
+    const double p3 =
+        m * (g[1] * v2 - g[2] * v1) + (I_O(0, 0) * w0 + I_O(0, 1) * w1 + I_O(0, 2) * w2);
+    const double p4 =
+        m * (g[2] * v0 - g[0] * v2) + (I_O(1, 0) * w0 + I_O(1, 1) * w1 + I_O(1, 2) * w2);
+    const double p5 =
+        m * (g[0] * v1 - g[1] * v0) + (I_O(2, 0) * w0 + I_O(2, 1) * w1 + I_O(2, 2) * w2);
+    // C_RB(ν) ν = ν ×* (M_RB ν) = [ω × p_f; v × p_f + ω × p_m]
+    double b[6];
+    b[0] = w1 * p2 - w2 * p1;
+    b[1] = w2 * p0 - w0 * p2;
+    b[2] = w0 * p1 - w1 * p0;
+    b[3] = (v1 * p2 - v2 * p1) + (w1 * p5 - w2 * p4);
+    b[4] = (v2 * p0 - v0 * p2) + (w2 * p3 - w0 * p5);
+    b[5] = (v0 * p1 - v1 * p0) + (w0 * p4 - w1 * p3);
+    // q = M_A ν_r; e = M_A [ω × Rᵀv_c; 0] (the added mass's current term, see @file)
+    const Matrix6& MA = params.M_A;
+    const double d0 = w1 * c2 - w2 * c1, d1 = w2 * c0 - w0 * c2, d2 = w0 * c1 - w1 * c0;
+    double q[6], e[6];
+    for (int k = 0; k < 6; ++k) {
+      q[k] = (MA(k, 0) * r[0] + MA(k, 1) * r[1] + MA(k, 2) * r[2]) +
+             (MA(k, 3) * r[3] + MA(k, 4) * r[4] + MA(k, 5) * r[5]);
+      e[k] = MA(k, 0) * d0 + MA(k, 1) * d1 + MA(k, 2) * d2;
+    }
+    // C_A(ν_r) ν_r = ν_r ×* q
+    b[0] += (w1 * q[2] - w2 * q[1]) + e[0];
+    b[1] += (w2 * q[0] - w0 * q[2]) + e[1];
+    b[2] += (w0 * q[1] - w1 * q[0]) + e[2];
+    b[3] += (r[1] * q[2] - r[2] * q[1]) + (w1 * q[5] - w2 * q[4]) + e[3];
+    b[4] += (r[2] * q[0] - r[0] * q[2]) + (w2 * q[3] - w0 * q[5]) + e[4];
+    b[5] += (r[0] * q[1] - r[1] * q[0]) + (w0 * q[4] - w1 * q[3]) + e[5];
+    // damping wrench at r_D (see Damping), moved to the origin
+    const Damping& dm = params.damping;
+    const Vector3& rd = dm.r_D;
+    const double nD[6] = {r[0] + (w1 * rd[2] - w2 * rd[1]),
+                          r[1] + (w2 * rd[0] - w0 * rd[2]),
+                          r[2] + (w0 * rd[1] - w1 * rd[0]),
+                          w0,
+                          w1,
+                          w2};
+    double wD[6];
+    for (int k = 0; k < 6; ++k) {
+      double lin;
+      if (D_lin_is_diagonal) {
+        lin = D_lin_diagonal[k] * nD[k];
+      } else {
+        lin = (dm.D_lin(k, 0) * nD[0] + dm.D_lin(k, 1) * nD[1] + dm.D_lin(k, 2) * nD[2]) +
+              (dm.D_lin(k, 3) * nD[3] + dm.D_lin(k, 4) * nD[4] + dm.D_lin(k, 5) * nD[5]);
+      }
+      wD[k] = -lin - dm.D_quad[k] * std::abs(nD[k]) * nD[k];
+    }
+    if (dm.drag_norm != 0.0) {
+      const double k = dm.drag_norm * std::sqrt(nD[0] * nD[0] + nD[1] * nD[1] + nD[2] * nD[2]);
+      wD[0] -= k * nD[0];
+      wD[1] -= k * nD[1];
+      wD[2] -= k * nD[2];
+    }
+    wD[3] += rd[1] * wD[2] - rd[2] * wD[1];
+    wD[4] += rd[2] * wD[0] - rd[0] * wD[2];
+    wD[5] += rd[0] * wD[1] - rd[1] * wD[0];
+    // restoring wrench: f = (W − B) Rᵀz, m = (W r_G − B r_B) × Rᵀz, Rᵀz = R's last row
+    const double z0 = R(2, 0), z1 = R(2, 1), z2 = R(2, 2);
+    const double fw = weight - buoyancy;
+    const Vector3& a = restoring_arm;
+    out[0] = b[0] - wD[0] - fw * z0;
+    out[1] = b[1] - wD[1] - fw * z1;
+    out[2] = b[2] - wD[2] - fw * z2;
+    out[3] = b[3] - wD[3] - (a[1] * z2 - a[2] * z1);
+    out[4] = b[4] - wD[4] - (a[2] * z0 - a[0] * z2);
+    out[5] = b[5] - wD[5] - (a[0] * z1 - a[1] * z0);
   }
 
   /// Kinetic energy ½ νᵀ M_RB ν + ½ ν_rᵀ M_A ν_r of the body and its added fluid [J].

@@ -121,7 +121,8 @@ inline Transform Transform::operator*(const Transform& other) const noexcept {
   return out;
 }
 
-/// U M Uᵀ for a symmetric 6x6 M of frame i+1: the same inertia seen in frame i about o_i.
+/// out += U M Uᵀ for a symmetric 6x6 M of frame i+1: the same inertia seen in frame i about o_i,
+/// added to out (which must not alias M).
 ///
 /// Structured, without forming U (about half the flops of the two dense 6 × 6 products):
 /// U = T(r) blockdiag(R, R) with T(r) = [I 0; S(r) I]. With M = [A B; Bᵀ C], first the rotation,
@@ -129,8 +130,10 @@ inline Transform Transform::operator*(const Transform& other) const noexcept {
 ///     U M Uᵀ = | A'   P                     |
 ///              | Pᵀ   C' + S(r) P + (S(r) B')ᵀ |
 /// (A' S = −(S A')ᵀ as A' is symmetric; S X is the cross product r × each column of X).
-/// M must be symmetric: the lower-left block is not read.
-[[nodiscard]] inline Matrix6 transport_inertia(const Transform& X, const Matrix6& M) noexcept {
+/// M must be symmetric: the lower-left block is not read. (Eigen's 3 × 3 products here measured
+/// faster than the same written coefficient by coefficient: 6 × 6 and 3 × 3 blocks do not mix
+/// packet and scalar accesses of one temporary the way the 3-vector halves of a twist do.)
+inline void add_transported_inertia(const Transform& X, const Matrix6& M, Matrix6& out) noexcept {
   const Matrix3& R = X.R;
   const Vector3& r = X.r;
   Matrix3 tmp;
@@ -141,7 +144,6 @@ inline Transform Transform::operator*(const Transform& other) const noexcept {
   B.noalias() = tmp * R.transpose();
   tmp.noalias() = R * M.bottomRightCorner<3, 3>();
   C.noalias() = tmp * R.transpose();
-  // S(r) X, column by column
   const auto cross_cols = [&r](const Matrix3& Y) {
     Matrix3 Z;
     Z.col(0) = r.cross(Y.col(0));
@@ -149,16 +151,22 @@ inline Transform Transform::operator*(const Transform& other) const noexcept {
     Z.col(2) = r.cross(Y.col(2));
     return Z;
   };
-  const Matrix3 P = B + cross_cols(A).transpose();  // B' − A' S = B' + (S A')ᵀ
-  Matrix6 out;
-  out.topLeftCorner<3, 3>() = A;
-  out.topRightCorner<3, 3>() = P;
-  out.bottomLeftCorner<3, 3>() = P.transpose();
-  out.bottomRightCorner<3, 3>() = C + cross_cols(P) + cross_cols(B).transpose();
+  const Matrix3 P = B + cross_cols(A).transpose();
+  out.topLeftCorner<3, 3>() += A;
+  out.topRightCorner<3, 3>() += P;
+  out.bottomLeftCorner<3, 3>() += P.transpose();
+  out.bottomRightCorner<3, 3>() += C + cross_cols(P) + cross_cols(B).transpose();
+}
+
+/// U M Uᵀ (see add_transported_inertia).
+[[nodiscard]] inline Matrix6 transport_inertia(const Transform& X, const Matrix6& M) noexcept {
+  Matrix6 out = Matrix6::Zero();
+  add_transported_inertia(X, M, out);
   return out;
 }
 
-/// Twist of body i+1 from the twist of body i, Eq. (2). Writes into `nu_ip1`; no allocation.
+/// Twist of body i+1 from the twist of body i, Eq. (2), through a formed U. Writes into
+/// `nu_ip1`; no allocation.
 ///
 /// @param axis_ip1  joint i+1 motion axis z_i^{i+1} in frame i+1, as a 6-vector:
 ///                  [z × p; z] revolute (p: o_i → o_{i+1}), [z; 0] prismatic.
@@ -220,9 +228,14 @@ inline void propagate_wrench(const Vector6& h_own, const Transform& X, const Vec
 /// Motion cross product ν × m in [linear; angular] order:
 ///     [ω × m_l + v × m_a;  ω × m_a]      (ν = [v; ω]).
 [[nodiscard]] inline Vector6 motion_cross(const Vector6& nu, const Vector6& m) noexcept {
-  Vector6 out;
-  out.head<3>() = nu.tail<3>().cross(m.head<3>()) + nu.head<3>().cross(m.tail<3>());
-  out.tail<3>() = nu.tail<3>().cross(m.tail<3>());
+  const double v0 = nu[0], v1 = nu[1], v2 = nu[2], w0 = nu[3], w1 = nu[4], w2 = nu[5];
+  Vector6 out;  // coefficient by coefficient (see transport_wrench)
+  out[0] = (w1 * m[2] - w2 * m[1]) + (v1 * m[5] - v2 * m[4]);
+  out[1] = (w2 * m[0] - w0 * m[2]) + (v2 * m[3] - v0 * m[5]);
+  out[2] = (w0 * m[1] - w1 * m[0]) + (v0 * m[4] - v1 * m[3]);
+  out[3] = w1 * m[5] - w2 * m[4];
+  out[4] = w2 * m[3] - w0 * m[5];
+  out[5] = w0 * m[4] - w1 * m[3];
   return out;
 }
 
@@ -232,9 +245,14 @@ inline void propagate_wrench(const Vector6& h_own, const Transform& X, const Vec
 ///     [ω × f;  v × f + ω × m]      (ν = [v; ω], f = [f; m]).
 /// νᵀ (ν ×* f) = 0 for every f: this term does no work.
 [[nodiscard]] inline Vector6 force_cross(const Vector6& nu, const Vector6& f) noexcept {
-  Vector6 out;
-  out.head<3>() = nu.tail<3>().cross(f.head<3>());
-  out.tail<3>() = nu.head<3>().cross(f.head<3>()) + nu.tail<3>().cross(f.tail<3>());
+  const double v0 = nu[0], v1 = nu[1], v2 = nu[2], w0 = nu[3], w1 = nu[4], w2 = nu[5];
+  Vector6 out;  // coefficient by coefficient (see transport_wrench)
+  out[0] = w1 * f[2] - w2 * f[1];
+  out[1] = w2 * f[0] - w0 * f[2];
+  out[2] = w0 * f[1] - w1 * f[0];
+  out[3] = (v1 * f[2] - v2 * f[1]) + (w1 * f[5] - w2 * f[4]);
+  out[4] = (v2 * f[0] - v0 * f[2]) + (w2 * f[3] - w0 * f[5]);
+  out[5] = (v0 * f[1] - v1 * f[0]) + (w0 * f[4] - w1 * f[3]);
   return out;
 }
 
