@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 #include <iomanip>
@@ -22,7 +23,7 @@
 #include "support/random.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
 #include "uvms/control/trajectory.hpp"
-#include "uvms/detail/small_cholesky.hpp"
+#include "uvms/detail/small_ldlt.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
@@ -148,8 +149,8 @@ IkRun run(InverseKinematics& ik, const WaypointTrajectory& traj, int steps) {
   return r;
 }
 
-TEST(SmallCholesky, SolvesLikeEigensLltFromWellToBadlyConditioned) {
-  // detail::SmallCholesky<6> (the IK's factorisation of J Jᵀ + μ² I) against Eigen::LLT and
+TEST(SmallLdlt, SolvesAndInvertsLikeEigenFromWellToBadlyConditioned) {
+  // detail::SmallLdlt<6> (the IK's factorisation of J Jᵀ + μ² I) against Eigen::LLT and
   // against the residual A x − b, for A = G Gᵀ + δ I with G of rank 6, 4 and 1 (the rank of an
   // arm Jacobian away from, at and far past a singularity) and δ from 1 down to the IK's 1e-12
   std::mt19937 rng(test::kSeed);
@@ -163,7 +164,7 @@ TEST(SmallCholesky, SolvesLikeEigensLltFromWellToBadlyConditioned) {
         A.diagonal().array() += delta;
         Vector6 b;
         for (int c = 0; c < 6; ++c) b[c] = gauss(rng);
-        detail::SmallCholesky<6> chol;
+        detail::SmallLdlt<6> chol;
         ASSERT_TRUE(chol.compute(A)) << "rank " << rank << " delta " << delta;
         EXPECT_TRUE(chol.ok());
         const Vector6 x = chol.solve(b);
@@ -174,12 +175,21 @@ TEST(SmallCholesky, SolvesLikeEigensLltFromWellToBadlyConditioned) {
             << "rank " << rank << " delta " << delta << " sample " << k;
         EXPECT_LE((A * x - b).norm(), 1e-13 * A.norm() * x.norm())
             << "rank " << rank << " delta " << delta << " sample " << k;
+        // the explicit inverse (the IK's solves): symmetric, and A⁻¹ to ε κ(A) relative
+        Matrix6 inv;
+        chol.inverse(inv);
+        const Matrix6 inv_eigen = A.inverse();
+        EXPECT_MATRIX_NEAR(inv, inv.transpose(), 0.0);
+        EXPECT_LE((inv - inv_eigen).norm(), 1e-14 * kappa * inv_eigen.norm())
+            << "rank " << rank << " delta " << delta << " sample " << k;
+        EXPECT_LE((inv * b - x_eigen).norm(), 1e-14 * kappa * x_eigen.norm())
+            << "rank " << rank << " delta " << delta << " sample " << k;
       }
     }
   }
 }
 
-TEST(SmallCholesky, ReportsAMatrixThatIsNotPositiveDefinite) {
+TEST(SmallLdlt, ReportsAMatrixThatIsNotPositiveDefinite) {
   // an indefinite matrix, a singular one and a NaN: ok() is false and the solve is NaN (no
   // silent finite garbage); a later good matrix factors again
   Matrix6 indefinite = Matrix6::Identity();
@@ -188,11 +198,14 @@ TEST(SmallCholesky, ReportsAMatrixThatIsNotPositiveDefinite) {
   singular(5, 5) = 0.0;
   Matrix6 nan = Matrix6::Identity();
   nan(2, 1) = nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
-  detail::SmallCholesky<6> chol;
+  detail::SmallLdlt<6> chol;
   for (const Matrix6* A : {&indefinite, &singular, &nan}) {
     EXPECT_FALSE(chol.compute(*A));
     EXPECT_FALSE(chol.ok());
     EXPECT_TRUE(chol.solve(Vector6::Ones()).array().isNaN().any());
+    Matrix6 inv;
+    chol.inverse(inv);
+    EXPECT_TRUE(inv.array().isNaN().any());
   }
   EXPECT_TRUE(chol.compute(2.0 * Matrix6::Identity()));
   EXPECT_MATRIX_NEAR(chol.solve(Vector6::Ones()), Vector6::Constant(0.5), 1e-15);

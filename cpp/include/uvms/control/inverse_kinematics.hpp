@@ -16,7 +16,7 @@
 
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/trajectory.hpp"
-#include "uvms/detail/small_cholesky.hpp"
+#include "uvms/detail/small_ldlt.hpp"
 #include "uvms/detail/validate.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/chain.hpp"
@@ -131,7 +131,7 @@ class InverseKinematics {
     factor(whole ? 0 : 6);
     if (!whole) {
       // q̇_d = J_m^# (v_cmd − J_v ν_d,0), vehicle holding its pose (ν_d,0 = 0)
-      const Vector6 y = llt_.solve(v_cmd);
+      const Vector6 y = solve(v_cmd);
       desired_.qdot.noalias() = J_W_.rightCols(n).transpose() * y;
       desired_.nu0.setZero();
     } else {
@@ -143,7 +143,7 @@ class InverseKinematics {
       zeta2_.segment<3>(3) = cfg_.K_vehicle_o * quat_error(desired_.Q0, hold_.Q).tail<3>();
       Vector6 v_res = v_cmd;
       v_res.noalias() -= J_W_ * zeta2_;
-      const Vector6 y = llt_.solve(v_res);
+      const Vector6 y = solve(v_res);
       desired_.nu0 = zeta2_.head<6>();
       desired_.nu0.noalias() += J_W_.leftCols<6>().transpose() * y;
       desired_.qdot = zeta2_.tail(n);
@@ -159,8 +159,11 @@ class InverseKinematics {
       // acceleration is part of the solved ζ̇ in WholeSystem mode)
       Vector6 a = Vector6::Zero();
       for (int i = 1; i <= n; ++i) {
-        a = transport_twist(data_.X[i], a);
-        a += motion_cross(data_.nu[i], desired_.qdot[i - 1] * model_.joint_axis(i));
+        // coefficient by coefficient (see transport_wrench): q̇_i (ν_i × z_i) added to Uᵀ a
+        const Vector6 t = transport_twist(data_.X[i], a);
+        const Vector6 c = motion_cross(data_.nu[i], model_.joint_axis(i));
+        const double qd = desired_.qdot[i - 1];
+        for (int k = 0; k < 6; ++k) a[k] = t[k] + qd * c[k];
       }
       a = transport_twist(data_.X[n + 1], a);
       // classical inertial acceleration: p̈ = R (v̇ + ω × v), ω̇ = R ω̇
@@ -178,7 +181,7 @@ class InverseKinematics {
     a_cmd.head<3>() = r.a + cfg_.K_p * (r.v - v_e_W) - a_bias_W.head<3>();
     a_cmd.tail<3>() = r.omega_dot + cfg_.K_o * Q_err_dot.tail<3>() - a_bias_W.tail<3>();
     {
-      const Vector6 y = llt_.solve(a_cmd);
+      const Vector6 y = solve(a_cmd);
       desired_.qddot.noalias() = J_W_.rightCols(n).transpose() * y;
       if (whole) {
         // null-space term's derivative neglected (ζ̇₂ ≈ 0): documented approximation
@@ -212,8 +215,9 @@ class InverseKinematics {
   [[nodiscard]] bool rate_limited() const noexcept { return limited_; }
 
  private:
-  /// Factor A = J_c J_cᵀ + μ² I into llt_, J_c = the columns of J_W_ from `first_col` on, with
-  /// the damping μ² = μ_max² (1 − (σ_min/σ₀)²) when σ_min(J_c) < σ₀ (damped least squares).
+  /// Factor A = J_c J_cᵀ + μ² I into ldlt_ and A_inv_, J_c = the columns of J_W_ from `first_col`
+  /// on, with the damping μ² = μ_max² (1 − (σ_min/σ₀)²) when σ_min(J_c) < σ₀ (damped least
+  /// squares).
   ///
   /// σ_min comes from the smallest eigenpair of J_c J_cᵀ. By default it is tracked across steps
   /// (J moves little in one control period) by inverse iteration with the factorization itself:
@@ -262,11 +266,11 @@ class InverseKinematics {
     if (mu_ != mu_prev) refactor(JJt);
   }
 
-  /// `k` steps of inverse iteration on A (factored in llt_) from direction_; lambda_ is the
+  /// `k` steps of inverse iteration on A (A_inv_) from direction_; lambda_ is the
   /// Rayleigh quotient of the last iterate, an upper bound of λ_min(A).
   void iterate(int k) noexcept {
     for (int it = 0; it < k; ++it) {
-      const Vector6 w = llt_.solve(direction_);
+      const Vector6 w = solve(direction_);
       const double ww = w.squaredNorm();
       // Rayleigh quotient of A at w: wᵀ A w / wᵀ w = wᵀ direction_ / wᵀ w (A w = direction_)
       lambda_ = w.dot(direction_) / ww;
@@ -299,7 +303,15 @@ class InverseKinematics {
   void refactor(const Matrix6& JJt) noexcept {
     Matrix6 A = JJt;
     A.diagonal().array() += mu_ * mu_ + kRegularization;
-    llt_.compute(A);
+    ldlt_.compute(A);
+    ldlt_.inverse(A_inv_);
+  }
+
+  /// A⁻¹ b with the inverse of the last refactor() (see detail::SmallLdlt::inverse).
+  [[nodiscard]] Vector6 solve(const Vector6& b) const noexcept {
+    Vector6 y;
+    y.noalias() = A_inv_ * b;
+    return y;
   }
 
   static constexpr double kRegularization = 1e-12;  // keeps A > 0 at an exact singularity
@@ -313,7 +325,8 @@ class InverseKinematics {
   Pose hold_;
   Matrix6X J_W_;
   VectorX zeta2_;
-  detail::SmallCholesky<6> llt_;  // factors I at construction: a copy reads no indeterminate value
+  detail::SmallLdlt<6> ldlt_;  // factors I at construction: a copy reads no indeterminate value
+  Matrix6 A_inv_ = Matrix6::Identity();  // (J Jᵀ + μ² I)⁻¹ of the last refactor()
   Vector6 direction_ = Vector6::Zero();  // smallest singular direction (left) of J, tracked
   bool have_direction_ = false;
   bool limited_ = false;
