@@ -156,13 +156,13 @@ struct FlopBlock {
 
 const std::vector<FlopBlock>& control_step_flop_blocks() {
   static const std::vector<FlopBlock> blocks = {
-      {"fk_vehicle_rotation", "R_0 = quat_to_rotation(Q0)", 41, 0, 0},
+      {"fk_vehicle_rotation", "R_0 = quat_to_rotation(Q0)", 28, 0, 0},
       {"fk_dh_transform", "joint_transform: dh_transform (+ 1 sincos per link)", 0, 7, 0},
       {"fk_mount", "joint_transform: mount * A_1", 63, 0, 0},
       {"fk_rotation", "R_i = R_{i-1} R_{i-1,i} (rotations only: the law needs no positions)", 0, 45,
        0},
       {"e0_quat_error", "Eq. (11): quat_error = Q0^-1 (x) Q_d0", 28, 0, 0},
-      {"e0_rotation", "Eq. (11): quat_to_rotation(Q_err)", 41, 0, 0},
+      {"e0_rotation", "Eq. (11): quat_to_rotation(Q_err)", 28, 0, 0},
       {"e0_position", "Eq. (11): R0^T (p_d - p)", 18, 0, 0},
       {"nu_d0", "desired twist to the actual frame: R_err nu_d0 (two 3-vectors)", 30, 0, 0},
       {"nu_ref0", "Eq. (10): nu_ref0 = nu_d0 + Lambda0 e0", 12, 0, 0},
