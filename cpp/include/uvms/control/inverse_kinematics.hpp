@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/trajectory.hpp"
@@ -77,6 +78,7 @@ class InverseKinematics {
     cfg_.validate();
     const int nv = model_.nv();
     J_W_ = Matrix6X::Zero(6, nv);
+    omega_.assign(model_.n_links() + 1, Vector3::Zero());
     zeta2_ = VectorX::Zero(nv);
   }
 
@@ -151,27 +153,10 @@ class InverseKinematics {
     }
     limited_ = limit(desired_.qdot, desired_.nu0, whole, cfg_.qdot_max);
     // accelerations: a_cmd − J̇ ζ_d, with J̇ ζ_d the end-effector acceleration at q̈ = 0
-    forward_velocity(model_, data_, desired_.nu0, desired_.qdot);
-    const Vector6 nu_e = end_effector_twist(model_, data_);
+    Vector3 v_e_W, w_e_W, a_lin, a_ang;
+    end_effector_rates(v_e_W, w_e_W, a_lin, a_ang);
     Vector6 a_bias_W;
-    {
-      // J̇ ζ: ν̇_i = Uᵀ ν̇_{i-1} + ν_i × z_i q̇_i with ζ̇ = 0 (q̈ = 0 and ν̇₀ = 0: the vehicle's
-      // acceleration is part of the solved ζ̇ in WholeSystem mode)
-      Vector6 a = Vector6::Zero();
-      for (int i = 1; i <= n; ++i) {
-        // coefficient by coefficient (see transport_wrench): q̇_i (ν_i × z_i) added to Uᵀ a
-        const Vector6 t = transport_twist(data_.X[i], a);
-        const Vector6 c = motion_cross(data_.nu[i], model_.joint_axis(i));
-        const double qd = desired_.qdot[i - 1];
-        for (int k = 0; k < 6; ++k) a[k] = t[k] + qd * c[k];
-      }
-      a = transport_twist(data_.X[n + 1], a);
-      // classical inertial acceleration: p̈ = R (v̇ + ω × v), ω̇ = R ω̇
-      a_bias_W.head<3>() = Te.R * (a.head<3>() + nu_e.tail<3>().cross(nu_e.head<3>()));
-      a_bias_W.tail<3>() = Te.R * a.tail<3>();
-    }
-    const Vector3 v_e_W = Te.R * nu_e.head<3>();
-    const Vector3 w_e_W = Te.R * nu_e.tail<3>();
+    a_bias_W << a_lin, a_ang;
     // Q̃ = Q_d ⊗ Q_e⁻¹:  Q̃̇ = ½ {0, ω_d} ⊗ Q̃ − ½ Q̃ ⊗ {0, ω_e}
     Vector4 wd, we;
     wd << 0.0, r.omega;
@@ -215,6 +200,80 @@ class InverseKinematics {
   [[nodiscard]] bool rate_limited() const noexcept { return limited_; }
 
  private:
+  /// The end-effector velocity [ṗ_e; ω_e] = J_W ζ_d and the bias acceleration J̇_W ζ_d (the
+  /// classical acceleration at ζ̇_d = 0: q̈ = 0 and ν̇₀ = 0 in the body frame), all inertial,
+  /// from the columns of J_W (after jacobian_world) with no second recursion over the twists.
+  ///
+  /// With Ω_i = R₀ω₀ + Σ_{k≤i} q̇_k w_k the angular velocity of body i, w_i and u_i = R_i z_v +
+  /// w_i × d_i (d_i = p_e − o_i) the angular and linear columns of joint i, and
+  /// S_{i+1} = Σ_{k>i} q̇_k u_k the end effector's velocity relative to body i:
+  ///     d/dt w_i = Ω_i × w_i,  d/dt d_i = ṗ_e − ȯ_i = Ω_i × d_i + S_{i+1},
+  ///     d/dt u_i = Ω_i × (R_i z_v) + (Ω_i × w_i) × d_i + w_i × (Ω_i × d_i + S_{i+1}),
+  /// and the vehicle's columns add Ω₀ × ṗ_e (their angular part R₀ω₀ is constant), so
+  ///     J̇_W ζ = [Ω₀ × ṗ_e + Σ q̇_i d/dt u_i;  Σ q̇_i Ω_i × w_i].
+  /// Coefficient by coefficient on plain arrays (see transport_wrench).
+  void end_effector_rates(Vector3& v_e, Vector3& w_e, Vector3& a_lin, Vector3& a_ang) noexcept {
+    const int n = model_.n_links();
+    const auto cross = [](const double* x, const double* y, double* out) {
+      out[0] = x[1] * y[2] - x[2] * y[1];
+      out[1] = x[2] * y[0] - x[0] * y[2];
+      out[2] = x[0] * y[1] - x[1] * y[0];
+    };
+    // ṗ_e, ω_e = J_W ζ_d
+    double v[3] = {0.0, 0.0, 0.0}, w[3] = {0.0, 0.0, 0.0};
+    for (int c = 0; c < J_W_.cols(); ++c) {
+      const double zc = c < 6 ? desired_.nu0[c] : desired_.qdot[c - 6];
+      const double* col = J_W_.col(c).data();
+      for (int k = 0; k < 3; ++k) {
+        v[k] += col[k] * zc;
+        w[k] += col[3 + k] * zc;
+      }
+    }
+    // Ω_i, i = 0..n (prefix sums)
+    const Matrix3& R0 = data_.T_W[0].R;
+    for (int k = 0; k < 3; ++k)
+      omega_[0][k] =
+          R0(k, 0) * desired_.nu0[3] + R0(k, 1) * desired_.nu0[4] + R0(k, 2) * desired_.nu0[5];
+    for (int i = 1; i <= n; ++i)
+      for (int k = 0; k < 3; ++k)
+        omega_[i][k] = omega_[i - 1][k] + desired_.qdot[i - 1] * J_W_(3 + k, 5 + i);
+    // the sums, tip to base (S_{i+1} accumulates on the way)
+    double lin[3], ang[3] = {0.0, 0.0, 0.0}, S[3] = {0.0, 0.0, 0.0};
+    cross(omega_[0].data(), v, lin);
+    const Vector3& p_e = data_.T_W[n + 1].r;
+    for (int i = n; i >= 1; --i) {
+      const double qd = desired_.qdot[i - 1];
+      const double* Om = omega_[i].data();
+      const double* u = J_W_.col(5 + i).data();
+      const double* wi = u + 3;
+      const Matrix3& R = data_.T_W[i].R;
+      const Vector6& z = model_.joint_axis(i);
+      double d[3], Rzv[3];
+      for (int k = 0; k < 3; ++k) {
+        d[k] = p_e[k] - data_.T_W[i].r[k];
+        Rzv[k] = R(k, 0) * z[0] + R(k, 1) * z[1] + R(k, 2) * z[2];
+      }
+      double t1[3], Ow[3], t2[3], Od[3], t3[3];
+      cross(Om, Rzv, t1);
+      cross(Om, wi, Ow);
+      cross(Ow, d, t2);
+      cross(Om, d, Od);
+      for (int k = 0; k < 3; ++k) Od[k] += S[k];
+      cross(wi, Od, t3);
+      for (int k = 0; k < 3; ++k) {
+        lin[k] += qd * (t1[k] + t2[k] + t3[k]);
+        ang[k] += qd * Ow[k];
+        S[k] += qd * u[k];
+      }
+    }
+    for (int k = 0; k < 3; ++k) {
+      v_e[k] = v[k];
+      w_e[k] = w[k];
+      a_lin[k] = lin[k];
+      a_ang[k] = ang[k];
+    }
+  }
+
   /// Factor A = J_c J_cᵀ + μ² I into ldlt_ and A_inv_, J_c = the columns of J_W_ from `first_col`
   /// on, with the damping μ² = μ_max² (1 − (σ_min/σ₀)²) when σ_min(J_c) < σ₀ (damped least
   /// squares).
@@ -301,9 +360,7 @@ class InverseKinematics {
   }
 
   void refactor(const Matrix6& JJt) noexcept {
-    Matrix6 A = JJt;
-    A.diagonal().array() += mu_ * mu_ + kRegularization;
-    ldlt_.compute(A);
+    ldlt_.compute(JJt, mu_ * mu_ + kRegularization);
     ldlt_.inverse(A_inv_);
   }
 
@@ -325,7 +382,8 @@ class InverseKinematics {
   Pose hold_;
   Matrix6X J_W_;
   VectorX zeta2_;
-  detail::SmallLdlt<6> ldlt_;  // factors I at construction: a copy reads no indeterminate value
+  detail::SmallLdlt<6> ldlt_;   // factors I at construction: a copy reads no indeterminate value
+  std::vector<Vector3> omega_;  // Ω_i of end_effector_rates(), i = 0..n
   Matrix6 A_inv_ = Matrix6::Identity();  // (J Jᵀ + μ² I)⁻¹ of the last refactor()
   Vector6 direction_ = Vector6::Zero();  // smallest singular direction (left) of J, tracked
   bool have_direction_ = false;

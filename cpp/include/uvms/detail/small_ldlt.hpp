@@ -24,16 +24,16 @@ class SmallLdlt {
 
   SmallLdlt() noexcept { compute(Matrix::Identity()); }
 
-  /// Factor A = L D Lᵀ, reading A's lower triangle. Returns false (and ok() is false) if a pivot
-  /// is not > 0, i.e. A is not numerically positive definite or holds a NaN; solve() then
-  /// returns NaN. No allocation, no exception.
-  bool compute(const Matrix& A) noexcept {
+  /// Factor A + diagonal_shift · I = L D Lᵀ, reading A's lower triangle. Returns false (and ok() is
+  /// false) if a pivot is not > 0, i.e. A is not numerically positive definite or holds a NaN;
+  /// solve() then returns NaN. No allocation, no exception.
+  bool compute(const Matrix& A, double diagonal_shift = 0.0) noexcept {
     // A = L D Lᵀ with unit lower L (no square roots on the pivot chain): d_j = A_jj − Σ L_jk² d_k,
     // L_ij = (A_ij − Σ L_ik d_k L_jk) / d_j
     ok_ = true;
     for (int j = 0; j < N; ++j) {
       double ld[N];  // L_jk d_k
-      double d = A(j, j);
+      double d = A(j, j) + diagonal_shift;
       for (int k = 0; k < j; ++k) {
         ld[k] = L_(j, k) * d_[k];
         d -= ld[k] * L_(j, k);
