@@ -149,9 +149,9 @@ IkRun run(InverseKinematics& ik, const WaypointTrajectory& traj, int steps) {
   return r;
 }
 
-TEST(SmallLdlt, SolvesAndInvertsLikeEigenFromWellToBadlyConditioned) {
-  // detail::SmallLdlt<6> (the IK's factorisation of J Jᵀ + μ² I) against Eigen::LLT and
-  // against the residual A x − b, for A = G Gᵀ + δ I with G of rank 6, 4 and 1 (the rank of an
+TEST(SmallLdlt, InvertsLikeEigenFromWellToBadlyConditioned) {
+  // detail::SmallLdlt<6> (the IK's factorisation of J Jᵀ + μ² I and its inverse) against
+  // Eigen's inverse and LLT solve, for A = G Gᵀ + δ I with G of rank 6, 4 and 1 (the rank of an
   // arm Jacobian away from, at and far past a singularity) and δ from 1 down to the IK's 1e-12
   std::mt19937 rng(test::kSeed);
   std::normal_distribution<double> gauss;
@@ -160,55 +160,56 @@ TEST(SmallLdlt, SolvesAndInvertsLikeEigenFromWellToBadlyConditioned) {
       for (int k = 0; k < 20; ++k) {
         Eigen::Matrix<double, 6, Eigen::Dynamic> G(6, rank);
         for (Eigen::Index c = 0; c < G.size(); ++c) G.data()[c] = gauss(rng);
-        Matrix6 A = G * G.transpose();
+        const Matrix6 GGt = G * G.transpose();
+        Matrix6 A = GGt;
         A.diagonal().array() += delta;
         Vector6 b;
         for (int c = 0; c < 6; ++c) b[c] = gauss(rng);
-        detail::SmallLdlt<6> chol;
-        ASSERT_TRUE(chol.compute(A)) << "rank " << rank << " delta " << delta;
-        EXPECT_TRUE(chol.ok());
-        const Vector6 x = chol.solve(b);
-        const Vector6 x_eigen = Eigen::LLT<Matrix6>(A).solve(b);
-        // both backward stable: relative agreement to ε κ(A), κ ≤ ‖A‖ / δ
-        const double kappa = A.norm() / delta;
-        EXPECT_LE((x - x_eigen).norm(), 1e-14 * kappa * x_eigen.norm())
-            << "rank " << rank << " delta " << delta << " sample " << k;
-        EXPECT_LE((A * x - b).norm(), 1e-13 * A.norm() * x.norm())
-            << "rank " << rank << " delta " << delta << " sample " << k;
-        // the explicit inverse (the IK's solves): symmetric, and A⁻¹ to ε κ(A) relative
+        detail::SmallLdlt<6> ldlt;
+        ASSERT_TRUE(ldlt.compute(A)) << "rank " << rank << " delta " << delta;
         Matrix6 inv;
-        chol.inverse(inv);
+        ldlt.inverse(inv);
+        // symmetric, and A⁻¹ (and A⁻¹ b) to ε κ(A) relative, κ ≤ ‖A‖ / δ
+        const double kappa = A.norm() / delta;
         const Matrix6 inv_eigen = A.inverse();
+        const Vector6 x_eigen = Eigen::LLT<Matrix6>(A).solve(b);
         EXPECT_MATRIX_NEAR(inv, inv.transpose(), 0.0);
         EXPECT_LE((inv - inv_eigen).norm(), 1e-14 * kappa * inv_eigen.norm())
             << "rank " << rank << " delta " << delta << " sample " << k;
         EXPECT_LE((inv * b - x_eigen).norm(), 1e-14 * kappa * x_eigen.norm())
             << "rank " << rank << " delta " << delta << " sample " << k;
+        EXPECT_LE((A * inv - Matrix6::Identity()).norm(), 1e-14 * kappa)
+            << "rank " << rank << " delta " << delta << " sample " << k;
+        // the damping as a diagonal shift (the IK's form) is the same factorisation
+        detail::SmallLdlt<6> shifted;
+        ASSERT_TRUE(shifted.compute(GGt, delta));
+        Matrix6 inv_shifted;
+        shifted.inverse(inv_shifted);
+        EXPECT_MATRIX_NEAR(inv_shifted, inv, 0.0) << "rank " << rank << " delta " << delta;
       }
     }
   }
 }
 
 TEST(SmallLdlt, ReportsAMatrixThatIsNotPositiveDefinite) {
-  // an indefinite matrix, a singular one and a NaN: ok() is false and the solve is NaN (no
-  // silent finite garbage); a later good matrix factors again
+  // an indefinite matrix, a singular one and a NaN: compute() is false and the inverse is NaN
+  // (no silent finite garbage); a later good matrix factors again
   Matrix6 indefinite = Matrix6::Identity();
   indefinite(3, 3) = -1.0;
   Matrix6 singular = Matrix6::Identity();
   singular(5, 5) = 0.0;
   Matrix6 nan = Matrix6::Identity();
   nan(2, 1) = nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
-  detail::SmallLdlt<6> chol;
+  detail::SmallLdlt<6> ldlt;
+  Matrix6 inv;
   for (const Matrix6* A : {&indefinite, &singular, &nan}) {
-    EXPECT_FALSE(chol.compute(*A));
-    EXPECT_FALSE(chol.ok());
-    EXPECT_TRUE(chol.solve(Vector6::Ones()).array().isNaN().any());
-    Matrix6 inv;
-    chol.inverse(inv);
+    EXPECT_FALSE(ldlt.compute(*A));
+    ldlt.inverse(inv);
     EXPECT_TRUE(inv.array().isNaN().any());
   }
-  EXPECT_TRUE(chol.compute(2.0 * Matrix6::Identity()));
-  EXPECT_MATRIX_NEAR(chol.solve(Vector6::Ones()), Vector6::Constant(0.5), 1e-15);
+  EXPECT_TRUE(ldlt.compute(2.0 * Matrix6::Identity()));
+  ldlt.inverse(inv);
+  EXPECT_MATRIX_NEAR(inv, 0.5 * Matrix6::Identity(), 1e-15);
 }
 
 TEST(InverseKinematics, ResetStartsFromTheActualConfiguration) {

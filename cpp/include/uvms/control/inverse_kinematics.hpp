@@ -200,9 +200,10 @@ class InverseKinematics {
   [[nodiscard]] bool rate_limited() const noexcept { return limited_; }
 
  private:
-  /// The end-effector velocity [ṗ_e; ω_e] = J_W ζ_d and the bias acceleration J̇_W ζ_d (the
-  /// classical acceleration at ζ̇_d = 0: q̈ = 0 and ν̇₀ = 0 in the body frame), all inertial,
-  /// from the columns of J_W (after jacobian_world) with no second recursion over the twists.
+  /// The end-effector velocity [ṗ_e; ω_e] = J_W ζ_d (Eq. (7), inertial form) and the bias
+  /// acceleration J̇_W ζ_d (the classical acceleration at ζ̇_d = 0: q̈ = 0 and ν̇₀ = 0 in the body
+  /// frame), all inertial, from the columns of J_W (after jacobian_world) with no second
+  /// recursion over the twists.
   ///
   /// With Ω_i = R₀ω₀ + Σ_{k≤i} q̇_k w_k the angular velocity of body i, w_i and u_i = R_i z_v +
   /// w_i × d_i (d_i = p_e − o_i) the angular and linear columns of joint i, and
@@ -382,8 +383,8 @@ class InverseKinematics {
   Pose hold_;
   Matrix6X J_W_;
   VectorX zeta2_;
-  detail::SmallLdlt<6> ldlt_;   // factors I at construction: a copy reads no indeterminate value
-  std::vector<Vector3> omega_;  // Ω_i of end_effector_rates(), i = 0..n
+  detail::SmallLdlt<6> ldlt_;            // workspace of refactor()
+  std::vector<Vector3> omega_;           // Ω_i of end_effector_rates(), i = 0..n
   Matrix6 A_inv_ = Matrix6::Identity();  // (J Jᵀ + μ² I)⁻¹ of the last refactor()
   Vector6 direction_ = Vector6::Zero();  // smallest singular direction (left) of J, tracked
   bool have_direction_ = false;

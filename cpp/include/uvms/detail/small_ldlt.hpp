@@ -22,15 +22,16 @@ class SmallLdlt {
   using Matrix = Eigen::Matrix<double, N, N>;
   using Vector = Eigen::Matrix<double, N, 1>;
 
-  SmallLdlt() noexcept { compute(Matrix::Identity()); }
+  /// The factors of the identity (L = I, D = I).
+  SmallLdlt() = default;
 
-  /// Factor A + diagonal_shift · I = L D Lᵀ, reading A's lower triangle. Returns false (and ok() is
-  /// false) if a pivot is not > 0, i.e. A is not numerically positive definite or holds a NaN;
-  /// solve() then returns NaN. No allocation, no exception.
+  /// Factor A + diagonal_shift · I = L D Lᵀ, reading A's lower triangle. Returns false if a pivot
+  /// is not > 0, i.e. A is not numerically positive definite or holds a NaN; inverse() then gives
+  /// NaN. No allocation, no exception.
   bool compute(const Matrix& A, double diagonal_shift = 0.0) noexcept {
     // A = L D Lᵀ with unit lower L (no square roots on the pivot chain): d_j = A_jj − Σ L_jk² d_k,
     // L_ij = (A_ij − Σ L_ik d_k L_jk) / d_j
-    ok_ = true;
+    bool ok = true;
     for (int j = 0; j < N; ++j) {
       double ld[N];  // L_jk d_k
       double d = A(j, j) + diagonal_shift;
@@ -38,40 +39,22 @@ class SmallLdlt {
         ld[k] = L_(j, k) * d_[k];
         d -= ld[k] * L_(j, k);
       }
-      if (!(d > 0.0)) ok_ = false;
+      const bool pivot_ok = d > 0.0;  // false for d ≤ 0 and for NaN
+      ok = ok && pivot_ok;
       d_[j] = d;
-      inv_d_[j] = 1.0 / d;  // inf when d = 0, NaN for a NaN: propagates to solve()
-      if (!(d > 0.0)) inv_d_[j] = std::numeric_limits<double>::quiet_NaN();
+      inv_d_[j] = pivot_ok ? 1.0 / d : std::numeric_limits<double>::quiet_NaN();
       for (int i = j + 1; i < N; ++i) {
         double s = A(i, j);
         for (int k = 0; k < j; ++k) s -= L_(i, k) * ld[k];
         L_(i, j) = s * inv_d_[j];
       }
     }
-    return ok_;
-  }
-
-  /// x = A⁻¹ b by forward and back substitution.
-  [[nodiscard]] Vector solve(const Vector& b) const noexcept {
-    double y[N];
-    for (int i = 0; i < N; ++i) {
-      double s = b[i];
-      for (int k = 0; k < i; ++k) s -= L_(i, k) * y[k];
-      y[i] = s;
-    }
-    for (int i = N - 1; i >= 0; --i) {
-      double s = y[i] * inv_d_[i];
-      for (int k = i + 1; k < N; ++k) s -= L_(k, i) * y[k];
-      y[i] = s;
-    }
-    Vector x;
-    for (int i = 0; i < N; ++i) x[i] = y[i];
-    return x;
+    return ok;
   }
 
   /// A⁻¹ = L⁻ᵀ D⁻¹ L⁻¹ into `inv` (symmetric, both triangles written). A solve as inv · b has
-  /// the forward error of the substitutions (≲ κ(A) ε) but not their small residual; the IK's
-  /// A = J Jᵀ + μ² I is conditioned by its damping. NaN if the factorisation failed.
+  /// the forward error of forward and back substitution (≲ κ(A) ε) but not their small residual;
+  /// the IK's A = J Jᵀ + μ² I is conditioned by its damping. NaN if the factorisation failed.
   void inverse(Matrix& inv) const noexcept {
     // X = L⁻¹ (unit lower): X_ij = −Σ_{k=j}^{i−1} L_ik X_kj
     Matrix X = Matrix::Identity();
@@ -91,14 +74,10 @@ class SmallLdlt {
       }
   }
 
-  /// Whether the last compute() found A positive definite.
-  [[nodiscard]] bool ok() const noexcept { return ok_; }
-
  private:
   Matrix L_ = Matrix::Zero();  // strictly lower part used (unit diagonal)
   Vector d_ = Vector::Ones();
   Vector inv_d_ = Vector::Ones();
-  bool ok_ = true;
 };
 
 }  // namespace uvms::detail
