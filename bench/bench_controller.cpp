@@ -4,6 +4,7 @@
 ///
 ///     uvms_bench_controller [--quick] [--json FILE] [--runs N] [--samples N] [--target-us T]
 ///                           [--sim-time S]
+///     uvms_bench_controller --count-flops N   (under valgrind --tool=flopgrind: flop counts)
 ///
 /// Kernels, per model (the case study and the NPS AUV II with chains of 1..64 links):
 ///  - uvms_control_step: AdaptiveController::step (compute + adapt), paper configuration;
@@ -76,6 +77,7 @@ constexpr double kDt = 1e-3;  // control period of the case study [s]
 struct Options {
   bool quick = false;
   std::string json;
+  long count_flops = 0;  // > 0: the flop-count mode (timing.hpp count_flops) with that many calls
   int runs = 5;
   int samples = 31;
   double target_ns = 5e5;  // 0.5 ms per sample
@@ -85,7 +87,8 @@ struct Options {
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "uvms_bench_controller: " << why << "\n"
             << "usage: uvms_bench_controller [--quick] [--json FILE] [--runs N] [--samples N]\n"
-            << "                             [--target-us T] [--sim-time S]\n";
+            << "                             [--target-us T] [--sim-time S]\n"
+            << "       valgrind --tool=flopgrind uvms_bench_controller --count-flops N  (run.py)\n";
   std::exit(64);
 }
 
@@ -100,6 +103,9 @@ Options parse_options(int argc, char** argv) {
     };
     if (a == "--quick") {
       o.quick = true;
+    } else if (a == "--count-flops") {
+      o.count_flops = std::stol(value());
+      if (o.count_flops < 1) usage("--count-flops needs a count >= 1");
     } else if (a == "--json") {
       o.json = value();
     } else if (a == "--runs") {
@@ -199,6 +205,9 @@ std::pair<long, long> control_step_flop_formula() {
 // Peak probes: independent scalar multiply-adds on 12 accumulators (enough to cover the latency
 // of the FMA units: 4-5 cycles × 2 per cycle on current x86-64), in inline assembly so that the
 // compiler can neither vectorise nor contract them. One call = kProbeIters × 12 operations.
+// The loop over kProbeIters is inside the assembly too: with one asm statement per round the
+// compiler stored the 12 accumulators to the stack after every round, and that capped the probe
+// at a third of the FMA peak (5.2 instead of 14.5 Gflop/s on the Zen 4 VM of bench/README.md).
 
 constexpr int kProbeIters = 64;
 constexpr int kProbeAcc = 12;
@@ -219,11 +228,17 @@ bool have_fma() {
 #define UVMS_MULADD(k) "mulsd %[a], %[x" #k "]\n\taddsd %[b], %[x" #k "]\n\t"
 #define UVMS_PROBE_BODY(OP) \
   OP(0) OP(1) OP(2) OP(3) OP(4) OP(5) OP(6) OP(7) OP(8) OP(9) OP(10) OP(11)
+// kProbeIters rounds: the counter and the 12 accumulators stay in registers throughout
+#define UVMS_PROBE_LOOP(OP) \
+  "mov %[iters], %[n]\n\t" \
+  "1:\n\t" UVMS_PROBE_BODY(OP) "dec %[n]\n\t" \
+  "jnz 1b\n\t"
 #define UVMS_PROBE_OPERANDS                                                              \
   : [x0] "+x"(x[0]), [x1] "+x"(x[1]), [x2] "+x"(x[2]), [x3] "+x"(x[3]), [x4] "+x"(x[4]),      \
     [x5] "+x"(x[5]), [x6] "+x"(x[6]), [x7] "+x"(x[7]), [x8] "+x"(x[8]), [x9] "+x"(x[9]),      \
-    [x10] "+x"(x[10]), [x11] "+x"(x[11])                                                        \
-  : [a] "x"(a), [b] "x"(b)
+    [x10] "+x"(x[10]), [x11] "+x"(x[11]), [n] "=&r"(counter)                                  \
+  : [a] "x"(a), [b] "x"(b), [iters] "i"(kProbeIters)                                         \
+  : "cc"
 #else
 #define UVMS_BENCH_X86_PROBES 0
 #endif
@@ -234,13 +249,12 @@ void probe_batch(std::size_t iters, bool fma) {
   for (int k = 0; k < kProbeAcc; ++k) x[k] = 0.5 + 0.01 * k;
   const double a = 0.999999, b = 1e-6;  // x → b / (1 − a) = 1: no overflow, no denormals
 #if UVMS_BENCH_X86_PROBES
+  long counter = 0;
   for (std::size_t c = 0; c < iters; ++c) {
     if (fma) {
-      for (int i = 0; i < kProbeIters; ++i)
-        asm volatile(UVMS_PROBE_BODY(UVMS_FMA) UVMS_PROBE_OPERANDS);
+      asm volatile(UVMS_PROBE_LOOP(UVMS_FMA) UVMS_PROBE_OPERANDS);
     } else {
-      for (int i = 0; i < kProbeIters; ++i)
-        asm volatile(UVMS_PROBE_BODY(UVMS_MULADD) UVMS_PROBE_OPERANDS);
+      asm volatile(UVMS_PROBE_LOOP(UVMS_MULADD) UVMS_PROBE_OPERANDS);
     }
   }
 #else
@@ -771,6 +785,14 @@ int main(int argc, char** argv) {
   for (auto& m : models) add_kernels(*m, kernels);
   add_case_study_kernels(case_study, kernels);
   add_probe_kernels(kernels, fma);
+  if (opt.count_flops > 0) {  // the probes check the tool: kProbeFlopsPerCall each
+    if (!FLOPGRIND_AVAILABLE) {
+      std::cerr << "uvms_bench_controller: built without valgrind/valgrind.h: no --count-flops\n";
+      return 64;
+    }
+    uvms_bench::count_flops(kernels, static_cast<std::size_t>(opt.count_flops));
+    return 0;
+  }
   for (auto& k : kernels) uvms_bench::calibrate(k, opt.target_ns);
 
   auto index_of = [&](const std::string& kernel, const std::string& model) -> int {
@@ -944,6 +966,7 @@ int main(int argc, char** argv) {
   j << "  },\n  \"flops\": {\n    \"control_step_formula\": "
     << jstr(std::to_string(fa) + " n + " + std::to_string(fb)) << ",\n"
     << "    \"per_link\": " << fa << ",\n    \"constant\": " << fb << ",\n"
+    << "    \"probe_flops_per_call\": " << jnum(kProbeFlopsPerCall) << ",\n"
     << "    \"blocks\": [\n";
   const auto& blocks = control_step_flop_blocks();
   for (std::size_t b = 0; b < blocks.size(); ++b)

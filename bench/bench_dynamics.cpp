@@ -5,6 +5,7 @@
 ///     uvms_bench_dynamics [--quick] [--json FILE] [--runs N] [--samples N] [--target-us T]
 ///     uvms_bench_dynamics [--quick] --mjcf-dir DIR   (write the MuJoCo models and exit)
 ///     uvms_bench_dynamics --perturb-peers            (self-test: the start-up check must fail)
+///     uvms_bench_dynamics --count-flops N   (under valgrind --tool=flopgrind: flop counts)
 ///
 /// Before timing, the peers' models are checked against uvms on the dry system (random state):
 /// Pinocchio RNEA / ABA and MuJoCo mj_inverse / mj_forward must agree with uvms to 1e-9
@@ -57,6 +58,7 @@ constexpr double kDt = 1e-3;
 struct Options {
   bool quick = false;
   std::string json;
+  long count_flops = 0;  // > 0: the flop-count mode (timing.hpp count_flops) with that many calls
   std::string mjcf_dir;
   int runs = 5;
   int samples = 31;
@@ -68,7 +70,8 @@ struct Options {
 [[noreturn]] void usage(const std::string& why) {
   std::cerr << "uvms_bench_dynamics: " << why << "\n"
             << "usage: uvms_bench_dynamics [--quick] [--json FILE] [--runs N] [--samples N]\n"
-            << "                           [--target-us T] [--mjcf-dir DIR] [--perturb-peers]\n";
+            << "                           [--target-us T] [--mjcf-dir DIR] [--perturb-peers]\n"
+            << "       valgrind --tool=flopgrind uvms_bench_dynamics --count-flops N  (run.py)\n";
   std::exit(64);
 }
 
@@ -83,6 +86,9 @@ Options parse_options(int argc, char** argv) {
     };
     if (a == "--quick") {
       o.quick = true;
+    } else if (a == "--count-flops") {
+      o.count_flops = std::stol(value());
+      if (o.count_flops < 1) usage("--count-flops needs a count >= 1");
     } else if (a == "--json") {
       o.json = value();
     } else if (a == "--mjcf-dir") {
@@ -617,6 +623,14 @@ int main(int argc, char** argv) {
 
   std::vector<Kernel> kernels;
   for (auto& m : models) add_kernels(*m, kernels);
+  if (opt.count_flops > 0) {
+    if (!FLOPGRIND_AVAILABLE) {
+      std::cerr << "uvms_bench_dynamics: built without valgrind/valgrind.h: no --count-flops\n";
+      return 64;
+    }
+    uvms_bench::count_flops(kernels, static_cast<std::size_t>(opt.count_flops));
+    return 0;
+  }
   for (auto& k : kernels) uvms_bench::calibrate(k, opt.target_ns);
 
   const std::vector<RatioDef> ratio_defs = ratio_definitions();

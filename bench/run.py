@@ -410,7 +410,8 @@ CONTROLLER_RATIOS = [
     "closed_loop_step_over_control_ik_step",
 ]
 PYTHON_RATIOS = ["numpy_over_cpp_control_step", "numpy_over_bindings_control_step"]
-OTHER_SECTION_RATIOS.update(CONTROLLER_RATIOS + PYTHON_RATIOS)
+FLOP_RATIOS = ["control_step_vs_counted_flop_bound"]
+OTHER_SECTION_RATIOS.update(CONTROLLER_RATIOS + PYTHON_RATIOS + FLOP_RATIOS)
 
 
 def ratio_table(result: Result, names: list[str]) -> list[str]:
@@ -585,6 +586,204 @@ def run_controller(ctx: Context) -> Result:
     if step and step.get("median_ns"):
         part["realtime_factor_from_closed_loop_step_median"] = 1e6 / step["median_ns"]
     return part
+
+
+# --------------------------------------------------------------------------------------------
+# Section "flops": every kernel's floating-point operations, counted by the flopgrind Valgrind
+# tool (bench/flopcount/), and the fraction of the scalar FMA peak each achieves in this run
+
+FLOP_KERNELS = [  # (kernel, label) in the order of the table
+    ("uvms_control_step", "uvms control step (Eqs. (10)-(18))"),
+    ("uvms_control_compute", "uvms control compute (no update law)"),
+    ("uvms_inverse_kinematics_step", "uvms IK step"),
+    ("uvms_control_ik_step", "uvms IK + control step"),
+    ("uvms_forward_dynamics", "uvms FD wet"),
+    ("uvms_forward_dynamics_dry", "uvms FD dry"),
+    ("uvms_inverse_dynamics", "uvms ID wet"),
+    ("uvms_mass_matrix", "uvms mass matrix"),
+    ("uvms_rk4_step", "uvms RK4 step wet"),
+    ("uvms_rk4_step_dry", "uvms RK4 step dry"),
+    ("uvms_kinematics_jacobian", "uvms FK + Jacobian"),
+    ("uvms_closed_loop_step", "uvms ClosedLoop::step"),
+    ("uvms_simulator_step", "uvms Simulator::step"),
+    ("pinocchio_rnea_ctrl", "Pinocchio RNEA dry"),
+    ("pinocchio_aba", "Pinocchio ABA dry"),
+    ("pinocchio_crba", "Pinocchio CRBA"),
+    ("pinocchio_joint_space_law", "Pinocchio joint-space law (LLT)"),
+    ("mujoco_step_rk4_fluid", "MuJoCo mj_step RK4 fluid"),
+    ("mujoco_step_rk4", "MuJoCo mj_step RK4 dry"),
+]
+# the linear fit a n + b over the chain lengths, for these
+FLOP_SCALING_KERNELS = [
+    "uvms_control_step",
+    "uvms_inverse_kinematics_step",
+    "uvms_forward_dynamics",
+    "uvms_inverse_dynamics",
+    "uvms_rk4_step",
+    "pinocchio_rnea_ctrl",
+    "pinocchio_aba",
+]
+
+
+def linear_fit(points: list[tuple[int, float]]) -> tuple[float, float]:
+    """Least-squares a, b of flops = a n + b."""
+    ns = [n for n, _ in points]
+    fs = [f for _, f in points]
+    mn, mf = statistics.fmean(ns), statistics.fmean(fs)
+    sxx = sum((n - mn) ** 2 for n in ns)
+    a = sum((n - mn) * (f - mf) for n, f in points) / sxx if sxx else 0.0
+    return a, mf - a * mn
+
+
+def render_flops(result: Result) -> list[str]:
+    sec = result.get("sections", {}).get("flops")
+    if not sec:
+        return []
+    if sec.get("skipped"):
+        return [f"> **Flop counts skipped**: {sec['skipped']}", ""]
+    counts = result.get("flop_counts", {})
+    peak = result.get("peak_gflops")
+    out = [
+        "### Flops per call, counted (flopgrind, bench/flopcount/), case-study model",
+        "",
+        f"{sec['method']}",
+        "",
+        f"Scalar FMA peak in the same run: **{peak:.2f} Gflop/s**." if peak else "",
+        "",
+    ]
+    rows = []
+    for kernel, label in FLOP_KERNELS:
+        c = counts.get(kernel, {}).get("paper")
+        if not c:
+            continue
+        frac = c.get("fraction_of_peak")
+        rows.append(
+            [
+                label,
+                f"{c['flops']:.0f}",
+                f"{c['div'] + c['sqrt']:.0f}",
+                f"{c['libm_flops']:.0f}",
+                fmt_us(c.get("median_ns")),
+                f"{c['gflops']:.2f}" if c.get("gflops") else "-",
+                f"{100 * frac:.0f} %" if frac else "-",
+            ]
+        )
+    header = ["kernel", "flops", "of which div + sqrt", "libm (sin/cos)", "µs"]
+    header += ["Gflop/s", "of the FMA peak"]
+    out += [*table(header, rows), ""]
+    fits = sec.get("scaling", {})
+    if fits:
+        rows = [[f"`{k}`", f"{v['per_link']:.0f} n + {v['constant']:.0f}"] for k, v in fits.items()]
+        out += ["Flops against chain length (least squares over the models)", ""]
+        out += [*table(["kernel", "flops(n)"], rows), ""]
+    chk = sec.get("checks", {})
+    if chk:
+        out += [
+            f"Checks: the tool counts the peak probe as {chk['probe_counted']:.1f} flops per call "
+            f"(written: {chk['probe_written']:.0f}); the control step's count by analysis "
+            f"(bench/bench_controller.cpp) is {chk['control_step_analysis']} flops, the tool "
+            f"counts {chk['control_step_counted']:.0f} "
+            f"({100 * (chk['control_step_counted'] / chk['control_step_analysis'] - 1):+.1f} %)",
+            "",
+        ]
+    out += [*ratio_table(result, FLOP_RATIOS), ""]
+    return out
+
+
+@section("flops", render_flops)
+def run_flops(ctx: Context) -> Result:
+    sys.path.insert(0, str(REPO / "bench" / "flopcount"))
+    import flopgrind  # bench/flopcount is not a package: imported from its directory
+
+    cmake_build()
+    try:
+        lib_dir = flopgrind.build_tool(BUILD_DIR)
+    except flopgrind.Unavailable as e:
+        note = str(e)
+        print(f"NOTE: flops section skipped: {note}", file=sys.stderr)
+        return {"sections": {"flops": {"skipped": note}}}
+    # a multiple of the benchmarks' state pool (16), so every state counts alike
+    iterations = 16 if ctx.quick else 64
+    extra = ["--quick"] if ctx.quick else []
+    raw: dict[str, Any] = {}
+    for exe in (BENCH_EXE, CONTROLLER_EXE):
+        raw.update(flopgrind.count(lib_dir, exe, iterations, extra))
+
+    peak = ctx.result.get("peak_gflops")
+    kernels = ctx.result.get("kernels", {})
+    flop_counts: dict[str, dict[str, Any]] = {}
+    for label, sets in raw.items():
+        kernel, model = label.split("@", 1)
+        prog, libm = sets.get("program", {}), sets.get("libm", {})
+        entry: dict[str, Any] = {k: prog.get(k, 0.0) for k in ("flops", "add", "mul", "div")}
+        entry.update({k: prog.get(k, 0.0) for k in ("sqrt", "fma", "minmax")})
+        entry["libm_flops"] = libm.get("flops", 0.0)
+        t = kernels.get(kernel, {}).get(model, {}).get("median_ns")
+        if t:
+            entry["median_ns"] = t
+            entry["gflops"] = entry["flops"] / t
+            if peak:
+                entry["fraction_of_peak"] = entry["flops"] / t / peak
+        flop_counts.setdefault(kernel, {})[model] = entry
+
+    # the tool's self-check: the probes execute exactly the flops they are written with (+ the
+    # 12-accumulator sum once per batch)
+    analysis = ctx.result.get("sections", {}).get("controller", {}).get("flops", {})
+    written = analysis.get("probe_flops_per_call")
+    checks: dict[str, Any] = {}
+    probe = flop_counts.get("muladd_probe", {}).get("machine")
+    if written and probe:
+        checks = {"probe_written": written, "probe_counted": probe["flops"]}
+        if abs(probe["flops"] - written) > 1.0:
+            raise SystemExit(
+                f"run.py: flopgrind counts {probe['flops']} flops per probe call, the probe is "
+                f"written with {written}: the tool is miscounting"
+            )
+    step = flop_counts.get("uvms_control_step", {}).get("paper")
+    by_model = ctx.result.get("sections", {}).get("controller", {}).get("by_model", {})
+    if step and "paper" in by_model:
+        checks["control_step_counted"] = step["flops"]
+        checks["control_step_analysis"] = by_model["paper"]["control_step_flops"]
+
+    n_of = {m: v["n_links"] for m, v in by_model.items()}
+    scaling = {}
+    for kernel in FLOP_SCALING_KERNELS:
+        pts = [(n_of[m], c["flops"]) for m, c in flop_counts.get(kernel, {}).items() if m in n_of]
+        if len(pts) >= 2:
+            a, b = linear_fit(pts)
+            scaling[kernel] = {"per_link": a, "constant": b, "points": sorted(pts)}
+    ratios: Result = {}
+    if step and peak and step.get("median_ns"):
+        t = kernels["uvms_control_step"]["paper"]
+        bound = step["flops"] / peak
+        ratios["control_step_vs_counted_flop_bound"] = {
+            "median": t["median_ns"] / bound,
+            "min": t["min_ns"] / bound,
+            "max": t["max_ns"] / bound,
+            "numerator": "uvms_control_step@paper",
+            "denominator": "flopgrind count of uvms_control_step@paper / fma_probe peak",
+        }
+    method = (
+        "Counted by flopgrind (bench/flopcount/flopgrind.c): every add, sub, mul, div, sqrt and "
+        "min/max the kernel executes, SIMD lanes counted one by one, an FMA as 2 flops; "
+        "min/max, comparisons, negations and conversions are not flops. "
+        f"{iterations} calls per kernel over the benchmarks' 16-state pool, after one warm-up "
+        "call; the count includes the harness's one accumulation add per call. Code in libm "
+        "(sin, cos) is counted apart. Fractions of the peak use the median times of the "
+        "dynamics and controller sections of the same run."
+    )
+    return {
+        "flop_counts": flop_counts,
+        "ratios": ratios,
+        "sections": {
+            "flops": {
+                "method": method,
+                "iterations": iterations,
+                "checks": checks,
+                "scaling": scaling,
+            }
+        },
+    }
 
 
 # --------------------------------------------------------------------------------------------

@@ -19,6 +19,8 @@
 #include <utility>
 #include <vector>
 
+#include "flopcount/flopgrind.h"
+
 namespace uvms_bench {
 
 /// Keep `value` (and what it points into) alive: the compiler must assume the asm reads it.
@@ -119,6 +121,20 @@ inline RunResult run_once(std::vector<Kernel>& kernels, int samples) {
     r.best_ns[i] = *std::min_element(per_call[i].begin(), per_call[i].end());
   }
   return r;
+}
+
+/// The flop-count mode (`--count-flops N`, run under `valgrind --tool=flopgrind`, see
+/// bench/flopcount/): every kernel makes `iters` calls between the tool's start and stop
+/// requests, labelled "name@model", after one untimed warm-up call. Outside Valgrind the requests
+/// do nothing; run.py parses the tool's lines.
+inline void count_flops(std::vector<Kernel>& kernels, std::size_t iters) {
+  for (Kernel& k : kernels) {
+    k.batch(1);
+    const std::string label = k.name + "@" + k.model;
+    FLOPGRIND_START();
+    k.batch(iters);
+    FLOPGRIND_STOP(label.c_str(), iters);
+  }
 }
 
 }  // namespace uvms_bench

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Formatting and lint checks: clang-format (C++) and ruff (Python). Changes nothing.
+# Formatting and lint checks: clang-format (C and C++) and ruff (Python). Changes nothing.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -10,7 +10,7 @@ section() { printf '\n===== %s =====\n' "$*"; }
 section "clang-format"
 cxx_dirs=()
 for d in cpp python/bindings tests bench; do [[ -d "$d" ]] && cxx_dirs+=("$d"); done
-mapfile -t cxx_files < <(find "${cxx_dirs[@]}" -type f \( -name '*.hpp' -o -name '*.cpp' \) | sort)
+mapfile -t cxx_files < <(find "${cxx_dirs[@]}" -type f \( -name '*.hpp' -o -name '*.cpp' -o -name '*.h' -o -name '*.c' \) | sort)
 if ((${#cxx_files[@]})); then
   clang-format --version
   clang-format --dry-run -Werror "${cxx_files[@]}"

@@ -11,7 +11,7 @@ section() { printf '\n===== %s =====\n' "$*"; }
 # --- System packages ------------------------------------------------------------------------
 section "system packages"
 missing=()
-for pkg in libgtest-dev libeigen3-dev libyaml-cpp-dev clang-format; do
+for pkg in libgtest-dev libeigen3-dev libyaml-cpp-dev clang-format valgrind; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 command -v cmake >/dev/null 2>&1 || missing+=(cmake)
