@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "support/expect.hpp"
@@ -17,6 +18,7 @@
 #include "uvms/model/hydrodynamics.hpp"
 #include "uvms/sim/simulator.hpp"
 #include "uvms/spatial/quaternion.hpp"
+#include "uvms/spatial/skew.hpp"
 #include "uvms/spatial/wrench_transport.hpp"
 
 namespace uvms::hydrodynamics_test {
@@ -377,6 +379,75 @@ TEST(BodyModel, StructuredPathsEqualTheDenseProducts) {
         << "sample " << k;
     const Vector6 dense = damping_wrench(p.damping, nu);
     EXPECT_MATRIX_NEAR(body.damping(nu), dense, 1e-12 * (1.0 + dense.norm())) << "sample " << k;
+  }
+}
+
+TEST(BodyModel, RigidBodyMomentumIntoAnArrayEqualsTheDenseProduct) {
+  // The coefficient-wise M_RB ν that bias() uses (the double[6] overload) against the 6 × 6
+  // product, for bodies with r_G = 0 and r_G ≠ 0; the returning overload is the same numbers.
+  std::mt19937 rng(test::kSeed);
+  const Environment env;
+  for (int k = 0; k < kSamples; ++k) {
+    BodyParameters p;
+    p.mass = 5.0 + 60.0 * (k % 4);
+    p.r_G = k % 4 == 0 ? Vector3::Zero() : test::random_vector3(rng, -0.8, 0.8);
+    p.I_G = test::random_spd3(rng, 0.5, 20.0);
+    const BodyModel body(p, env, "body");
+    const Vector6 nu = test::random_vector6(rng, -3.0, 3.0);
+    double h[6];
+    body.rigid_body_momentum(nu, h);
+    const Vector6 dense = body.M_RB * nu;
+    EXPECT_MATRIX_NEAR(Vector6::Map(h), dense, 1e-12 * (1.0 + dense.norm())) << "sample " << k;
+    EXPECT_MATRIX_NEAR(body.rigid_body_momentum(nu), Vector6::Map(h), 0.0) << "sample " << k;
+  }
+}
+
+/// The damping law of the Damping doc comment with dense matrices: the twist at r_D is
+/// ν_D = X ν_r with X = [I −S(r_D); 0 I], the wrench there
+///     w_D = −(D_lin ν_D + diag(D_quad) diag(|ν_D|) ν_D + drag_norm ‖v_D‖ [v_D; 0])
+/// and at the origin Xᵀ w_D (the transpose of the twist map moves the wrench back).
+Vector6 dense_damping_reference(const Damping& d, const Vector6& nu_rel) {
+  Matrix6 X = Matrix6::Identity();
+  X.topRightCorner<3, 3>() = -skew(d.r_D);
+  const Vector6 nu_D = X * nu_rel;
+  Matrix6 Q = Matrix6::Zero();
+  for (int i = 0; i < 6; ++i) Q(i, i) = d.D_quad[i] * std::abs(nu_D[i]);
+  Vector6 drag = Vector6::Zero();
+  drag.head<3>() = d.drag_norm * nu_D.head<3>().norm() * nu_D.head<3>();
+  const Vector6 w_D = -(d.D_lin * nu_D + Q * nu_D + drag);
+  return X.transpose() * w_D;
+}
+
+TEST(DampingWrench, BothOverloadsEqualTheDenseReference) {
+  // damping_wrench (dense D_lin, and diagonal D_lin through its diagonal) and BodyModel::damping
+  // against the dense reference above, with r_D ≠ 0 and drag_norm ≠ 0 (and drag_norm = 0).
+  std::mt19937 rng(test::kSeed);
+  const Environment env;
+  for (int k = 0; k < kSamples; ++k) {
+    Damping d = random_damping(rng);
+    d.drag_norm = k % 5 == 0 ? 0.0 : 1.0 + d.drag_norm;
+    const Vector6 nu = test::random_vector6(rng, -2.0, 2.0);
+    // dense D_lin
+    const Vector6 ref = dense_damping_reference(d, nu);
+    EXPECT_MATRIX_NEAR(damping_wrench(d, nu), ref, 1e-12 * (1.0 + ref.norm())) << "sample " << k;
+    // diagonal D_lin: the overload with the diagonal does not read d.D_lin
+    Damping diag = d;
+    diag.D_lin = Matrix6(d.D_lin.diagonal().asDiagonal());
+    const Vector6 ref_diag = dense_damping_reference(diag, nu);
+    Damping unread = diag;
+    unread.D_lin.setConstant(std::numeric_limits<double>::quiet_NaN());
+    EXPECT_MATRIX_NEAR(damping_wrench(unread, nu, d.D_lin.diagonal()), ref_diag,
+                       1e-12 * (1.0 + ref_diag.norm()))
+        << "sample " << k;
+    EXPECT_MATRIX_NEAR(damping_wrench(diag, nu), ref_diag, 1e-12 * (1.0 + ref_diag.norm()))
+        << "sample " << k;
+    // BodyModel::damping, both of its D_lin paths
+    BodyParameters p;
+    p.damping = k % 2 == 0 ? diag : d;
+    const BodyModel body(p, env, "body");
+    const Vector6& ref_body = k % 2 == 0 ? ref_diag : ref;
+    EXPECT_MATRIX_NEAR(body.damping(nu), ref_body, 1e-12 * (1.0 + ref_body.norm()))
+        << "sample " << k;
   }
 }
 

@@ -10,7 +10,6 @@
 /// velocity of a body rotating in a constant current [Fossen1994, Sec. 3.4 / Fossen2011 Ch. 8].
 /// The same code serves the vehicle and every link (the modularity of the paper).
 
-#include <cmath>
 #include <string>
 
 #include "uvms/detail/validate.hpp"
@@ -81,12 +80,23 @@ struct BodyModel {
 
   /// M_RB ν without the 6 × 6 product: [m (v − r_G × ω); m r_G × v + I_O ω] (45 flops, not 66).
   [[nodiscard]] Vector6 rigid_body_momentum(const Vector6& nu) const noexcept {
-    const Vector3 v = nu.head<3>(), w = nu.tail<3>();
-    Vector6 h;
-    h.head<3>() = params.mass * (v - params.r_G.cross(w));
-    h.tail<3>().noalias() = I_O * w;
-    h.tail<3>() += params.mass * params.r_G.cross(v);
-    return h;
+    double p[6];
+    rigid_body_momentum(nu, p);
+    return Vector6::Map(p);
+  }
+
+  /// The same, written into the plain array `p` coefficient by coefficient (see transport_wrench
+  /// in spatial/wrench_transport.hpp): the form bias() uses, which keeps it in registers.
+  void rigid_body_momentum(const Vector6& nu, double (&p)[6]) const noexcept {
+    const double v0 = nu[0], v1 = nu[1], v2 = nu[2], w0 = nu[3], w1 = nu[4], w2 = nu[5];
+    const double m = params.mass;
+    const Vector3& g = params.r_G;
+    p[0] = m * (v0 - (g[1] * w2 - g[2] * w1));
+    p[1] = m * (v1 - (g[2] * w0 - g[0] * w2));
+    p[2] = m * (v2 - (g[0] * w1 - g[1] * w0));
+    p[3] = m * (g[1] * v2 - g[2] * v1) + (I_O(0, 0) * w0 + I_O(0, 1) * w1 + I_O(0, 2) * w2);
+    p[4] = m * (g[2] * v0 - g[0] * v2) + (I_O(1, 0) * w0 + I_O(1, 1) * w1 + I_O(1, 2) * w2);
+    p[5] = m * (g[0] * v1 - g[1] * v0) + (I_O(2, 0) * w0 + I_O(2, 1) * w1 + I_O(2, 2) * w2);
   }
 
   /// damping_wrench(params.damping, ν_r), with D_lin's diagonal path when it is diagonal.
@@ -117,10 +127,12 @@ struct BodyModel {
     return b;
   }
 
-  /// The same, written into `out` (which must not alias nu). One pass coefficient by
-  /// coefficient (see transport_wrench in wrench_transport.hpp): the terms in order are
-  ///     ν ×* (M_RB ν) + ν_r ×* (M_A ν_r) + M_A [ω × Rᵀv_c; 0] − w_D(ν_r) − g_w(R)
-  /// with w_D the damping wrench (damping_wrench) and g_w the restoring one (restoring_wrench).
+  /// The same, written into `out` (which must not alias nu): the terms of b in Eq. (3), in order,
+  ///     ν ×* (M_RB ν) + ν_r ×* (M_A ν_r) + M_A [ω × Rᵀv_c; 0] − w_D(ν_r) − g_w(R),
+  /// with ×* the force cross product (force_cross: C(ν) ν = ν ×* (M ν)), w_D the damping wrench
+  /// (damping_wrench) and g_w the restoring one (restoring_wrench). One pass coefficient by
+  /// coefficient (see transport_wrench in wrench_transport.hpp), sharing M_RB ν
+  /// (rigid_body_momentum) and the damping law (detail::damping_wrench_into) in the same form.
   void bias(const Vector6& nu, const Matrix3& R_W, const Vector3& current_W,
             Vector6& out) const noexcept {
     const Matrix3& R = R_W;
@@ -131,26 +143,17 @@ struct BodyModel {
     const double c1 = R(0, 1) * c[0] + R(1, 1) * c[1] + R(2, 1) * c[2];
     const double c2 = R(0, 2) * c[0] + R(1, 2) * c[1] + R(2, 2) * c[2];
     const double r[6] = {v0 - c0, v1 - c1, v2 - c2, w0, w1, w2};
-    // M_RB ν = [m (v − r_G × ω); m r_G × v + I_O ω]
-    const double m = params.mass;
-    const Vector3& g = params.r_G;
-    const double p0 = m * (v0 - (g[1] * w2 - g[2] * w1));
-    const double p1 = m * (v1 - (g[2] * w0 - g[0] * w2));
-    const double p2 = m * (v2 - (g[0] * w1 - g[1] * w0));
-    const double p3 =
-        m * (g[1] * v2 - g[2] * v1) + (I_O(0, 0) * w0 + I_O(0, 1) * w1 + I_O(0, 2) * w2);
-    const double p4 =
-        m * (g[2] * v0 - g[0] * v2) + (I_O(1, 0) * w0 + I_O(1, 1) * w1 + I_O(1, 2) * w2);
-    const double p5 =
-        m * (g[0] * v1 - g[1] * v0) + (I_O(2, 0) * w0 + I_O(2, 1) * w1 + I_O(2, 2) * w2);
+    // p = M_RB ν
+    double p[6];
+    rigid_body_momentum(nu, p);
     // C_RB(ν) ν = ν ×* (M_RB ν) = [ω × p_f; v × p_f + ω × p_m]
     double b[6];
-    b[0] = w1 * p2 - w2 * p1;
-    b[1] = w2 * p0 - w0 * p2;
-    b[2] = w0 * p1 - w1 * p0;
-    b[3] = (v1 * p2 - v2 * p1) + (w1 * p5 - w2 * p4);
-    b[4] = (v2 * p0 - v0 * p2) + (w2 * p3 - w0 * p5);
-    b[5] = (v0 * p1 - v1 * p0) + (w0 * p4 - w1 * p3);
+    b[0] = w1 * p[2] - w2 * p[1];
+    b[1] = w2 * p[0] - w0 * p[2];
+    b[2] = w0 * p[1] - w1 * p[0];
+    b[3] = (v1 * p[2] - v2 * p[1]) + (w1 * p[5] - w2 * p[4]);
+    b[4] = (v2 * p[0] - v0 * p[2]) + (w2 * p[3] - w0 * p[5]);
+    b[5] = (v0 * p[1] - v1 * p[0]) + (w0 * p[4] - w1 * p[3]);
     // q = M_A ν_r; e = M_A [ω × Rᵀv_c; 0] (the added mass's current term, see @file)
     const Matrix6& MA = params.M_A;
     const double d0 = w1 * c2 - w2 * c1, d1 = w2 * c0 - w0 * c2, d2 = w0 * c1 - w1 * c0;
@@ -167,35 +170,9 @@ struct BodyModel {
     b[3] += (r[1] * q[2] - r[2] * q[1]) + (w1 * q[5] - w2 * q[4]) + e[3];
     b[4] += (r[2] * q[0] - r[0] * q[2]) + (w2 * q[3] - w0 * q[5]) + e[4];
     b[5] += (r[0] * q[1] - r[1] * q[0]) + (w0 * q[4] - w1 * q[3]) + e[5];
-    // damping wrench at r_D (see Damping), moved to the origin
-    const Damping& dm = params.damping;
-    const Vector3& rd = dm.r_D;
-    const double nD[6] = {r[0] + (w1 * rd[2] - w2 * rd[1]),
-                          r[1] + (w2 * rd[0] - w0 * rd[2]),
-                          r[2] + (w0 * rd[1] - w1 * rd[0]),
-                          w0,
-                          w1,
-                          w2};
+    // w_D(ν_r): the damping wrench about the origin (see Damping)
     double wD[6];
-    for (int k = 0; k < 6; ++k) {
-      double lin;
-      if (D_lin_is_diagonal) {
-        lin = D_lin_diagonal[k] * nD[k];
-      } else {
-        lin = (dm.D_lin(k, 0) * nD[0] + dm.D_lin(k, 1) * nD[1] + dm.D_lin(k, 2) * nD[2]) +
-              (dm.D_lin(k, 3) * nD[3] + dm.D_lin(k, 4) * nD[4] + dm.D_lin(k, 5) * nD[5]);
-      }
-      wD[k] = -lin - dm.D_quad[k] * std::abs(nD[k]) * nD[k];
-    }
-    if (dm.drag_norm != 0.0) {
-      const double k = dm.drag_norm * std::sqrt(nD[0] * nD[0] + nD[1] * nD[1] + nD[2] * nD[2]);
-      wD[0] -= k * nD[0];
-      wD[1] -= k * nD[1];
-      wD[2] -= k * nD[2];
-    }
-    wD[3] += rd[1] * wD[2] - rd[2] * wD[1];
-    wD[4] += rd[2] * wD[0] - rd[0] * wD[2];
-    wD[5] += rd[0] * wD[1] - rd[1] * wD[0];
+    detail::damping_wrench_into(params.damping, D_lin_is_diagonal, D_lin_diagonal.data(), r, wD);
     // restoring wrench: f = (W − B) Rᵀz, m = (W r_G − B r_B) × Rᵀz, Rᵀz = R's last row
     const double z0 = R(2, 0), z1 = R(2, 1), z2 = R(2, 2);
     const double fw = weight - buoyancy;
