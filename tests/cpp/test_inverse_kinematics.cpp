@@ -356,7 +356,8 @@ TEST(InverseKinematics, SigmaMinIsTheSmallestSingularValueOfTheInvertedJacobian)
 
 TEST(InverseKinematics, TrackedSigmaMinFollowsTheExactOneThroughTheWristSingularity) {
   // The default σ_min is tracked across steps by inverse iteration (two steps per control
-  // period from the previous direction); the reference path computes it exactly. Drive q5
+  // period from the previous direction while σ_min < 3 σ₀, one above); the reference path
+  // computes it exactly. Drive q5
   // through 0 (the wrist singularity) and back at 1 rad/s and compare, every step, with the
   // SVD of the Jacobian at the IK's own configuration. Where the damping depends on it
   // (σ < 2 σ₀, σ₀ = 0.05) the tracked value must equal the exact one to 1e-9; elsewhere it is an

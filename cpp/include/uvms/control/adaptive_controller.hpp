@@ -135,6 +135,8 @@ class BodyController {
         K_theta_inv_diag_(K_theta_inv_.diagonal()),
         K_v_is_diagonal_(gains.K_v.isDiagonal(0.0)),
         K_theta_is_diagonal_(gains.K_theta.isDiagonal(0.0)),
+        bounded_(gains.theta_min.array().isFinite().any() ||
+                 gains.theta_max.array().isFinite().any()),
         theta_hat_(theta_hat0) {
     // a diagonal K_θ has the exactly diagonal inverse 1/k_jj (not the LU result's rounding)
     if (K_theta_is_diagonal_) {
@@ -172,9 +174,13 @@ class BodyController {
     } else {
       theta_dot_.noalias() = K_theta_inv_ * g;
     }
-    for (int k = 0; k < 9; ++k)
-      theta_hat_[k] = std::min(std::max(theta_hat_[k] + dt * theta_dot_[k], gains_.theta_min[k]),
-                               gains_.theta_max[k]);
+    if (bounded_) {
+      for (int k = 0; k < 9; ++k)
+        theta_hat_[k] = std::min(std::max(theta_hat_[k] + dt * theta_dot_[k], gains_.theta_min[k]),
+                                 gains_.theta_max[k]);
+    } else {  // the projection onto (−∞, ∞) is the identity (for NaN too)
+      for (int k = 0; k < 9; ++k) theta_hat_[k] += dt * theta_dot_[k];
+    }
   }
 
   [[nodiscard]] const Vector9& theta_hat() const noexcept { return theta_hat_; }
@@ -189,6 +195,7 @@ class BodyController {
   Vector9 K_theta_inv_diag_ = Vector9::Ones();
   bool K_v_is_diagonal_ = true;
   bool K_theta_is_diagonal_ = true;
+  bool bounded_ = false;  // a finite theta_min or theta_max: the projection of Eq. (16) acts
   Vector9 theta_hat_ = Vector9::Zero();
   Vector9 theta_dot_ = Vector9::Zero();
 };

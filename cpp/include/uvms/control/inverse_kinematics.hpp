@@ -134,7 +134,7 @@ class InverseKinematics {
     if (!whole) {
       // q̇_d = J_m^# (v_cmd − J_v ν_d,0), vehicle holding its pose (ν_d,0 = 0)
       const Vector6 y = solve(v_cmd);
-      desired_.qdot.noalias() = J_W_.rightCols(n).transpose() * y;
+      joint_columns_transpose_times(y, desired_.qdot);
       desired_.nu0.setZero();
     } else {
       // ζ_d = J^# v_cmd + (I − J^# J) ζ₂ = ζ₂ + J^# (v_cmd − J ζ₂), J^# = Jᵀ (J Jᵀ + μ² I)⁻¹,
@@ -167,7 +167,7 @@ class InverseKinematics {
     a_cmd.tail<3>() = r.omega_dot + cfg_.K_o * Q_err_dot.tail<3>() - a_bias_W.tail<3>();
     {
       const Vector6 y = solve(a_cmd);
-      desired_.qddot.noalias() = J_W_.rightCols(n).transpose() * y;
+      joint_columns_transpose_times(y, desired_.qddot);
       if (whole) {
         // null-space term's derivative neglected (ζ̇₂ ≈ 0): documented approximation
         desired_.nu0_dot.noalias() = J_W_.leftCols<6>().transpose() * y;
@@ -220,9 +220,9 @@ class InverseKinematics {
       out[1] = x[2] * y[0] - x[0] * y[2];
       out[2] = x[0] * y[1] - x[1] * y[0];
     };
-    // ṗ_e, ω_e = J_W ζ_d
+    // ṗ_e, ω_e = J_W ζ_d (ArmOnly: ν_d,0 = 0, the vehicle's columns add nothing)
     double v[3] = {0.0, 0.0, 0.0}, w[3] = {0.0, 0.0, 0.0};
-    for (int c = 0; c < J_W_.cols(); ++c) {
+    for (int c = cfg_.mode == IkMode::WholeSystem ? 0 : 6; c < J_W_.cols(); ++c) {
       const double zc = c < 6 ? desired_.nu0[c] : desired_.qdot[c - 6];
       const double* col = J_W_.col(c).data();
       for (int k = 0; k < 3; ++k) {
@@ -282,8 +282,9 @@ class InverseKinematics {
   /// σ_min comes from the smallest eigenpair of J_c J_cᵀ. By default it is tracked across steps
   /// (J moves little in one control period) by inverse iteration with the factorization itself:
   /// A is first factored with the previous μ, two inverse-iteration steps from the previous
-  /// direction give the Rayleigh quotient λ ≥ λ_min(A), hence σ_min² = λ − μ_prev²; A is
-  /// re-factored only when μ changes. The first step after reset() takes the exact eigenpair.
+  /// direction (one while the last σ_min was above 3 σ₀, where the damping does not depend on
+  /// it) give the Rayleigh quotient λ ≥ λ_min(A), hence σ_min² = λ − μ_prev²; A is re-factored
+  /// only when μ changes. The first step after reset() takes the exact eigenpair.
   /// The estimate is an upper bound; it converges fastest where it matters, near a singularity
   /// (ratio (σ₁² + μ²)/(σ₂² + μ²) per iteration). exact_sigma_min = true uses a 6 × 6
   /// eigen-solver every step instead.
@@ -319,7 +320,10 @@ class InverseKinematics {
     }
     refactor(JJt);  // with the previous μ
     const double mu2_prev = mu_ * mu_ + kRegularization;
-    iterate(kWarmIterations);
+    // two iterations where the damping depends on σ_min (and a margin: σ moves by about
+    // ‖q̇‖ dt ‖∂J/∂q‖ ≲ 1e-2 σ₀ per control period), one elsewhere, where it only has to show
+    // that σ_min is above σ₀
+    iterate(sigma_min_ < kNearFactor * s0 ? kWarmIterations : 1);
     sigma_min_ = std::sqrt(std::max(0.0, lambda_ - mu2_prev));
     const double mu_prev = mu_;
     set_damping(s0);
@@ -338,6 +342,16 @@ class InverseKinematics {
     }
   }
 
+  /// out = J_mᵀ y (J_m = the joint columns of J_W_), one 6-vector dot product per joint.
+  void joint_columns_transpose_times(const Vector6& y, VectorX& out) const noexcept {
+    const int n = model_.n_links();
+    for (int c = 0; c < n; ++c) {
+      const double* j = J_W_.col(6 + c).data();
+      out[c] =
+          (j[0] * y[0] + j[1] * y[1] + j[2] * y[2]) + (j[3] * y[3] + j[4] * y[4] + j[5] * y[5]);
+    }
+  }
+
   static Vector3 clamp_norm(const Vector3& e, double max_norm) noexcept {
     const double n = e.norm();
     return n > max_norm ? Vector3(e * (max_norm / n)) : e;
@@ -346,8 +360,11 @@ class InverseKinematics {
   /// Scale joint (and, in WholeSystem, vehicle) rates down uniformly so that no component
   /// exceeds `max_abs`; returns whether it did.
   static bool limit(VectorX& joint, Vector6& vehicle, bool whole, double max_abs) noexcept {
-    double m = joint.size() > 0 ? joint.cwiseAbs().maxCoeff() : 0.0;
-    if (whole) m = std::max(m, vehicle.cwiseAbs().maxCoeff());
+    double m = 0.0;
+    const double* jd = joint.data();
+    for (Eigen::Index k = 0; k < joint.size(); ++k) m = std::max(m, std::abs(jd[k]));
+    if (whole)
+      for (int k = 0; k < 6; ++k) m = std::max(m, std::abs(vehicle[k]));
     if (!(m > max_abs)) return false;
     const double k = max_abs / m;
     joint *= k;
@@ -373,7 +390,8 @@ class InverseKinematics {
   }
 
   static constexpr double kRegularization = 1e-12;  // keeps A > 0 at an exact singularity
-  static constexpr int kWarmIterations = 2;
+  static constexpr int kWarmIterations = 2;         // inverse iterations per step near σ₀ ...
+  static constexpr double kNearFactor = 3.0;        // ... i.e. while σ_min < kNearFactor σ₀
 
   ChainModel model_;
   IkConfig cfg_;
