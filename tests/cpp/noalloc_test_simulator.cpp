@@ -291,6 +291,9 @@ TEST(NoAlloc, KinematicsDoesNotAllocate) {
     EXPECT_TRUE(std::isfinite(J00)) << p.name;
     expect_no_allocation(p.name + " jacobian_world", [&] { jacobian_world(model, data, J_W); });
     EXPECT_TRUE(J_W.allFinite()) << p.name;
+    expect_no_allocation(p.name + " jacobian_world_joints",
+                         [&] { jacobian_world_joints(model, data, J_W); });
+    EXPECT_TRUE(J_W.allFinite()) << p.name;
   }
 }
 

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
@@ -324,6 +325,49 @@ TEST(InverseKinematics, WholeSystemAccelerationsRealizeTheCommandedTaskAccelerat
     }
   }
   EXPECT_EQ(failures, 0) << "samples off the commanded task acceleration";
+}
+
+TEST(InverseKinematics, AccelerationsRealizeTheCommandOnAnArmWithPrismaticJoints) {
+  // The case-study arm with joints 2 and 4 made prismatic and a tilted mount, in both modes:
+  // exercises the prismatic columns of J_W (jacobian_world_joints) and of J̇_W ζ (the paper's
+  // arm is all revolute). The reference is a 5 cm circle about the start pose, reached without
+  // DLS damping and rate limits, so J J⁺ = I and J_W ζ̇_d + J̇_W ζ_d = a_cmd must hold.
+  CaseStudy cs = paper_case_study();
+  ChainParameters p = cs.nominal;
+  for (const int k : {1, 3}) {
+    p.joints[k].type = JointType::Prismatic;
+    p.joints[k].theta += 0.4;
+  }
+  p.mount.R = Eigen::AngleAxisd(0.5, Vector3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  const ChainModel model(p);
+  const State& x0 = cs.initial;
+  const Transform T0 = end_effector(model, x0.p0_W, x0.Q0, x0.q);
+  const Vector4 Q_ee = rotation_to_quat(T0.R);
+  for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
+    IkConfig cfg = cs.ik;
+    cfg.mode = mode;
+    InverseKinematics ik(model, cfg);
+    ik.reset(x0.p0_W, x0.Q0, x0.q);
+    int checked = 0;
+    for (int k = 0; k < 3000; ++k) {
+      const double t = k * kDt, w = 2.0;  // [rad/s]
+      PoseReference r;
+      r.p = T0.r + 0.05 * Vector3(std::sin(w * t), std::cos(w * t) - 1.0, 0.0);
+      r.v = 0.05 * w * Vector3(std::cos(w * t), -std::sin(w * t), 0.0);
+      r.a = -0.05 * w * w * Vector3(std::sin(w * t), std::cos(w * t), 0.0);
+      r.Q = Q_ee;
+      const Desired d = ik.step(r, kDt);
+      ASSERT_EQ(ik.damping(), 0.0) << "step " << k << ": the test needs the arm away from "
+                                   << "singularities (sigma_min " << ik.sigma_min() << ")";
+      ASSERT_FALSE(ik.rate_limited()) << "step " << k;
+      if (k % 100 != 0) continue;
+      EXPECT_MATRIX_NEAR(end_effector_acceleration(model, d),
+                         task_acceleration_command(model, cfg, d, r), kTaskAccelerationTol)
+          << (mode == IkMode::ArmOnly ? "ArmOnly" : "WholeSystem") << " step " << k;
+      ++checked;
+    }
+    EXPECT_EQ(checked, 30);
+  }
 }
 
 TEST(InverseKinematics, SigmaMinIsTheSmallestSingularValueOfTheInvertedJacobian) {

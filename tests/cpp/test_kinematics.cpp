@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -271,6 +272,12 @@ TEST(Kinematics, Eq7WorldJacobianIsBlockDiagonalRotationOfJ) {
     expected.topRows<3>() = R_e * J.topRows<3>();
     expected.bottomRows<3>() = R_e * J.bottomRows<3>();
     EXPECT_MATRIX_NEAR(J_W, expected, kRecursionTol) << "sample " << k;
+    // jacobian_world_joints writes the same joint columns, bit for bit, and nothing else
+    MatrixX J_joints = MatrixX::Constant(6, model.nv(), std::numeric_limits<double>::quiet_NaN());
+    jacobian_world_joints(model, data, J_joints);
+    EXPECT_TRUE(J_joints.leftCols<6>().array().isNaN().all()) << "sample " << k;
+    EXPECT_EQ(J_joints.rightCols(model.n_links()), J_W.rightCols(model.n_links()))
+        << "sample " << k;
     // and, independently, [ṗ_e; ω_e] in the inertial frame by finite differences
     EXPECT_MATRIX_NEAR(J_W, numerical_world_jacobian(model, x), kFdTol) << "sample " << k;
   }

@@ -116,7 +116,11 @@ class InverseKinematics {
     const int n = model_.n_links();
     const bool whole = cfg_.mode == IkMode::WholeSystem;
     forward_kinematics(model_, data_, desired_.p0_W, desired_.Q0, desired_.q);
-    jacobian_world(model_, data_, J_W_);
+    // ArmOnly reads only the joint columns (the vehicle's stay zero)
+    if (whole)
+      jacobian_world(model_, data_, J_W_);
+    else
+      jacobian_world_joints(model_, data_, J_W_);
     const Transform& Te = data_.T_W[n + 1];
     // task error: position and the vector part of Q_d ⊗ Q_e⁻¹ (inertial frame)
     const Vector4 Q_e = rotation_to_quat(Te.R);
@@ -205,13 +209,15 @@ class InverseKinematics {
   /// frame), all inertial, from the columns of J_W (after jacobian_world) with no second
   /// recursion over the twists.
   ///
-  /// With Ω_i = R₀ω₀ + Σ_{k≤i} q̇_k w_k the angular velocity of body i, w_i and u_i = R_i z_v +
-  /// w_i × d_i (d_i = p_e − o_i) the angular and linear columns of joint i, and
-  /// S_{i+1} = Σ_{k>i} q̇_k u_k the end effector's velocity relative to body i:
-  ///     d/dt w_i = Ω_i × w_i,  d/dt d_i = ṗ_e − ȯ_i = Ω_i × d_i + S_{i+1},
-  ///     d/dt u_i = Ω_i × (R_i z_v) + (Ω_i × w_i) × d_i + w_i × (Ω_i × d_i + S_{i+1}),
-  /// and the vehicle's columns add Ω₀ × ṗ_e (their angular part R₀ω₀ is constant), so
-  ///     J̇_W ζ = [Ω₀ × ṗ_e + Σ q̇_i d/dt u_i;  Σ q̇_i Ω_i × w_i].
+  /// With Ω_i = R₀ω₀ + Σ_{k≤i} q̇_k w_k the angular velocity of body i, [u_i; w_i] the column of
+  /// joint i (jacobian_world_joints: u_i = w_i × (p_e − o_{i-1}) revolute, w_i = 0 prismatic)
+  /// and S_{i+1} = Σ_{k>i} q̇_k u_k the end effector's velocity relative to body i: w_i is fixed
+  /// in body i, so d/dt w_i = Ω_i × w_i, and d/dt (p_e − o_{i-1}) = Ω_i × (p_e − o_{i-1}) +
+  /// S_{i+1} (o_{i-1} is on the axis), hence, by the Jacobi identity,
+  ///     d/dt u_i = Ω_i × u_i + w_i × S_{i+1}
+  /// (prismatic: u_i = z_{i-1} is fixed in body i−1 and i, d/dt u_i = Ω_i × u_i). The vehicle's
+  /// columns add Ω₀ × ṗ_e (their angular part R₀ω₀ is constant), so
+  ///     J̇_W ζ = [Ω₀ × ṗ_e + Σ q̇_i (Ω_i × u_i + w_i × S_{i+1});  Σ q̇_i Ω_i × w_i].
   /// Coefficient by coefficient on plain arrays (see transport_wrench).
   void end_effector_rates(Vector3& v_e, Vector3& w_e, Vector3& a_lin, Vector3& a_ang) noexcept {
     const int n = model_.n_links();
@@ -241,28 +247,17 @@ class InverseKinematics {
     // the sums, tip to base (S_{i+1} accumulates on the way)
     double lin[3], ang[3] = {0.0, 0.0, 0.0}, S[3] = {0.0, 0.0, 0.0};
     cross(omega_[0].data(), v, lin);
-    const Vector3& p_e = data_.T_W[n + 1].r;
     for (int i = n; i >= 1; --i) {
       const double qd = desired_.qdot[i - 1];
       const double* Om = omega_[i].data();
       const double* u = J_W_.col(5 + i).data();
       const double* wi = u + 3;
-      const Matrix3& R = data_.T_W[i].R;
-      const Vector6& z = model_.joint_axis(i);
-      double d[3], Rzv[3];
-      for (int k = 0; k < 3; ++k) {
-        d[k] = p_e[k] - data_.T_W[i].r[k];
-        Rzv[k] = R(k, 0) * z[0] + R(k, 1) * z[1] + R(k, 2) * z[2];
-      }
-      double t1[3], Ow[3], t2[3], Od[3], t3[3];
-      cross(Om, Rzv, t1);
+      double Ow[3], Ou[3], wS[3];
       cross(Om, wi, Ow);
-      cross(Ow, d, t2);
-      cross(Om, d, Od);
-      for (int k = 0; k < 3; ++k) Od[k] += S[k];
-      cross(wi, Od, t3);
+      cross(Om, u, Ou);
+      cross(wi, S, wS);
       for (int k = 0; k < 3; ++k) {
-        lin[k] += qd * (t1[k] + t2[k] + t3[k]);
+        lin[k] += qd * (Ou[k] + wS[k]);
         ang[k] += qd * Ow[k];
         S[k] += qd * u[k];
       }

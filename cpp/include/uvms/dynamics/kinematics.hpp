@@ -68,12 +68,40 @@ inline const MatrixX& jacobian(const ChainModel& model, ChainData& data) noexcep
   return data.J;
 }
 
+/// The joint columns 6..5+n of the inertial Jacobian J_W (see jacobian_world), each from the
+/// joint's axis in the inertial frame: joint i moves about or along z_{i-1}, the z axis of DH
+/// frame i−1, through its origin o_{i-1} (frame "0" is the arm base, the mount), so
+///     revolute:   ω_e = z_{i-1},  ṗ_e = z_{i-1} × (p_e − o_{i-1}),
+///     prismatic:  ω_e = 0,        ṗ_e = z_{i-1},
+/// the columns of Eq. (7) with no rotation product past the arm base. Needs forward_kinematics();
+/// writes only those columns of `J_W` (6 × (6+n)). O(n), no allocation.
+template <typename Derived>
+inline void jacobian_world_joints(const ChainModel& model, const ChainData& data,
+                                  const Eigen::MatrixBase<Derived>& J_W_out) noexcept {
+  Eigen::MatrixBase<Derived>& J_W = const_cast<Eigen::MatrixBase<Derived>&>(J_W_out);
+  const int n = model.n_links();
+  const Vector3& p_e = data.T_W[n + 1].r;
+  const auto column = [&](int i, const Vector3& z, const Vector3& o) {
+    if (model.joint(i).type == JointType::Revolute) {
+      J_W.template block<3, 1>(0, 5 + i) = z.cross(p_e - o);
+      J_W.template block<3, 1>(3, 5 + i) = z;
+    } else {
+      J_W.template block<3, 1>(0, 5 + i) = z;
+      J_W.template block<3, 1>(3, 5 + i).setZero();
+    }
+  };
+  if (n == 0) return;
+  // the arm base (DH frame "0") in the inertial frame: its z axis and origin
+  const Transform& T0 = data.T_W[0];
+  const Transform& mount = model.parameters().mount;
+  column(1, T0.R * mount.R.col(2), T0.r + T0.R * mount.r);
+  for (int i = 2; i <= n; ++i) column(i, data.T_W[i - 1].R.col(2), data.T_W[i - 1].r);
+}
+
 /// The Jacobian of Eq. (7) in inertial form: [ṗ_e; ω_e] (both in the inertial frame) = J_W ζ,
-/// J_W = blockdiag(R_e, R_e) J, computed directly in the inertial frame (one 3 × 3 rotation and
-/// one cross product per column, no frame inversions):
+/// J_W = blockdiag(R_e, R_e) J, computed directly in the inertial frame (no frame inversions):
 ///     vehicle:  ṗ_e = R₀ v₀ + (R₀ ω₀) × (p_e − p₀),  ω_e = R₀ ω₀
-///     joint i:  ω = R_i ω_z,  ṗ_e = R_i v_z + ω × (p_e − o_i)   for the axis z_{i-1}^i = [v_z;
-///     ω_z]
+///     joints:   see jacobian_world_joints
 /// Needs forward_kinematics(); writes `J_W` (6 × (6+n), any Eigen matrix of that size).
 template <typename Derived>
 inline void jacobian_world(const ChainModel& model, const ChainData& data,
@@ -88,13 +116,7 @@ inline void jacobian_world(const ChainModel& model, const ChainData& data,
   J_W.template block<3, 3>(0, 3).noalias() = -skew(p_e - data.T_W[0].r) * R0;
   J_W.template block<3, 3>(3, 0).setZero();
   J_W.template block<3, 3>(3, 3) = R0;
-  for (int i = 1; i <= n; ++i) {
-    const Transform& T = data.T_W[i];
-    const Vector6& z = model.joint_axis(i);
-    const Vector3 w = T.R * z.tail<3>();
-    J_W.template block<3, 1>(0, 5 + i) = T.R * z.head<3>() + w.cross(p_e - T.r);
-    J_W.template block<3, 1>(3, 5 + i) = w;
-  }
+  jacobian_world_joints(model, data, J_W);
 }
 
 }  // namespace uvms
