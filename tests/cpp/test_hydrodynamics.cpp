@@ -361,44 +361,30 @@ TEST(DampingWrench, Eq3OpposesMotion) {
 }
 
 TEST(BodyModel, StructuredPathsEqualTheDenseProducts) {
-  // BodyModel::rigid_body_momentum against M_RB ν, and BodyModel::damping (D_lin's diagonal path
-  // when D_lin is diagonal, the dense one otherwise) against damping_wrench with the full D_lin.
+  // BodyModel::rigid_body_momentum (the double[6] overload that bias() uses, and the returning
+  // one, which wraps it: the same numbers) against M_RB ν, for bodies with r_G = 0 and r_G ≠ 0;
+  // BodyModel::damping (D_lin's diagonal path when D_lin is diagonal, the dense one otherwise)
+  // against damping_wrench with the full D_lin.
   std::mt19937 rng(test::kSeed);
   const Environment env;
-  for (int k = 0; k < kSamples; ++k) {
+  for (int k = 0; k < 2 * kSamples; ++k) {
     BodyParameters p;
-    p.mass = 10.0 + 40.0 * (k % 3);
-    p.r_G = test::random_vector3(rng, -0.5, 0.5);
-    p.I_G = test::random_spd3(rng, 1.0, 10.0);
+    p.mass = 5.0 + 60.0 * (k % 4);
+    p.r_G = k % 3 == 0 ? Vector3::Zero() : test::random_vector3(rng, -0.8, 0.8);
+    p.I_G = test::random_spd3(rng, 0.5, 20.0);
     p.damping = random_damping(rng);
     if (k % 2 == 0) p.damping.D_lin = Matrix6(p.damping.D_lin.diagonal().asDiagonal());
     const BodyModel body(p, env, "body");
     EXPECT_EQ(body.D_lin_is_diagonal, k % 2 == 0) << "sample " << k;
-    const Vector6 nu = test::random_vector6(rng, -2.0, 2.0);
-    EXPECT_MATRIX_NEAR(body.rigid_body_momentum(nu), body.M_RB * nu, 1e-12 * (1.0 + p.mass))
-        << "sample " << k;
-    const Vector6 dense = damping_wrench(p.damping, nu);
-    EXPECT_MATRIX_NEAR(body.damping(nu), dense, 1e-12 * (1.0 + dense.norm())) << "sample " << k;
-  }
-}
-
-TEST(BodyModel, RigidBodyMomentumIntoAnArrayEqualsTheDenseProduct) {
-  // The coefficient-wise M_RB ν that bias() uses (the double[6] overload) against the 6 × 6
-  // product, for bodies with r_G = 0 and r_G ≠ 0; the returning overload is the same numbers.
-  std::mt19937 rng(test::kSeed);
-  const Environment env;
-  for (int k = 0; k < kSamples; ++k) {
-    BodyParameters p;
-    p.mass = 5.0 + 60.0 * (k % 4);
-    p.r_G = k % 4 == 0 ? Vector3::Zero() : test::random_vector3(rng, -0.8, 0.8);
-    p.I_G = test::random_spd3(rng, 0.5, 20.0);
-    const BodyModel body(p, env, "body");
     const Vector6 nu = test::random_vector6(rng, -3.0, 3.0);
     double h[6];
     body.rigid_body_momentum(nu, h);
-    const Vector6 dense = body.M_RB * nu;
-    EXPECT_MATRIX_NEAR(Vector6::Map(h), dense, 1e-12 * (1.0 + dense.norm())) << "sample " << k;
+    const Vector6 momentum = body.M_RB * nu;
+    EXPECT_MATRIX_NEAR(Vector6::Map(h), momentum, 1e-12 * (1.0 + momentum.norm()))
+        << "sample " << k;
     EXPECT_MATRIX_NEAR(body.rigid_body_momentum(nu), Vector6::Map(h), 0.0) << "sample " << k;
+    const Vector6 dense = damping_wrench(p.damping, nu);
+    EXPECT_MATRIX_NEAR(body.damping(nu), dense, 1e-12 * (1.0 + dense.norm())) << "sample " << k;
   }
 }
 

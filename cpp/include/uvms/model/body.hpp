@@ -132,7 +132,8 @@ struct BodyModel {
   /// with ×* the force cross product (force_cross: C(ν) ν = ν ×* (M ν)), w_D the damping wrench
   /// (damping_wrench) and g_w the restoring one (restoring_wrench). One pass coefficient by
   /// coefficient (see transport_wrench in wrench_transport.hpp), sharing M_RB ν
-  /// (rigid_body_momentum) and the damping law (detail::damping_wrench_into) in the same form.
+  /// (rigid_body_momentum), ×* (detail::force_cross_into) and the damping law
+  /// (detail::damping_wrench_into) in the same form.
   void bias(const Vector6& nu, const Matrix3& R_W, const Vector3& current_W,
             Vector6& out) const noexcept {
     const Matrix3& R = R_W;
@@ -146,14 +147,9 @@ struct BodyModel {
     // p = M_RB ν
     double p[6];
     rigid_body_momentum(nu, p);
-    // C_RB(ν) ν = ν ×* (M_RB ν) = [ω × p_f; v × p_f + ω × p_m]
+    // C_RB(ν) ν = ν ×* (M_RB ν)
     double b[6];
-    b[0] = w1 * p[2] - w2 * p[1];
-    b[1] = w2 * p[0] - w0 * p[2];
-    b[2] = w0 * p[1] - w1 * p[0];
-    b[3] = (v1 * p[2] - v2 * p[1]) + (w1 * p[5] - w2 * p[4]);
-    b[4] = (v2 * p[0] - v0 * p[2]) + (w2 * p[3] - w0 * p[5]);
-    b[5] = (v0 * p[1] - v1 * p[0]) + (w0 * p[4] - w1 * p[3]);
+    detail::force_cross_into(nu.data(), p, b);
     // q = M_A ν_r; e = M_A [ω × Rᵀv_c; 0] (the added mass's current term, see @file)
     const Matrix6& MA = params.M_A;
     const double d0 = w1 * c2 - w2 * c1, d1 = w2 * c0 - w0 * c2, d2 = w0 * c1 - w1 * c0;
@@ -164,12 +160,9 @@ struct BodyModel {
       e[k] = MA(k, 0) * d0 + MA(k, 1) * d1 + MA(k, 2) * d2;
     }
     // C_A(ν_r) ν_r = ν_r ×* q
-    b[0] += (w1 * q[2] - w2 * q[1]) + e[0];
-    b[1] += (w2 * q[0] - w0 * q[2]) + e[1];
-    b[2] += (w0 * q[1] - w1 * q[0]) + e[2];
-    b[3] += (r[1] * q[2] - r[2] * q[1]) + (w1 * q[5] - w2 * q[4]) + e[3];
-    b[4] += (r[2] * q[0] - r[0] * q[2]) + (w2 * q[3] - w0 * q[5]) + e[4];
-    b[5] += (r[0] * q[1] - r[1] * q[0]) + (w0 * q[4] - w1 * q[3]) + e[5];
+    double a_cor[6];
+    detail::force_cross_into(r, q, a_cor);
+    for (int k = 0; k < 6; ++k) b[k] += a_cor[k] + e[k];
     // w_D(ν_r): the damping wrench about the origin (see Damping)
     double wD[6];
     detail::damping_wrench_into(params.damping, D_lin_is_diagonal, D_lin_diagonal.data(), r, wD);

@@ -48,8 +48,9 @@ struct ChainParameters {
 /// Writes into X (coefficient by coefficient, see transport_wrench in wrench_transport.hpp).
 inline void dh_transform(const JointParameters& j, double q, double ca, double sa,
                          Transform& X) noexcept {
-  const double theta = j.theta + (j.type == JointType::Revolute ? q : 0.0);
-  const double d = j.d + (j.type == JointType::Prismatic ? q : 0.0);
+  const bool revolute = j.type == JointType::Revolute;
+  const double theta = revolute ? j.theta + q : j.theta;
+  const double d = revolute ? j.d : j.d + q;
   const double ct = std::cos(theta), st = std::sin(theta);
   X.R(0, 0) = ct;
   X.R(1, 0) = st;

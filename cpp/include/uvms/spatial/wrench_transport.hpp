@@ -239,20 +239,30 @@ inline void propagate_wrench(const Vector6& h_own, const Transform& X, const Vec
   return out;
 }
 
-/// Force cross product ν ×* f in [force; moment] order, so that C(ν) ν = ν ×* (M ν) is the
-/// Coriolis-centripetal term of a body with symmetric inertia M in Fossen's skew form
-/// [Fossen1994, Sec. 2.4]:
-///     [ω × f;  v × f + ω × m]      (ν = [v; ω], f = [f; m]).
-/// νᵀ (ν ×* f) = 0 for every f: this term does no work.
-[[nodiscard]] inline Vector6 force_cross(const Vector6& nu, const Vector6& f) noexcept {
+namespace detail {
+/// force_cross on plain arrays of 6 coefficients (`out` must not alias `nu` or `f`), coefficient
+/// by coefficient (see transport_wrench): force_cross and BodyModel::bias (both of its Coriolis
+/// terms) share it. Always inlined, so that bias keeps its operands in registers.
+[[gnu::always_inline]] inline void force_cross_into(const double* nu, const double* f,
+                                                    double* out) noexcept {
   const double v0 = nu[0], v1 = nu[1], v2 = nu[2], w0 = nu[3], w1 = nu[4], w2 = nu[5];
-  Vector6 out;  // coefficient by coefficient (see transport_wrench)
   out[0] = w1 * f[2] - w2 * f[1];
   out[1] = w2 * f[0] - w0 * f[2];
   out[2] = w0 * f[1] - w1 * f[0];
   out[3] = (v1 * f[2] - v2 * f[1]) + (w1 * f[5] - w2 * f[4]);
   out[4] = (v2 * f[0] - v0 * f[2]) + (w2 * f[3] - w0 * f[5]);
   out[5] = (v0 * f[1] - v1 * f[0]) + (w0 * f[4] - w1 * f[3]);
+}
+}  // namespace detail
+
+/// Force cross product ν ×* f in [force; moment] order, so that C(ν) ν = ν ×* (M ν) is the
+/// Coriolis-centripetal term of a body with symmetric inertia M in Fossen's skew form
+/// [Fossen1994, Sec. 2.4]:
+///     [ω × f;  v × f + ω × m]      (ν = [v; ω], f = [f; m]).
+/// νᵀ (ν ×* f) = 0 for every f: this term does no work.
+[[nodiscard]] inline Vector6 force_cross(const Vector6& nu, const Vector6& f) noexcept {
+  Vector6 out;
+  detail::force_cross_into(nu.data(), f.data(), out.data());
   return out;
 }
 
