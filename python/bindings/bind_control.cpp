@@ -163,7 +163,8 @@ void bind_control(py::module_& m) {
             validate_desired(c.model().n_links(), d);
             detail::require_nonnegative("dt", dt);
             c.step(x, d, dt);
-            return py::make_tuple(Vector6(c.h0()), VectorX(c.tau()));
+            return py::typing::Tuple<py::array_t<double>, py::array_t<double>>(
+                py::make_tuple(uvms::bind::to_numpy(c.h0()), uvms::bind::to_numpy(c.tau())));
           },
           py::arg("x"), py::arg("d"), py::arg("dt"),
           "compute() then adapt(dt); returns (h0 (6,), tau (n,)), Eqs. (17)-(18).")

@@ -37,8 +37,65 @@ void bind_io(py::module_& m);
 
 namespace uvms::bind {
 
-/// Any array-like input, converted to a C-contiguous float64 array (ints and lists included).
-using ArrayD = py::array_t<double, py::array::c_style | py::array::forcecast>;
+/// pybind11's C-contiguous float64 array type; other array-likes (ints, lists, strided or
+/// big-endian arrays) are converted to it.
+using ForcecastArrayD = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+/// Any array-like argument as a C-contiguous float64 array (ints and lists included): the
+/// argument type of every binding. The same conversion as ForcecastArrayD, the same signature
+/// text and the same TypeError for what cannot be converted, but an argument that already is such
+/// an array is taken as it is, with no call into NumPy's conversion: pybind11's own caster for
+/// ForcecastArrayD also creates an empty array for every argument it loads, about 170 ns per
+/// argument, the larger part of a per-step call such as Simulator.step(h0, tau).
+class ArrayD : public ForcecastArrayD {
+ public:
+  /// No array (null handle): only the caster's workspace, before load().
+  ArrayD() : ForcecastArrayD(py::handle(), py::object::borrowed_t{}) {}
+  explicit ArrayD(ForcecastArrayD&& a) : ForcecastArrayD(std::move(a)) {}
+};
+
+}  // namespace uvms::bind
+
+namespace pybind11::detail {
+
+/// Loads uvms::bind::ArrayD (see there).
+template <>
+struct type_caster<uvms::bind::ArrayD> {
+  PYBIND11_TYPE_CASTER(uvms::bind::ArrayD, handle_type_name<uvms::bind::ForcecastArrayD>::name);
+
+  bool load(handle src, bool convert) {
+    if (npy_api::get().PyArray_Check_(src.ptr()) && is_native_float64(src)) {
+      value = uvms::bind::ArrayD(reinterpret_borrow<uvms::bind::ForcecastArrayD>(src));
+      return true;
+    }
+    // as pybind11's caster of array_t: check only without conversion, else NumPy's conversion
+    if (!convert && !uvms::bind::ForcecastArrayD::check_(src)) return false;
+    uvms::bind::ForcecastArrayD a = uvms::bind::ForcecastArrayD::ensure(src);
+    if (!a) return false;
+    value = uvms::bind::ArrayD(std::move(a));
+    return true;
+  }
+
+  static handle cast(const uvms::bind::ArrayD& a, return_value_policy, handle) {
+    return a.inc_ref();
+  }
+
+ private:
+  /// A C-contiguous, aligned float64 array in the machine's byte order (`src` is an ndarray).
+  static bool is_native_float64(handle src) {
+    const PyArray_Proxy* a = array_proxy(src.ptr());
+    constexpr int kNeed = npy_api::NPY_ARRAY_C_CONTIGUOUS_ | npy_api::NPY_ARRAY_ALIGNED_;
+    if ((a->flags & kNeed) != kNeed) return false;
+    const PyArrayDescr_Proxy* d = array_descriptor_proxy(a->descr);
+    const std::uint16_t one = 1;
+    const bool little = *reinterpret_cast<const unsigned char*>(&one) == 1;
+    return d->type_num == npy_api::NPY_DOUBLE_ && d->byteorder != (little ? '>' : '<');
+  }
+};
+
+}  // namespace pybind11::detail
+
+namespace uvms::bind {
 
 /// "(3,)", "(2, 4)", "()" for a NumPy array.
 inline std::string shape_str(const py::array& a) {
@@ -67,6 +124,17 @@ inline std::string expected_str(Eigen::Index rows, Eigen::Index cols = -2) {
 /// Whether to reject NaN/inf. Function inputs are checked; plain-data setters are not (the model
 /// or validate_state() reports those with the full field path).
 enum class Finite { Check, Allow };
+
+/// A new float64 NumPy array (v.size(),) holding a copy of `v`: one array allocation, where
+/// pybind11's Eigen caster makes a second, temporary one (about 2 × the cost for a 6-vector).
+/// For the values a per-step call returns.
+template <typename Derived>
+py::array_t<double> to_numpy(const Eigen::MatrixBase<Derived>& v) {
+  static_assert(Derived::ColsAtCompileTime == 1, "to_numpy: a column vector");
+  py::array_t<double> a(v.size());
+  Eigen::Map<VectorX>(a.mutable_data(), v.size()) = v;
+  return a;
+}
 
 /// 1-D array of length n (n < 0: any length) → VectorX.
 inline VectorX to_vectorx(const ArrayD& a, const std::string& name, Eigen::Index n,

@@ -1187,10 +1187,7 @@ class AdaptiveController:
         """
     def step(
         self, x: State, d: Desired, dt: typing.SupportsFloat | typing.SupportsIndex
-    ) -> tuple[
-        typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"],
-        typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"],
-    ]:
+    ) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
         """
         compute() then adapt(dt); returns (h0 (6,), tau (n,)), Eqs. (17)-(18).
         """

@@ -141,6 +141,35 @@ def test_few_lines_of_python_match_the_command(paper_run):
     )
 
 
+def test_controller_step_returns_fresh_copies():
+    """AdaptiveController.step returns (h0, tau), Eqs. (17)-(18): new float64 arrays equal to the
+    h0 and tau properties, bit for bit, that the caller owns (writing them changes nothing)."""
+    cs = uvms.paper_case_study()
+    c = uvms.AdaptiveController(uvms.ChainModel(cs.nominal), cs.controller)
+    d = uvms.Desired(6)
+    d.q = cs.initial.q + 0.1
+    first = c.step(cs.initial, d, cs.dt)
+    h0, tau = first
+    assert isinstance(first, tuple)
+    assert len(first) == 2
+    for a in (h0, tau):
+        assert a.dtype == np.float64
+        assert a.shape == (6,)
+        assert a.flags.writeable
+        assert a.flags.owndata
+    assert np.array_equal(h0, c.h0)
+    assert np.array_equal(tau, c.tau)
+    assert np.any(tau != 0.0)
+    saved = tau.copy()
+    h0[:] = 1e9
+    tau[:] = -1e9
+    assert np.array_equal(c.tau, saved)
+    h0_next, tau_next = c.step(cs.initial, d, cs.dt)
+    assert h0_next is not h0
+    assert tau_next is not tau
+    assert np.all(np.abs(tau_next) < 1e6)
+
+
 def test_cli_in_process(tmp_path, capsys):
     rc = main(["paper", "--out", str(tmp_path), "--duration", "1", "--no-comparisons", "--quiet"])
     assert rc == 0

@@ -51,6 +51,74 @@ def test_run_equals_repeated_steps(paper_model, rng, make_state):
     np.testing.assert_array_equal(log["t"][-1], b.time)
 
 
+def _layouts(a: np.ndarray) -> dict[str, object]:
+    """The values of the float64 vector `a` in every form an array argument may take: the ones
+    the bindings take in place and the ones NumPy converts first."""
+    strided = np.zeros(2 * a.size)
+    strided[::2] = a
+    unaligned = np.frombuffer(bytearray(8 * a.size + 1), dtype=np.uint8)[1:].view(np.float64)
+    unaligned[:] = a
+    readonly = a.copy()
+    readonly.flags.writeable = False
+    return {
+        "float64": a.copy(),
+        "list": a.tolist(),
+        "tuple": tuple(a.tolist()),
+        "strided view": strided[::2],
+        "big-endian": a.astype(">f8"),
+        "unaligned": unaligned,
+        "read-only": readonly,
+        "column of a 2-D array": np.asfortranarray(np.tile(a[:, None], (1, 2)))[:, 0],
+    }
+
+
+def test_every_array_layout_steps_the_same(paper_model, rng, make_state):
+    """Simulator.step reads an array argument in place when it already is a C-contiguous aligned
+    native float64 array and converts it otherwise: every layout of the same numbers gives the
+    same step, bit for bit, and the arguments are left as they were."""
+    n = paper_model.n_links
+    x0 = make_state(paper_model, rng, speed=0.2)
+    h0 = np.round(100.0 * rng.normal(size=6))  # integers: exact in int and float32 too
+    tau = np.round(10.0 * rng.normal(size=n))
+    ref = uvms.Simulator(paper_model, 1e-3)
+    ref.set_state(x0)
+    ref.step(h0, tau)
+    expected = ref.state
+    forms = {**_layouts(h0), "int64": h0.astype(np.int64), "float32": h0.astype(np.float32)}
+    for name, h0_form in forms.items():
+        before = np.array(h0_form, dtype=float, copy=True)
+        for tau_form in _layouts(tau).values():
+            s = uvms.Simulator(paper_model, 1e-3)
+            s.set_state(x0)
+            s.step(h0_form, tau_form)
+            for field in ("p0_W", "Q0", "nu0", "q", "qdot"):
+                assert np.array_equal(getattr(s.state, field), getattr(expected, field)), (
+                    name,
+                    field,
+                )
+        np.testing.assert_array_equal(np.asarray(h0_form, dtype=float), before, err_msg=name)
+
+
+def test_array_arguments_are_checked_on_both_paths(paper_model):
+    """The in-place path checks like the converting one: the shape and finiteness of an argument
+    that is already a float64 array, and TypeError for what NumPy cannot convert."""
+    s = uvms.Simulator(paper_model, 1e-3)
+    n = paper_model.n_links
+    with pytest.raises(ValueError, match=r"h0: must have shape \(6,\) \(got shape \(5,\)\)"):
+        s.step(np.zeros(5), np.zeros(n))
+    with pytest.raises(ValueError, match=r"tau: must have shape"):
+        s.step(np.zeros(6), np.zeros((n, 1)))
+    with pytest.raises(ValueError, match="h0: must be finite"):
+        s.step(np.array([0.0, 0.0, np.nan, 0.0, 0.0, 0.0]), np.zeros(n))
+    with pytest.raises(ValueError, match="tau: must be finite"):
+        s.step(np.zeros(6), np.full(2 * n, np.inf)[::2])
+    with pytest.raises(TypeError, match="incompatible function arguments"):
+        s.step("abcdef", np.zeros(n))
+    with pytest.raises(ValueError, match=r"tau: must have shape \(6,\) \(got shape \(\)\)"):
+        s.step(np.zeros(6), None)  # NumPy makes a 0-d array of None
+    assert s.time == 0.0  # nothing was stepped
+
+
 def test_run_log_shapes_and_initial_row(paper_model, rng, make_state):
     n = paper_model.n_links
     sim = uvms.Simulator(paper_model, dt=2e-3)
