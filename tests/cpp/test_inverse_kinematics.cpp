@@ -181,6 +181,13 @@ TEST(SmallLdlt, InvertsLikeEigenFromWellToBadlyConditioned) {
             << "rank " << rank << " delta " << delta << " sample " << k;
         EXPECT_LE((A * inv - Matrix6::Identity()).norm(), 1e-14 * kappa)
             << "rank " << rank << " delta " << delta << " sample " << k;
+        // solve() by substitution (forward dynamics' base solve): the same accuracy, and the
+        // small residual of a backward-stable solve
+        const Vector6 x = ldlt.solve(b);
+        EXPECT_LE((x - x_eigen).norm(), 1e-14 * kappa * x_eigen.norm())
+            << "rank " << rank << " delta " << delta << " sample " << k;
+        EXPECT_LE((A * x - b).norm(), 1e-14 * A.norm() * x.norm())
+            << "rank " << rank << " delta " << delta << " sample " << k;
         // the damping as a diagonal shift (the IK's form) is the same factorisation
         detail::SmallLdlt<6> shifted;
         ASSERT_TRUE(shifted.compute(GGt, delta));
@@ -193,7 +200,8 @@ TEST(SmallLdlt, InvertsLikeEigenFromWellToBadlyConditioned) {
 }
 
 TEST(SmallLdlt, ReportsAMatrixThatIsNotPositiveDefinite) {
-  // an indefinite matrix, a singular one and a NaN: compute() is false and the inverse is NaN
+  // an indefinite matrix, a singular one and a NaN: compute() is false, the inverse and solve()
+  // are NaN
   // (no silent finite garbage); a later good matrix factors again
   Matrix6 indefinite = Matrix6::Identity();
   indefinite(3, 3) = -1.0;
@@ -207,6 +215,7 @@ TEST(SmallLdlt, ReportsAMatrixThatIsNotPositiveDefinite) {
     EXPECT_FALSE(ldlt.compute(*A));
     ldlt.inverse(inv);
     EXPECT_TRUE(inv.array().isNaN().any());
+    EXPECT_TRUE(ldlt.solve(Vector6::Ones()).array().isNaN().any());
   }
   EXPECT_TRUE(ldlt.compute(2.0 * Matrix6::Identity()));
   ldlt.inverse(inv);

@@ -283,6 +283,30 @@ TEST(Kinematics, Eq7WorldJacobianIsBlockDiagonalRotationOfJ) {
   }
 }
 
+TEST(Kinematics, Eq2JointAxisInFrameIHasNoXComponents) {
+  // z_{i-1}^i = [z × p; z] (revolute) or [z; 0] (prismatic), z = [0, sin α, cos α] and
+  // p = o_{i-1} → o_i = [a, d sin α, d cos α] in frame i: coefficients 0 and 3 are exactly zero
+  // (forward_dynamics skips them), the others equal the formula.
+  std::mt19937 rng(test::kSeed);
+  for (int k = 0; k < 12; ++k) {
+    const ChainModel model(random_chain(rng, 1 + k));
+    for (int i = 1; i <= model.n_links(); ++i) {
+      const JointParameters& j = model.joint(i);
+      const Vector3 z(0.0, std::sin(j.alpha), std::cos(j.alpha));
+      Vector6 expected = Vector6::Zero();
+      if (j.type == JointType::Revolute) {
+        expected << z.cross(Vector3(j.a, j.d * z[1], j.d * z[2])), z;
+      } else {
+        expected.head<3>() = z;
+      }
+      const Vector6& axis = model.joint_axis(i);
+      EXPECT_EQ(axis[0], 0.0) << "chain " << k << " joint " << i;
+      EXPECT_EQ(axis[3], 0.0) << "chain " << k << " joint " << i;
+      EXPECT_MATRIX_NEAR(axis, expected, 1e-15) << "chain " << k << " joint " << i;
+    }
+  }
+}
+
 TEST(Kinematics, Eq2JointAxisIsTheTwistOfAUnitJointRate) {
   // Column 6+i-1 of J with the vehicle at rest: joint i alone moving at unit rate. For revolute
   // joints the end effector's linear velocity is z × (p_e − o_{i−1}) in the inertial frame.

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "support/expect.hpp"
@@ -199,6 +200,10 @@ TEST(WrenchTransport, TransportInertiaEqualsUMUTransposeAndKeepsKineticEnergy) {
     Matrix6 acc = base;
     add_transported_inertia(X, M, acc);
     EXPECT_MATRIX_NEAR(acc, base + U * M * U.transpose(), kTransportTol) << "sample " << k;
+    // and the form with a separate base (forward dynamics: M_{i-1} + U I^a Uᵀ), bit for bit
+    Matrix6 sum = Matrix6::Constant(std::numeric_limits<double>::quiet_NaN());
+    transported_inertia_plus(X, M, base, sum);
+    EXPECT_MATRIX_NEAR(sum, acc, 0.0) << "sample " << k;
   }
 }
 

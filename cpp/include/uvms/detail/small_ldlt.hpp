@@ -2,7 +2,8 @@
 /// @file
 /// Square-root-free Cholesky factorisation A = L D Lᵀ (unit lower L, diagonal D > 0) of a small
 /// fixed-size symmetric positive-definite matrix, written out for the IK's 6 × 6 damped J Jᵀ,
-/// which it factors once and solves four times a step.
+/// which it factors once and solves four times a step, and for the vehicle's 6 × 6 articulated
+/// inertia in forward dynamics (one solve).
 ///
 /// Why not Eigen::LLT: for a fixed 6 × 6 its solve goes through the general triangular-solve
 /// kernels (about 80 ns per solve on the benchmark machine, 28 % of an IK step); here the pivot
@@ -50,6 +51,25 @@ class SmallLdlt {
       }
     }
     return ok;
+  }
+
+  /// x = A⁻¹ b by forward substitution, the diagonal and back substitution (N² multiply-adds and
+  /// N multiplies, no divisions: D⁻¹ is kept by compute()). NaN if the factorisation failed.
+  [[nodiscard]] Vector solve(const Vector& b) const noexcept {
+    double y[N];
+    for (int i = 0; i < N; ++i) {
+      double s = b[i];
+      for (int k = 0; k < i; ++k) s -= L_(i, k) * y[k];
+      y[i] = s;
+    }
+    for (int i = 0; i < N; ++i) y[i] *= inv_d_[i];
+    Vector x;
+    for (int i = N - 1; i >= 0; --i) {
+      double s = y[i];
+      for (int k = i + 1; k < N; ++k) s -= L_(k, i) * x[k];
+      x[i] = s;
+    }
+    return x;
   }
 
   /// A⁻¹ = L⁻ᵀ D⁻¹ L⁻¹ into `inv` (symmetric, both triangles written). A solve as inv · b has

@@ -8,8 +8,7 @@
 ///  - forward dynamics by the articulated-body algorithm (ABA) on the floating base.
 /// All are O(n) (the mass matrix O(n²), its size) and allocate nothing [Featherstone2008].
 
-#include <Eigen/Cholesky>
-
+#include "uvms/detail/small_ldlt.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/spatial/wrench_transport.hpp"
@@ -95,35 +94,52 @@ inline void forward_dynamics(const ChainModel& model, ChainData& data, const Sta
                              const Vector6& h0, const Eigen::Ref<const VectorX>& tau) noexcept {
   const int n = model.n_links();
   update_state_terms(model, data, x);
-  for (int i = 0; i <= n; ++i) {
-    data.IA[i] = model.body(i).M;
-    data.pA[i] = data.bias[i];
-  }
-  // backward: articulated inertias and bias wrenches, tip to base
+  // backward: articulated inertias and bias wrenches, tip to base (the tip's are its own; in a
+  // serial chain body i−1's are its own plus what body i passes on)
+  data.IA[n] = model.body(n).M;
+  data.pA[n] = data.bias[n];
   for (int i = n; i >= 1; --i) {
     const Vector6& z = model.joint_axis(i);
-    data.UA[i].noalias() = data.IA[i] * z;
-    data.D_inv[i] = 1.0 / z.dot(data.UA[i]);
-    data.u[i] = tau[i - 1] - model.joint(i).friction * x.qdot[i - 1] - z.dot(data.pA[i]);
+    Matrix6& Ia = data.IA[i];  // I^A_i, projected to I^a_i in place below
+    // U = I^A z, D = zᵀ U, u = τ − f_v q̇ − zᵀ p^A, with z's x components zero (ChainModel)
+    data.UA[i].noalias() =
+        Ia.col(1) * z[1] + Ia.col(2) * z[2] + Ia.col(4) * z[4] + Ia.col(5) * z[5];
+    const Vector6& U = data.UA[i];
+    const Vector6& p = data.pA[i];
+    data.D_inv[i] = 1.0 / ((z[1] * U[1] + z[2] * U[2]) + (z[4] * U[4] + z[5] * U[5]));
+    data.u[i] = tau[i - 1] - model.joint(i).friction * x.qdot[i - 1] -
+                ((z[1] * p[1] + z[2] * p[2]) + (z[4] * p[4] + z[5] * p[5]));
     // I^a = I^A − U Uᵀ / D;  p^a = p^A + I^a c + U u / D
-    Matrix6 Ia = data.IA[i];
     Ia.noalias() -= data.D_inv[i] * data.UA[i] * data.UA[i].transpose();
     Vector6 pa = data.pA[i];
     pa.noalias() += Ia * data.c[i];
     pa += (data.u[i] * data.D_inv[i]) * data.UA[i];
-    add_transported_inertia(data.X[i], Ia, data.IA[i - 1]);
-    propagate_wrench(data.pA[i - 1], data.X[i], pa, data.pA[i - 1]);
+    // I^A_{i-1} = M_{i-1} + U I^a Uᵀ,  p^A_{i-1} = b_{i-1} + U p^a
+    transported_inertia_plus(data.X[i], Ia, model.body(i - 1).M, data.IA[i - 1]);
+    propagate_wrench(data.bias[i - 1], data.X[i], pa, data.pA[i - 1]);
   }
   // base: I^A_0 ν̇₀ = h₀ − p^A_0
-  const Eigen::LLT<Matrix6> llt(data.IA[0]);
-  data.nu0_dot = llt.solve(h0 - data.pA[0]);
+  // (by LDLᵀ: Eigen's LLT of a 6 × 6 took 5 % of forward dynamics, its square roots on the
+  // pivot chain; NaN if I^A_0 is not positive definite)
+  detail::SmallLdlt<6> ldlt;
+  ldlt.compute(data.IA[0]);
+  data.nu0_dot = ldlt.solve(h0 - data.pA[0]);
   data.nu_dot[0] = data.nu0_dot;
-  // forward: q̈_i = (u_i − U_iᵀ a'_i) / D_i,  ν̇_i = a'_i + z_i q̈_i
+  // forward: q̈_i = (u_i − U_iᵀ a'_i) / D_i,  ν̇_i = a'_i + z_i q̈_i, a'_i = U_iᵀ ν̇_{i-1} + c_i,
+  // coefficient by coefficient (see transport_wrench)
   for (int i = 1; i <= n; ++i) {
-    const Vector6 a = transport_twist(data.X[i], data.nu_dot[i - 1]) + data.c[i];
-    const double qdd = data.D_inv[i] * (data.u[i] - data.UA[i].dot(a));
+    double a[6];
+    detail::transport_twist_into(data.X[i], data.nu_dot[i - 1].data(), a);
+    const double* c = data.c[i].data();
+    for (int k = 0; k < 6; ++k) a[k] += c[k];
+    const double* U = data.UA[i].data();
+    const double Ua =
+        (U[0] * a[0] + U[1] * a[1] + U[2] * a[2]) + (U[3] * a[3] + U[4] * a[4] + U[5] * a[5]);
+    const double qdd = data.D_inv[i] * (data.u[i] - Ua);
     data.qddot[i - 1] = qdd;
-    data.nu_dot[i] = a + qdd * model.joint_axis(i);
+    const Vector6& z = model.joint_axis(i);
+    double* nu_dot = data.nu_dot[i].data();
+    for (int k = 0; k < 6; ++k) nu_dot[k] = a[k] + qdd * z[k];
   }
 }
 

@@ -120,6 +120,10 @@ class ChainModel {
       } else {
         axes_[i].head<3>() = z;
       }
+      // No x components: x_i is the common normal, ⊥ z_{i-1}, and z × p = a z × x_i ⊥ x_i too
+      // (the cross product leaves a rounding residue in [0]); forward_dynamics relies on it.
+      axes_[i][0] = 0.0;
+      axes_[i][3] = 0.0;
     }
   }
 
@@ -133,7 +137,8 @@ class ChainModel {
   [[nodiscard]] const BodyModel& body(int i) const noexcept { return bodies_[i]; }
   [[nodiscard]] const Environment& environment() const noexcept { return params_.environment; }
   [[nodiscard]] const JointParameters& joint(int i) const noexcept { return params_.joints[i - 1]; }
-  /// Motion axis z_{i-1}^i of joint i (i = 1..n) in frame i, as the 6-vector of Eq. (2).
+  /// Motion axis z_{i-1}^i of joint i (i = 1..n) in frame i, as the 6-vector of Eq. (2). Its
+  /// coefficients 0 and 3 (the x components) are exactly zero (standard DH).
   [[nodiscard]] const Vector6& joint_axis(int i) const noexcept { return axes_[i]; }
 
   /// Transform of frame i in frame i-1 at joint value q_i (the mount is included for i = 1).
@@ -205,13 +210,15 @@ inline void validate_state(const ChainModel& model, const State& x) {
 /// Workspace of the recursions, sized from a model; index = body number (0..n), n+1 = tool.
 /// Every algorithm writes here and allocates nothing.
 struct ChainData {
-  std::vector<Transform> X;           ///< X[i]: frame i in frame i-1 (i ≥ 1); X[n+1] = tool
-  std::vector<Transform> T_W;         ///< T_W[i]: frame i in the inertial frame (0..n+1)
-  std::vector<Vector6> nu;            ///< body twists ν_i^i, Eq. (2)
-  std::vector<Vector6> nu_dot;        ///< body accelerations ν̇_i^i
-  std::vector<Vector6> bias;          ///< per-body bias b_i (see model/body.hpp)
-  std::vector<Vector6> h;             ///< h_i^i: wrench of body i-1 on body i, Eq. (1)
-  std::vector<Matrix6> IA;            ///< articulated (or composite) inertias
+  std::vector<Transform> X;     ///< X[i]: frame i in frame i-1 (i ≥ 1); X[n+1] = tool
+  std::vector<Transform> T_W;   ///< T_W[i]: frame i in the inertial frame (0..n+1)
+  std::vector<Vector6> nu;      ///< body twists ν_i^i, Eq. (2)
+  std::vector<Vector6> nu_dot;  ///< body accelerations ν̇_i^i
+  std::vector<Vector6> bias;    ///< per-body bias b_i (see model/body.hpp)
+  std::vector<Vector6> h;       ///< h_i^i: wrench of body i-1 on body i, Eq. (1)
+  /// forward_dynamics: the articulated inertia I^A_0 of the vehicle and, for the links, the
+  /// projected I^a_i = I^A_i − U_i U_iᵀ / D_i; mass_matrix: the composite inertias
+  std::vector<Matrix6> IA;
   std::vector<Vector6> pA;            ///< articulated bias wrenches
   std::vector<Vector6> UA;            ///< I^A_i z_i
   std::vector<Vector6> c;             ///< velocity-product accelerations ν_i × z_i q̇_i

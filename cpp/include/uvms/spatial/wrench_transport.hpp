@@ -102,27 +102,37 @@ inline Transform Transform::operator*(const Transform& other) const noexcept {
   return out;
 }
 
-/// Uᵀ ν without forming U: twist ν of frame i seen at o_{i+1}, in frame i+1, Eq. (2):
-///     v_{i+1} = Rᵀ (v_i + ω_i × r),   ω_{i+1} = Rᵀ ω_i
-/// (coefficient by coefficient, see transport_wrench).
-[[nodiscard]] inline Vector6 transport_twist(const Transform& X, const Vector6& nu) noexcept {
+namespace detail {
+/// transport_twist on plain arrays of 6 coefficients (`out` must not alias `nu`): for the
+/// recursions that go on with the result coefficient by coefficient (a Vector6 returned by
+/// scalar stores and read back by packets stalls, see transport_wrench). Always inlined.
+[[gnu::always_inline]] inline void transport_twist_into(const Transform& X, const double* nu,
+                                                        double* out) noexcept {
   const Matrix3& R = X.R;
   const Vector3& r = X.r;
   const double v0 = nu[0] + (nu[4] * r[2] - nu[5] * r[1]);
   const double v1 = nu[1] + (nu[5] * r[0] - nu[3] * r[2]);
   const double v2 = nu[2] + (nu[3] * r[1] - nu[4] * r[0]);
-  Vector6 out;
   out[0] = R(0, 0) * v0 + R(1, 0) * v1 + R(2, 0) * v2;
   out[1] = R(0, 1) * v0 + R(1, 1) * v1 + R(2, 1) * v2;
   out[2] = R(0, 2) * v0 + R(1, 2) * v1 + R(2, 2) * v2;
   out[3] = R(0, 0) * nu[3] + R(1, 0) * nu[4] + R(2, 0) * nu[5];
   out[4] = R(0, 1) * nu[3] + R(1, 1) * nu[4] + R(2, 1) * nu[5];
   out[5] = R(0, 2) * nu[3] + R(1, 2) * nu[4] + R(2, 2) * nu[5];
+}
+}  // namespace detail
+
+/// Uᵀ ν without forming U: twist ν of frame i seen at o_{i+1}, in frame i+1, Eq. (2):
+///     v_{i+1} = Rᵀ (v_i + ω_i × r),   ω_{i+1} = Rᵀ ω_i
+/// (coefficient by coefficient, see transport_wrench).
+[[nodiscard]] inline Vector6 transport_twist(const Transform& X, const Vector6& nu) noexcept {
+  Vector6 out;
+  detail::transport_twist_into(X, nu.data(), out.data());
   return out;
 }
 
-/// out += U M Uᵀ for a symmetric 6x6 M of frame i+1: the same inertia seen in frame i about o_i,
-/// added to out (which must not alias M).
+/// out = base + U M Uᵀ for a symmetric 6x6 M of frame i+1: the same inertia seen in frame i
+/// about o_i, added to `base` (which `out` may alias; `out` must not alias M).
 ///
 /// Structured, without forming U (about half the flops of the two dense 6 × 6 products):
 /// U = T(r) blockdiag(R, R) with T(r) = [I 0; S(r) I]. With M = [A B; Bᵀ C], first the rotation,
@@ -133,7 +143,8 @@ inline Transform Transform::operator*(const Transform& other) const noexcept {
 /// M must be symmetric: the lower-left block is not read. (Eigen's 3 × 3 products here measured
 /// faster than the same written coefficient by coefficient: 6 × 6 and 3 × 3 blocks do not mix
 /// packet and scalar accesses of one temporary the way the 3-vector halves of a twist do.)
-inline void add_transported_inertia(const Transform& X, const Matrix6& M, Matrix6& out) noexcept {
+inline void transported_inertia_plus(const Transform& X, const Matrix6& M, const Matrix6& base,
+                                     Matrix6& out) noexcept {
   const Matrix3& R = X.R;
   const Vector3& r = X.r;
   Matrix3 tmp;
@@ -152,10 +163,16 @@ inline void add_transported_inertia(const Transform& X, const Matrix6& M, Matrix
     return Z;
   };
   const Matrix3 P = B + cross_cols(A).transpose();
-  out.topLeftCorner<3, 3>() += A;
-  out.topRightCorner<3, 3>() += P;
-  out.bottomLeftCorner<3, 3>() += P.transpose();
-  out.bottomRightCorner<3, 3>() += C + cross_cols(P) + cross_cols(B).transpose();
+  out.topLeftCorner<3, 3>() = base.topLeftCorner<3, 3>() + A;
+  out.topRightCorner<3, 3>() = base.topRightCorner<3, 3>() + P;
+  out.bottomLeftCorner<3, 3>() = base.bottomLeftCorner<3, 3>() + P.transpose();
+  out.bottomRightCorner<3, 3>() =
+      base.bottomRightCorner<3, 3>() + (C + cross_cols(P) + cross_cols(B).transpose());
+}
+
+/// out += U M Uᵀ (see transported_inertia_plus; out must not alias M).
+inline void add_transported_inertia(const Transform& X, const Matrix6& M, Matrix6& out) noexcept {
+  transported_inertia_plus(X, M, out, out);
 }
 
 /// U M Uᵀ (see add_transported_inertia).
