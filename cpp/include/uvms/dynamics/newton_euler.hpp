@@ -109,11 +109,20 @@ inline void forward_dynamics(const ChainModel& model, ChainData& data, const Sta
     data.D_inv[i] = 1.0 / ((z[1] * U[1] + z[2] * U[2]) + (z[4] * U[4] + z[5] * U[5]));
     data.u[i] = tau[i - 1] - model.joint(i).friction * x.qdot[i - 1] -
                 ((z[1] * p[1] + z[2] * p[2]) + (z[4] * p[4] + z[5] * p[5]));
-    // I^a = I^A − U Uᵀ / D;  p^a = p^A + I^a c + U u / D
-    Ia.noalias() -= data.D_inv[i] * data.UA[i] * data.UA[i].transpose();
-    Vector6 pa = data.pA[i];
-    pa.noalias() += Ia * data.c[i];
-    pa += (data.u[i] * data.D_inv[i]) * data.UA[i];
+    // p^a = p^A + I^a c + U u / D = p^A + I^A c + U (u − Uᵀ c) / D, Uᵀ c = zᵀ (I^A c): from
+    // I^A, so that it does not wait for the division
+    Vector6 pa;
+    pa.noalias() = Ia * data.c[i];
+    const double Uc = (z[1] * pa[1] + z[2] * pa[2]) + (z[4] * pa[4] + z[5] * pa[5]);
+    pa += data.pA[i];
+    pa += (data.D_inv[i] * (data.u[i] - Uc)) * data.UA[i];
+    // I^a = I^A − U Uᵀ / D: the three blocks transported_inertia_plus reads, mirrored
+    const Vector3 Uf = data.D_inv[i] * U.head<3>();
+    const Vector3 Um = data.D_inv[i] * U.tail<3>();
+    Ia.topLeftCorner<3, 3>().noalias() -= Uf * U.head<3>().transpose();
+    Ia.topRightCorner<3, 3>().noalias() -= Uf * U.tail<3>().transpose();
+    Ia.bottomRightCorner<3, 3>().noalias() -= Um * U.tail<3>().transpose();
+    Ia.bottomLeftCorner<3, 3>() = Ia.topRightCorner<3, 3>().transpose();
     // I^A_{i-1} = M_{i-1} + U I^a Uᵀ,  p^A_{i-1} = b_{i-1} + U p^a
     transported_inertia_plus(data.X[i], Ia, model.body(i - 1).M, data.IA[i - 1]);
     propagate_wrench(data.bias[i - 1], data.X[i], pa, data.pA[i - 1]);
