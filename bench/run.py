@@ -144,9 +144,30 @@ def kernel_table(result: Result, columns: list[tuple[str, str]]) -> list[str]:
 # Section "dynamics": bench_dynamics.cpp (uvms, Pinocchio, MuJoCo in one process)
 
 
+def eigen_config_dir() -> Path | None:
+    """Where CMake will find Eigen3Config.cmake: the cmeel-eigen wheel (``pip install
+    ".[test]"`` brings it; the root CMakeLists.txt adds its prefix), a CMAKE_PREFIX_PATH entry,
+    or the system (Debian's libeigen3-dev). None when there is none of them."""
+    import site
+
+    prefixes = [Path(p) / "cmeel.prefix" for p in site.getsitepackages()]
+    prefixes += [Path(p) for p in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep) if p]
+    prefixes += [Path("/usr"), Path("/usr/local")]
+    for prefix in prefixes:
+        for sub in ("share/eigen3/cmake", "lib/cmake/eigen3", "share/cmake/eigen3"):
+            if (prefix / sub / "Eigen3Config.cmake").is_file():
+                return prefix / sub
+    return None
+
+
 def cmake_build(target: str = "uvms_bench_dynamics", apps: bool = False) -> None:
     """Configure (reusing build/bench) and build the benchmark executables, and ``target``, in
     Release (with ``apps``, also configure the uvms-rt executable, for the rt section)."""
+    if eigen_config_dir() is None:
+        raise SystemExit(
+            "bench/run.py: Eigen 3.4 not found; install it with `pip install cmeel-eigen` "
+            '(part of `pip install ".[test]"`) or `apt-get install libeigen3-dev`'
+        )
     cmd = ["cmake", "-S", str(REPO), "-B", str(BUILD_DIR)]
     if not (BUILD_DIR / "CMakeCache.txt").exists() and shutil.which("ninja"):
         cmd += ["-G", "Ninja"]  # the generator of an existing build dir cannot change

@@ -16,20 +16,7 @@ seconds="${1:-60}"
 build=build/fuzz
 
 # --- clang and its runtimes (Debian: clang + libclang-rt-N-dev), only when missing ------------
-fuzzer_links() {
-  echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, long) { return 0; }' |
-    clang++ -x c++ -fsanitize=fuzzer,address,undefined -o /dev/null - >/dev/null 2>&1
-}
-if ! command -v clang++ >/dev/null 2>&1 || ! fuzzer_links; then
-  sudo=()
-  [[ $(id -u) -ne 0 ]] && command -v sudo >/dev/null 2>&1 && sudo=(sudo)
-  apt=("${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get)
-  "${apt[@]}" update
-  "${apt[@]}" install -y --no-install-recommends clang libyaml-cpp-dev libeigen3-dev cmake
-  # the runtimes of clang's own major version (bookworm: clang 14, libclang-rt-14-dev)
-  major="$(clang++ --version | sed -nE 's/.*clang version ([0-9]+).*/\1/p' | head -1)"
-  fuzzer_links || "${apt[@]}" install -y --no-install-recommends "libclang-rt-${major}-dev"
-fi
+scripts/setup.sh >/dev/null
 
 # --- build ------------------------------------------------------------------------------------
 generator=()

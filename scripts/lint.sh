@@ -4,6 +4,7 @@ set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo"
+scripts/setup.sh >/dev/null  # the tools this script uses, only when missing
 
 section() { printf '\n===== %s =====\n' "$*"; }
 
@@ -18,10 +19,6 @@ if ((${#cxx_files[@]})); then
 fi
 
 section "ruff"
-if ! python3 -m ruff --version >/dev/null 2>&1; then
-  export PIP_BREAK_SYSTEM_PACKAGES="${PIP_BREAK_SYSTEM_PACKAGES:-1}"
-  python3 -m pip install ruff
-fi
 py_dirs=()
 for d in python tests bench; do [[ -d "$d" ]] && py_dirs+=("$d"); done
 python3 -m ruff --version

@@ -9,6 +9,7 @@ set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo"
+scripts/setup.sh >/dev/null  # the tools this script uses, only when missing
 
 build=build/asan
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The test command: system packages (only when missing), `pip install .[test]`, the C++ suite
+# The test command: tools (scripts/setup.sh, only when missing), `pip install .[test]`, the C++ suite
 # through ctest (Release, warnings as errors), then pytest. Build directories are reused.
 set -euo pipefail
 
@@ -8,27 +8,8 @@ cd "$repo"
 
 section() { printf '\n===== %s =====\n' "$*"; }
 
-# --- System packages ------------------------------------------------------------------------
-section "system packages"
-missing=()
-for pkg in libgtest-dev libeigen3-dev libyaml-cpp-dev clang-format valgrind; do
-  dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
-done
-command -v cmake >/dev/null 2>&1 || missing+=(cmake)
-command -v g++ >/dev/null 2>&1 || command -v c++ >/dev/null 2>&1 || missing+=(g++)
-python3 -m pip --version >/dev/null 2>&1 || missing+=(python3-pip)
-python3 -c 'import os, sysconfig; raise SystemExit(not os.path.exists(
-    os.path.join(sysconfig.get_paths()["include"], "Python.h")))' 2>/dev/null || missing+=(python3-dev)
-if ((${#missing[@]})); then
-  echo "installing: ${missing[*]}"
-  sudo=()
-  [[ $(id -u) -ne 0 ]] && command -v sudo >/dev/null 2>&1 && sudo=(sudo)
-  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update
-  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-    "${missing[@]}"
-else
-  echo "all present"
-fi
+# --- Tools (only when missing): Debian packages and PyPI tools, see scripts/setup.sh --------
+scripts/setup.sh
 
 # --- Python package -------------------------------------------------------------------------
 section "pip install .[test]"
