@@ -17,6 +17,9 @@ build=build/fuzz
 
 # --- clang and its runtimes (Debian: clang + libclang-rt-N-dev), only when missing ------------
 scripts/setup.sh >/dev/null
+# Reuse object files between runs and build directories (ccache, installed by scripts/setup.sh);
+# CMake takes its compiler launcher from this variable when it configures a new build directory.
+command -v ccache >/dev/null 2>&1 && export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
 
 # --- build ------------------------------------------------------------------------------------
 generator=()

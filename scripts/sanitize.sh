@@ -3,13 +3,17 @@
 # Eigen matrices, Eigen's assertions and _GLIBCXX_ASSERTIONS (uvms_debug_checks), compiled at
 # -O1 -g1 (line tables for the sanitizers' stack traces). -O0 compiled ~30 % faster but ran the
 # suite ~10x slower: in CI (2 cores) its ctest took 670 s, three closed-loop tests 200 s each.
-# The header self-containment check is left to the Release build (scripts/test.sh).
+# The header self-containment check and the no-allocation tests are left to the Release build
+# (scripts/test.sh): neither gains from the sanitizers, and they would double the build.
 # Build directory build/asan is reused.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$repo"
 scripts/setup.sh >/dev/null  # the tools this script uses, only when missing
+# Reuse object files between runs and build directories (ccache, installed by scripts/setup.sh);
+# CMake takes its compiler launcher from this variable when it configures a new build directory.
+command -v ccache >/dev/null 2>&1 && export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
 
 build=build/asan
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}"
@@ -25,6 +29,7 @@ cmake -S . -B "$build" "${generator[@]}" \
   -DUVMS_SANITIZE=address,undefined \
   -DUVMS_BUILD_TESTS=ON \
   -DUVMS_HEADER_CHECK=OFF \
+  -DUVMS_NOALLOC_TESTS=OFF \
   -DUVMS_BUILD_APPS=OFF
 cmake --build "$build" -j2
 ctest --test-dir "$build" --output-on-failure -j2

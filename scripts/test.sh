@@ -10,12 +10,17 @@ section() { printf '\n===== %s =====\n' "$*"; }
 
 # --- Tools (only when missing): Debian packages and PyPI tools, see scripts/setup.sh --------
 scripts/setup.sh
+# Reuse object files between runs and build directories (ccache, installed by scripts/setup.sh);
+# CMake takes its compiler launcher from this variable when it configures a new build directory.
+command -v ccache >/dev/null 2>&1 && export CMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}"
 
 # --- Python package -------------------------------------------------------------------------
 section "pip install .[test]"
 # Debian's own python3 is "externally managed" (PEP 668); this is a disposable test machine.
 export PIP_BREAK_SYSTEM_PACKAGES="${PIP_BREAK_SYSTEM_PACKAGES:-1}"
-python3 -m pip install ".[test]"
+# The module and uvms-rt are built here once, warnings as errors (the C++ test build below does
+# not build uvms-rt again; the Python tests run the installed one).
+python3 -m pip install ".[test]" -Ccmake.define.CMAKE_COMPILE_WARNING_AS_ERROR=ON
 
 # --- C++ tests ------------------------------------------------------------------------------
 section "C++ build (Release, build/ctest)"
@@ -28,7 +33,7 @@ fi
 cmake -S . -B "$build" "${generator[@]}" \
   -DCMAKE_BUILD_TYPE=Release \
   -DUVMS_BUILD_TESTS=ON \
-  -DUVMS_BUILD_APPS=ON \
+  -DUVMS_BUILD_APPS=OFF \
   -DCMAKE_COMPILE_WARNING_AS_ERROR=ON
 cmake --build "$build" -j2
 

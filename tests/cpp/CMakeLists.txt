@@ -38,10 +38,13 @@ if(UVMS_TEST_YAML)
     UVMS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 endif()
 
-# No-allocation tests: Eigen's runtime malloc guard is compiled in for this binary only.
+# No-allocation tests: Eigen's runtime malloc guard is compiled in for this binary only. The
+# sanitizer build (scripts/sanitize.sh) leaves them out: they count allocations, and the code they
+# run, the control and simulation steps with every fault, runs under the sanitizers in uvms_tests.
+option(UVMS_NOALLOC_TESTS "Build the no-allocation tests" ON)
 file(GLOB UVMS_NOALLOC_TEST_SOURCES CONFIGURE_DEPENDS
   "${CMAKE_CURRENT_SOURCE_DIR}/noalloc_test_*.cpp")
-if(UVMS_NOALLOC_TEST_SOURCES)
+if(UVMS_NOALLOC_TESTS AND UVMS_NOALLOC_TEST_SOURCES)
   add_executable(uvms_noalloc_tests ${UVMS_NOALLOC_TEST_SOURCES} ${UVMS_TEST_SUPPORT})
   target_include_directories(uvms_noalloc_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(uvms_noalloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
@@ -51,14 +54,19 @@ if(UVMS_NOALLOC_TEST_SOURCES)
 endif()
 
 # Header self-containment: one generated translation unit per public header (detail/ excluded),
-# compiled as part of `all`, so a header that misses an include breaks the build. About 300 CPU
-# seconds (each header instantiates its inline code alone): scripts/sanitize.sh turns it off, the
-# Release test build keeps it.
+# checked as part of `all`, so a header that misses an include breaks the build. The check needs
+# the front end only: with clang++ it runs `clang++ -fsyntax-only` (a fraction of the cost of
+# compiling: the front end's template instantiation dominates, and clang's is about 2.5 times
+# cheaper than g++'s on these headers); without clang++, g++ compiles the translation units.
 option(UVMS_HEADER_CHECK "Compile every public header alone (self-containment check)" ON)
 if(UVMS_HEADER_CHECK)
   set(_uvms_include_dir "${PROJECT_SOURCE_DIR}/cpp/include")
   file(GLOB_RECURSE UVMS_PUBLIC_HEADERS CONFIGURE_DEPENDS RELATIVE "${_uvms_include_dir}"
     "${_uvms_include_dir}/uvms/*.hpp")
+  set(UVMS_ALL_HEADERS "")
+  foreach(_uvms_header IN LISTS UVMS_PUBLIC_HEADERS)
+    list(APPEND UVMS_ALL_HEADERS "${_uvms_include_dir}/${_uvms_header}")
+  endforeach()
   list(FILTER UVMS_PUBLIC_HEADERS EXCLUDE REGEX "(^|/)detail/")
   if(NOT UVMS_TEST_YAML)
     list(FILTER UVMS_PUBLIC_HEADERS EXCLUDE REGEX "(^|/)io/")
@@ -72,13 +80,40 @@ if(UVMS_HEADER_CHECK)
       @ONLY)
     list(APPEND UVMS_HEADER_CHECK_SOURCES "${_uvms_tu}")
   endforeach()
-  if(UVMS_HEADER_CHECK_SOURCES)
+  find_program(UVMS_HEADER_CHECK_CLANG NAMES clang++ DOC "clang++ for the header check")
+  if(NOT UVMS_HEADER_CHECK_SOURCES)
+    message(STATUS "uvms: no public headers yet; header self-containment check skipped")
+  elseif(UVMS_HEADER_CHECK_CLANG)
+    message(STATUS "uvms: header self-containment check with ${UVMS_HEADER_CHECK_CLANG} -fsyntax-only")
+    # the usage requirements of the library (and yaml-cpp for io/), as the compile would get them
+    set(_uvms_system_includes "$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>")
+    if(UVMS_TEST_YAML)
+      list(APPEND _uvms_system_includes
+        "$<TARGET_PROPERTY:${UVMS_TEST_YAML},INTERFACE_INCLUDE_DIRECTORIES>")
+    endif()
+    set(_uvms_stamps "")
+    foreach(_uvms_tu IN LISTS UVMS_HEADER_CHECK_SOURCES)
+      get_filename_component(_uvms_stem "${_uvms_tu}" NAME_WE)
+      set(_uvms_stamp "${CMAKE_CURRENT_BINARY_DIR}/header_check/${_uvms_stem}.ok")
+      add_custom_command(
+        OUTPUT "${_uvms_stamp}"
+        COMMAND "${UVMS_HEADER_CHECK_CLANG}" -std=c++17 -fsyntax-only -Werror ${UVMS_WARNINGS}
+                "-I${_uvms_include_dir}"
+                -isystem "$<JOIN:${_uvms_system_includes},;-isystem;>"
+                "${_uvms_tu}"
+        COMMAND "${CMAKE_COMMAND}" -E touch "${_uvms_stamp}"
+        DEPENDS "${_uvms_tu}" ${UVMS_ALL_HEADERS}
+        COMMENT "Header check: ${_uvms_stem}"
+        COMMAND_EXPAND_LISTS
+        VERBATIM)
+      list(APPEND _uvms_stamps "${_uvms_stamp}")
+    endforeach()
+    add_custom_target(uvms_header_check ALL DEPENDS ${_uvms_stamps})
+  else()
     add_library(uvms_header_check OBJECT ${UVMS_HEADER_CHECK_SOURCES})
     target_link_libraries(uvms_header_check PRIVATE uvms::uvms uvms_warnings)
     if(UVMS_TEST_YAML)
       target_link_libraries(uvms_header_check PRIVATE ${UVMS_TEST_YAML})
     endif()
-  else()
-    message(STATUS "uvms: no public headers yet; header self-containment check skipped")
   endif()
 endif()
