@@ -23,7 +23,9 @@ section() { printf '\n===== %s =====\n' "$*"; }
 section "set-up (scripts/setup.sh)"
 
 missing=()
-for pkg in libgtest-dev libeigen3-dev libyaml-cpp-dev clang-format clang valgrind ccache; do
+# chromium, chromium-driver: the HTML animation opened in a headless browser (test_animate.py)
+for pkg in libgtest-dev libeigen3-dev libyaml-cpp-dev clang-format clang valgrind ccache \
+  chromium chromium-driver; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 command -v cmake >/dev/null 2>&1 || missing+=(cmake)

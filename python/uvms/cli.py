@@ -1,6 +1,7 @@
 """The ``uvms`` command: ``uvms paper --out DIR`` reproduces the paper's case study (Sec. 4);
 ``uvms run SCENARIO --out DIR`` runs a scenario file's closed loop (with its faults) and writes
 its log; ``uvms faults --out DIR`` writes the fault table of the README (issue 6);
+``uvms animate LOG --out FILE`` animates a log (GIF, MP4 or an interactive HTML page);
 ``uvms plant-server --port PORT --scenario FILE`` serves the simulator to ``uvms-rt`` over UDP."""
 
 from __future__ import annotations
@@ -8,8 +9,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any
 
 
 def _paper(args: argparse.Namespace) -> int:
@@ -44,6 +46,8 @@ def _paper(args: argparse.Namespace) -> int:
             print()
             print(comparison_table(metrics))
         print(f"wrote {args.out}/fig1.png ... fig8.png and {args.out}/metrics.json")
+    if args.animate:
+        return _paper_animate(args)
     return 0
 
 
@@ -77,6 +81,7 @@ def _run(args: argparse.Namespace) -> int:
 
     cs, name = _load(args.scenario, args.rate_hz, args.duration)
     log, wall = run_closed_loop(cs, name)
+    log.meta["scenario_file"] = str(scenario_path(args.scenario).resolve())
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     write_rt_log(out / "log.uvmslog", log)
@@ -116,13 +121,116 @@ def _faults(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"uvms faults: {msg}", file=sys.stderr, flush=True)
 
-    rows = run_faults(args.out, args.only, args.duration, say)
+    on_run = _faults_animator(args, say) if args.animate else None
+    rows = run_faults(args.out, args.only, args.duration, say, on_run)
     if args.json:
         print(json.dumps(rows))
     else:
         print(fault_table(rows))
         print(f"wrote {args.out}/faults.md and {args.out}/faults.json")
     return 0
+
+
+# --- animations (uvms animate, paper --animate, faults --animate) ---------------------------
+
+
+def _formats(text: str) -> list[str]:
+    kinds = [k.strip().lower() for k in text.split(",") if k.strip()]
+    bad = [k for k in kinds if k not in ("gif", "mp4", "html")]
+    if not kinds or bad:
+        raise argparse.ArgumentTypeError(
+            f"must be a comma-separated list of gif, mp4, html (got {text!r})"
+        )
+    return kinds
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"must be WxH in pixels, e.g. 640x480 (got {text!r})"
+        ) from None
+    if not (64 <= w <= 4096 and 64 <= h <= 4096):
+        raise argparse.ArgumentTypeError(f"W and H must be in [64, 4096] (got {text!r})")
+    return w, h
+
+
+def _frame_progress(quiet: bool, who: str) -> Callable[[int, int], None]:
+    def progress(k: int, n: int) -> None:
+        if not quiet and (k == n or k % 100 == 0):
+            print(f"{who}: frame {k}/{n}", file=sys.stderr, flush=True)
+
+    return progress
+
+
+def _wrote(info: dict[str, Any]) -> str:
+    size = int(info["bytes"]) / 1e6
+    return (
+        f"wrote {info['file']}: {info['frames']} frames at {info['fps']:g} fps, {size:.2f} MB, "
+        f"{info['render_s']:.1f} s"
+    )
+
+
+def _animate(args: argparse.Namespace) -> int:
+    from .animate import animate
+
+    try:
+        info = animate(
+            args.log,
+            args.out,
+            scenario=args.scenario,
+            fps=args.fps,
+            speed=args.speed,
+            size=args.size,
+            start=args.start,
+            end=args.end,
+            progress=_frame_progress(args.quiet, "uvms animate"),
+        )
+    except RuntimeError as exc:  # no ffmpeg for an MP4
+        print(f"uvms: error: {exc}", file=sys.stderr)
+        return 2
+    print(json.dumps(info) if args.json else _wrote(info))
+    return 0
+
+
+def _paper_animate(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .animate import animate_run
+    from .case_study import configure
+
+    cs = configure("paper")
+    if args.duration is not None:
+        cs.duration = float(args.duration)
+    with np.load(Path(args.out) / "paper_log.npz") as z:
+        raw = {k: z[k] for k in z.files}
+    for kind in args.animate:
+        out = Path(args.out) / f"animation.{kind}"
+        try:
+            info = animate_run(
+                cs,
+                raw,
+                out,
+                title="paper",
+                progress=_frame_progress(args.quiet, f"uvms paper: {out.name}"),
+            )
+        except RuntimeError as exc:
+            print(f"uvms: error: {exc}", file=sys.stderr)
+            return 2
+        print(_wrote(info), file=sys.stderr if args.json else sys.stdout)
+    return 0
+
+
+def _faults_animator(args: argparse.Namespace, say: Callable[[str], None]) -> Callable[[Any], None]:
+    from .animate import animate_run
+
+    def on_run(run: Any) -> None:
+        for kind in args.animate:
+            out = Path(args.out) / f"{run.fault.name}.{kind}"
+            say(_wrote(animate_run(run.case, run.log, out, title=run.fault.name)))
+
+    return on_run
 
 
 def _plant_server(args: argparse.Namespace) -> int:
@@ -190,6 +298,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON on stdout")
     p.add_argument("--quiet", action="store_true", help="no progress messages")
+    p.add_argument(
+        "--animate",
+        nargs="?",
+        const=["html"],
+        default=None,
+        type=_formats,
+        metavar="FORMATS",
+        help="also write animation.html (or the formats listed: gif,mp4,html) of the paper's run",
+    )
     p.set_defaults(func=_paper)
 
     r = sub.add_parser("run", help="run a scenario file's closed loop and write its log")
@@ -207,7 +324,31 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--scenarios", default=None, metavar="DIR", help="write the scenario files only")
     f.add_argument("--json", action="store_true", help="print the rows as JSON on stdout")
     f.add_argument("--quiet", action="store_true", help="no progress messages")
+    f.add_argument(
+        "--animate",
+        nargs="?",
+        const=["html"],
+        default=None,
+        type=_formats,
+        metavar="FORMATS",
+        help="also write FAULT.html (or the formats listed: gif,mp4,html) of each run",
+    )
     f.set_defaults(func=_faults)
+
+    a = sub.add_parser(
+        "animate", help="animate a run's log: FILE.gif, FILE.mp4 or a self-contained FILE.html"
+    )
+    a.add_argument("log", help="a log of uvms run, uvms-rt --log or a replay (.uvmslog)")
+    a.add_argument("--out", required=True, help="output file; its suffix: .gif, .mp4 or .html")
+    a.add_argument("--scenario", default=None, help="the run's scenario (default: from the log)")
+    a.add_argument("--fps", type=_positive_float, default=25.0, help="frames per second (25)")
+    a.add_argument("--speed", type=_positive_float, default=1.0, help="log s per playback s (1)")
+    a.add_argument("--size", type=_size, default=(640, 480), help="WxH pixels (640x480)")
+    a.add_argument("--start", type=float, default=None, help="first log time [s]")
+    a.add_argument("--end", type=float, default=None, help="last log time [s]")
+    a.add_argument("--json", action="store_true", help="print what was written as JSON")
+    a.add_argument("--quiet", action="store_true", help="no progress messages")
+    a.set_defaults(func=_animate)
 
     s = sub.add_parser("plant-server", help="serve the simulator to uvms-rt over UDP on 127.0.0.1")
     s.add_argument("--port", type=_port, required=True, help="UDP port (0: any free port)")

@@ -337,15 +337,20 @@ def run_faults(
     names: Sequence[str] | None = None,
     duration: float | None = None,
     progress: Callable[[str], None] | None = None,
+    on_run: Callable[[FaultRun], None] | None = None,
 ) -> list[dict[str, Any]]:
-    """Run the named faults (all by default); write ``faults.md`` and ``faults.json``."""
+    """Run the named faults (all by default); write ``faults.md`` and ``faults.json``.
+    ``on_run`` is given each run as it ends (``uvms faults --animate``)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda _msg: None)
     rows = []
     for name in names or FAULT_NAMES:
         say(f"running {name}")
-        rows.append(fault_metrics(run_fault(name, duration)))
+        run = run_fault(name, duration)
+        rows.append(fault_metrics(run))
+        if on_run is not None:
+            on_run(run)
     (out / "faults.json").write_text(json.dumps(rows, indent=2) + "\n")
     (out / "faults.md").write_text(fault_table(rows))
     return rows

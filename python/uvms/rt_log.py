@@ -14,10 +14,16 @@ Row k is cycle k, what the controller saw and did: ``t`` and the state read (``p
 kinematics' output (``q_d``, ``qdot_d``), the command sent (``h0``, ``tau``), ``theta_hat`` after
 the update (body-major, 9 (n+1)), and the timings ``controller_ns``, ``plant_ns``,
 ``wakeup_latency_ns``, ``period_ns`` and ``flags`` (bit 0 safe command, 1 state missing).
+
+``meta`` holds the writer's figures (``scenario`` name, ``dt``, ``rate_hz``, ...); the Python
+writer adds ``model`` (:func:`model_meta`: name, joint count, fingerprint of the plant) and
+``uvms run`` the ``scenario_file`` it ran, so that a reader (``uvms animate``) can find the model
+and refuse a log from another one.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import struct
 import time
@@ -78,6 +84,12 @@ def read_rt_log(path: str | Path) -> RtLog:
             if rows < 0 or width < 1:
                 raise ValueError(f"column {c['name']!r}: rows {rows}, width {width}")
             count = rows * width
+            if offset + count * dtype.itemsize > len(data):
+                raise ValueError(
+                    f"truncated: the header announces {rows} rows, column {c['name']!r} needs "
+                    f"bytes {offset}..{offset + count * dtype.itemsize} but the file has "
+                    f"{len(data)}"
+                )
             a = np.frombuffer(data, dtype=dtype, count=count, offset=offset).copy()
             offset += count * dtype.itemsize
             cols[c["name"]] = (
@@ -112,6 +124,57 @@ def write_rt_log(path: str | Path, log: RtLog) -> None:
     }
     h = json.dumps(header).encode("utf-8")
     Path(path).write_bytes(MAGIC + struct.pack("<I", len(h)) + h + b"".join(blobs))
+
+
+# --- the model a log was written with --------------------------------------------------------
+
+
+def _floats(a: Any) -> list[str]:
+    return [float(x).hex() for x in np.asarray(a, dtype=float).ravel()]
+
+
+def _body_fields(b: Any) -> dict[str, Any]:
+    d = b.damping
+    return {
+        "mass": _floats(b.mass),
+        "r_G": _floats(b.r_G),
+        "I_G": _floats(b.I_G),
+        "volume": _floats(b.volume),
+        "r_B": _floats(b.r_B),
+        "M_A": _floats(b.M_A),
+        "damping": [_floats(d.D_lin), _floats(d.D_quad), _floats(d.drag_norm), _floats(d.r_D)],
+    }
+
+
+def model_fingerprint(params: Any) -> str:
+    """A hash (16 hex digits) of every number of a ChainParameters (environment, vehicle, mount,
+    joints, links, tool; not the names): equal models give equal fingerprints on every platform
+    (the floats are hashed exactly, in hexadecimal)."""
+    if not isinstance(params, _core.ChainParameters):
+        raise TypeError(f"params: must be a ChainParameters (got {type(params).__name__})")
+    env = params.environment
+    doc = {
+        "environment": [_floats(env.rho), _floats(env.g), _floats(env.current_W)],
+        "vehicle": _body_fields(params.vehicle),
+        "mount": [_floats(params.mount.R), _floats(params.mount.r)],
+        "tool": [_floats(params.tool.R), _floats(params.tool.r)],
+        "joints": [
+            [str(j.type), *_floats([j.a, j.alpha, j.d, j.theta, j.friction])] for j in params.joints
+        ],
+        "links": [_body_fields(b) for b in params.links],
+    }
+    text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def model_meta(params: Any) -> dict[str, Any]:
+    """The ``meta["model"]`` of a log written from Python: the plant's name, joint count and
+    :func:`model_fingerprint` (``uvms animate`` checks a log against its model with it)."""
+    return {
+        "name": params.name,
+        "n_links": len(params.joints),
+        "fingerprint": model_fingerprint(params),
+    }
 
 
 def run_closed_loop(cs: Any, name: str = "scenario") -> tuple[RtLog, float]:
@@ -164,6 +227,7 @@ def run_closed_loop(cs: Any, name: str = "scenario") -> tuple[RtLog, float]:
         "plant_substeps": cs.plant_substeps,
         "cycles": n_steps,
         "writer": "uvms run",
+        "model": model_meta(cs.plant),
         "ee_position_error_final_m": float(np.linalg.norm(raw["e_p"][-1])) if n_steps else None,
         "ee_orientation_error_final": float(np.linalg.norm(raw["e_o"][-1])) if n_steps else None,
     }
