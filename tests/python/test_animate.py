@@ -115,6 +115,20 @@ def test_poses_at_logged_times_are_the_forward_kinematics_of_the_logged_state(
         np.testing.assert_array_equal(f.h0, motion.h0[j])
 
 
+def test_end_effector_error_from_the_poses_equals_the_controllers_logged_error(
+    model: uvms.ChainModel,
+) -> None:
+    cs = uvms.paper_case_study()
+    cs.duration = 2.0
+    raw = uvms.ClosedLoop(cs).run(2000, 10)  # rows every 10 ms
+    scene = Scene(model, ua.motion_from_closed_loop(raw), fps=25.0)
+    rows = [int(np.argmin(np.abs(raw["t"] - t))) for t in scene.times]
+    np.testing.assert_allclose(
+        scene.errors(), np.linalg.norm(raw["e_p"][rows], axis=1), rtol=1e-12, atol=1e-15
+    )
+    assert scene.errors().max() > 0.01  # the test sees a real error
+
+
 def test_scene_length_counts_frames_of_the_log_span(
     model: uvms.ChainModel, log_2s: uvms.RtLog
 ) -> None:
@@ -276,6 +290,12 @@ def test_gif_reads_back_with_its_frames_size_duration_and_the_vehicle_where_logg
                 frames[k] = np.asarray(im.convert("RGB"))
     assert durations == [100] * 21
     assert info["duration_s"] == pytest.approx(2.1)
+    # the later frames (changed rectangles over the previous frame) composite to the rendering
+    r = raster.Renderer(scene, size)
+    for k, rgb in frames.items():
+        err = np.abs(rgb.astype(float) - r.render(k)).mean(axis=2)
+        assert err.mean() < 4.0, (k, err.mean())  # the palette's quantisation error
+        assert (err > 60).mean() < 0.002, (k, (err > 60).mean())
     check_vehicle_motion(frames, scene, size)
 
 

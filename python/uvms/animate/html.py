@@ -2,7 +2,7 @@
 (plotly, its JavaScript embedded: no network, no server).
 
 The page holds the 3-D scene (the vehicle and the arm as meshes placed by the scene's poses, the
-end effector's reference and path, the current as a cone; depth increasing downwards), play and
+end effector's reference and path, the current as an arrow; depth increasing downwards), play and
 pause buttons, a time slider and plotly's camera control (drag to turn, scroll to zoom), and
 beside it the time plots of the end-effector position error and the vehicle force h0 (body
 frame) with a cursor at the frame's time. Each animation frame updates the moving traces of both
@@ -34,8 +34,18 @@ TRACES = {
     "force_y": 10,
     "force_z": 11,
     "force_cursor": 12,
+    "current_line": 13,
 }
-MOVING = ("vehicle", "arm", "ee", "ee_ref", "current", "error_cursor", "force_cursor")
+MOVING = (
+    "vehicle",
+    "arm",
+    "ee",
+    "ee_ref",
+    "current",
+    "error_cursor",
+    "force_cursor",
+    "current_line",
+)
 #: id of the plot's div in the page.
 DIV_ID = "uvms-animation"
 
@@ -122,17 +132,20 @@ def build_figure(scene: Scene) -> Any:
         p = np.full(3, np.nan) if p is None else to_display(p)
         return {"x": _f32([p[0]]), "y": _f32([p[1]]), "z": _f32([p[2]])}
 
-    def cone(v: np.ndarray) -> dict[str, Any]:
+    def arrow(v: np.ndarray) -> np.ndarray:
+        """The current's arrow in display coordinates: 0.3 of the scene's width at the largest
+        speed."""
         s = float(np.linalg.norm(v))
-        u = v / s * (0.3 * span * s / vmax) if s > 1e-12 else np.zeros(3)
-        return {
-            "x": [c_base[0]],
-            "y": [c_base[1]],
-            "z": [c_base[2]],
-            "u": [u[0]],
-            "v": [u[1]],
-            "w": [u[2]],
-        }
+        return v / s * (0.3 * span * s / vmax) if s > 1e-12 else np.zeros(3)
+
+    def cone(v: np.ndarray) -> dict[str, Any]:
+        u = arrow(v)
+        tip = c_base + u
+        return {"x": [tip[0]], "y": [tip[1]], "z": [tip[2]], "u": [u[0]], "v": [u[1]], "w": [u[2]]}
+
+    def shaft(v: np.ndarray) -> dict[str, Any]:
+        tip = c_base + arrow(v)
+        return {"x": [c_base[0], tip[0]], "y": [c_base[1], tip[1]], "z": [c_base[2], tip[2]]}
 
     fig.add_trace(mesh("vehicle", "#f5bd1f"), row=1, col=1)
     fig.add_trace(mesh("arm", "#4073cc"), row=1, col=1)
@@ -183,9 +196,9 @@ def build_figure(scene: Scene) -> Any:
     )
     fig.add_trace(
         go.Cone(
-            anchor="tail",
+            anchor="tip",
             sizemode="absolute",
-            sizeref=0.08 * span,
+            sizeref=0.05 * span,
             showscale=False,
             colorscale=[[0, "#17becf"], [1, "#17becf"]],
             name="current",
@@ -243,6 +256,17 @@ def build_figure(scene: Scene) -> Any:
         col=2,
     )
 
+    fig.add_trace(
+        go.Scatter3d(
+            mode="lines",
+            line={"color": "#17becf", "width": 6},
+            name="current",
+            hoverinfo="name",
+            **shaft(currents[0]),
+        ),
+        row=1,
+        col=1,
+    )
     idx = [TRACES[m] for m in MOVING]
     fig_frames = []
     for k, f in enumerate(frames):
@@ -260,6 +284,7 @@ def build_figure(scene: Scene) -> Any:
                     go.Cone(**cone(currents[k])),
                     go.Scatter(x=[f.t, f.t]),
                     go.Scatter(x=[f.t, f.t]),
+                    go.Scatter3d(**shaft(currents[k])),
                 ],
             )
         )
@@ -298,7 +323,7 @@ def build_figure(scene: Scene) -> Any:
             "zaxis": {"title": {"text": AXIS_TITLES[2]}, "range": [hi_d[2], lo_d[2]]},
             "aspectmode": "manual",
             "aspectratio": dict(zip("xyz", (ext / ext.max()).tolist(), strict=True)),
-            "camera": {"eye": {"x": -1.0, "y": -1.15, "z": 0.55}},
+            "camera": {"eye": {"x": -0.95, "y": -1.1, "z": 0.5}},
             "uirevision": "uvms",
         },
         updatemenus=[

@@ -90,10 +90,10 @@ class Renderer:
         ax.add_collection3d(self.poly)
         ref = scene.ref_path()
         r = to_display(ref) if ref is not None else np.zeros((0, 3))
-        (self.ref,) = ax.plot(r[:, 0], r[:, 1], r[:, 2], "--", color=REF_COLOUR, lw=1.2)
+        (self.ref,) = ax.plot(r[:, 0], r[:, 1], r[:, 2], "--", color=REF_COLOUR, lw=1.8)
         self._path = to_display(scene.ee_path())
-        (self.trail,) = ax.plot([], [], [], "-", color=PATH_COLOUR, lw=1.4)
-        (self.tip,) = ax.plot([], [], [], "o", color=PATH_COLOUR, ms=3)
+        (self.trail,) = ax.plot([], [], [], "-", color=PATH_COLOUR, lw=1.6)
+        (self.tip,) = ax.plot([], [], [], "o", color=PATH_COLOUR, ms=4)
         self.arrow = [ax.plot([], [], [], "-", color=CURRENT_COLOUR, lw=2)[0] for _ in range(3)]
         speeds = [float(np.linalg.norm(scene.frame(k).current_W)) for k in (0, len(scene) - 1)]
         self._vmax = max(max(speeds), 1e-9)
@@ -201,6 +201,9 @@ def check_size(size: Any) -> tuple[int, int]:
 
 # --- GIF -------------------------------------------------------------------------------------
 
+#: Palette index of "unchanged" pixels in the GIF frames after the first.
+TRANSPARENT = 255
+
 
 def frame_durations_cs(count: int, fps: float) -> list[int]:
     """GIF delays (centiseconds, the format's unit) of ``count`` frames at ``fps``: each frame ends
@@ -212,7 +215,8 @@ def frame_durations_cs(count: int, fps: float) -> list[int]:
 class GifWriter:
     """A looping GIF89a written frame by frame with one global palette (``palette_image``'s, from
     Pillow's median-cut quantisation of sample frames); after the first frame each frame stores
-    only the rectangle that changed, drawn over the previous one."""
+    only the rectangle that changed, with its unchanged pixels transparent, drawn over the
+    previous one."""
 
     def __init__(self, path: str | Path, size: tuple[int, int], palette_image: Any) -> None:
         from PIL import Image
@@ -239,23 +243,28 @@ class GifWriter:
             raise ValueError(
                 f"frame: shape {rgb.shape}, expected {(self.size[1], self.size[0], 3)}"
             )
-        im = Image.fromarray(rgb, "RGB").quantize(
-            palette=self.palette_image, dither=Image.Dither.NONE
+        idx = np.asarray(
+            Image.fromarray(rgb, "RGB").quantize(
+                palette=self.palette_image, dither=Image.Dither.NONE
+            )
         )
-        idx = np.asarray(im)
-        offset = (0, 0)
-        if self._last is not None:
-            # only the rectangle that changed, drawn over the previous frame (disposal 1)
-            rows = np.flatnonzero((idx != self._last).any(axis=1))
-            cols = np.flatnonzero((idx != self._last).any(axis=0))
+        if self._last is None:
+            sub, offset, extra = idx, (0, 0), {}
+        else:
+            # only the rectangle that changed, its unchanged pixels transparent, drawn over the
+            # previous frame (disposal 1): the static background costs nothing
+            diff = idx != self._last
+            rows = np.flatnonzero(diff.any(axis=1))
+            cols = np.flatnonzero(diff.any(axis=0))
             if rows.size == 0:
                 rows = cols = np.array([0])
-            box = (int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1)
-            offset = box[:2]
-            im = im.crop(box)
+            r0, r1, c0, c1 = int(rows[0]), int(rows[-1]) + 1, int(cols[0]), int(cols[-1]) + 1
+            sub = np.where(diff, idx, TRANSPARENT)[r0:r1, c0:c1]
+            offset, extra = (c0, r0), {"transparency": TRANSPARENT}
         self._last = idx
+        im = Image.frombytes("P", (sub.shape[1], sub.shape[0]), np.ascontiguousarray(sub).tobytes())
         for chunk in GifImagePlugin.getdata(
-            im, offset=offset, duration=10 * int(duration_cs), disposal=1
+            im, offset=offset, duration=10 * int(duration_cs), disposal=1, **extra
         ):
             self._fp.write(chunk)
         self.frames += 1
@@ -267,11 +276,14 @@ class GifWriter:
 
 
 def palette_from(samples: list[np.ndarray]) -> Any:
-    """A P-mode image whose palette is the median-cut quantisation of the sample frames."""
+    """A P-mode image whose palette is the median-cut quantisation of the sample frames into 255
+    colours (index 255 stays free: the transparent index of the GIF's later frames)."""
     from PIL import Image
 
     stack = np.concatenate(samples, axis=0)
-    return Image.fromarray(stack, "RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT)
+    return Image.fromarray(stack, "RGB").quantize(
+        colors=TRANSPARENT, method=Image.Quantize.MEDIANCUT
+    )
 
 
 # --- MP4 -------------------------------------------------------------------------------------
