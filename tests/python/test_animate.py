@@ -11,6 +11,7 @@ import re
 import shutil
 import struct
 import subprocess
+import sysconfig
 from pathlib import Path
 
 import numpy as np
@@ -534,6 +535,22 @@ def test_animate_a_log_file_finds_and_checks_its_model(tmp_path: Path, log_file:
     meta = uvms.read_rt_log(log_file).meta["model"]
     assert meta["n_links"] == 6
     assert meta["fingerprint"] == uvms.rt_log.model_fingerprint(uvms.paper_case_study().plant)
+
+
+def test_animate_a_uvms_rt_log(tmp_path: Path) -> None:
+    """A log of the real-time executable (no fingerprint: matched by scenario name)."""
+    exe = Path(sysconfig.get_paths()["scripts"]) / "uvms-rt"
+    assert exe.is_file(), f"{exe} missing: `pip install .` installs uvms-rt"
+    log = tmp_path / "rt.uvmslog"
+    subprocess.run(
+        [str(exe), "--mode", "lockstep", "--duration", "0.5", "--log", str(log)],
+        check=True,
+        capture_output=True,
+    )
+    assert uvms.read_rt_log(log).meta["writer"] == "uvms-rt"
+    info = ua.animate(log, tmp_path / "rt.html", fps=10.0)
+    assert info["scenario"] == "paper"
+    assert info["frames"] == 5
 
 
 def test_cli_animate_run_paper_and_faults(
