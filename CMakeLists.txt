@@ -1,5 +1,20 @@
 cmake_minimum_required(VERSION 3.21)
-project(uvms VERSION 0.1.0 LANGUAGES CXX)
+
+# The version is defined once, by [project] version in pyproject.toml (the Python package's
+# metadata); CMake reads it from there, and the module and uvms-rt are compiled with it
+# (UVMS_VERSION). tests/python/test_cli.py checks that the three agree.
+file(STRINGS "${CMAKE_CURRENT_LIST_DIR}/pyproject.toml" _uvms_version_line
+     REGEX "^version = \"[0-9]+\\.[0-9]+\\.[0-9]+\"$" LIMIT_COUNT 1)
+string(REGEX REPLACE "^version = \"([0-9.]+)\"$" "\\1" UVMS_VERSION "${_uvms_version_line}")
+if(NOT UVMS_VERSION)
+  message(FATAL_ERROR "uvms: pyproject.toml has no line 'version = \"X.Y.Z\"'")
+endif()
+project(uvms VERSION ${UVMS_VERSION} LANGUAGES CXX)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/pyproject.toml")
+if(DEFINED SKBUILD_PROJECT_VERSION AND NOT SKBUILD_PROJECT_VERSION VERSION_EQUAL UVMS_VERSION)
+  message(FATAL_ERROR "uvms: scikit-build-core's version ${SKBUILD_PROJECT_VERSION} is not "
+                      "pyproject.toml's ${UVMS_VERSION}")
+endif()
 
 option(UVMS_BUILD_TESTS "C++ tests" ${PROJECT_IS_TOP_LEVEL})
 option(UVMS_BUILD_APPS "RT executable" ${PROJECT_IS_TOP_LEVEL})

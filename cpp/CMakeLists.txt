@@ -7,6 +7,7 @@ if(EXISTS "${_uvms_rt_source}")
   add_executable(uvms-rt "${_uvms_rt_source}")
   target_link_libraries(uvms-rt PRIVATE uvms::uvms uvms_warnings uvms_debug_checks
                                         Threads::Threads)
+  target_compile_definitions(uvms-rt PRIVATE UVMS_VERSION="${PROJECT_VERSION}")  # --version
 
   # yaml-cpp is optional for the app: without it, uvms-rt runs the built-in scenario only.
   find_package(yaml-cpp CONFIG QUIET)

@@ -25,6 +25,7 @@ if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
 endif()
 pybind11_add_module(_core ${UVMS_BINDING_SOURCES})
 target_link_libraries(_core PRIVATE uvms::uvms uvms_warnings)
+target_compile_definitions(_core PRIVATE UVMS_VERSION="${PROJECT_VERSION}")  # _core.__version__
 # Unity build, as for the C++ tests (tests/cpp/CMakeLists.txt): the binding files share the
 # engine's inline code and pybind11's templates; two translation units, files dealt alternately.
 option(UVMS_BINDINGS_UNITY "Compile the bindings as two unity translation units" ON)

@@ -78,6 +78,7 @@ constexpr const char* kUsage =
     "  --log-capacity N    rows kept in memory (default: all cycles, at most 2^21)\n"
     "  --inject-fault F@K  testing: nan-state@K or nan-command@K at cycle K\n"
     "  -h, --help          this help\n"
+    "  --version           print the version (the Python package's) and exit\n"
     "\n"
     "Exit codes: 0 done (or stopped by SIGINT/SIGTERM), 2 bad arguments or scenario,\n"
     "3 non-finite state or command, 4 watchdog, 5 --rt require refused, 6 plant unreachable.\n";
@@ -132,6 +133,9 @@ Args parse_args(int argc, char** argv) {
     };
     if (opt == "-h" || opt == "--help") {
       std::cout << kUsage;
+      std::exit(0);
+    } else if (opt == "--version") {
+      std::cout << "uvms-rt " UVMS_VERSION "\n";
       std::exit(0);
     } else if (opt == "--scenario") {
       a.scenario = value();

@@ -5,6 +5,9 @@ Conventions: twists [linear; angular], wrenches [force; moment], quaternions [et
 first, NED inertial frame, R_i maps frame i to the inertial frame.
 """
 
+from importlib import metadata as _metadata
+
+from . import _core
 from ._core import (
     AdaptiveController,
     BodyGains,
@@ -34,7 +37,6 @@ from ._core import (
     State,
     Transform,
     WaypointTrajectory,
-    __version__,
     body_bias,
     body_twists,
     case_study_trajectory,
@@ -94,6 +96,11 @@ from ._core import (
 )
 from .case_study import run_paper
 from .rt_log import RtLog, read_rt_log, run_closed_loop, write_rt_log
+
+try:  # the version is pyproject.toml's [project] version, also compiled into _core by CMake
+    __version__: str = _metadata.version("uvms")
+except _metadata.PackageNotFoundError:  # a source tree on sys.path, not an installed package
+    __version__ = _core.__version__
 
 
 def model(name: str) -> ChainModel:

@@ -5,6 +5,7 @@ uvms._core: C++ engine of uvms (underwater vehicle-manipulator systems): spatial
 from __future__ import annotations
 
 import collections.abc
+import os
 import typing
 
 import numpy
@@ -1833,7 +1834,9 @@ def dh_transform(j: JointParameters, q: typing.SupportsFloat | typing.SupportsIn
     Standard-DH transform A_i of frame i in frame i-1 at joint value q [rad or m] (Sec. 2).
     """
 
-def dump_scenario(cs: CaseStudy, path: str, name: str = "scenario", mode: str = "realtime") -> None:
+def dump_scenario(
+    cs: CaseStudy, path: os.PathLike | str | bytes, name: str = "scenario", mode: str = "realtime"
+) -> None:
     """
     Write a CaseStudy as a YAML scenario file (exact round trip).
     """
@@ -1927,12 +1930,12 @@ def kinetic_energy(model: ChainModel, state: State) -> float:
     Kinetic energy of the bodies and their added fluid, sum 1/2 nu^T M_RB nu + 1/2 nu_r^T M_A nu_r [J].
     """
 
-def load_scenario(path: str) -> CaseStudy:
+def load_scenario(path: os.PathLike | str | bytes) -> CaseStudy:
     """
     The CaseStudy of a YAML scenario file (see load_scenario_file).
     """
 
-def load_scenario_file(path: str) -> Scenario:
+def load_scenario_file(path: os.PathLike | str | bytes) -> Scenario:
     """
     Load a YAML scenario file; ValueError naming file, key path and value on a bad one.
     """
@@ -2205,4 +2208,4 @@ def wrench_transport(
     """
 
 HAVE_YAML: bool = True
-__version__: str = "0.1.0"
+__version__: str  # pyproject.toml's [project] version, through CMake
