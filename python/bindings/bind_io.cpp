@@ -24,6 +24,40 @@ const std::string& checked_name(const std::string& s, const char* what) {
 
 }  // namespace
 
+namespace uvms::bind {
+/// A file-system path argument, as open() takes one: str, bytes or os.PathLike (os.fspath), as
+/// bytes of the file-system encoding. Not std::filesystem::path: pybind11's caster refuses a
+/// NUL byte as an "incompatible argument" (TypeError), checked_name names it (ValueError).
+struct FsPath {
+  std::string bytes;
+};
+}  // namespace uvms::bind
+
+namespace pybind11::detail {
+template <>
+struct type_caster<uvms::bind::FsPath> {
+  PYBIND11_TYPE_CASTER(uvms::bind::FsPath, const_name("os.PathLike | str | bytes"));
+
+  bool load(handle src, bool /*convert*/) {
+    auto fs = reinterpret_steal<object>(PyOS_FSPath(src.ptr()));  // str or bytes
+    if (!fs) {
+      PyErr_Clear();
+      return false;
+    }
+    if (PyUnicode_Check(fs.ptr()))
+      fs = reinterpret_steal<object>(PyUnicode_EncodeFSDefault(fs.ptr()));
+    char* data = nullptr;
+    Py_ssize_t size = 0;
+    if (!fs || PyBytes_AsStringAndSize(fs.ptr(), &data, &size) != 0) {
+      PyErr_Clear();
+      return false;
+    }
+    value.bytes.assign(data, static_cast<std::size_t>(size));
+    return true;
+  }
+};
+}  // namespace pybind11::detail
+
 void bind_io(py::module_& m) {
   using namespace uvms;
 #ifdef UVMS_HAVE_YAML
@@ -35,13 +69,13 @@ void bind_io(py::module_& m) {
       .def_readonly("mode", &Scenario::mode, "Default uvms-rt mode: 'realtime' or 'lockstep'.");
   m.def(
       "load_scenario_file",
-      [](const std::string& path) { return load_scenario_file(checked_name(path, "path")); },
+      [](const bind::FsPath& path) { return load_scenario_file(checked_name(path.bytes, "path")); },
       py::arg("path"),
       "Load a YAML scenario file; ValueError naming file, key path and value on a bad one.");
   m.def(
       "load_scenario",
-      [](const std::string& path) {
-        return CaseStudy(load_scenario_file(checked_name(path, "path")).cs);
+      [](const bind::FsPath& path) {
+        return CaseStudy(load_scenario_file(checked_name(path.bytes, "path")).cs);
       },
       py::arg("path"), "The CaseStudy of a YAML scenario file (see load_scenario_file).");
   m.def(
@@ -56,9 +90,9 @@ void bind_io(py::module_& m) {
         "The scenario as commented YAML text; loading it gives back cs exactly.");
   m.def(
       "dump_scenario",
-      [](const CaseStudy& cs, const std::string& path, const std::string& name,
+      [](const CaseStudy& cs, const bind::FsPath& path, const std::string& name,
          const std::string& mode) {
-        dump_scenario_file(cs, checked_name(path, "path"), name, mode);
+        dump_scenario_file(cs, checked_name(path.bytes, "path"), name, mode);
       },
       py::arg("cs"), py::arg("path"), py::arg("name") = "scenario", py::arg("mode") = "realtime",
       "Write a CaseStudy as a YAML scenario file (exact round trip).");

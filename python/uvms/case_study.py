@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,7 +23,7 @@ import numpy as np
 
 from . import _core
 
-#: Comparison runs of issue #3, each a change of the paper's configuration.
+#: The comparison runs, each a change of the paper's configuration.
 COMPARISONS = ("adaptation_off", "pd_only", "feedforward", "feedforward_adaptive")
 
 
@@ -177,8 +178,9 @@ def euler_rpy(Q: np.ndarray) -> np.ndarray:
     return np.stack([roll, pitch, yaw], axis=1)
 
 
-def write_figures(run: Run, out: Path) -> list[Path]:
+def write_figures(run: Run, out: str | os.PathLike[str]) -> list[Path]:
     """Figs. 1-8 of the paper as PNG files ``fig1.png`` ... ``fig8.png`` in ``out``."""
+    out = Path(out)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -221,8 +223,11 @@ def write_figures(run: Run, out: Path) -> list[Path]:
     return paths
 
 
-def write_comparison_figure(paper: Run, others: dict[str, Run], out: Path) -> Path:
+def write_comparison_figure(
+    paper: Run, others: dict[str, Run], out: str | os.PathLike[str]
+) -> Path:
     """``comparison.png``: end-effector position error norm of every run on the same task."""
+    out = Path(out)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -266,7 +271,7 @@ def comparison_table(metrics: dict[str, Any]) -> str:
 
 
 def run_paper(
-    out_dir: str | Path,
+    out_dir: str | os.PathLike[str],
     comparisons: bool = True,
     figures: bool = True,
     duration: float | None = None,

@@ -1,4 +1,4 @@
-"""The fault table of issue 6: the paper's case study run with one fault at a time.
+"""The fault table: the paper's case study run with one fault at a time.
 
 Each fault is a :class:`uvms.FaultConfig` (C++ ``sim/faults.hpp``) set on the case study of
 ``uvms paper``, with projection bounds on the estimates (:func:`with_projection`). The magnitudes
@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -311,7 +312,7 @@ def fault_table(rows: Sequence[dict[str, Any]]) -> str:
     return head + body
 
 
-def write_fault_scenarios(out_dir: str | Path) -> list[Path]:
+def write_fault_scenarios(out_dir: str | os.PathLike[str]) -> list[Path]:
     """Each fault of the table as a scenario file ``<out_dir>/<name>.yaml`` (``none`` left out)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -320,7 +321,7 @@ def write_fault_scenarios(out_dir: str | Path) -> list[Path]:
         if f.name == "none":
             continue
         path = out / f"{f.name}.yaml"
-        _core.dump_scenario(fault_case(f.name), str(path), f"paper_{f.name}", "realtime")
+        _core.dump_scenario(fault_case(f.name), path, f"paper_{f.name}", "realtime")
         text = path.read_text()
         header = (
             f"# The paper's case study (scenarios/paper.yaml) with projection bounds on theta_hat\n"
@@ -333,7 +334,7 @@ def write_fault_scenarios(out_dir: str | Path) -> list[Path]:
 
 
 def run_faults(
-    out_dir: str | Path,
+    out_dir: str | os.PathLike[str],
     names: Sequence[str] | None = None,
     duration: float | None = None,
     progress: Callable[[str], None] | None = None,

@@ -1,4 +1,4 @@
-"""Singular tasks (issue 6): the paper's closed loop driven into and through the wrist singularity
+"""Singular tasks: the paper's closed loop driven into and through the wrist singularity
 and to the edge of the arm's workspace, reporting where the inverse kinematics lost accuracy.
 
 Two tasks, both the case study (plant, gains, current, 1 kHz) with another line task:
@@ -162,8 +162,12 @@ def main(argv: list[str] | None = None) -> int:
         for key, value in rep.items():
             print(f"{key:28s} {value}")
     if a.json:
-        with open(a.json, "w", encoding="utf-8") as f:
-            json.dump(reports, f, indent=2)
+        try:
+            with open(a.json, "w", encoding="utf-8") as f:
+                json.dump(reports, f, indent=2)
+        except OSError as exc:
+            print(f"{ap.prog}: error: cannot write {a.json}: {exc.strerror}", file=sys.stderr)
+            return 1
     return 0
 
 
