@@ -1,17 +1,93 @@
 """The ``uvms`` command: ``uvms paper --out DIR`` reproduces the paper's case study (Sec. 4);
 ``uvms run SCENARIO --out DIR`` runs a scenario file's closed loop (with its faults) and writes
-its log; ``uvms faults --out DIR`` writes the fault table of the README (issue 6);
+its log; ``uvms faults --out DIR`` writes the fault table of the README;
 ``uvms animate LOG --out FILE`` animates a log (GIF, MP4 or an interactive HTML page);
-``uvms plant-server --port PORT --scenario FILE`` serves the simulator to ``uvms-rt`` over UDP."""
+``uvms plant-server --port PORT --scenario FILE`` serves the simulator to ``uvms-rt`` over UDP.
+
+Exit status: 0 done, 1 a file that cannot be read or written, 2 bad arguments or a bad scenario,
+130 interrupted (Ctrl-C). Errors of the user's input are one line ``uvms: error: ...``; any other
+exception is a bug and shows its traceback.
+"""
 
 from __future__ import annotations
 
 import argparse
+import errno
 import json
+import math
+import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
+
+#: Exit status after Ctrl-C (128 + SIGINT, as shells report it).
+EXIT_INTERRUPTED = 130
+
+
+class CliError(Exception):
+    """An error of the user's input reported in one line (exit status 1)."""
+
+
+def _out_dir(path: str | os.PathLike[str]) -> Path:
+    """The output directory, made if missing; CliError naming it when it cannot be written."""
+    out = Path(path)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise CliError(f"cannot write {os.fspath(path)}: not a directory") from None
+    except OSError as exc:
+        raise CliError(f"cannot write {os.fspath(path)}: {exc.strerror or exc}") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise CliError(f"cannot write {os.fspath(path)}: permission denied")
+    return out
+
+
+def _clock(seconds: float) -> str:
+    """A duration as m:ss or h:mm:ss ('?' when not finite)."""
+    if not math.isfinite(seconds):
+        return "?"
+    m, s = divmod(round(seconds), 60)
+    h, m = divmod(m, 60)
+    return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
+
+
+class ProgressLine:
+    """Progress of a long run on a stream (stderr): percent done, simulated time, how many
+    times real time, time left. On a terminal one line rewritten in place every ``every`` s
+    (default 0.5 s); otherwise a line every ``every`` s (default 10 s; 0: after each chunk)."""
+
+    def __init__(self, prefix: str, stream: IO[str], every: float | None = None) -> None:
+        self.prefix = prefix
+        self.stream = stream
+        self.tty = stream.isatty()
+        self.every = every if every is not None else (0.5 if self.tty else 10.0)
+        self.last = 0.0
+        self.open = False  # a terminal line without its newline yet
+
+    def __call__(self, p: Any) -> None:
+        """Report a :class:`uvms.rt_log.Progress`."""
+        final = p.done >= p.total
+        if (p.wall_time_s - self.last < self.every and not final) or (final and not self.open):
+            return  # off a terminal, the summary follows the last chunk
+        self.last = p.wall_time_s
+        line = (
+            f"{self.prefix}: {100.0 * p.fraction:3.0f}%  t = {p.t:.1f} / {p.duration:.1f} s, "
+            f"{p.rate:.0f}x real time, ETA {_clock(p.eta_s)}"
+        )
+        if self.tty:
+            self.stream.write(f"\r{line}\x1b[K")
+            self.open = True
+        else:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+    def close(self) -> None:
+        """End the terminal line (call once the run stopped)."""
+        if self.open:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.open = False
 
 
 def _paper(args: argparse.Namespace) -> int:
@@ -21,6 +97,7 @@ def _paper(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"uvms paper: {msg}", file=sys.stderr)
 
+    _out_dir(args.out)
     metrics = run_paper(
         args.out,
         comparisons=not args.no_comparisons,
@@ -51,23 +128,28 @@ def _paper(args: argparse.Namespace) -> int:
     return 0
 
 
-def scenario_path(name: str) -> Path:
-    """A scenario file: the path itself if it exists, else a scenario shipped with uvms
-    (``paper`` is the case study)."""
-    p = Path(name)
+def scenario_path(path: str | os.PathLike[str]) -> Path:
+    """A scenario file: the path itself if it exists, else the scenario of that name shipped
+    with uvms (``paper`` is the case study); FileNotFoundError naming it otherwise."""
+    text = os.fspath(path)
+    p = Path(text)
     if p.exists():
         return p
     for base in (Path(__file__).parent / "scenarios", Path(__file__).parents[2] / "scenarios"):
-        candidate = base / (name if name.endswith(".yaml") else f"{name}.yaml")
+        candidate = base / (text if text.endswith(".yaml") else f"{text}.yaml")
         if candidate.exists():
             return candidate
-    raise ValueError(f"scenario: no such file (got {name!r})")
+    raise FileNotFoundError(errno.ENOENT, "no such file, nor a scenario shipped with uvms", text)
 
 
-def _load(name: str, rate_hz: float | None, duration: float | None) -> tuple[object, str]:
+def _load(name: str, rate_hz: float | None, duration: float | None) -> tuple[Any, str]:
     from . import _core
 
-    sc = _core.load_scenario_file(str(scenario_path(name)))
+    try:
+        path = scenario_path(name)
+    except FileNotFoundError as exc:
+        raise CliError(f"cannot read scenario {name}: {exc.strerror}") from None
+    sc = _core.load_scenario_file(path)
     cs = sc.cs
     if rate_hz is not None:
         cs.dt = 1.0 / rate_hz
@@ -77,13 +159,20 @@ def _load(name: str, rate_hz: float | None, duration: float | None) -> tuple[obj
 
 
 def _run(args: argparse.Namespace) -> int:
-    from .rt_log import run_closed_loop, write_rt_log
+    from .rt_log import RunInterrupted, run_closed_loop, write_rt_log
 
     cs, name = _load(args.scenario, args.rate_hz, args.duration)
-    log, wall = run_closed_loop(cs, name)
+    out = _out_dir(args.out)
+    progress = None if args.quiet else ProgressLine("uvms run", sys.stderr, args.progress_every)
+    interrupted = False
+    try:
+        log, wall = run_closed_loop(cs, name, progress=progress)
+    except RunInterrupted as stop:  # Ctrl-C: keep the periods run so far
+        log, wall, interrupted = stop.log, stop.wall_time_s, True
+    finally:
+        if progress is not None:
+            progress.close()
     log.meta["scenario_file"] = str(scenario_path(args.scenario).resolve())
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     write_rt_log(out / "log.uvmslog", log)
     summary = {
         "scenario": name,
@@ -93,6 +182,7 @@ def _run(args: argparse.Namespace) -> int:
         "wall_time_s": wall,
         "ee_position_error_final_m": log.meta["ee_position_error_final_m"],
         "ee_orientation_error_final": log.meta["ee_orientation_error_final"],
+        "interrupted": interrupted,
         "log": str(out / "log.uvmslog"),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
@@ -101,6 +191,13 @@ def _run(args: argparse.Namespace) -> int:
     else:
         for k, v in summary.items():
             print(f"{k:28s} {v}")
+    if interrupted:
+        print(
+            f"uvms run: interrupted at t = {summary['duration_s']:.3f} s; "
+            f"wrote the {log.rows} periods run so far to {out}",
+            file=sys.stderr,
+        )
+        return EXIT_INTERRUPTED
     return 0
 
 
@@ -113,6 +210,7 @@ def _faults(args: argparse.Namespace) -> int:
                 f"--only: unknown fault (got {name!r}); known: {', '.join(FAULT_NAMES)}"
             )
     if args.scenarios:
+        _out_dir(args.scenarios)
         for path in write_fault_scenarios(args.scenarios):
             print(f"wrote {path}")
         return 0
@@ -122,6 +220,7 @@ def _faults(args: argparse.Namespace) -> int:
             print(f"uvms faults: {msg}", file=sys.stderr, flush=True)
 
     on_run = _faults_animator(args, say) if args.animate else None
+    _out_dir(args.out)
     rows = run_faults(args.out, args.only, args.duration, say, on_run)
     if args.json:
         print(json.dumps(rows))
@@ -234,26 +333,31 @@ def _faults_animator(args: argparse.Namespace, say: Callable[[str], None]) -> Ca
 
 
 def _plant_server(args: argparse.Namespace) -> int:
-    from .plant_server import announce, serve
+    from .plant_server import ServerInterrupted, announce, serve
 
     cs, _ = _load(args.scenario, args.rate_hz, None)
-    stats = serve(
-        cs,
-        args.port,
-        idle_timeout=args.idle_timeout,
-        max_runs=args.max_runs,
-        drop=args.drop,
-        delay_us=args.delay_us,
-        delay_prob=args.delay_prob,
-        seed=args.seed,
-        ready=announce,
-    )
+    interrupted = False
+    try:
+        stats = serve(
+            cs,
+            args.port,
+            idle_timeout=args.idle_timeout,
+            max_runs=args.max_runs or 0,
+            drop=args.drop,
+            delay_us=args.delay_us or 0.0,
+            delay_prob=args.delay_prob,
+            seed=args.seed,
+            ready=announce,
+        )
+    except ServerInterrupted as stop:  # Ctrl-C: the socket is closed
+        stats, interrupted = stop.stats, True
     print(
-        f"uvms plant-server: done: {stats.commands} commands, {stats.hellos} hellos, "
-        f"{stats.dropped} dropped, {stats.delayed} delayed, {stats.bad_packets} bad packets",
+        f"uvms plant-server: {'interrupted' if interrupted else 'done'}: {stats.commands} "
+        f"commands, {stats.hellos} hellos, {stats.dropped} dropped, {stats.delayed} delayed, "
+        f"{stats.bad_packets} bad packets",
         file=sys.stderr,
     )
-    return 0
+    return EXIT_INTERRUPTED if interrupted else 0
 
 
 def _fraction(text: str) -> float:
@@ -276,6 +380,27 @@ def _port(text: str) -> int:
     return value
 
 
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {text!r})")
+    return value
+
+
+def _seconds(text: str) -> float:
+    """A finite number >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number (got {text!r})") from None
+    if not (math.isfinite(value) and value >= 0.0):
+        raise argparse.ArgumentTypeError(f"must be a finite number >= 0 (got {text!r})")
+    return value
+
+
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
@@ -287,9 +412,12 @@ def _positive_float(text: str) -> float:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from . import __version__
+
     parser = argparse.ArgumentParser(
         prog="uvms", description="Underwater vehicle-manipulator systems: simulation and control."
     )
+    parser.add_argument("--version", action="version", version=f"uvms {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("paper", help="reproduce the paper's case study (Figs. 1-8, metrics.json)")
     p.add_argument("--out", default="out/paper", help="output directory (default out/paper)")
@@ -315,6 +443,15 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--duration", type=_positive_float, default=None, help="run length [s]")
     r.add_argument("--rate-hz", type=_positive_float, default=None, help="control rate [Hz]")
     r.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+    r.add_argument("--quiet", action="store_true", help="no progress messages")
+    r.add_argument(
+        "--progress-every",
+        type=_seconds,
+        default=None,
+        metavar="S",
+        help="wall-clock seconds between progress lines on stderr (default 0.5 on a terminal, "
+        "10 otherwise; 0: after every 1000 control periods)",
+    )
     r.set_defaults(func=_run)
 
     f = sub.add_parser("faults", help="run the case study with each fault; write the fault table")
@@ -357,9 +494,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--idle-timeout", type=_positive_float, default=10.0, help="stop after S s without packets"
     )
-    s.add_argument("--max-runs", type=int, default=0, help="stop after N runs (BYE); 0: no limit")
+    s.add_argument("--max-runs", type=_positive_int, default=None, help="stop after N runs (BYE)")
     s.add_argument("--drop", type=_fraction, default=0.0, help="fraction of replies dropped")
-    s.add_argument("--delay-us", type=float, default=0.0, help="delay of replies [us]")
+    s.add_argument("--delay-us", type=_positive_float, default=None, help="delay of replies [us]")
     s.add_argument("--delay-prob", type=_fraction, default=1.0, help="fraction of replies delayed")
     s.add_argument("--seed", type=int, default=1, help="seed of the injected loss and delay")
     s.set_defaults(func=_plant_server)
@@ -372,7 +509,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.func(args))
-    except ValueError as exc:
+    except KeyboardInterrupt:  # Ctrl-C outside the long loops, which handle it themselves
+        print("uvms: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except CliError as exc:
+        print(f"uvms: error: {exc}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:  # stdout closed early (uvms ... | head): quiet, as cat and grep
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except OSError as exc:  # a file the command reads or writes
+        where = f"{exc.filename}: " if exc.filename is not None else ""
+        print(f"uvms: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 1
+    except ValueError as exc:  # a bad value, named by the library (C++ std::invalid_argument)
         print(f"uvms: error: {exc}", file=sys.stderr)
         return 2
 

@@ -15,6 +15,7 @@ be injected (``drop``, ``delay_us``) to test the client's timeouts and safe comm
 
 from __future__ import annotations
 
+import math
 import random
 import socket
 import struct
@@ -46,6 +47,20 @@ class ServerStats:
     wall_time_s: float = 0.0
 
 
+class ServerInterrupted(KeyboardInterrupt):
+    """Ctrl-C while serving: the socket is closed; ``stats`` are the session's until then."""
+
+    def __init__(self, stats: ServerStats) -> None:
+        super().__init__(f"plant server interrupted after {stats.commands} commands")
+        self.stats = stats
+
+
+def _check(name: str, value: object, ok: Callable[[float], bool], what: str) -> None:
+    """ValueError naming the argument unless value is a number (not a bool) and ok(value)."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not ok(value):
+        raise ValueError(f"{name}: must be {what} (got {value!r})")
+
+
 def serve(
     cs: Any,
     port: int,
@@ -58,7 +73,18 @@ def serve(
     seed: int = 1,
     ready: Callable[[int], None] | None = None,
 ) -> ServerStats:
-    """Serve the plant of ``cs`` on udp://127.0.0.1:port (0: any free port, given to ``ready``)."""
+    """Serve the plant of ``cs`` on udp://127.0.0.1:port (0: any free port, given to ``ready``).
+
+    ``max_runs`` 0 means no limit. Ctrl-C closes the socket and raises :class:`ServerInterrupted`
+    (a KeyboardInterrupt) with the session's counters."""
+    _check(
+        "port", port, lambda v: isinstance(v, int) and 0 <= v <= 65535, "an integer in [0, 65535]"
+    )
+    _check("idle_timeout", idle_timeout, lambda v: 0 < v < math.inf, "a finite number > 0 [s]")
+    _check("max_runs", max_runs, lambda v: isinstance(v, int) and v >= 0, "an integer >= 0")
+    _check("drop", drop, lambda v: 0.0 <= v <= 1.0, "in [0, 1]")
+    _check("delay_us", delay_us, lambda v: 0.0 <= v < math.inf, "a finite number >= 0 [us]")
+    _check("delay_prob", delay_prob, lambda v: 0.0 <= v <= 1.0, "in [0, 1]")
     n = len(cs.initial.q)
     substeps = int(cs.plant_substeps)
     sim = _core.Simulator(_core.ChainModel(cs.plant), cs.dt / substeps)
@@ -81,13 +107,13 @@ def serve(
 
     reset()
     sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    sock.bind(("127.0.0.1", port))
-    sock.settimeout(0.1)
-    if ready is not None:
-        ready(int(sock.getsockname()[1]))
     t_start = time.monotonic()
-    last = t_start
     try:
+        sock.bind(("127.0.0.1", port))
+        sock.settimeout(0.1)
+        if ready is not None:
+            ready(int(sock.getsockname()[1]))
+        last = time.monotonic()
         while True:
             try:
                 data, addr = sock.recvfrom(65536)
@@ -131,6 +157,8 @@ def serve(
                     break
             else:
                 stats.bad_packets += 1
+    except KeyboardInterrupt:
+        raise ServerInterrupted(stats) from None
     finally:
         sock.close()
         stats.wall_time_s = time.monotonic() - t_start

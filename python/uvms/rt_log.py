@@ -25,8 +25,11 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
+import os
 import struct
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -60,7 +63,7 @@ class RtLog:
         return name in self.columns
 
 
-def read_rt_log(path: str | Path) -> RtLog:
+def read_rt_log(path: str | os.PathLike[str]) -> RtLog:
     """Read a log written by ``uvms-rt --log`` or :func:`write_rt_log`."""
     data = Path(path).read_bytes()
     if data[:8] != MAGIC:
@@ -102,7 +105,7 @@ def read_rt_log(path: str | Path) -> RtLog:
     return RtLog(cols, dict(header.get("meta", {})), n_links)
 
 
-def write_rt_log(path: str | Path, log: RtLog) -> None:
+def write_rt_log(path: str | os.PathLike[str], log: RtLog) -> None:
     """Write a log in the format above (columns in the order of the RT executable)."""
     if not isinstance(log, RtLog):
         raise TypeError(f"log: must be an RtLog (got {type(log).__name__})")
@@ -177,24 +180,116 @@ def model_meta(params: Any) -> dict[str, Any]:
     }
 
 
-def run_closed_loop(cs: Any, name: str = "scenario") -> tuple[RtLog, float]:
+@dataclass(frozen=True)
+class Progress:
+    """Where a run of :func:`run_closed_loop` is: ``done`` of ``total`` control periods, the
+    simulated time reached and at the end [s], and the wall time so far [s]."""
+
+    done: int
+    total: int
+    t: float
+    duration: float
+    wall_time_s: float
+
+    @property
+    def fraction(self) -> float:
+        return self.done / self.total if self.total else 1.0
+
+    @property
+    def rate(self) -> float:
+        """Simulated seconds per wall-clock second (how many times real time)."""
+        return self.t / self.wall_time_s if self.wall_time_s > 0 else math.inf
+
+    @property
+    def eta_s(self) -> float:
+        """Wall time left at the rate so far [s] (inf before the first period)."""
+        rate = self.rate
+        return (self.duration - self.t) / rate if rate > 0 else math.inf
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`run_closed_loop`: ``log`` holds the periods run before it (a valid
+    log; ``log.rows`` may be 0) and ``wall_time_s`` the wall time until then."""
+
+    def __init__(self, log: RtLog, wall_time_s: float) -> None:
+        super().__init__(f"interrupted after {log.rows} control periods")
+        self.log = log
+        self.wall_time_s = wall_time_s
+
+
+#: Control periods per ``ClosedLoop.run`` call of :func:`run_closed_loop` by default: 1 s of
+#: simulated time at 1 kHz (about 10 ms of wall time), so progress and Ctrl-C are seen promptly.
+CHUNK_STEPS = 1000
+
+
+def _check_log_size(n_steps: int, width: int) -> None:
+    """ValueError when the log of n_steps rows would not fit in this machine's memory (the
+    chunks are allocated one by one, so ``ClosedLoop.run`` cannot check the whole run)."""
+    try:
+        limit = float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (AttributeError, ValueError, OSError):  # not a POSIX system
+        limit = 1e12
+    need = 8.0 * n_steps * width
+    if need > limit:
+        raise ValueError(
+            f"duration: its log would need {need / 1e9:.3g} GB, more than the machine's memory "
+            f"({limit / 1e9:.3g} GB) (got {n_steps} control periods)"
+        )
+
+
+def run_closed_loop(
+    cs: Any,
+    name: str = "scenario",
+    *,
+    progress: Callable[[Progress], None] | None = None,
+    chunk_steps: int = CHUNK_STEPS,
+) -> tuple[RtLog, float]:
     """Run a case study's closed loop from Python (``ClosedLoop.run``, the same C++ code that
     ``uvms-rt --mode lockstep`` steps) and return its log in the RT layout and the wall time.
 
     ``ClosedLoop.run`` logs the state after each period; the RT log holds the state each cycle
     read, so the state rows are shifted by one (row 0 is the initial state).
+
+    The loop runs ``chunk_steps`` periods per call (the rows are the same, bit for bit, as one
+    call's); ``progress`` is called after each chunk. Ctrl-C raises :class:`RunInterrupted`
+    (a KeyboardInterrupt) holding the log of the periods run so far.
     """
     if not isinstance(cs, _core.CaseStudy):
         raise TypeError(f"cs: must be a CaseStudy (got {type(cs).__name__})")
+    if isinstance(chunk_steps, bool) or not isinstance(chunk_steps, int) or chunk_steps < 1:
+        raise ValueError(f"chunk_steps: must be an integer >= 1 (got {chunk_steps!r})")
     loop = _core.ClosedLoop(cs)
     x0 = loop.state
-    n_steps = round(cs.duration / cs.dt)
-    t0 = time.perf_counter()
-    raw = loop.run(n_steps, 1)
-    wall = time.perf_counter() - t0
     r0 = _core.case_study_trajectory(cs).evaluate(0.0)
+    n_steps = round(cs.duration / cs.dt)
+    empty = loop.run(0)  # no period run: the columns' widths
+    _check_log_size(n_steps, sum(a.shape[1] if a.ndim == 2 else 1 for a in empty.values()))
+    chunks: list[dict[str, np.ndarray]] = []
+    done = 0
+    t0 = time.perf_counter()
+    try:
+        while done < n_steps:
+            k = min(chunk_steps, n_steps - done)
+            chunks.append(loop.run(k, 1))
+            done += k
+            if progress is not None:
+                wall = time.perf_counter() - t0
+                progress(Progress(done, n_steps, done * cs.dt, n_steps * cs.dt, wall))
+    except KeyboardInterrupt:
+        wall = time.perf_counter() - t0
+        raise RunInterrupted(_rt_log(cs, name, x0, r0, chunks or [empty]), wall) from None
+    wall = time.perf_counter() - t0
+    return _rt_log(cs, name, x0, r0, chunks or [empty]), wall
+
+
+def _rt_log(cs: Any, name: str, x0: Any, r0: Any, chunks: list[dict[str, np.ndarray]]) -> RtLog:
+    """The RT log of the rows of ``ClosedLoop.run`` calls (in order) from state x0."""
+    raw = {key: np.concatenate([c[key] for c in chunks]) for key in chunks[0]}
+    n_steps = int(raw["t"].shape[0])
 
     def shifted(first: Any, rows: np.ndarray) -> np.ndarray:
+        if rows.shape[0] == 0:
+            return rows.copy()
         head = np.asarray(first, dtype=float).reshape(1, -1)
         return (
             np.vstack([head, rows[:-1]]) if rows.ndim == 2 else np.concatenate([head[0], rows[:-1]])
@@ -203,7 +298,7 @@ def run_closed_loop(cs: Any, name: str = "scenario") -> tuple[RtLog, float]:
     n = len(x0.q)
     zeros = np.zeros(n_steps, dtype=np.int64)
     cols: dict[str, np.ndarray] = {
-        "t": np.concatenate([[0.0], raw["t"][:-1]]),
+        "t": shifted(0.0, raw["t"]),
         "p0_W": shifted(x0.p0_W, raw["p0_W"]),
         "Q0": shifted(x0.Q0, raw["Q0"]),
         "nu0": shifted(x0.nu0, raw["nu0"]),
@@ -231,4 +326,4 @@ def run_closed_loop(cs: Any, name: str = "scenario") -> tuple[RtLog, float]:
         "ee_position_error_final_m": float(np.linalg.norm(raw["e_p"][-1])) if n_steps else None,
         "ee_orientation_error_final": float(np.linalg.norm(raw["e_o"][-1])) if n_steps else None,
     }
-    return RtLog(cols, meta, n), wall
+    return RtLog(cols, meta, n)
