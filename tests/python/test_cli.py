@@ -274,6 +274,29 @@ def test_ctrl_c_ends_a_long_run_cleanly_and_writes_what_was_run(tmp_path: Path) 
         assert np.array_equal(log[name][:1000], a), name
 
 
+@pytest.mark.parametrize(
+    ("argv", "target"),
+    [
+        ("paper --no-comparisons --no-figures --out {out}", "run_paper"),
+        ("faults --only none --out {out}", "run_faults"),
+    ],
+)
+def test_ctrl_c_elsewhere_is_status_130_without_traceback(
+    argv: str,
+    target: str,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    def interrupted(*_args: object, **_kw: object) -> None:
+        raise KeyboardInterrupt
+
+    module = uvms.case_study if target == "run_paper" else uvms.faults
+    monkeypatch.setattr(module, target, interrupted)
+    assert main(argv.format(out=tmp_path).split()) == 130
+    assert one_error_line(capsys.readouterr().err) == "uvms: interrupted"
+
+
 # --- bad option values ---------------------------------------------------------------------
 @pytest.mark.parametrize(
     ("argv", "fragment"),
