@@ -505,6 +505,25 @@ def case_faults(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     assert json.loads((tmp / "f" / "faults.json").read_text()) == rows
 
 
+def case_animate(tmp: Path, wrap: Callable[[Path], Any]) -> None:
+    import uvms.animate
+
+    cs = uvms.paper_case_study()
+    cs.duration = 0.2
+    log, _ = run_closed_loop(cs, "paper")
+    uvms.write_rt_log(tmp / "run.uvmslog", log)
+    assert uvms.animate.output_kind(wrap(tmp / "a.GIF")) == "gif"
+    small = {"fps": 5.0, "size": (64, 64)}
+    info = uvms.animate.animate(
+        wrap(tmp / "run.uvmslog"), wrap(tmp / "a.gif"), scenario=wrap(PAPER), **small
+    )  # through render(scene, out)
+    assert Path(info["file"]) == tmp / "a.gif"
+    raw = uvms.ClosedLoop(cs).run(200)
+    info = uvms.animate.animate_run(cs, raw, wrap(tmp / "b.gif"), **small)
+    assert (tmp / "a.gif").stat().st_size > 0
+    assert (tmp / "b.gif").stat().st_size > 0
+
+
 def case_scenario_path(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     assert uvms.cli.scenario_path(wrap(PAPER)) == PAPER
     with pytest.raises(FileNotFoundError, match=r"nope\.yaml"):
@@ -524,6 +543,10 @@ PATH_FUNCTIONS: dict[str, Callable[[Path, Callable[[Path], Any]], None]] = {
     "uvms.faults.write_fault_scenarios": case_faults,
     "uvms.faults.run_faults": case_faults,
     "uvms.cli.scenario_path": case_scenario_path,
+    "uvms.animate.animate": case_animate,
+    "uvms.animate.animate_run": case_animate,
+    "uvms.animate.render": case_animate,
+    "uvms.animate.output_kind": case_animate,
 }
 PATH_NAMES = {"path", "out", "out_dir", "file", "filename", "directory", "dir", "dest", "src"}
 
@@ -567,13 +590,14 @@ def test_every_function_taking_a_path_is_checked() -> None:
 
 
 CASES = sorted(set(PATH_FUNCTIONS.values()), key=lambda f: f.__name__)
+SLOW_CASES = {case_figures, case_animate}
 WRAPS = {"Path": Path, "PathLike": FsPath, "str": str}
 
 
 @pytest.mark.parametrize(
     ("case", "wrap"),
-    # the figures take seconds to lay out: once, with a pathlib.Path
-    [(c, w) for c in CASES for w in WRAPS if c is not case_figures or w == "Path"],
+    # the figures and animations take seconds to lay out: once, with a pathlib.Path
+    [(c, w) for c in CASES for w in WRAPS if c not in SLOW_CASES or w == "Path"],
 )
 def test_paths_accept_os_pathlike(
     case: Callable[[Path, Callable[[Path], Any]], None], wrap: str, tmp_path: Path

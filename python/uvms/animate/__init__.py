@@ -14,6 +14,7 @@ Pillow, MP4 through ffmpeg) and :mod:`uvms.animate.html` builds the plotly page.
 from __future__ import annotations
 
 import math
+import os
 import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -37,7 +38,7 @@ from .scene import (
 SUFFIXES = {".gif": "gif", ".mp4": "mp4", ".html": "html", ".htm": "html"}
 
 
-def output_kind(out: str | Path) -> str:
+def output_kind(out: str | os.PathLike[str]) -> str:
     """'gif', 'mp4' or 'html' from the file's suffix; ValueError naming the suffix otherwise."""
     suffix = Path(out).suffix.lower()
     if suffix not in SUFFIXES:
@@ -62,7 +63,7 @@ def current_of(cs: Any) -> Callable[[float], np.ndarray]:
 
 def render(
     scene: Scene,
-    out: str | Path,
+    out: str | os.PathLike[str],
     size: tuple[int, int] = (640, 480),
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
@@ -85,10 +86,10 @@ def render(
 
 
 def animate(
-    log: str | Path | Any,
-    out: str | Path,
+    log: str | os.PathLike[str] | Any,
+    out: str | os.PathLike[str],
     *,
-    scenario: str | Path | None = None,
+    scenario: str | os.PathLike[str] | None = None,
     fps: float = 25.0,
     speed: float = 1.0,
     size: tuple[int, int] = (640, 480),
@@ -129,7 +130,7 @@ def animate(
 def animate_run(
     cs: Any,
     raw: Mapping[str, np.ndarray],
-    out: str | Path,
+    out: str | os.PathLike[str],
     *,
     title: str = "run",
     fps: float = 25.0,

@@ -12,6 +12,7 @@ the scene and the plots, so the slider drives them together. Vertex coordinates 
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
@@ -391,7 +392,7 @@ def build_figure(scene: Scene) -> Any:
     return fig
 
 
-def write_html(scene: Scene, out: str | Path) -> dict[str, Any]:
+def write_html(scene: Scene, out: str | os.PathLike[str]) -> dict[str, Any]:
     """Write the viewer to ``out``; returns the frame count and the file size."""
     fig = build_figure(scene)
     out = Path(out)

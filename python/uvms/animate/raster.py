@@ -16,6 +16,7 @@ end-effector error. Depth increases downwards (NED z down; see ``scene.to_displa
 from __future__ import annotations
 
 import contextlib
+import os
 import shutil
 import struct
 import subprocess
@@ -218,7 +219,9 @@ class GifWriter:
     only the rectangle that changed, with its unchanged pixels transparent, drawn over the
     previous one."""
 
-    def __init__(self, path: str | Path, size: tuple[int, int], palette_image: Any) -> None:
+    def __init__(
+        self, path: str | os.PathLike[str], size: tuple[int, int], palette_image: Any
+    ) -> None:
         from PIL import Image
 
         self._Image = Image
@@ -315,7 +318,7 @@ def ffmpeg_exe() -> str:
 class Mp4Writer:
     """H.264 MP4 through an ffmpeg process reading raw RGB frames on its stdin."""
 
-    def __init__(self, path: str | Path, size: tuple[int, int], fps: float) -> None:
+    def __init__(self, path: str | os.PathLike[str], size: tuple[int, int], fps: float) -> None:
         w, h = size
         if w % 2 or h % 2:
             raise ValueError(f"size: MP4 (yuv420p) needs even W and H (got {w}x{h})")
@@ -376,7 +379,7 @@ class Mp4Writer:
 
 def write_raster(
     scene: Scene,
-    out: str | Path,
+    out: str | os.PathLike[str],
     kind: str,
     size: tuple[int, int] = (640, 480),
     progress: Callable[[int, int], None] | None = None,

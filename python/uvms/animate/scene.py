@@ -26,6 +26,7 @@ picture is the world seen from outside, not its mirror image.
 from __future__ import annotations
 
 import math
+import os
 import re
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -189,7 +190,9 @@ def _shipped_scenario(name: str) -> Path | None:
     return None
 
 
-def scenario_for_log(motion: Motion, scenario: str | Path | None = None) -> tuple[Any, str, Path]:
+def scenario_for_log(
+    motion: Motion, scenario: str | os.PathLike[str] | None = None
+) -> tuple[Any, str, Path]:
     """The case study of the scenario the log was written from, checked against the log.
 
     ``scenario`` (a file or a shipped name) if given, else the log's ``scenario_file`` (written by
