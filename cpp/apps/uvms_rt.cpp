@@ -7,6 +7,14 @@
 ///
 ///   uvms-rt [--scenario FILE] [--duration S] [--rate-hz R] [--mode realtime|lockstep]
 ///           [--plant sim|udp://127.0.0.1:PORT] [--log FILE] [--rt off|try|require] [--json]
+///           [--spin-us N [--warm]]
+///
+/// Between cycles the loop sleeps until the next deadline; with --spin-us N it wakes N µs early
+/// and busy-waits the rest (rt/fixed_rate_loop.hpp), and with --warm it first runs the next
+/// control computation dry on scratch copies of the IK and the controller (copying reads the
+/// live ones' whole state back into the caches; the computation runs the same code). Both trade
+/// N µs of busy CPU per period for a shorter wake-up latency and a warm controller.
+/// "uvms-rt: ready" on stderr says that the signal handlers are installed and the loop starts.
 ///
 /// The scenario's faults (sim/faults.hpp) act inside ClosedLoop::control: sensor faults on the
 /// state read, actuator faults on the command sent, plant faults on the in-process simulator
@@ -76,12 +84,17 @@ constexpr const char* kUsage =
     "  --plant-timeout-ms T  UDP receive timeout per cycle (default: half a period)\n"
     "  --watchdog-ms T     stop when the plant has not answered for T ms (default 100)\n"
     "  --log-capacity N    rows kept in memory (default: all cycles, at most 2^21)\n"
+    "  --spin-us N         realtime mode: wake N us before each deadline and busy-wait\n"
+    "                      until it (0 <= N < the period; default 0: sleep until it)\n"
+    "  --warm              in the spin window, run the control computation dry on scratch\n"
+    "                      copies (caches and branch predictors warm; needs --spin-us > 0)\n"
     "  --inject-fault F@K  testing: nan-state@K or nan-command@K at cycle K\n"
     "  -h, --help          this help\n"
     "  --version           print the version (the Python package's) and exit\n"
     "\n"
     "Exit codes: 0 done (or stopped by SIGINT/SIGTERM), 2 bad arguments or scenario,\n"
-    "3 non-finite state or command, 4 watchdog, 5 --rt require refused, 6 plant unreachable.\n";
+    "3 non-finite state or command, 4 watchdog, 5 --rt require refused, 6 plant unreachable.\n"
+    "'uvms-rt: ready' on stderr: the signal handlers are installed and the loop starts.\n";
 
 struct Args {
   std::string scenario;
@@ -99,7 +112,17 @@ struct Args {
   std::int64_t log_capacity = -1;
   std::string fault;
   std::int64_t fault_cycle = -1;
+  double spin_us = 0.0;
+  bool warm = false;
 };
+
+std::string json_number(double x) {
+  if (!std::isfinite(x)) return "null";
+  std::ostringstream os;
+  os.precision(17);
+  os << x;
+  return os.str();
+}
 
 [[noreturn]] void usage_error(const std::string& msg) {
   std::cerr << "uvms-rt: error: " << msg << "\n" << kUsage;
@@ -172,6 +195,12 @@ Args parse_args(int argc, char** argv) {
     } else if (opt == "--log-capacity") {
       a.log_capacity = static_cast<std::int64_t>(parse_number(opt, value()));
       if (a.log_capacity < 1) usage_error("--log-capacity: must be >= 1");
+    } else if (opt == "--spin-us") {
+      a.spin_us = parse_number(opt, value());
+      if (!(a.spin_us >= 0.0))
+        usage_error("--spin-us: must be >= 0 (got " + json_number(a.spin_us) + ")");
+    } else if (opt == "--warm") {
+      a.warm = true;
     } else if (opt == "--inject-fault") {
       const std::string f = value();
       const auto at = f.find('@');
@@ -183,6 +212,8 @@ Args parse_args(int argc, char** argv) {
       usage_error("unknown argument '" + args[k] + "'");
     }
   }
+  if (a.warm && !(a.spin_us > 0.0))
+    usage_error("--warm: needs --spin-us N > 0 (it runs in the spin window before the deadline)");
   return a;
 }
 
@@ -208,13 +239,6 @@ Percentiles percentiles(std::vector<std::int64_t> v) {
   return p;
 }
 
-std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
 std::string json_string(const std::string& s) {
   std::string o = "\"";
   for (const char c : s) {
@@ -273,12 +297,18 @@ class Runner {
                      ? cs_.controller.tau_max
                      : VectorX::Constant(n_, std::numeric_limits<double>::infinity())) {
     period_ns_ = static_cast<std::int64_t>(std::llround(cs_.dt * 1e9));
+    spin_ns_ = static_cast<std::int64_t>(std::llround(args_.spin_us * 1e3));
     inject_nan_state_ = args_.fault == "nan-state";
     inject_nan_command_ = args_.fault == "nan-command";
     n_cycles_ = static_cast<std::int64_t>(std::llround(cs_.duration / cs_.dt));
     const std::int64_t cap =
         args_.log_capacity > 0 ? args_.log_capacity : std::min<std::int64_t>(n_cycles_, 1 << 21);
     log_ = std::make_unique<rt::RingLog>(n_, std::max<std::int64_t>(cap, 1));
+    sleep_latency_.assign(static_cast<std::size_t>(std::max<std::int64_t>(cap, 1)), 0);
+    if (args_.warm) {
+      warm_ik_ = std::make_unique<InverseKinematics>(loop_.inverse_kinematics());
+      warm_ctrl_ = std::make_unique<AdaptiveController>(loop_.controller());
+    }
     const double wd_cycles = args_.watchdog_ms * 1e-3 / cs_.dt;
     watchdog_cycles_ =
         std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(wd_cycles - 1e-9)));
@@ -324,18 +354,25 @@ class Runner {
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    std::cerr << "uvms-rt: ready" << std::endl;  // for whoever waits to send SIGINT
 
     const std::int64_t wall0 = real_.now();
     rt::LoopStats stats;
     auto body = [this](const CycleInfo& c) { return cycle(c); };
     if (lockstep) {
+      spin_ns_ = 0;  // virtual time: nothing to wait for, no spin and no warm-up
+      warm_ik_.reset();
+      warm_ctrl_.reset();
       rt::VirtualClock clock;
       rt::FixedRateLoop<rt::VirtualClock> fr(clock, period_ns_);
       stats = fr.run(n_cycles_, g_stop, body);
     } else {
       rt::MonotonicClock clock;
-      rt::FixedRateLoop<rt::MonotonicClock> fr(clock, period_ns_);
-      stats = fr.run(n_cycles_, g_stop, body);
+      rt::FixedRateLoop<rt::MonotonicClock> fr(clock, period_ns_, spin_ns_);
+      if (warm_ctrl_ != nullptr)
+        stats = fr.run(n_cycles_, g_stop, body, [this] { warm(); });
+      else
+        stats = fr.run(n_cycles_, g_stop, body);
     }
     const double wall_s = static_cast<double>(real_.now() - wall0) * 1e-9;
 
@@ -381,8 +418,21 @@ class Runner {
 
   std::string mode() const { return args_.mode.empty() ? default_mode : args_.mode; }
 
+  /// --warm, in the spin window before the deadline: the next control computation, dry, on
+  /// scratch copies. Copy-assigning the live IK and controller onto same-size copies reads their
+  /// whole state (their working set back in the caches) and allocates nothing; the computation
+  /// runs the same code on the same numbers (instruction cache, branch predictors). The live
+  /// objects, and so the log, are not changed.
+  void warm() noexcept {
+    *warm_ik_ = loop_.inverse_kinematics();
+    *warm_ctrl_ = loop_.controller();
+    const PoseReference ref = loop_.trajectory().evaluate(t_ + cs_.dt);
+    warm_ctrl_->compute(x_, warm_ik_->step(ref, cs_.dt));
+  }
+
   /// One cycle: read → (checks) → control → saturate → (checks) → write → log. No allocation.
   bool cycle(const CycleInfo& c) noexcept {
+    sleep_latency_[static_cast<std::size_t>(log_->recorded() % log_->capacity())] = c.sleep_latency;
     rt::CycleTiming tm;
     tm.wakeup_latency_ns = c.latency;
     tm.period_ns = c.period;
@@ -458,6 +508,10 @@ class Runner {
     const Percentiles ctrl = percentiles(log_->int_column(0));
     const Percentiles plant = percentiles(log_->int_column(1));
     const Percentiles lat = percentiles(log_->int_column(2));
+    std::vector<std::int64_t> sl(
+        sleep_latency_.begin(), sleep_latency_.begin() + static_cast<std::ptrdiff_t>(log_->size()));
+    if (!sl.empty() && log_->recorded() == log_->size()) sl.erase(sl.begin());  // no sleep
+    const Percentiles sleep_lat = percentiles(sl);
     std::vector<std::int64_t> per = log_->int_column(3);
     if (!per.empty() && log_->recorded() == log_->size()) per.erase(per.begin());  // cycle 0
     const Percentiles period = percentiles(per);
@@ -489,6 +543,9 @@ class Runner {
         << ", \"controller_compute_ns\": " << json_percentiles(ctrl)
         << ", \"plant_compute_ns\": " << json_percentiles(plant)
         << ", \"wakeup_latency_ns\": " << json_percentiles(lat)
+        << ", \"sleep_latency_ns\": " << json_percentiles(sleep_lat)
+        << ", \"spin_us\": " << json_number(static_cast<double>(spin_ns_) / 1e3)
+        << ", \"warm\": " << (warm_ctrl_ != nullptr ? "true" : "false")
         << ", \"period_ns\": " << json_percentiles(period)
         << ", \"ee_position_error_final_m\": " << json_number(ep)
         << ", \"ee_orientation_error_final\": " << json_number(eo)
@@ -515,10 +572,14 @@ class Runner {
       };
       std::cout << "uvms-rt: " << name_ << ", " << mode() << ", plant " << args_.plant << ", "
                 << json_number(1.0 / cs_.dt) << " Hz: " << s.cycles << " cycles of " << n_cycles_
-                << " (" << stopped << "), " << s.overruns << " overruns, wall " << wall_s << " s\n";
+                << " (" << stopped << "), " << s.overruns << " overruns, wall " << wall_s << " s";
+      if (spin_ns_ > 0) std::cout << ", spin " << us_(static_cast<double>(spin_ns_)) << " us";
+      if (warm_ctrl_ != nullptr) std::cout << ", warm";
+      std::cout << "\n";
       line("controller compute", ctrl);
       line("plant compute     ", plant);
       line("wake-up latency   ", lat);
+      if (spin_ns_ > 0) line("sleep latency     ", sleep_lat);
       line("period            ", period);
       std::cout << "  safe commands " << safe_commands_ << ", states missing " << us.states_missing
                 << ", late " << us.states_late << "\n";
@@ -546,6 +607,7 @@ class Runner {
   Vector6 h0_max_;
   VectorX tau_max_;
   std::int64_t period_ns_ = 1000000;
+  std::int64_t spin_ns_ = 0;
   std::int64_t n_cycles_ = 0;
   std::int64_t watchdog_cycles_ = 1;
   std::int64_t missing_in_row_ = 0;
@@ -555,6 +617,9 @@ class Runner {
   bool inject_nan_state_ = false, inject_nan_command_ = false;
   Status status_ = Status::Running;
   std::unique_ptr<rt::RingLog> log_;
+  std::vector<std::int64_t> sleep_latency_;     // CycleInfo::sleep_latency, indexed like the log
+  std::unique_ptr<InverseKinematics> warm_ik_;  // --warm: the scratch copies
+  std::unique_ptr<AdaptiveController> warm_ctrl_;
   std::unique_ptr<rt::PlantInterface> plant_;
   rt::UdpPlant* udp_ = nullptr;
   rt::RtSetupResult rt_;
@@ -583,6 +648,12 @@ int main(int argc, char** argv) {
     }
     if (args.rate_hz > 0) cs.dt = 1.0 / args.rate_hz;
     if (args.duration > 0) cs.duration = args.duration;
+    if (std::llround(args.spin_us * 1e3) >= std::llround(cs.dt * 1e9)) {
+      std::ostringstream os;
+      os << "--spin-us: must be less than the period (" << cs.dt * 1e6 << " us at " << 1.0 / cs.dt
+         << " Hz) (got " << args.spin_us << ")";
+      throw std::invalid_argument(os.str());
+    }
     if (cs.duration < cs.dt)
       throw std::invalid_argument("--duration: must be at least one period (got " +
                                   std::to_string(cs.duration) + " s)");

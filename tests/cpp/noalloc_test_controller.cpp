@@ -1,7 +1,8 @@
 // No heap allocation in the controller's real-time path (STYLE.md section 8, item 6):
 // AdaptiveController::step (feed-forward off and on, with saturation), InverseKinematics::step
 // (ArmOnly and WholeSystem), WaypointTrajectory::evaluate and ClosedLoop::step, on the paper's
-// case study and on a 12-link chain on the same vehicle.
+// case study and on a 12-link chain on the same vehicle; and `uvms-rt --warm`'s dry run (the
+// live IK and controller copy-assigned onto scratch copies, then stepped).
 //
 // The guards (a counting replacement of the global operator new/delete, and Eigen's runtime
 // malloc guard with eigen_assert redefined so that it reports under NDEBUG) are defined in
@@ -220,6 +221,41 @@ TEST(NoAllocController, FaultedClosedLoopStepDoesNotAllocate) {
   // reset undoes the plant events (allocation allowed: outside the loop)
   loop.reset(cs.initial);
   EXPECT_EQ(loop.faults().plant_events_applied(), 0);
+}
+
+TEST(NoAllocController, WarmDryRunOnScratchCopiesDoesNotAllocate) {
+  // what uvms-rt --warm does before each deadline: copy-assign the live IK and controller onto
+  // scratch copies made before the loop (same sizes: the vectors and Eigen objects keep their
+  // storage), then the next IK step and control computation on the copies
+  for (const CaseStudy& cs : case_studies()) {
+    ClosedLoop loop = make_closed_loop(cs);
+    for (int k = 0; k < 5; ++k) loop.step();  // live objects away from their initial values
+    InverseKinematics warm_ik(loop.inverse_kinematics());
+    AdaptiveController warm_ctrl(loop.controller());
+    for (int k = 0; k < 5; ++k) loop.step();
+    const State& x = loop.simulator().state();
+    const double dt = loop.dt();
+    expect_no_allocation(cs.plant.name + " warm dry run", [&] {
+      for (int k = 0; k < kSteps; ++k) {
+        warm_ik = loop.inverse_kinematics();
+        warm_ctrl = loop.controller();
+        const PoseReference ref = loop.trajectory().evaluate(loop.time() + dt);
+        warm_ctrl.compute(x, warm_ik.step(ref, dt));
+      }
+    });
+    // the copies are the live objects' state: their computation is the live one's, bit for bit
+    warm_ik = loop.inverse_kinematics();
+    warm_ctrl = loop.controller();
+    const PoseReference ref = loop.trajectory().evaluate(loop.time());
+    const Desired& d_live = loop.inverse_kinematics().step(ref, dt);
+    const Desired& d_warm = warm_ik.step(ref, dt);
+    EXPECT_EQ(d_live.q, d_warm.q);
+    EXPECT_EQ(d_live.qdot, d_warm.qdot);
+    loop.controller().compute(x, d_live);
+    warm_ctrl.compute(x, d_warm);
+    EXPECT_EQ(loop.controller().h0(), warm_ctrl.h0());
+    EXPECT_EQ(loop.controller().tau(), warm_ctrl.tau());
+  }
 }
 
 }  // namespace
