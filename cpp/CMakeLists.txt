@@ -38,17 +38,8 @@ if(EXISTS "${_uvms_rt_source}")
     install(TARGETS uvms-rt RUNTIME DESTINATION "${SKBUILD_SCRIPTS_DIR}" COMPONENT scripts)
   endif()
 
-  # ctest: the case study for 2 s at 1 kHz completes, the controller's p99 compute time is under
-  # 5 % of the period and the log equals the lockstep run (tests/rt/check_uvms_rt.py).
-  if(UVMS_BUILD_TESTS)
-    find_package(Python3 COMPONENTS Interpreter QUIET)
-    if(Python3_FOUND)
-      add_test(NAME uvms_rt.CaseStudy2sAt1kHz
-               COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/tests/rt/check_uvms_rt.py"
-                       "$<TARGET_FILE:uvms-rt>")
-      set_tests_properties(uvms_rt.CaseStudy2sAt1kHz PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
-    endif()
-  endif()
+  # Its tests (real time at 1 kHz, logs equal to the lockstep and Python runs, the spin window,
+  # faults, UDP, signals) are in tests/python/test_rt.py, run by pytest on the installed uvms-rt.
 else()
   message(STATUS "uvms: cpp/apps/uvms_rt.cpp does not exist yet; uvms-rt not built")
 endif()

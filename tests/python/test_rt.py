@@ -1,12 +1,17 @@
-"""The fixed-rate executable uvms-rt (issue 4): the JSON interface, lockstep logs equal to the
-Python run bit for bit, real-time runs with overrun accounting, the UDP plant path against
-`uvms plant-server` (with injected loss and delay), the safe stop on a non-finite state, the
-watchdog, SIGINT, and scenario errors naming key and value."""
+"""The fixed-rate executable uvms-rt: the JSON interface, lockstep logs equal to the Python run
+bit for bit, real-time runs with overrun accounting (with and without the spin window and the
+warm-up) whose logs equal the lockstep run's, the UDP plant path against `uvms plant-server`
+(with injected loss and delay), the safe stop on a non-finite state, the watchdog, SIGINT after
+the ready line, and argument and scenario errors naming key and value.
+
+Timing: nothing here waits a fixed time for the executable; time budgets are generous and bound
+medians or the 2000-cycle p99 (its 20th worst cycle), never a maximum."""
 
 from __future__ import annotations
 
 import json
 import os
+import selectors
 import shutil
 import signal
 import subprocess
@@ -112,18 +117,6 @@ class PlantServer:
         self.proc.communicate(timeout=10)
 
 
-def test_json_interface_lockstep():
-    s = rt_json(
-        "--scenario", str(PAPER), "--duration", "0.5", "--rate-hz", "1000", "--mode", "lockstep"
-    )
-    assert s["cycles"] == 500
-    assert s["overruns"] == 0
-    for k in KEYS:
-        assert set(s[k]) >= {"p50", "p99", "p999", "max"}, k
-    assert 0.0 <= s["ee_position_error_final_m"] < 0.1
-    assert s["stopped"] == "completed"
-
-
 def test_default_is_the_case_study():
     a = rt_json("--duration", "0.2", "--mode", "lockstep")
     b = rt_json("--scenario", str(PAPER), "--duration", "0.2", "--mode", "lockstep")
@@ -131,22 +124,54 @@ def test_default_is_the_case_study():
     assert a["scenario"] == b["scenario"] == "paper"
 
 
-def test_lockstep_log_equals_python_run_bit_for_bit(tmp_path):
-    rt_log = tmp_path / "rt.uvmslog"
-    s = rt_json(
-        "--scenario", str(PAPER), "--duration", "2", "--mode", "lockstep", "--log", str(rt_log)
-    )
-    assert s["cycles"] == 2000
-    assert uvms_main(["run", str(PAPER), "--out", str(tmp_path / "py"), "--duration", "2"]) == 0
-    a = uvms.read_rt_log(rt_log)
-    b = uvms.read_rt_log(tmp_path / "py" / "log.uvmslog")
-    assert a.rows == b.rows == 2000
+def assert_logs_bit_identical(a: Any, b: Any) -> None:
+    """Every column but the measured timing ones, compared as IEEE-754 bit patterns."""
+    assert a.rows == b.rows
     assert list(a.columns) == list(b.columns)
     for name in a.columns:
         if name in TIMING_COLUMNS:
             continue
-        # bit for bit: compare the IEEE-754 patterns, not the values
         assert np.array_equal(a[name].view(np.uint64), b[name].view(np.uint64)), name
+
+
+@pytest.fixture(scope="module")
+def lockstep_2s(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Any], Any]:
+    """The case study for 2 s at 1 kHz in lockstep: its summary and its log."""
+    log = tmp_path_factory.mktemp("lockstep") / "ls.uvmslog"
+    s = rt_json(
+        "--scenario", str(PAPER), "--duration", "2", "--mode", "lockstep", "--log", str(log)
+    )
+    assert s["cycles"] == 2000
+    return s, uvms.read_rt_log(log)
+
+
+@pytest.fixture(scope="module")
+def realtime_2s(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Any], Any]:
+    """The same 2 s at 1 kHz in real time (the default options): its summary and its log."""
+    log = tmp_path_factory.mktemp("realtime") / "rt.uvmslog"
+    s = rt_json("--scenario", str(PAPER), "--duration", "2", "--rate-hz", "1000", "--log", str(log))
+    return s, uvms.read_rt_log(log)
+
+
+def test_json_interface_lockstep(lockstep_2s):
+    s = lockstep_2s[0]
+    assert s["cycles"] == s["cycles_planned"] == 2000
+    assert s["overruns"] == 0
+    assert s["mode"] == "lockstep"
+    for k in KEYS:
+        assert set(s[k]) >= {"p50", "p99", "p999", "max"}, k
+    assert 0.0 <= s["ee_position_error_final_m"] < 0.1
+    assert s["stopped"] == "completed"
+    assert s["spin_us"] == 0
+    assert s["warm"] is False
+
+
+def test_lockstep_log_equals_python_run_bit_for_bit(tmp_path, lockstep_2s):
+    s, a = lockstep_2s
+    assert uvms_main(["run", str(PAPER), "--out", str(tmp_path / "py"), "--duration", "2"]) == 0
+    b = uvms.read_rt_log(tmp_path / "py" / "log.uvmslog")
+    assert a.rows == b.rows == 2000
+    assert_logs_bit_identical(a, b)
     # the same final error (Eigen's norm vs NumPy's: last-bit differences only)
     assert s["ee_position_error_final_m"] == pytest.approx(
         b.meta["ee_position_error_final_m"], rel=1e-12
@@ -183,53 +208,69 @@ def test_lockstep_with_faults_equals_python_run_bit_for_bit(tmp_path):
     a = uvms.read_rt_log(rt_log)
     b = uvms.read_rt_log(tmp_path / "py" / "log.uvmslog")
     assert a.rows == b.rows == 1000
-    for name in a.columns:
-        if name in TIMING_COLUMNS:
-            continue
-        assert np.array_equal(a[name].view(np.uint64), b[name].view(np.uint64)), name
+    assert_logs_bit_identical(a, b)
     assert np.all(a["tau"][400:, 5] == 0.0)
     assert np.all(a["h0"][300:, 1] == 0.0)
 
 
-def test_realtime_1khz_accounts_overruns(tmp_path):
-    log = tmp_path / "rt.uvmslog"
-    s = rt_json(
-        "--scenario",
-        str(PAPER),
-        "--duration",
-        "0.5",
-        "--rate-hz",
-        "1000",
-        "--mode",
-        "realtime",
-        "--log",
-        str(log),
-    )
-    assert s["cycles"] == 500
+def check_realtime_accounting(s: dict[str, Any], cycles: int, period_ns: float) -> None:
+    """The loop's own accounting of a real-time run that completed."""
+    assert s["cycles"] == cycles
+    assert s["stopped"] == "completed"
     assert isinstance(s["overruns"], int)
     assert s["overruns"] >= 0
-    # every skipped grid point is an overrun: the wall time is (cycles - 1 + overruns) periods
-    assert s["wall_time_s"] == pytest.approx((499 + s["overruns"]) * 1e-3, abs=0.03)
-    assert s["period_ns"]["p50"] == pytest.approx(1e6, rel=0.05)
-    # the controller's compute time stays well under the period: under 5 % at p50 (about 0.1 %
-    # on the benchmark machine); the p99 of these 500 cycles is their 5th worst, which a few
-    # preemptions of a shared VM can set (87 µs seen once in CI), so its budget is half a period.
-    # The ctest check (tests/rt/check_uvms_rt.py) holds the p99 of 2000 cycles under 5 %.
+    # every skipped grid point is an overrun: cycle k started at or after its deadline, and the
+    # last one's is (cycles - 1 + overruns) periods after the start (the upper margin: the last
+    # cycle's own wake-up and compute, generous for a loaded machine)
+    grid_s = (cycles - 1 + s["overruns"]) * period_ns * 1e-9
+    assert grid_s - 1e-6 <= s["wall_time_s"] <= grid_s + 0.5
+    assert s["period_ns"]["p50"] == pytest.approx(period_ns, rel=0.05)
+    assert s["wakeup_latency_ns"]["p50"] >= 0  # never before the deadline
+
+
+def test_realtime_1khz_accounts_overruns(realtime_2s):
+    s, t = realtime_2s
+    check_realtime_accounting(s, 2000, 1e6)
+    assert s["spin_us"] == 0
+    assert s["warm"] is False
+    assert s["sleep_latency_ns"]["p50"] >= 0  # spin 0: the wake-up latency itself
+    # the controller's compute time stays well under the period: under 5 % of it at p50 (about
+    # 0.5 % on the benchmark machine) and at the p99 of 2000 cycles (their 20th worst: a few
+    # preemptions of a shared VM cannot set it)
     assert s["controller_compute_ns"]["p50"] < 0.05 * 1e6
-    assert s["controller_compute_ns"]["p99"] < 0.5 * 1e6
-    t = uvms.read_rt_log(log)
-    assert t.rows == 500
+    assert s["controller_compute_ns"]["p99"] < 0.05 * 1e6
+    assert t.rows == 2000
     assert np.all(t["controller_ns"] > 0)
+    # the JSON percentiles are those of the log's columns
+    assert s["controller_compute_ns"]["max"] == t["controller_ns"].max()
+    assert s["wakeup_latency_ns"]["max"] == t["wakeup_latency_ns"].max()
 
 
-def test_realtime_log_matches_lockstep(tmp_path):
+def test_realtime_log_equals_lockstep_bit_for_bit(realtime_2s, lockstep_2s):
     """In-process plant: wall-clock timing does not change the numbers (dt is nominal)."""
-    a, b = tmp_path / "rt.uvmslog", tmp_path / "ls.uvmslog"
-    rt_json("--duration", "0.3", "--mode", "realtime", "--log", str(a))
-    rt_json("--duration", "0.3", "--mode", "lockstep", "--log", str(b))
-    la, lb = uvms.read_rt_log(a), uvms.read_rt_log(b)
-    for name in ("q", "h0", "tau", "theta_hat"):
-        assert np.array_equal(la[name], lb[name]), name
+    assert_logs_bit_identical(realtime_2s[1], lockstep_2s[1])
+
+
+def test_spin_and_warm_keep_the_numbers_and_the_rate(tmp_path):
+    # 0.5 s at 1 kHz, waking 200 µs early and warming the controller in the window: the same
+    # log as the lockstep run (the warm-up runs on scratch copies), the loop's accounting holds,
+    # the wake-up latency is what the kernel's exceeds the window by, and the options are in the
+    # summary
+    log = tmp_path / "spin.uvmslog"
+    s = rt_json("--duration", "0.5", "--spin-us", "200", "--warm", "--log", str(log))
+    check_realtime_accounting(s, 500, 1e6)
+    assert s["spin_us"] == 200
+    assert s["warm"] is True
+    assert set(s["sleep_latency_ns"]) >= {"p50", "p99", "p999", "max"}
+    # the cycle starts by the spin, not by the kernel's wake-up: at the median, later by no
+    # more than what the kernel's lateness exceeds the window by (plus a generous 50 µs)
+    lat, sleep = s["wakeup_latency_ns"]["p50"], s["sleep_latency_ns"]["p50"]
+    assert 0 <= lat <= max(0.0, sleep - 200e3) + 50e3
+    ls = tmp_path / "ls.uvmslog"
+    rt_json("--duration", "0.5", "--mode", "lockstep", "--log", str(ls))
+    a, b = uvms.read_rt_log(log), uvms.read_rt_log(ls)
+    assert a.rows == 500
+    assert_logs_bit_identical(a, b)
 
 
 def test_udp_plant_server_1s():
@@ -313,23 +354,57 @@ def test_non_finite_command_triggers_the_safe_stop():
     assert "non-finite command at cycle 7" in p.stderr
 
 
+def wait_for_line(proc: subprocess.Popen[str], text: str, timeout: float) -> list[str]:
+    """Read proc's stderr line by line until a line contains `text` (fails after `timeout` s or
+    when the process ends first); returns the lines read."""
+    assert proc.stderr is not None
+    lines: list[str] = []
+    deadline = time.monotonic() + timeout
+    with selectors.DefaultSelector() as sel:
+        sel.register(proc.stderr, selectors.EVENT_READ)
+        while not any(text in line for line in lines):
+            left = deadline - time.monotonic()
+            assert left > 0, f"no {text!r} on stderr within {timeout} s: {lines}"
+            if sel.select(left):
+                line = proc.stderr.readline()
+                assert line, f"uvms-rt ended before {text!r}: {lines}"
+                lines.append(line)
+    return lines
+
+
 def test_sigint_stops_cleanly(tmp_path):
     assert UVMS_RT is not None
     log = tmp_path / "s.uvmslog"
     proc = subprocess.Popen(
-        [UVMS_RT, "--duration", "20", "--log", str(log), "--json"],
+        [UVMS_RT, "--duration", "60", "--log", str(log), "--json"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
     )
-    time.sleep(0.4)
-    proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=10)
+    try:
+        # the handlers are installed when it says so, however long the set-up took
+        wait_for_line(proc, "uvms-rt: ready", timeout=60)
+        time.sleep(0.2)  # let a few cycles run (not needed for a clean stop)
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
     assert proc.returncode == 0, err
     s = json.loads(out)
     assert s["stopped"] == "signal"
-    assert 0 < s["cycles"] < 20000
+    assert 0 < s["cycles"] < 60000
     assert uvms.read_rt_log(log).rows == s["cycles"]
+
+
+def test_ready_line_once_before_the_summary():
+    p = rt("--duration", "0.01", "--mode", "lockstep", "--json")
+    assert p.returncode == 0, p.stderr
+    assert p.stderr.splitlines().count("uvms-rt: ready") == 1
+    json.loads(p.stdout)
+    # nothing built, nothing ready: a bad argument exits before the line
+    assert "uvms-rt: ready" not in rt("--rate-hz", "0").stderr.splitlines()
 
 
 @pytest.mark.parametrize(
@@ -357,3 +432,28 @@ def test_bad_arguments():
     assert rt("--rate-hz", "0").returncode == 2
     assert rt("--plant", "udp://10.0.0.1:5000").returncode == 2
     assert "--help" in rt("--help").stdout
+
+
+@pytest.mark.parametrize(
+    ("args", "fragment"),
+    [
+        (("--spin-us", "-1"), "--spin-us: must be >= 0 (got -1)"),
+        (("--spin-us", "nan"), "--spin-us: must be a finite number (got 'nan')"),
+        (("--spin-us", "x"), "--spin-us: must be a finite number (got 'x')"),
+        (
+            ("--spin-us", "1000"),
+            "--spin-us: must be less than the period (1000 us at 1000 Hz) (got 1000)",
+        ),
+        (
+            ("--rate-hz", "10000", "--spin-us", "100"),
+            "--spin-us: must be less than the period (100 us at 10000 Hz) (got 100)",
+        ),
+        (("--warm",), "--warm: needs --spin-us N > 0"),
+        (("--warm", "--spin-us", "0"), "--warm: needs --spin-us N > 0"),
+    ],
+)
+def test_bad_spin_options_are_rejected_with_a_message(args, fragment):
+    p = rt(*args, "--duration", "0.01", "--json")
+    assert p.returncode == 2, p.stderr
+    assert fragment in p.stderr
+    assert p.stdout == ""  # nothing ran
