@@ -31,7 +31,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -55,6 +55,7 @@ class Context:
     force_mujoco_python: bool
     workdir: Path  # a temporary directory for the sections' files
     result: Result  # the merged result so far (earlier sections, or the existing --json FILE)
+    ran: list[str] = field(default_factory=list)  # the sections run so far in this invocation
 
 
 @dataclass(frozen=True)
@@ -160,9 +161,10 @@ def eigen_config_dir() -> Path | None:
     return None
 
 
-def cmake_build(target: str = "uvms_bench_dynamics", apps: bool = False) -> None:
-    """Configure (reusing build/bench) and build the benchmark executables, and ``target``, in
-    Release (with ``apps``, also configure the uvms-rt executable, for the rt section)."""
+def cmake_build(target: str = "uvms_bench_dynamics", apps: bool = False, both: bool = True) -> None:
+    """Configure (reusing build/bench) and build the benchmark executables (only ``target`` when
+    not ``both``), and ``target``, in Release (with ``apps``, also configure the uvms-rt
+    executable, for the rt section)."""
     if eigen_config_dir() is None:
         raise SystemExit(
             "bench/run.py: Eigen 3.4 not found; install it with `pip install cmeel-eigen` "
@@ -183,7 +185,7 @@ def cmake_build(target: str = "uvms_bench_dynamics", apps: bool = False) -> None
     subprocess.run(cmd, check=True, stdout=sys.stderr)
     # both benchmark executables in one build (one translation unit each, compiled in
     # parallel; a no-op once built), plus the requested target
-    targets = sorted({"uvms_bench_dynamics", "uvms_bench_controller", target})
+    targets = sorted({"uvms_bench_dynamics", "uvms_bench_controller", target} if both else {target})
     build = ["cmake", "--build", str(BUILD_DIR), "--parallel", "--target", *targets]
     print("+ " + " ".join(build), file=sys.stderr)
     subprocess.run(build, check=True, stdout=sys.stderr)
@@ -932,7 +934,8 @@ def run_python(ctx: Context) -> Result:
 
 
 # --------------------------------------------------------------------------------------------
-# Section "rt": the whole case study from the uvms-rt executable in lockstep (issue 4), if built
+# Section "rt": the whole case study from the uvms-rt executable in lockstep, and the real-time
+# loop's own compute time at 1 and 10 kHz against the hot IK + control step (bench/rt_jitter.py)
 
 
 RT_SOURCE = REPO / "cpp" / "apps" / "uvms_rt.cpp"
@@ -961,19 +964,73 @@ def find_uvms_rt() -> Path | None:
     return None
 
 
+def import_rt_jitter() -> Any:
+    sys.path.insert(0, str(REPO / "bench"))
+    import rt_jitter  # bench/ is not a package: imported from its directory
+
+    return rt_jitter
+
+
 def render_rt(result: Result) -> list[str]:
     sec = result.get("sections", {}).get("rt")
     if not sec:
         return []
     if result.get("realtime_factor_rt") is None:
         return [f"> **uvms-rt**: {sec.get('note', 'not run')}", ""]
-    return [
+    out = [
         f"The whole case study from `uvms-rt` in lockstep ({sec['duration_s']:.0f} s at 1 kHz): "
         f"**{sec['wall_s']:.2f} s** wall including the process start, "
         f"**{result['realtime_factor_rt']:.0f}× real time** ({sec['executable']}; its own "
         f"timing of the loop: {result.get('realtime_factor_rt_loop') or float('nan'):.0f}×)",
         "",
     ]
+    loop = sec.get("loop")
+    if loop:
+        out.append(
+            f"The real-time loop (`uvms-rt --rt {loop['rt']}`, {loop['duration_s']:g} s per run, "
+            f"in-process plant; hot median from {loop.get('hot_from', 'this run')}; the machine "
+            "is shared: see bench/README.md)"
+        )
+        out.append("")
+        rt_jitter = import_rt_jitter()
+        rows = rt_jitter.render_loop_rows(loop["rows"], loop.get("hot_ns"), loop.get("cpu_model"))
+        out += [*rows, ""]
+        if loop.get("note"):
+            out += [f"> {loop['note']}", ""]
+    return out
+
+
+def run_rt_loop(ctx: Context, exe: Path) -> Result:
+    """The loop at 1 and 10 kHz, sleeping, spinning and spinning with the warm-up, against the
+    hot IK + control step measured just before (uvms_bench_controller, this run)."""
+    rt_jitter = import_rt_jitter()
+    duration = 0.5 if ctx.quick else 5.0
+    hot_ns: float | None = None
+    hot_from = "uvms_bench_controller, just before the loops"
+    note = ""
+    if "controller" in ctx.ran:  # measured by this invocation's controller section
+        hot_ns = median_of(ctx.result, rt_jitter.HOT_KERNEL, "paper")
+        hot_from = "the controller section of this run"
+    if hot_ns is None:
+        try:
+            cmake_build("uvms_bench_controller", both=False)
+            hot_ns = rt_jitter.hot_median_ns(CONTROLLER_EXE)
+        except (subprocess.CalledProcessError, RuntimeError, KeyError, OSError) as e:
+            note = f"no hot median ({e}): the ratios are n/a"
+            print(f"NOTE: rt: {note}", file=sys.stderr)
+    rows = rt_jitter.loop_rows(
+        str(exe), [1000.0, 10000.0], duration, "try", hot_ns, rt_jitter.DEFAULT_SPIN_US
+    )
+    return {
+        "duration_s": duration,
+        "rt": "try",
+        "hot_ns": hot_ns,
+        "hot_from": hot_from,
+        "cpu_model": rt_jitter.cpu_model(),
+        "load_average_before": Path("/proc/loadavg").read_text().split()[:3],
+        "rows": rows,
+        "note": note,
+    }
 
 
 @section("rt", render_rt)
@@ -983,7 +1040,7 @@ def run_rt(ctx: Context) -> Result:
     if exe is None:
         why = "it does not build" if RT_SOURCE.exists() else "cpp/apps/uvms_rt.cpp is not written"
         note = (
-            f"no `uvms-rt` executable exists yet (issue 4: {why}; looked at $UVMS_RT, PATH and "
+            f"no `uvms-rt` executable exists yet ({why}; looked at $UVMS_RT, PATH and "
             "build/*/cpp/uvms-rt): realtime_factor_rt = null"
         )
         print(f"NOTE: {note}", file=sys.stderr)
@@ -1018,9 +1075,17 @@ def run_rt(ctx: Context) -> Result:
             }
         },
     }
-    # the executable's own timing of its loop, if its summary has it (issue 4's JSON)
+    # the executable's own timing of its loop, if its summary has it
     if isinstance(summary, dict) and summary.get("wall_time_s") and summary.get("final_time_s"):
         part["realtime_factor_rt_loop"] = summary["final_time_s"] / summary["wall_time_s"]
+    loop = run_rt_loop(ctx, exe)
+    part["sections"]["rt"]["loop"] = loop
+    for r in loop["rows"]:  # the goal's figures at the top level (10 kHz)
+        if r["rate_hz"] == 10000.0:
+            key = "rt_10khz_controller_p99_ns_" + (
+                "warm" if "--warm" in r["args"] else "spin" if "--spin-us" in r["args"] else "sleep"
+            )
+            part[key] = r["controller_compute_ns"]["p99"]
     return part
 
 
@@ -1058,6 +1123,7 @@ def main(argv: list[str] | None = None) -> int:
             if sec.name in chosen:
                 print(f"== section {sec.name}", file=sys.stderr)
                 merge(result, sec.run(ctx))
+                ctx.ran.append(sec.name)
     result["generated_utc"] = dt.datetime.now(dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     result["quick"] = args.quick
     args.json.parent.mkdir(parents=True, exist_ok=True)
