@@ -212,7 +212,7 @@ Args parse_args(int argc, char** argv) {
       usage_error("unknown argument '" + args[k] + "'");
     }
   }
-  if (a.warm && !(a.spin_us > 0.0))
+  if (a.warm && std::llround(a.spin_us * 1e3) < 1)  // a window of at least 1 ns
     usage_error("--warm: needs --spin-us N > 0 (it runs in the spin window before the deadline)");
   return a;
 }
