@@ -450,6 +450,7 @@ def test_bad_arguments():
         ),
         (("--warm",), "--warm: needs --spin-us N > 0"),
         (("--warm", "--spin-us", "0"), "--warm: needs --spin-us N > 0"),
+        (("--warm", "--spin-us", "1e-4"), "--warm: needs --spin-us N > 0"),  # rounds to 0 ns
     ],
 )
 def test_bad_spin_options_are_rejected_with_a_message(args, fragment):
