@@ -1,7 +1,8 @@
 /// @file
 /// Bindings of cpp/include/uvms/control/ and the closed loop of sim/: the modular adaptive
 /// controller of Eqs. (10)-(18), the regressor of Eq. (14), trajectories, inverse kinematics and
-/// the paper's case study (Sec. 4). Names equal the C++ ones; results are copies.
+/// the paper's case study (Sec. 4). Names equal the C++ ones; results are copies; attributes of
+/// the configuration structs follow the rule of bind_fields.hpp (live views, read-only arrays).
 
 #include <pybind11/typing.h>
 
@@ -10,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "bind_fields.hpp"
 #include "bind_util.hpp"
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
@@ -23,13 +25,31 @@ using uvms::bind::ArrayD;
 using uvms::bind::to_matrix;
 using uvms::bind::to_vector;
 
+namespace uvms::bind {
+
+void retire_members(ChainParameters& p) {
+  retire_views(p.joints);
+  retire_views(p.links);
+}
+void retire_members(ControllerConfig& c) {
+  retire_views(c.bodies);
+  retire_views(c.theta_hat0);
+}
+void retire_members(CaseStudy& cs) {
+  retire_members(cs.plant);
+  retire_members(cs.nominal);
+  retire_members(cs.controller);
+}
+
+}  // namespace uvms::bind
+
 namespace {
 
-/// A read-write property that copies in and out (never a live view).
+/// A read-write attribute by the rule of bind_fields.hpp: struct and list attributes are live
+/// views of the owner, array attributes read-only copies.
 template <typename T, typename M>
 void prop(py::class_<T>& cls, const char* name, M T::*pm, const char* doc) {
-  cls.def_property(
-      name, [pm](const T& o) { return M(o.*pm); }, [pm](T& o, const M& v) { o.*pm = v; }, doc);
+  uvms::bind::field(cls, name, pm, doc);
 }
 
 /// Every field of an end-effector reference finite and Q a unit quaternion (ValueError naming
@@ -98,6 +118,9 @@ void bind_control(py::module_& m) {
   // gains and configuration
   py::class_<BodyGains> bg(m, "BodyGains", "Gains of one body's controller, Eqs. (13), (16).");
   bg.def(py::init<>());
+  uvms::bind::def_copy(bg);
+  uvms::bind::bind_list_view<BodyGains>(m, "BodyGainsList", "BodyGains");
+  uvms::bind::bind_list_view<Vector9>(m, "ArrayList", "arrays");
   prop(bg, "K_v", &BodyGains::K_v, "K_v,i of Eq. (13), (6, 6), SPD.");
   prop(bg, "K_theta", &BodyGains::K_theta, "K_theta,i of Eq. (16) (the law uses its inverse).");
   prop(bg, "adapt", &BodyGains::adapt, "Integrate the update law (16) for this body.");
@@ -107,11 +130,14 @@ void bind_control(py::module_& m) {
   py::class_<ControllerConfig> cc(m, "ControllerConfig",
                                   "Configuration of the adaptive controller, Eqs. (10)-(18).");
   cc.def(py::init<>());
+  uvms::bind::def_copy(cc);
   prop(cc, "lambda_p0", &ControllerConfig::lambda_p0, "lambda_p,0 of Eq. (10) [1/s].");
   prop(cc, "lambda_o0", &ControllerConfig::lambda_o0, "lambda_o,0 of Eq. (10) [1/s].");
   prop(cc, "lambda_", &ControllerConfig::lambda, "lambda_i of Eq. (10), (n,) [1/s].");
-  prop(cc, "bodies", &ControllerConfig::bodies, "BodyGains of bodies 0..n (a list, copied).");
-  prop(cc, "theta_hat0", &ControllerConfig::theta_hat0, "Initial estimates, n+1 arrays (9,).");
+  prop(cc, "bodies", &ControllerConfig::bodies,
+       "BodyGains of bodies 0..n: a live BodyGainsList (cfg.bodies[0].adapt = False changes cfg).");
+  prop(cc, "theta_hat0", &ControllerConfig::theta_hat0,
+       "Initial estimates, n+1 arrays (9,): a live ArrayList (cfg.theta_hat0[0] = a changes cfg).");
   prop(cc, "feedforward", &ControllerConfig::feedforward,
        "Add the nominal model's inertial, Coriolis and damping terms of Y' (Eq. (13)).");
   prop(cc, "h0_max", &ControllerConfig::h0_max, "Saturation |h0| (6,) [N, N m]; inf = none.");
@@ -129,6 +155,7 @@ void bind_control(py::module_& m) {
   des.def(py::init<>())
       .def(py::init([](int n) { return Desired(uvms::bind::check_links("n", n)); }), py::arg("n"),
            "Desired motion at rest for n joints, n in [0, 9999].");
+  uvms::bind::def_copy(des);
   prop(des, "p0_W", &Desired::p0_W, "p_d,0 (3,) [m], inertial.");
   prop(des, "Q0", &Desired::Q0, "Q_d,0 = [eta, eps] (4,).");
   prop(des, "nu0", &Desired::nu0, "nu_d,0 in the desired vehicle frame (6,).");
@@ -240,10 +267,12 @@ void bind_control(py::module_& m) {
              return Pose{p, Q};
            }),
            py::arg("p"), py::arg("Q"));
+  uvms::bind::def_copy(pose);
   prop(pose, "p", &Pose::p, "Position (3,) [m].");
   prop(pose, "Q", &Pose::Q, "Attitude [eta, eps] (4,).");
   py::class_<PoseReference> pr(m, "PoseReference", "End-effector reference (inertial frame).");
   pr.def(py::init<>());
+  uvms::bind::def_copy(pr);
   prop(pr, "p", &PoseReference::p, "p_d,e (3,) [m].");
   prop(pr, "v", &PoseReference::v, "pdot_d,e (3,) [m/s].");
   prop(pr, "a", &PoseReference::a, "pddot_d,e (3,) [m/s^2].");
@@ -281,6 +310,7 @@ void bind_control(py::module_& m) {
       .value("WholeSystem", IkMode::WholeSystem);
   py::class_<IkConfig> ikc(m, "IkConfig", "Gains of the closed-loop inverse kinematics.");
   ikc.def(py::init<>());
+  uvms::bind::def_copy(ikc);
   prop(ikc, "mode", &IkConfig::mode, "IkMode.ArmOnly (paper) or IkMode.WholeSystem.");
   prop(ikc, "K_p", &IkConfig::K_p, "CLIK position gain [1/s].");
   prop(ikc, "K_o", &IkConfig::K_o, "CLIK orientation gain [1/s].");
@@ -338,18 +368,21 @@ void bind_control(py::module_& m) {
       .value("Literal", KThetaReading::Literal);
   py::class_<CaseStudy> cs(m, "CaseStudy", "All the pieces of the Sec. 4 closed-loop study.");
   cs.def(py::init<>());
-  prop(cs, "plant", &CaseStudy::plant, "ChainParameters of the simulated system.");
-  prop(cs, "nominal", &CaseStudy::nominal, "ChainParameters of the controller's model.");
-  prop(cs, "controller", &CaseStudy::controller, "ControllerConfig.");
-  prop(cs, "ik", &CaseStudy::ik, "IkConfig.");
-  prop(cs, "initial", &CaseStudy::initial, "Initial State.");
+  uvms::bind::def_copy(cs);
+  prop(cs, "plant", &CaseStudy::plant, "ChainParameters of the simulated system (a live view).");
+  prop(cs, "nominal", &CaseStudy::nominal,
+       "ChainParameters of the controller's model (a live view).");
+  prop(cs, "controller", &CaseStudy::controller,
+       "ControllerConfig (a live view: cs.controller.feedforward = True changes cs).");
+  prop(cs, "ik", &CaseStudy::ik, "IkConfig (a live view).");
+  prop(cs, "initial", &CaseStudy::initial, "Initial State (a live view).");
   prop(cs, "line_displacement", &CaseStudy::line_displacement, "Line of the task (3,) [m].");
   prop(cs, "n_travels", &CaseStudy::n_travels, "Number of travels along the line.");
   prop(cs, "travel_time", &CaseStudy::travel_time, "Duration of one travel [s].");
   prop(cs, "dt", &CaseStudy::dt, "Control period [s].");
   prop(cs, "plant_substeps", &CaseStudy::plant_substeps, "Plant steps per control period.");
   prop(cs, "duration", &CaseStudy::duration, "Run length [s].");
-  prop(cs, "faults", &CaseStudy::faults, "FaultConfig injected into the loop (a copy).");
+  prop(cs, "faults", &CaseStudy::faults, "FaultConfig injected into the loop (a live view).");
   m.def("paper_case_study", &paper_case_study, py::arg("reading") = KThetaReading::AdaptationGain,
         "The paper's case study (Sec. 4), with the gains of Eq. (20).");
   m.def(

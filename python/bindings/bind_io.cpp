@@ -64,7 +64,9 @@ void bind_io(py::module_& m) {
   m.attr("HAVE_YAML") = true;
   py::class_<Scenario>(m, "Scenario", "A loaded scenario file: the case study and run options.")
       .def_property_readonly(
-          "cs", [](const Scenario& s) { return CaseStudy(s.cs); }, "The CaseStudy. A copy.")
+          "cs", [](Scenario& s) -> CaseStudy& { return s.cs; },
+          py::return_value_policy::reference_internal,
+          "The CaseStudy (a live view: writes through it change this Scenario).")
       .def_readonly("name", &Scenario::name, "The scenario's name.")
       .def_readonly("mode", &Scenario::mode, "Default uvms-rt mode: 'realtime' or 'lockstep'.");
   m.def(

@@ -3,10 +3,9 @@
 /// serial chain of Sec. 2 (ChainParameters, ChainModel, State) and the Sec. 4 case study.
 ///
 /// Plain-data structs check shapes on assignment and accept any values; ChainModel(params) and
-/// validate_state() check the values and raise ValueError naming the field. Array-valued
-/// attributes return copies; list attributes (ChainParameters.joints, .links) take and return
-/// Python lists of copies; struct-valued attributes (ChainParameters.vehicle, ...) are live
-/// references into their owner, like ordinary Python attributes.
+/// validate_state() check the values and raise ValueError naming the field. Their attributes
+/// follow the rule of bind_fields.hpp: struct and list attributes (ChainParameters.vehicle,
+/// .links) are live views of their owner, array attributes are read-only copies.
 
 #include <pybind11/typing.h>
 
@@ -15,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "bind_fields.hpp"
 #include "bind_util.hpp"
 #include "uvms/model/body.hpp"
 #include "uvms/model/case_study.hpp"
@@ -23,6 +23,7 @@
 #include "uvms/model/rigid_body.hpp"
 
 using uvms::bind::ArrayD;
+using uvms::bind::field;
 using uvms::bind::Finite;
 using uvms::bind::to_matrix;
 using uvms::bind::to_vector;
@@ -49,36 +50,6 @@ JointType joint_type_from(const py::handle& h, const std::string& field) {
   }
   throw py::type_error(field + ": must be a JointType or a str (got " +
                        std::string(py::str(py::type::of(h).attr("__name__"))) + ")");
-}
-
-/// Read/write property of a fixed-size vector member: returns a copy, checks the shape on set.
-template <class T, int N>
-void def_vector(py::class_<T>& cls, const char* name, Eigen::Matrix<double, N, 1> T::*pm,
-                const char* doc) {
-  const std::string field = std::string(py::str(cls.attr("__name__"))) + "." + name;
-  cls.def_property(
-      name, [pm](const T& o) -> Eigen::Matrix<double, N, 1> { return o.*pm; },
-      [pm, field](T& o, const ArrayD& a) { o.*pm = to_vector<N>(a, field, Finite::Allow); }, doc);
-}
-
-/// Read/write property of a fixed-size matrix member: returns a copy, checks the shape on set.
-template <class T, int R, int C>
-void def_matrix(py::class_<T>& cls, const char* name, Eigen::Matrix<double, R, C> T::*pm,
-                const char* doc) {
-  const std::string field = std::string(py::str(cls.attr("__name__"))) + "." + name;
-  cls.def_property(
-      name, [pm](const T& o) -> Eigen::Matrix<double, R, C> { return o.*pm; },
-      [pm, field](T& o, const ArrayD& a) { o.*pm = to_matrix<R, C>(a, field, Finite::Allow); },
-      doc);
-}
-
-/// Read/write property of an n-sized vector member (any length): a copy, 1-D checked on set.
-template <class T>
-void def_vectorx(py::class_<T>& cls, const char* name, VectorX T::*pm, const char* doc) {
-  const std::string field = std::string(py::str(cls.attr("__name__"))) + "." + name;
-  cls.def_property(
-      name, [pm](const T& o) -> VectorX { return o.*pm; },
-      [pm, field](T& o, const ArrayD& a) { o.*pm = to_vectorx(a, field, -1, Finite::Allow); }, doc);
 }
 
 const BodyModel& checked_body(const ChainModel& model, int i) {
@@ -120,8 +91,9 @@ void bind_model(py::module_& m) {
           py::arg("current_W") = py::none(), "Environment (current_W None: no current).")
       .def_readwrite("rho", &Environment::rho, "Fluid density [kg/m^3]; 0 gives the dry system.")
       .def_readwrite("g", &Environment::g, "Gravitational acceleration [m/s^2].");
-  def_vector(env, "current_W", &Environment::current_W,
-             "Current velocity v_c in the inertial frame (3,) [m/s]. A copy.");
+  field(env, "current_W", &Environment::current_W,
+        "Current velocity v_c in the inertial frame (3,) [m/s]. A read-only copy.");
+  uvms::bind::def_copy(env);
 
   py::class_<Damping> damp(m, "Damping",
                            "Damping of one body at the point r_D: D_lin (6, 6), diagonal "
@@ -139,10 +111,12 @@ void bind_model(py::module_& m) {
            py::arg("drag_norm") = 0.0, py::arg("r_D") = py::none(), "Damping (None entries: zero).")
       .def_readwrite("drag_norm", &Damping::drag_norm,
                      "Isotropic quadratic drag on the speed of r_D [N s^2/m^2].");
-  def_matrix(damp, "D_lin", &Damping::D_lin, "Linear damping (6, 6) [N s/m, N m s]. A copy.");
-  def_vector(damp, "D_quad", &Damping::D_quad,
-             "Diagonal quadratic damping (6,) [N s^2/m^2, N m s^2]. A copy.");
-  def_vector(damp, "r_D", &Damping::r_D, "Damping reference point, body frame (3,) [m]. A copy.");
+  field(damp, "D_lin", &Damping::D_lin, "Linear damping (6, 6) [N s/m, N m s]. A read-only copy.");
+  field(damp, "D_quad", &Damping::D_quad,
+        "Diagonal quadratic damping (6,) [N s^2/m^2, N m s^2]. A read-only copy.");
+  field(damp, "r_D", &Damping::r_D,
+        "Damping reference point, body frame (3,) [m]. A read-only copy.");
+  uvms::bind::def_copy(damp);
 
   m.def(
       "relative_twist",
@@ -211,16 +185,19 @@ void bind_model(py::module_& m) {
       .def_readwrite("name", &BodyParameters::name, "Body name.")
       .def_readwrite("mass", &BodyParameters::mass, "Mass [kg], > 0.")
       .def_readwrite("volume", &BodyParameters::volume, "Displaced volume [m^3], > 0.")
-      .def_readwrite("damping", &BodyParameters::damping,
-                     "Damping coefficients (a live reference into this object).")
       .def("validate", &BodyParameters::validate, py::arg("prefix"),
            "Raise ValueError naming prefix.field for any bad entry (called by ChainModel).");
-  def_vector(body, "r_G", &BodyParameters::r_G, "Centre of gravity, body frame (3,) [m]. A copy.");
-  def_matrix(body, "I_G", &BodyParameters::I_G,
-             "Inertia about the CoG, body axes (3, 3) [kg m^2], SPD. A copy.");
-  def_vector(body, "r_B", &BodyParameters::r_B, "Centre of buoyancy, body frame (3,) [m]. A copy.");
-  def_matrix(body, "M_A", &BodyParameters::M_A,
-             "Added mass about the body origin (6, 6), symmetric PSD. A copy.");
+  field(body, "damping", &BodyParameters::damping,
+        "Damping coefficients (a live view: writes through it change this object).");
+  field(body, "r_G", &BodyParameters::r_G,
+        "Centre of gravity, body frame (3,) [m]. A read-only copy.");
+  field(body, "I_G", &BodyParameters::I_G,
+        "Inertia about the CoG, body axes (3, 3) [kg m^2], SPD. A read-only copy.");
+  field(body, "r_B", &BodyParameters::r_B,
+        "Centre of buoyancy, body frame (3,) [m]. A read-only copy.");
+  field(body, "M_A", &BodyParameters::M_A,
+        "Added mass about the body origin (6, 6), symmetric PSD. A read-only copy.");
+  uvms::bind::def_copy(body);
 
   py::class_<BodyModel>(m, "BodyModel",
                         "A validated body of a ChainModel (read-only view: arrays are copies).")
@@ -295,12 +272,18 @@ void bind_model(py::module_& m) {
                      "Joint angle offset [rad] (revolute: added to q).")
       .def_readwrite("friction", &JointParameters::friction,
                      "Viscous joint friction [N m s/rad or N s/m], >= 0 (Eq. (5)).");
+  auto joint = py::reinterpret_borrow<py::class_<JointParameters>>(m.attr("JointParameters"));
+  uvms::bind::def_copy(joint);
 
-  py::class_<ChainParameters>(
+  uvms::bind::bind_list_view<JointParameters>(m, "JointParametersList", "JointParameters");
+  uvms::bind::bind_list_view<BodyParameters>(m, "BodyParametersList", "BodyParameters");
+
+  py::class_<ChainParameters> chain(
       m, "ChainParameters",
       "Everything that defines a UVMS (Sec. 2), as plain data: vehicle (body 0), mount (DH frame "
       "0 in the vehicle frame), joints and links (1..n), tool (frame n+1 in frame n), "
-      "environment, name.")
+      "environment, name.");
+  chain
       .def(py::init([](const std::string& name, const std::optional<Environment>& environment,
                        const std::optional<BodyParameters>& vehicle,
                        const std::optional<Transform>& mount,
@@ -321,23 +304,21 @@ void bind_model(py::module_& m) {
            py::arg("vehicle") = py::none(), py::arg("mount") = py::none(),
            py::arg("joints") = py::none(), py::arg("links") = py::none(),
            py::arg("tool") = py::none(), "Chain parameters (None entries: the C++ defaults).")
-      .def_readwrite("name", &ChainParameters::name, "Model name.")
-      .def_readwrite("environment", &ChainParameters::environment,
-                     "The water (a live reference into this object).")
-      .def_readwrite("vehicle", &ChainParameters::vehicle,
-                     "Body 0 (a live reference into this object).")
-      .def_readwrite("mount", &ChainParameters::mount,
-                     "Arm base (DH frame 0) in the vehicle frame (a live reference).")
-      .def_readwrite("tool", &ChainParameters::tool,
-                     "End-effector frame n+1 in frame n (a live reference).")
-      .def_property(
-          "joints", [](const ChainParameters& p) { return p.joints; },
-          [](ChainParameters& p, const std::vector<JointParameters>& j) { p.joints = j; },
-          "Joints 1..n: a list of copies; assign a whole list to change them.")
-      .def_property(
-          "links", [](const ChainParameters& p) { return p.links; },
-          [](ChainParameters& p, const std::vector<BodyParameters>& l) { p.links = l; },
-          "Link bodies 1..n, each in its DH frame: a list of copies; assign a whole list.");
+      .def_readwrite("name", &ChainParameters::name, "Model name.");
+  field(chain, "environment", &ChainParameters::environment,
+        "The water (a live view: writes through it change this object).");
+  field(chain, "vehicle", &ChainParameters::vehicle,
+        "Body 0 (a live view: writes through it change this object).");
+  field(chain, "mount", &ChainParameters::mount,
+        "Arm base (DH frame 0) in the vehicle frame (a live view).");
+  field(chain, "tool", &ChainParameters::tool, "End-effector frame n+1 in frame n (a live view).");
+  field(chain, "joints", &ChainParameters::joints,
+        "Joints 1..n: a live JointParametersList (p.joints[0].a = 0.2 changes p); assign a whole "
+        "list to change their number.");
+  field(chain, "links", &ChainParameters::links,
+        "Link bodies 1..n, each in its DH frame: a live BodyParametersList (p.links[0].mass = 2 "
+        "changes p); assign a whole list to change their number.");
+  uvms::bind::def_copy(chain);
 
   m.def(
       "dh_transform",
@@ -433,13 +414,13 @@ void bind_model(py::module_& m) {
           [](const State& x, const py::typing::Dict<py::int_, py::object>&) { return x; },
           py::arg("memo"))
       .def("__repr__", &state_repr);
-  def_vector(st, "p0_W", &State::p0_W, "Vehicle position, inertial frame (3,) [m]. A copy.");
-  def_vector(st, "Q0", &State::Q0,
-             "Vehicle attitude, unit quaternion [eta, eps] scalar first (4,). A copy.");
-  def_vector(st, "nu0", &State::nu0,
-             "Vehicle body twist nu_0^0 = [v; w] (6,) [m/s, rad/s], Eq. (6). A copy.");
-  def_vectorx(st, "q", &State::q, "Joint positions (n,) [rad or m]. A copy.");
-  def_vectorx(st, "qdot", &State::qdot, "Joint velocities (n,) [rad/s or m/s]. A copy.");
+  field(st, "p0_W", &State::p0_W, "Vehicle position, inertial frame (3,) [m]. A read-only copy.");
+  field(st, "Q0", &State::Q0,
+        "Vehicle attitude, unit quaternion [eta, eps] scalar first (4,). A read-only copy.");
+  field(st, "nu0", &State::nu0,
+        "Vehicle body twist nu_0^0 = [v; w] (6,) [m/s, rad/s], Eq. (6). A read-only copy.");
+  field(st, "q", &State::q, "Joint positions (n,) [rad or m]. A read-only copy.");
+  field(st, "qdot", &State::qdot, "Joint velocities (n,) [rad/s or m/s]. A read-only copy.");
 
   m.def("validate_state", &validate_state, py::arg("model"), py::arg("state"),
         "Raise ValueError naming the field if state does not fit model (sizes), is not finite or "

@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "bind_fields.hpp"
 #include "bind_util.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/sim/faults.hpp"
@@ -71,14 +72,13 @@ void bind_sim(py::module_& m) {
       "Faults injected into a ClosedLoop (sim/faults.hpp): sensor noise and delay, actuator "
       "limits, a lost vehicle direction or joint, a payload, a current step, a buoyancy error. "
       "All off by default; a timed fault is active iff its time is finite (inf = never). Plain "
-      "data: ClosedLoop validates it. Attributes are copies: set them on a FaultConfig, then "
-      "assign it (cs.faults = f).");
+      "data: ClosedLoop validates it. Array attributes are read-only copies: assign a whole "
+      "array (cs.faults.current_step_W = [0.2, 0, 0]); cs.faults is a live view.");
   fc.def(py::init<>());
+  uvms::bind::def_copy(fc);
+  // the rule of bind_fields.hpp: array attributes are read-only copies (assign whole arrays)
   auto rw = [&fc](const char* name, auto pm, const char* doc) {
-    using M = std::remove_reference_t<decltype(std::declval<FaultConfig&>().*pm)>;
-    fc.def_property(
-        name, [pm](const FaultConfig& o) { return M(o.*pm); },
-        [pm](FaultConfig& o, const M& v) { o.*pm = v; }, doc);
+    uvms::bind::field(fc, name, pm, doc);
   };
   rw("noise_p0_W", &FaultConfig::noise_p0_W, "Std dev of the vehicle position (3,) [m].");
   rw("noise_attitude", &FaultConfig::noise_attitude,

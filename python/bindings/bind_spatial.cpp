@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "bind_fields.hpp"
 #include "bind_util.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/skew.hpp"
@@ -84,26 +85,24 @@ void bind_spatial(py::module_& m) {
       "Quaternion of a rotation about axis (3,) (normalised here) by angle [rad]; -> (4,).");
 
   // --- Transform --------------------------------------------------------------------------
-  py::class_<Transform>(m, "Transform",
-                        "Rigid transform of frame b in frame a: R (b -> a) (3, 3), origin r of b "
-                        "in a (3,) [m]. Plain data: values are checked where a model is built.")
-      .def(py::init([](const std::optional<ArrayD>& R, const std::optional<ArrayD>& r) {
-             Transform X;
-             if (R) X.R = to_matrix<3, 3>(*R, "R", Finite::Allow);
-             if (r) X.r = to_vector<3>(*r, "r", Finite::Allow);
-             return X;
-           }),
-           py::arg("R") = py::none(), py::arg("r") = py::none(),
-           "Transform from R (3, 3) and r (3,) [m]; None: identity rotation, zero offset.")
-      .def_property(
-          "R", [](const Transform& X) -> Matrix3 { return X.R; },
-          [](Transform& X, const ArrayD& R) { X.R = to_matrix<3, 3>(R, "R", Finite::Allow); },
-          "Orientation of frame b in frame a (3, 3). A copy.")
-      .def_property(
-          "r", [](const Transform& X) -> Vector3 { return X.r; },
-          [](Transform& X, const ArrayD& r) { X.r = to_vector<3>(r, "r", Finite::Allow); },
-          "Origin of frame b in frame a (3,) [m]. A copy.")
-      .def("matrix", &Transform::matrix, "4x4 homogeneous matrix [[R, r], [0, 1]].")
+  py::class_<Transform> transform(
+      m, "Transform",
+      "Rigid transform of frame b in frame a: R (b -> a) (3, 3), origin r of b "
+      "in a (3,) [m]. Plain data: values are checked where a model is built.");
+  transform.def(py::init([](const std::optional<ArrayD>& R, const std::optional<ArrayD>& r) {
+                  Transform X;
+                  if (R) X.R = to_matrix<3, 3>(*R, "R", Finite::Allow);
+                  if (r) X.r = to_vector<3>(*r, "r", Finite::Allow);
+                  return X;
+                }),
+                py::arg("R") = py::none(), py::arg("r") = py::none(),
+                "Transform from R (3, 3) and r (3,) [m]; None: identity rotation, zero offset.");
+  uvms::bind::field(transform, "R", &Transform::R,
+                    "Orientation of frame b in frame a (3, 3). A read-only copy.");
+  uvms::bind::field(transform, "r", &Transform::r,
+                    "Origin of frame b in frame a (3,) [m]. A read-only copy.");
+  uvms::bind::def_copy(transform);
+  transform.def("matrix", &Transform::matrix, "4x4 homogeneous matrix [[R, r], [0, 1]].")
       .def("inverse", &Transform::inverse, "Inverse transform (frame a in frame b).")
       .def("__mul__", &Transform::operator*, py::arg("other"),
            "Composition self * other: frame c (other's child) in frame a.", py::is_operator())

@@ -11,7 +11,16 @@ PYBIND11_MODULE(_core, m) {
   m.doc() =
       "uvms._core: C++ engine of uvms (underwater vehicle-manipulator systems): spatial algebra, "
       "models, Newton-Euler dynamics, the simulator and the adaptive controller. Names equal the "
-      "C++ ones.";
+      "C++ ones.\n\n"
+      "Attributes of the plain-data classes (ChainParameters, BodyParameters, ControllerConfig, "
+      "CaseStudy, FaultConfig, State, ...) follow one rule, so that no write through an attribute "
+      "is lost without a word: a struct attribute is a live view of its owner "
+      "(cs.controller.feedforward = True changes cs); a list attribute is a live sequence view "
+      "(p.links[0].mass = 2 changes p; assign a whole list to change its length; views of the "
+      "elements of a replaced list keep the old values); an array attribute is a read-only copy "
+      "(cs.faults.current_step_W[0] = 1 raises ValueError: assign the whole array). Views keep "
+      "their owner alive. Engine objects (ChainModel, Simulator, ClosedLoop, ...) hand out "
+      "copies: ChainModel.parameters, Simulator.state.";
   m.attr("__version__") = UVMS_VERSION;  // pyproject.toml's, through CMake
   bind_spatial(m);
   bind_model(m);

@@ -28,10 +28,8 @@ COMPARISONS = ("adaptation_off", "pd_only", "feedforward", "feedforward_adaptive
 
 
 def _set_adapt(cfg: Any, on: bool) -> None:
-    bodies = cfg.bodies
-    for b in bodies:
+    for b in cfg.bodies:  # live views: the writes land in cfg
         b.adapt = on
-    cfg.bodies = bodies
 
 
 def configure(name: str, reading: Any = None) -> Any:
@@ -123,10 +121,8 @@ def current_parameters(cs: Any, state: Any) -> np.ndarray:
     restoring entries of the model and the current entries -f_c, -m_c (inertial frame).
     """
     plant = _core.ChainModel(cs.plant)
-    still = cs.plant
-    env = still.environment
-    env.current_W = np.zeros(3)
-    still.environment = env
+    still = cs.plant.copy()  # cs.plant is a live view: change a copy
+    still.environment.current_W = np.zeros(3)
     no_current = _core.ChainModel(still)
     b_with = _core.body_bias(plant, state)
     b_without = _core.body_bias(no_current, state)

@@ -39,14 +39,10 @@ PROJECTION_MIN = 500.0
 def with_projection(cs: Any) -> Any:
     """The case study with projection bounds on θ̂ (Eq. (16) projected onto a box per body)."""
     th = _core.true_restoring_parameters(_core.ChainModel(cs.plant))
-    cfg = cs.controller
-    bodies = cfg.bodies
-    for b, t in zip(bodies, th, strict=True):
+    for b, t in zip(cs.controller.bodies, th, strict=True):  # live views: the writes land in cs
         half = max(PROJECTION_FACTOR * float(np.abs(t).max()), PROJECTION_MIN)
         b.theta_min = np.full(9, -half)
         b.theta_max = np.full(9, half)
-    cfg.bodies = bodies
-    cs.controller = cfg
     return cs
 
 
@@ -89,16 +85,12 @@ def _saturation_tight(f: Any, cs: Any) -> None:
 
 def _saturation_freeze(f: Any, cs: Any) -> None:
     _saturation(f, cs)
-    cfg = cs.controller
-    cfg.freeze_adaptation_when_saturated = True
-    cs.controller = cfg
+    cs.controller.freeze_adaptation_when_saturated = True
 
 
 def _saturation_slow(f: Any, cs: Any) -> None:
     _saturation(f, cs)
-    cfg = cs.controller
-    cfg.adaptation_scale_when_saturated = 0.1
-    cs.controller = cfg
+    cs.controller.adaptation_scale_when_saturated = 0.1
 
 
 def _lost_surge(f: Any, cs: Any) -> None:

@@ -33,7 +33,7 @@ def _wrist_direction(cs: _core.CaseStudy, q: np.ndarray) -> tuple[np.ndarray, fl
     """The unit inertial direction of end-effector motion (orientation held) that decreases q5
     fastest at q, and dq5/ds along it (from the arm Jacobian: Δq = J_m⁻¹ [Δp; 0])."""
     model = _core.ChainModel(cs.nominal)
-    x = cs.initial  # a copy (plain-data properties copy out)
+    x = cs.initial.copy()  # cs.initial is a live view: change a copy
     x.q = q
     J = _core.jacobian_world(model, x)[:, 6:]
     row = np.linalg.solve(J.T, np.eye(6)[:, 4])  # row 5 of J_m⁻¹, as a column
@@ -44,12 +44,11 @@ def _wrist_direction(cs: _core.CaseStudy, q: np.ndarray) -> tuple[np.ndarray, fl
 def singular_case(task: str) -> _core.CaseStudy:
     """The case study with the line task of `task` ("wrist" or "reach")."""
     cs = _core.paper_case_study()
-    x = cs.initial  # a copy (plain-data properties copy out)
+    x = cs.initial  # a live view: writes through it change cs
     if task == "wrist":
         q = np.array(x.q)
         q[4] = 0.25
         x.q = q
-        cs.initial = x
         d, rate = _wrist_direction(cs, q)
         cs.line_displacement = d * (0.5 / rate)  # Δq5 ≈ -0.5 at the start's linearisation
         cs.n_travels = 2

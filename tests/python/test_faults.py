@@ -44,9 +44,11 @@ def test_fault_config_is_plain_data_validated_by_the_loop():
     cfg.adaptation_scale_when_saturated = -0.5
     with pytest.raises(ValueError, match="adaptation_scale_when_saturated"):
         cfg.validate(6)
-    # copies: mutating a returned array leaves the config unchanged
+    # read-only copies: an in-place write raises, a copy of one's own leaves the config unchanged
     f = uvms.FaultConfig()
-    a = f.noise_p0_W
+    with pytest.raises(ValueError, match="read-only"):
+        f.noise_p0_W[0] = 1.0
+    a = f.noise_p0_W.copy()
     a[0] = 1.0
     assert f.noise_p0_W[0] == 0.0
 

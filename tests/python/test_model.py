@@ -186,16 +186,15 @@ def test_default_parameters_build_a_valid_model():
     np.testing.assert_array_equal(m.joint_axis(2), [0, 0, 1, 0, 0, 0])  # prismatic along z
 
 
-def test_list_members_are_copies_and_struct_members_are_live():
+def test_list_and_struct_members_are_live():
     p = uvms.paper_parameters()
-    joints = p.joints
-    joints[0].a = 99.0  # a copy: p unchanged until assigned back
-    assert p.joints[0].a == pytest.approx(0.15)
-    p.joints = joints
+    joints = p.joints  # a live view: writes through it change p
+    joints[0].a = 99.0
     assert p.joints[0].a == 99.0
-    p.links[1].mass = 1.0  # mutates a temporary copy
-    assert p.links[1].mass == 80.0
-    # struct-valued members are ordinary attributes
+    p.links[1].mass = 1.0
+    assert p.links[1].mass == 1.0
+    p.joints = joints.copy()  # whole-list assignment still works
+    assert p.joints[0].a == 99.0
     p.vehicle.mass = 10.0
     p.environment.rho = 1025.0
     assert (p.vehicle.mass, p.environment.rho) == (10.0, 1025.0)
@@ -203,18 +202,21 @@ def test_list_members_are_copies_and_struct_members_are_live():
 
 def test_returned_arrays_are_copies(paper_model):
     p = uvms.paper_parameters()
-    r_G = p.vehicle.r_G
-    r_G[:] = 5.0
+    # array attributes of plain data are read-only copies: an in-place write raises
+    for get in (
+        lambda: p.vehicle.r_G,
+        lambda: p.vehicle.M_A,
+        lambda: p.vehicle.damping.D_lin,
+        lambda: p.environment.current_W,
+    ):
+        a = get()
+        with pytest.raises(ValueError, match="read-only"):
+            a[0] = 5.0
+        b = a.copy()  # a writable copy of the user's own
+        b[0] = 5.0
+        assert get().flat[0] != 5.0
     np.testing.assert_allclose(p.vehicle.r_G, [0.0, 0.0, 0.061])
-    MA = p.vehicle.M_A
-    MA[0, 0] = -1.0
-    assert p.vehicle.M_A[0, 0] > 0.0
-    D = p.vehicle.damping.D_lin
-    D[:] = 0.0
     assert p.vehicle.damping.D_lin[0, 0] == 100.0
-    cw = p.environment.current_W
-    cw[0] = 7.0
-    assert p.environment.current_W[0] == pytest.approx(0.1)
     # the model's parameters, bodies and axes
     params = paper_model.parameters
     params.vehicle.mass = 1.0
@@ -258,9 +260,14 @@ def test_state_constructors():
 
 def test_state_copy_semantics():
     x = uvms.State(2, q=[0.5, -0.5])
-    q = x.q
+    with pytest.raises(ValueError, match="read-only"):
+        x.q[0] = 10.0
+    q = x.q.copy()
     q[0] = 10.0
     np.testing.assert_array_equal(x.q, [0.5, -0.5])
+    x.q = q
+    np.testing.assert_array_equal(x.q, [10.0, -0.5])
+    x.q = [0.5, -0.5]
     for y in (x.copy(), copy.copy(x), copy.deepcopy(x)):
         y.q = [1.0, 1.0]
         np.testing.assert_array_equal(x.q, [0.5, -0.5])

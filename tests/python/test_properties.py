@@ -588,6 +588,35 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     ),
     "State": lambda draw: call(draw, uvms.State, I(0, 8)),
     "State.copy": on(state(2), "copy"),
+    # independent copies of the plain-data classes (their attributes are views of them)
+    **{
+        f"{name}.copy": on(st.builds(getattr(uvms, name)), "copy")
+        for name in (
+            "Transform",
+            "Environment",
+            "Damping",
+            "BodyParameters",
+            "JointParameters",
+            "ChainParameters",
+            "BodyGains",
+            "ControllerConfig",
+            "Desired",
+            "Pose",
+            "PoseReference",
+            "IkConfig",
+            "CaseStudy",
+            "FaultConfig",
+        )
+    },
+    # live views of the lists inside a plain-data object (made by its attributes only)
+    "JointParametersList": no_constructor(_core.JointParametersList),
+    "BodyParametersList": no_constructor(_core.BodyParametersList),
+    "BodyGainsList": no_constructor(_core.BodyGainsList),
+    "ArrayList": no_constructor(_core.ArrayList),
+    "JointParametersList.copy": on(st.builds(lambda: uvms.paper_parameters().joints), "copy"),
+    "BodyParametersList.copy": on(st.builds(lambda: uvms.paper_parameters().links), "copy"),
+    "BodyGainsList.copy": on(st.builds(lambda: uvms.paper_case_study().controller.bodies), "copy"),
+    "ArrayList.copy": on(st.builds(lambda: uvms.paper_case_study().controller.theta_hat0), "copy"),
     "validate_state": dyn(uvms.validate_state),
     "smart3s_link_body": simple(
         uvms.smart3s_link_body, I(0, 20), Arg(st.floats(0, 1100), BAD_FLOAT)

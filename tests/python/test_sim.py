@@ -147,7 +147,8 @@ def test_run_log_and_state_are_copies(paper_model):
     log = sim.run(3, np.zeros(6), np.zeros(n))
     q_before = sim.state.q
     log["q"][:] = 99.0
-    sim.state.q[:] = 42.0  # mutates a copy
+    with pytest.raises(ValueError, match="read-only"):
+        sim.state.q[:] = 42.0  # a read-only copy
     x = sim.state
     x.q = np.full(n, 7.0)
     np.testing.assert_array_equal(sim.state.q, q_before)

@@ -196,9 +196,9 @@ def test_transform_composition_inverse_and_matrix(rng):
 
 def test_transform_returns_copies():
     X = uvms.Transform(np.eye(3), [1.0, 2.0, 3.0])
-    r = X.r
-    r[0] = 100.0  # a copy
-    R = X.R
+    with pytest.raises(ValueError, match="read-only"):
+        X.r[0] = 100.0  # a read-only copy
+    R = X.R.copy()
     R[0, 0] = -1.0
     np.testing.assert_array_equal(X.r, [1.0, 2.0, 3.0])
     np.testing.assert_array_equal(X.R, np.eye(3))

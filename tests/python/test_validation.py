@@ -15,21 +15,15 @@ import uvms
 
 
 def _set_link(p: uvms.ChainParameters, i: int, attr: str, value) -> None:
-    links = p.links  # a list of copies: modify, then assign back
-    setattr(links[i], attr, value)
-    p.links = links
+    setattr(p.links[i], attr, value)  # a live view
 
 
 def _set_joint(p: uvms.ChainParameters, i: int, attr: str, value) -> None:
-    joints = p.joints
-    setattr(joints[i], attr, value)
-    p.joints = joints
+    setattr(p.joints[i], attr, value)
 
 
 def _set_link_damping(p: uvms.ChainParameters, i: int, attr: str, value) -> None:
-    links = p.links
-    setattr(links[i].damping, attr, value)
-    p.links = links
+    setattr(p.links[i].damping, attr, value)
 
 
 ASYMMETRIC = np.array([[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
@@ -121,7 +115,7 @@ def test_case_study_arguments():
 
 def _nan_in(field: str) -> Callable[[uvms.State], None]:
     def mutate(x: uvms.State) -> None:
-        v = getattr(x, field)
+        v = getattr(x, field).copy()  # attributes are read-only copies
         v[0] = np.nan
         setattr(x, field, v)
 
