@@ -19,6 +19,8 @@
 ///
 /// field(cls, name, &T::member, doc) chooses the rule from the member's type.
 
+#include <pybind11/typing.h>
+
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -154,25 +156,33 @@ void bind_list_view(py::module_& m, const char* name, const char* elem) {
     for (std::size_t k = 0; k < n; ++k) out.append(item(self, k));
     return out;
   };
-  cls.def("__len__", &LV::size)
-      .def(
-          "__getitem__",
-          [item](const py::object& self, py::ssize_t i) {
-            return item(self, self.cast<LV&>().index(i));
-          },
-          py::arg("i"))
-      .def(
-          "__getitem__",
-          [items](const py::object& self, const py::slice& s) {
-            const py::list all = items(self);
-            return py::object(all[s]);
-          },
-          py::arg("s"))
-      .def("__iter__", [items](const py::object& self) { return py::iter(items(self)); })
+  using Item = std::conditional_t<kArray, py::array_t<double>, E>;
+  cls.def("__len__", &LV::size);
+  if constexpr (kArray) {
+    cls.def(
+        "__getitem__",
+        [](const LV& lv, py::ssize_t i) { return readonly_array(lv.vec()[lv.index(i)]); },
+        py::arg("i"));
+  } else {
+    cls.def(
+        "__getitem__", [](LV& lv, py::ssize_t i) -> E& { return lv.vec()[lv.index(i)]; },
+        py::arg("i"), py::return_value_policy::reference_internal);
+  }
+  cls.def(
+         "__getitem__",
+         [items](const py::object& self, const py::slice& s) {
+           const py::list all = items(self);
+           return py::reinterpret_borrow<py::typing::List<Item>>(py::list(all[s]));
+         },
+         py::arg("s"))
+      .def("__iter__",
+           [items](const py::object& self) {
+             return py::reinterpret_borrow<py::typing::Iterator<Item>>(py::iter(items(self)));
+           })
       .def(
           "copy",
           [](const LV& lv) {
-            py::list out;
+            py::typing::List<E> out;
             for (const E& e : lv.vec()) out.append(py::cast(E(e)));
             return out;
           },

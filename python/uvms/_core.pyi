@@ -1,5 +1,7 @@
 """
 uvms._core: C++ engine of uvms (underwater vehicle-manipulator systems): spatial algebra, models, Newton-Euler dynamics, the simulator and the adaptive controller. Names equal the C++ ones.
+
+Attributes of the plain-data classes (ChainParameters, BodyParameters, ControllerConfig, CaseStudy, FaultConfig, State, ...) follow one rule, so that no write through an attribute is lost without a word: a struct attribute is a live view of its owner (cs.controller.feedforward = True changes cs); a list attribute is a live sequence view (p.links[0].mass = 2 changes p; assign a whole list to change its length; views of the elements of a replaced list keep the old values); an array attribute is a read-only copy (cs.faults.current_step_W[0] = 1 raises ValueError: assign the whole array). Views keep their owner alive. Engine objects (ChainModel, Simulator, ClosedLoop, ...) hand out copies: ChainModel.parameters, Simulator.state.
 """
 
 from __future__ import annotations
@@ -14,9 +16,12 @@ import numpy.typing
 __all__: list[str] = [
     "HAVE_YAML",
     "AdaptiveController",
+    "ArrayList",
     "BodyGains",
+    "BodyGainsList",
     "BodyModel",
     "BodyParameters",
+    "BodyParametersList",
     "CaseStudy",
     "ChainModel",
     "ChainParameters",
@@ -31,6 +36,7 @@ __all__: list[str] = [
     "Integrator",
     "InverseKinematics",
     "JointParameters",
+    "JointParametersList",
     "JointType",
     "KThetaReading",
     "Pose",
@@ -103,6 +109,8 @@ class Transform:
     """
     Rigid transform of frame b in frame a: R (b -> a) (3, 3), origin r of b in a (3,) [m]. Plain data: values are checked where a model is built.
     """
+    def __copy__(self) -> Transform: ...
+    def __deepcopy__(self, memo: dict) -> Transform: ...
     def __init__(
         self,
         R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None,
@@ -116,6 +124,10 @@ class Transform:
         Composition self * other: frame c (other's child) in frame a.
         """
     def __repr__(self) -> str: ...
+    def copy(self) -> Transform:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     def inverse(self) -> Transform:
         """
         Inverse transform (frame a in frame b).
@@ -125,16 +137,16 @@ class Transform:
         4x4 homogeneous matrix [[R, r], [0, 1]].
         """
     @property
-    def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    def R(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Orientation of frame b in frame a (3, 3). A copy.
+        Orientation of frame b in frame a (3, 3). A read-only copy.
         """
     @R.setter
     def R(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def r(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def r(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Origin of frame b in frame a (3,) [m]. A copy.
+        Origin of frame b in frame a (3,) [m]. A read-only copy.
         """
     @r.setter
     def r(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
@@ -143,6 +155,8 @@ class Environment:
     """
     The water: density rho [kg/m^3] (0 = dry), gravity g [m/s^2] and a constant current current_W (3,) [m/s] (inertial, Sec. 2).
     """
+    def __copy__(self) -> Environment: ...
+    def __deepcopy__(self, memo: dict) -> Environment: ...
     def __init__(
         self,
         *,
@@ -153,10 +167,14 @@ class Environment:
         """
         Environment (current_W None: no current).
         """
-    @property
-    def current_W(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def copy(self) -> Environment:
         """
-        Current velocity v_c in the inertial frame (3,) [m/s]. A copy.
+        An independent copy (struct and list attributes are views of their owner).
+        """
+    @property
+    def current_W(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Current velocity v_c in the inertial frame (3,) [m/s]. A read-only copy.
         """
     @current_W.setter
     def current_W(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
@@ -179,6 +197,8 @@ class Damping:
     """
     Damping of one body at the point r_D: D_lin (6, 6), diagonal quadratic D_quad (6,), isotropic drag_norm [N s^2/m^2] (Eq. (3)).
     """
+    def __copy__(self) -> Damping: ...
+    def __deepcopy__(self, memo: dict) -> Damping: ...
     def __init__(
         self,
         *,
@@ -190,17 +210,21 @@ class Damping:
         """
         Damping (None entries: zero).
         """
-    @property
-    def D_lin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
+    def copy(self) -> Damping:
         """
-        Linear damping (6, 6) [N s/m, N m s]. A copy.
+        An independent copy (struct and list attributes are views of their owner).
+        """
+    @property
+    def D_lin(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Linear damping (6, 6) [N s/m, N m s]. A read-only copy.
         """
     @D_lin.setter
     def D_lin(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def D_quad(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+    def D_quad(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Diagonal quadratic damping (6,) [N s^2/m^2, N m s^2]. A copy.
+        Diagonal quadratic damping (6,) [N s^2/m^2, N m s^2]. A read-only copy.
         """
     @D_quad.setter
     def D_quad(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
@@ -212,9 +236,9 @@ class Damping:
     @drag_norm.setter
     def drag_norm(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
-    def r_D(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def r_D(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Damping reference point, body frame (3,) [m]. A copy.
+        Damping reference point, body frame (3,) [m]. A read-only copy.
         """
     @r_D.setter
     def r_D(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
@@ -223,6 +247,8 @@ class BodyParameters:
     """
     Parameters of one body of Eq. (3) in its frame: mass [kg], r_G (3,) [m], I_G (3, 3) about the CoG [kg m^2], volume [m^3], r_B (3,) [m], added mass M_A (6, 6), damping.
     """
+    def __copy__(self) -> BodyParameters: ...
+    def __deepcopy__(self, memo: dict) -> BodyParameters: ...
     def __init__(
         self,
         *,
@@ -238,31 +264,35 @@ class BodyParameters:
         """
         Body parameters (None entries: the C++ defaults, zero vectors, I_G = I, M_A = 0).
         """
+    def copy(self) -> BodyParameters:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     def validate(self, prefix: str) -> None:
         """
         Raise ValueError naming prefix.field for any bad entry (called by ChainModel).
         """
     @property
-    def I_G(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    def I_G(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Inertia about the CoG, body axes (3, 3) [kg m^2], SPD. A copy.
+        Inertia about the CoG, body axes (3, 3) [kg m^2], SPD. A read-only copy.
         """
     @I_G.setter
     def I_G(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def M_A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
+    def M_A(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Added mass about the body origin (6, 6), symmetric PSD. A copy.
+        Added mass about the body origin (6, 6), symmetric PSD. A read-only copy.
         """
     @M_A.setter
     def M_A(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
     def damping(self) -> Damping:
         """
-        Damping coefficients (a live reference into this object).
+        Damping coefficients (a live view: writes through it change this object).
         """
     @damping.setter
-    def damping(self, arg0: Damping) -> None: ...
+    def damping(self, arg1: Damping) -> None: ...
     @property
     def mass(self) -> float:
         """
@@ -278,16 +308,16 @@ class BodyParameters:
     @name.setter
     def name(self, arg0: str) -> None: ...
     @property
-    def r_B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def r_B(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Centre of buoyancy, body frame (3,) [m]. A copy.
+        Centre of buoyancy, body frame (3,) [m]. A read-only copy.
         """
     @r_B.setter
     def r_B(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def r_G(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def r_G(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Centre of gravity, body frame (3,) [m]. A copy.
+        Centre of gravity, body frame (3,) [m]. A read-only copy.
         """
     @r_G.setter
     def r_G(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
@@ -392,6 +422,8 @@ class JointParameters:
     """
     One standard-DH joint, A_i = Rz(theta + q) Tz(d) Tx(a) Rx(alpha) (revolute; prismatic adds q to d): a [m], alpha [rad], d [m], theta [rad], viscous friction >= 0.
     """
+    def __copy__(self) -> JointParameters: ...
+    def __deepcopy__(self, memo: dict) -> JointParameters: ...
     def __init__(
         self,
         *,
@@ -404,6 +436,10 @@ class JointParameters:
     ) -> None:
         """
         Joint parameters; type a JointType or 'revolute' / 'prismatic'.
+        """
+    def copy(self) -> JointParameters:
+        """
+        An independent copy (struct and list attributes are views of their owner).
         """
     @property
     def a(self) -> float:
@@ -448,10 +484,56 @@ class JointParameters:
     @type.setter
     def type(self, arg1: JointType | str) -> None: ...
 
+class JointParametersList:
+    """
+    A live view of a list of JointParameters inside its owner: view[i] is a live view of the element, writes through it change the owner; view[i] = value copies value into the owner; len, iteration, slices (lists of items) and == with a sequence as a list. The length changes only by assigning a whole list to the attribute; copy() gives a list of independent copies.
+    """
+
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: typing.Any) -> typing.Any: ...
+    @typing.overload
+    def __getitem__(self, i: typing.SupportsInt | typing.SupportsIndex) -> JointParameters: ...
+    @typing.overload
+    def __getitem__(self, s: slice) -> list[JointParameters]: ...
+    def __iter__(self) -> collections.abc.Iterator[JointParameters]: ...
+    def __len__(self) -> int: ...
+    def __repr__(self) -> str: ...
+    def __setitem__(
+        self, i: typing.SupportsInt | typing.SupportsIndex, value: JointParameters
+    ) -> None: ...
+    def copy(self) -> list[JointParameters]:
+        """
+        A list of independent copies of the elements.
+        """
+
+class BodyParametersList:
+    """
+    A live view of a list of BodyParameters inside its owner: view[i] is a live view of the element, writes through it change the owner; view[i] = value copies value into the owner; len, iteration, slices (lists of items) and == with a sequence as a list. The length changes only by assigning a whole list to the attribute; copy() gives a list of independent copies.
+    """
+
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: typing.Any) -> typing.Any: ...
+    @typing.overload
+    def __getitem__(self, i: typing.SupportsInt | typing.SupportsIndex) -> BodyParameters: ...
+    @typing.overload
+    def __getitem__(self, s: slice) -> list[BodyParameters]: ...
+    def __iter__(self) -> collections.abc.Iterator[BodyParameters]: ...
+    def __len__(self) -> int: ...
+    def __repr__(self) -> str: ...
+    def __setitem__(
+        self, i: typing.SupportsInt | typing.SupportsIndex, value: BodyParameters
+    ) -> None: ...
+    def copy(self) -> list[BodyParameters]:
+        """
+        A list of independent copies of the elements.
+        """
+
 class ChainParameters:
     """
     Everything that defines a UVMS (Sec. 2), as plain data: vehicle (body 0), mount (DH frame 0 in the vehicle frame), joints and links (1..n), tool (frame n+1 in frame n), environment, name.
     """
+    def __copy__(self) -> ChainParameters: ...
+    def __deepcopy__(self, memo: dict) -> ChainParameters: ...
     def __init__(
         self,
         *,
@@ -466,34 +548,38 @@ class ChainParameters:
         """
         Chain parameters (None entries: the C++ defaults).
         """
+    def copy(self) -> ChainParameters:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     @property
     def environment(self) -> Environment:
         """
-        The water (a live reference into this object).
+        The water (a live view: writes through it change this object).
         """
     @environment.setter
-    def environment(self, arg0: Environment) -> None: ...
+    def environment(self, arg1: Environment) -> None: ...
     @property
-    def joints(self) -> list[JointParameters]:
+    def joints(self) -> JointParametersList:
         """
-        Joints 1..n: a list of copies; assign a whole list to change them.
+        Joints 1..n: a live JointParametersList (p.joints[0].a = 0.2 changes p); assign a whole list to change their number.
         """
     @joints.setter
     def joints(self, arg1: collections.abc.Sequence[JointParameters]) -> None: ...
     @property
-    def links(self) -> list[BodyParameters]:
+    def links(self) -> BodyParametersList:
         """
-        Link bodies 1..n, each in its DH frame: a list of copies; assign a whole list.
+        Link bodies 1..n, each in its DH frame: a live BodyParametersList (p.links[0].mass = 2 changes p); assign a whole list to change their number.
         """
     @links.setter
     def links(self, arg1: collections.abc.Sequence[BodyParameters]) -> None: ...
     @property
     def mount(self) -> Transform:
         """
-        Arm base (DH frame 0) in the vehicle frame (a live reference).
+        Arm base (DH frame 0) in the vehicle frame (a live view).
         """
     @mount.setter
-    def mount(self, arg0: Transform) -> None: ...
+    def mount(self, arg1: Transform) -> None: ...
     @property
     def name(self) -> str:
         """
@@ -504,17 +590,17 @@ class ChainParameters:
     @property
     def tool(self) -> Transform:
         """
-        End-effector frame n+1 in frame n (a live reference).
+        End-effector frame n+1 in frame n (a live view).
         """
     @tool.setter
-    def tool(self, arg0: Transform) -> None: ...
+    def tool(self, arg1: Transform) -> None: ...
     @property
     def vehicle(self) -> BodyParameters:
         """
-        Body 0 (a live reference into this object).
+        Body 0 (a live view: writes through it change this object).
         """
     @vehicle.setter
-    def vehicle(self, arg0: BodyParameters) -> None: ...
+    def vehicle(self, arg1: BodyParameters) -> None: ...
 
 class ChainModel:
     """
@@ -597,37 +683,37 @@ class State:
         A copy.
         """
     @property
-    def Q0(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def Q0(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Vehicle attitude, unit quaternion [eta, eps] scalar first (4,). A copy.
+        Vehicle attitude, unit quaternion [eta, eps] scalar first (4,). A read-only copy.
         """
     @Q0.setter
     def Q0(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def nu0(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+    def nu0(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Vehicle body twist nu_0^0 = [v; w] (6,) [m/s, rad/s], Eq. (6). A copy.
+        Vehicle body twist nu_0^0 = [v; w] (6,) [m/s, rad/s], Eq. (6). A read-only copy.
         """
     @nu0.setter
     def nu0(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def p0_W(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def p0_W(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Vehicle position, inertial frame (3,) [m]. A copy.
+        Vehicle position, inertial frame (3,) [m]. A read-only copy.
         """
     @p0_W.setter
     def p0_W(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def q(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Joint positions (n,) [rad or m]. A copy.
+        Joint positions (n,) [rad or m]. A read-only copy.
         """
     @q.setter
     def q(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def qdot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def qdot(self) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Joint velocities (n,) [rad/s or m/s]. A copy.
+        Joint velocities (n,) [rad/s or m/s]. A read-only copy.
         """
     @qdot.setter
     def qdot(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
@@ -669,14 +755,20 @@ class Integrator:
 
 class FaultConfig:
     """
-    Faults injected into a ClosedLoop (sim/faults.hpp): sensor noise and delay, actuator limits, a lost vehicle direction or joint, a payload, a current step, a buoyancy error. All off by default; a timed fault is active iff its time is finite (inf = never). Plain data: ClosedLoop validates it. Attributes are copies: set them on a FaultConfig, then assign it (cs.faults = f).
+    Faults injected into a ClosedLoop (sim/faults.hpp): sensor noise and delay, actuator limits, a lost vehicle direction or joint, a payload, a current step, a buoyancy error. All off by default; a timed fault is active iff its time is finite (inf = never). Plain data: ClosedLoop validates it. Array attributes are read-only copies: assign a whole array (cs.faults.current_step_W = [0.2, 0, 0]); cs.faults is a live view.
     """
 
     kNever: typing.ClassVar[float]
+    def __copy__(self) -> FaultConfig: ...
+    def __deepcopy__(self, memo: dict) -> FaultConfig: ...
     def __init__(self) -> None: ...
     def any(self) -> bool:
         """
         True if any fault is set.
+        """
+    def copy(self) -> FaultConfig:
+        """
+        An independent copy (struct and list attributes are views of their owner).
         """
     def validate(self, n: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
@@ -697,13 +789,13 @@ class FaultConfig:
     @buoyancy_error_time.setter
     def buoyancy_error_time(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
-    def current_step_W(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def current_step_W(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         The new current, inertial (3,) [m/s].
         """
     @current_step_W.setter
     def current_step_W(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
     ) -> None: ...
     @property
     def current_step_time(self) -> float:
@@ -720,14 +812,12 @@ class FaultConfig:
     @delay_periods.setter
     def delay_periods(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None: ...
     @property
-    def h0_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+    def h0_max(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Actuator limits |h0| (6,) [N, N m]; inf = none.
         """
     @h0_max.setter
-    def h0_max(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]
-    ) -> None: ...
+    def h0_max(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
     def lost_joint(self) -> int:
         """
@@ -759,50 +849,42 @@ class FaultConfig:
         self, arg1: typing.SupportsFloat | typing.SupportsIndex
     ) -> None: ...
     @property
-    def noise_attitude(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def noise_attitude(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Std dev of a small rotation about the body axes (3,) [rad].
         """
     @noise_attitude.setter
     def noise_attitude(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
     ) -> None: ...
     @property
-    def noise_nu0(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+    def noise_nu0(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Std dev of the vehicle twist (6,) [m/s, rad/s].
         """
     @noise_nu0.setter
-    def noise_nu0(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]
-    ) -> None: ...
+    def noise_nu0(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def noise_p0_W(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def noise_p0_W(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Std dev of the vehicle position (3,) [m].
         """
     @noise_p0_W.setter
-    def noise_p0_W(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
-    ) -> None: ...
+    def noise_p0_W(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def noise_q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def noise_q(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Std dev of q (n,) or empty [rad].
         """
     @noise_q.setter
-    def noise_q(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
-    ) -> None: ...
+    def noise_q(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def noise_qdot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def noise_qdot(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Std dev of qdot (n,) or empty [rad/s].
         """
     @noise_qdot.setter
-    def noise_qdot(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
-    ) -> None: ...
+    def noise_qdot(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
     def payload_mass(self) -> float:
         """
@@ -832,14 +914,12 @@ class FaultConfig:
     @seed.setter
     def seed(self, arg1: typing.SupportsInt | typing.SupportsIndex) -> None: ...
     @property
-    def tau_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def tau_max(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Actuator limits |tau| (n,) or empty [N m].
         """
     @tau_max.setter
-    def tau_max(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
-    ) -> None: ...
+    def tau_max(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
 
 class Simulator:
     """
@@ -948,25 +1028,27 @@ class BodyGains:
     """
     Gains of one body's controller, Eqs. (13), (16).
     """
+    def __copy__(self) -> BodyGains: ...
+    def __deepcopy__(self, memo: dict) -> BodyGains: ...
     def __init__(self) -> None: ...
+    def copy(self) -> BodyGains:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     @property
-    def K_theta(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 9]"]:
+    def K_theta(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         K_theta,i of Eq. (16) (the law uses its inverse).
         """
     @K_theta.setter
-    def K_theta(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[9, 9]"]
-    ) -> None: ...
+    def K_theta(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def K_v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
+    def K_v(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         K_v,i of Eq. (13), (6, 6), SPD.
         """
     @K_v.setter
-    def K_v(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 6]"]
-    ) -> None: ...
+    def K_v(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
     def adapt(self) -> bool:
         """
@@ -975,29 +1057,79 @@ class BodyGains:
     @adapt.setter
     def adapt(self, arg1: bool) -> None: ...
     @property
-    def theta_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 1]"]:
+    def theta_max(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Upper projection bounds of theta_hat (9,).
         """
     @theta_max.setter
-    def theta_max(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[9, 1]"]
-    ) -> None: ...
+    def theta_max(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def theta_min(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 1]"]:
+    def theta_min(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Lower projection bounds of theta_hat (9,).
         """
     @theta_min.setter
-    def theta_min(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[9, 1]"]
+    def theta_min(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
+
+class BodyGainsList:
+    """
+    A live view of a list of BodyGains inside its owner: view[i] is a live view of the element, writes through it change the owner; view[i] = value copies value into the owner; len, iteration, slices (lists of items) and == with a sequence as a list. The length changes only by assigning a whole list to the attribute; copy() gives a list of independent copies.
+    """
+
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: typing.Any) -> typing.Any: ...
+    @typing.overload
+    def __getitem__(self, i: typing.SupportsInt | typing.SupportsIndex) -> BodyGains: ...
+    @typing.overload
+    def __getitem__(self, s: slice) -> list[BodyGains]: ...
+    def __iter__(self) -> collections.abc.Iterator[BodyGains]: ...
+    def __len__(self) -> int: ...
+    def __repr__(self) -> str: ...
+    def __setitem__(
+        self, i: typing.SupportsInt | typing.SupportsIndex, value: BodyGains
     ) -> None: ...
+    def copy(self) -> list[BodyGains]:
+        """
+        A list of independent copies of the elements.
+        """
+
+class ArrayList:
+    """
+    A live view of a list of arrays inside its owner: view[i] is a read-only copy (assign view[i] = a to change it); view[i] = value copies value into the owner; len, iteration, slices (lists of items) and == with a sequence as a list. The length changes only by assigning a whole list to the attribute; copy() gives a list of independent copies.
+    """
+
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: typing.Any) -> typing.Any: ...
+    @typing.overload
+    def __getitem__(
+        self, i: typing.SupportsInt | typing.SupportsIndex
+    ) -> numpy.typing.NDArray[numpy.float64]: ...
+    @typing.overload
+    def __getitem__(self, s: slice) -> list[numpy.typing.NDArray[numpy.float64]]: ...
+    def __iter__(self) -> collections.abc.Iterator[numpy.typing.NDArray[numpy.float64]]: ...
+    def __len__(self) -> int: ...
+    def __repr__(self) -> str: ...
+    def __setitem__(
+        self,
+        i: typing.SupportsInt | typing.SupportsIndex,
+        value: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    ) -> None: ...
+    def copy(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 1]"]]:
+        """
+        A list of independent copies of the elements.
+        """
 
 class ControllerConfig:
     """
     Configuration of the adaptive controller, Eqs. (10)-(18).
     """
+    def __copy__(self) -> ControllerConfig: ...
+    def __deepcopy__(self, memo: dict) -> ControllerConfig: ...
     def __init__(self) -> None: ...
+    def copy(self) -> ControllerConfig:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     def validate(self, n: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
         Raise ValueError naming the field if the configuration does not fit n links.
@@ -1012,9 +1144,9 @@ class ControllerConfig:
         self, arg1: typing.SupportsFloat | typing.SupportsIndex
     ) -> None: ...
     @property
-    def bodies(self) -> list[BodyGains]:
+    def bodies(self) -> BodyGainsList:
         """
-        BodyGains of bodies 0..n (a list, copied).
+        BodyGains of bodies 0..n: a live BodyGainsList (cfg.bodies[0].adapt = False changes cfg).
         """
     @bodies.setter
     def bodies(self, arg1: collections.abc.Sequence[BodyGains]) -> None: ...
@@ -1033,23 +1165,19 @@ class ControllerConfig:
     @freeze_adaptation_when_saturated.setter
     def freeze_adaptation_when_saturated(self, arg1: bool) -> None: ...
     @property
-    def h0_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+    def h0_max(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Saturation |h0| (6,) [N, N m]; inf = none.
         """
     @h0_max.setter
-    def h0_max(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]
-    ) -> None: ...
+    def h0_max(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def lambda_(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def lambda_(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         lambda_i of Eq. (10), (n,) [1/s].
         """
     @lambda_.setter
-    def lambda_(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
-    ) -> None: ...
+    def lambda_(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
     def lambda_o0(self) -> float:
         """
@@ -1065,18 +1193,16 @@ class ControllerConfig:
     @lambda_p0.setter
     def lambda_p0(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
-    def tau_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def tau_max(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Saturation |tau| (n,) [N m]; inf = none.
         """
     @tau_max.setter
-    def tau_max(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
-    ) -> None: ...
+    def tau_max(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def theta_hat0(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[9, 1]"]]:
+    def theta_hat0(self) -> ArrayList:
         """
-        Initial estimates, n+1 arrays (9,).
+        Initial estimates, n+1 arrays (9,): a live ArrayList (cfg.theta_hat0[0] = a changes cfg).
         """
     @theta_hat0.setter
     def theta_hat0(
@@ -1090,6 +1216,8 @@ class Desired:
     """
     Desired vehicle and joint motion (IK output).
     """
+    def __copy__(self) -> Desired: ...
+    def __deepcopy__(self, memo: dict) -> Desired: ...
     @typing.overload
     def __init__(self) -> None: ...
     @typing.overload
@@ -1097,69 +1225,59 @@ class Desired:
         """
         Desired motion at rest for n joints, n in [0, 9999].
         """
+    def copy(self) -> Desired:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     @property
-    def Q0(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def Q0(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Q_d,0 = [eta, eps] (4,).
         """
     @Q0.setter
-    def Q0(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"]
-    ) -> None: ...
+    def Q0(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def nu0(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+    def nu0(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         nu_d,0 in the desired vehicle frame (6,).
         """
     @nu0.setter
-    def nu0(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]
-    ) -> None: ...
+    def nu0(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def nu0_dot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+    def nu0_dot(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Its derivative (6,).
         """
     @nu0_dot.setter
-    def nu0_dot(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[6, 1]"]
-    ) -> None: ...
+    def nu0_dot(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def p0_W(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def p0_W(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         p_d,0 (3,) [m], inertial.
         """
     @p0_W.setter
-    def p0_W(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
-    ) -> None: ...
+    def p0_W(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def q(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         q_d (n,).
         """
     @q.setter
-    def q(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
-    ) -> None: ...
+    def q(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def qddot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def qddot(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         qddot_d (n,).
         """
     @qddot.setter
-    def qddot(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
-    ) -> None: ...
+    def qddot(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def qdot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def qdot(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         qdot_d (n,).
         """
     @qdot.setter
-    def qdot(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]
-    ) -> None: ...
+    def qdot(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
 
 class AdaptiveController:
     """
@@ -1268,6 +1386,8 @@ class Pose:
     """
     A pose in the inertial frame: p (3,), Q = [eta, eps] (4,).
     """
+    def __copy__(self) -> Pose: ...
+    def __deepcopy__(self, memo: dict) -> Pose: ...
     @typing.overload
     def __init__(self) -> None: ...
     @typing.overload
@@ -1276,84 +1396,78 @@ class Pose:
         p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"],
         Q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"],
     ) -> None: ...
+    def copy(self) -> Pose:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     @property
-    def Q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def Q(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Attitude [eta, eps] (4,).
         """
     @Q.setter
-    def Q(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"]
-    ) -> None: ...
+    def Q(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def p(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def p(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Position (3,) [m].
         """
     @p.setter
-    def p(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
-    ) -> None: ...
+    def p(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
 
 class PoseReference:
     """
     End-effector reference (inertial frame).
     """
+    def __copy__(self) -> PoseReference: ...
+    def __deepcopy__(self, memo: dict) -> PoseReference: ...
     def __init__(self) -> None: ...
+    def copy(self) -> PoseReference:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     @property
-    def Q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def Q(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Q_d,e (4,).
         """
     @Q.setter
-    def Q(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"]
-    ) -> None: ...
+    def Q(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def a(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def a(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         pddot_d,e (3,) [m/s^2].
         """
     @a.setter
-    def a(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
-    ) -> None: ...
+    def a(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def omega(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def omega(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         omega_d,e (3,) [rad/s].
         """
     @omega.setter
-    def omega(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
-    ) -> None: ...
+    def omega(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def omega_dot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def omega_dot(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         omegadot_d,e (3,) [rad/s^2].
         """
     @omega_dot.setter
-    def omega_dot(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
-    ) -> None: ...
+    def omega_dot(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def p(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def p(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         p_d,e (3,) [m].
         """
     @p.setter
-    def p(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
-    ) -> None: ...
+    def p(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
     @property
-    def v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def v(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         pdot_d,e (3,) [m/s].
         """
     @v.setter
-    def v(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
-    ) -> None: ...
+    def v(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
 
 class WaypointTrajectory:
     """
@@ -1428,7 +1542,13 @@ class IkConfig:
     """
     Gains of the closed-loop inverse kinematics.
     """
+    def __copy__(self) -> IkConfig: ...
+    def __deepcopy__(self, memo: dict) -> IkConfig: ...
     def __init__(self) -> None: ...
+    def copy(self) -> IkConfig:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     @property
     def K_o(self) -> float:
         """
@@ -1596,11 +1716,17 @@ class CaseStudy:
     """
     All the pieces of the Sec. 4 closed-loop study.
     """
+    def __copy__(self) -> CaseStudy: ...
+    def __deepcopy__(self, memo: dict) -> CaseStudy: ...
     def __init__(self) -> None: ...
+    def copy(self) -> CaseStudy:
+        """
+        An independent copy (struct and list attributes are views of their owner).
+        """
     @property
     def controller(self) -> ControllerConfig:
         """
-        ControllerConfig.
+        ControllerConfig (a live view: cs.controller.feedforward = True changes cs).
         """
     @controller.setter
     def controller(self, arg1: ControllerConfig) -> None: ...
@@ -1621,32 +1747,32 @@ class CaseStudy:
     @property
     def faults(self) -> FaultConfig:
         """
-        FaultConfig injected into the loop (a copy).
+        FaultConfig injected into the loop (a live view).
         """
     @faults.setter
     def faults(self, arg1: FaultConfig) -> None: ...
     @property
     def ik(self) -> IkConfig:
         """
-        IkConfig.
+        IkConfig (a live view).
         """
     @ik.setter
     def ik(self, arg1: IkConfig) -> None: ...
     @property
     def initial(self) -> State:
         """
-        Initial State.
+        Initial State (a live view).
         """
     @initial.setter
     def initial(self, arg1: State) -> None: ...
     @property
-    def line_displacement(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def line_displacement(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Line of the task (3,) [m].
         """
     @line_displacement.setter
     def line_displacement(
-        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
     ) -> None: ...
     @property
     def n_travels(self) -> int:
@@ -1658,14 +1784,14 @@ class CaseStudy:
     @property
     def nominal(self) -> ChainParameters:
         """
-        ChainParameters of the controller's model.
+        ChainParameters of the controller's model (a live view).
         """
     @nominal.setter
     def nominal(self, arg1: ChainParameters) -> None: ...
     @property
     def plant(self) -> ChainParameters:
         """
-        ChainParameters of the simulated system.
+        ChainParameters of the simulated system (a live view).
         """
     @plant.setter
     def plant(self, arg1: ChainParameters) -> None: ...
@@ -1782,7 +1908,7 @@ class Scenario:
     @property
     def cs(self) -> CaseStudy:
         """
-        The CaseStudy. A copy.
+        The CaseStudy (a live view: writes through it change this Scenario).
         """
     @property
     def mode(self) -> str:
@@ -2208,4 +2334,4 @@ def wrench_transport(
     """
 
 HAVE_YAML: bool = True
-__version__: str  # pyproject.toml's [project] version, through CMake
+__version__: str = "0.1.0"
