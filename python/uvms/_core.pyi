@@ -2334,4 +2334,4 @@ def wrench_transport(
     """
 
 HAVE_YAML: bool = True
-__version__: str = "0.1.0"
+__version__: str  # pyproject.toml's [project] version, through CMake
