@@ -20,9 +20,10 @@
 /// state read, actuator faults on the command sent, plant faults on the in-process simulator
 /// only (an external plant over UDP is not changed).
 /// Safety: commands are saturated to the scenario's h0_max / tau_max before they are sent; a
-/// non-finite state or command sends the safe command (zero wrench and torques), stops the loop
-/// and exits 3 with a message saying what and when; the watchdog stops the loop (exit 4) when
-/// the plant has not answered for --watchdog-ms. SIGINT/SIGTERM stop the loop cleanly (exit 0).
+/// non-finite state or command, or a diverged in-process plant, sends the safe command (zero
+/// wrench and torques), stops the loop and exits 3 with a message saying what and when; the
+/// watchdog stops the loop (exit 4) when the plant has not answered for --watchdog-ms.
+/// SIGINT/SIGTERM stop the loop cleanly (exit 0).
 /// Exit codes: 0 done, 2 bad arguments or scenario, 3 non-finite value, 4 watchdog, 5 --rt
 /// require refused, 6 plant unreachable.
 
@@ -452,8 +453,14 @@ class Runner {
       }
     } else {
       missing_in_row_ = 0;
-      if (!(x_.p0_W.allFinite() && x_.Q0.allFinite() && x_.nu0.allFinite() && x_.q.allFinite() &&
-            x_.qdot.allFinite())) {
+      if (!loop_.simulator().last_status().ok()) {  // the in-process plant diverged
+        safe = true;
+        go_on = false;
+        status_ = Status::Fault;
+        fault_cycle_ = c.cycle;
+        fault_what_ = "plant diverged";  // the value is named after the loop
+      } else if (!(x_.p0_W.allFinite() && x_.Q0.allFinite() && x_.nu0.allFinite() &&
+                   x_.q.allFinite() && x_.qdot.allFinite())) {
         safe = true;
         go_on = false;
         status_ = Status::Fault;
@@ -523,6 +530,9 @@ class Runner {
     if (status_ == Status::Fault || status_ == Status::Watchdog) {
       std::string what = fault_what_;
       if (what == "non-finite state") what += " (" + non_finite_field(x_) + ")";
+      if (what == "plant diverged")
+        what += " (" + loop_.simulator().last_status().describe() +
+                "; the simulator kept its last finite state)";
       if (what == "watchdog")
         what =
             "watchdog: no state from the plant for " + std::to_string(missing_in_row_) + " cycles";

@@ -121,6 +121,7 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
 
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -232,6 +233,32 @@ TEST(NoAlloc, SimulatorStepSemiImplicitEulerDoesNotAllocate) {
       for (int k = 0; k < kSteps; ++k) sim.step(h0, tau);
     });
     EXPECT_TRUE(sim.state().nu0.allFinite()) << p.name;
+  }
+}
+
+TEST(NoAlloc, SimulatorStepThatDivergesDoesNotAllocate) {
+  // finite but absurd inputs: the steps meet a non-finite state, keep the last finite one and
+  // report it, all without allocating; so do non-finite inputs
+  for (Integrator scheme : {Integrator::RK4, Integrator::SemiImplicitEuler}) {
+    for (const ChainParameters& p : models()) {
+      const ChainModel model(p);
+      Simulator sim(model, 1e-3, scheme);
+      Vector6 h0;
+      h0 << 1e12, 0, 0, 0, 0, 1e12;
+      const VectorX tau = VectorX::Constant(model.n_links(), 1e9);
+      Vector6 h0_nan = Vector6::Zero();
+      h0_nan[2] = std::numeric_limits<double>::quiet_NaN();
+      int diverged = 0;
+      int rejected = 0;
+      expect_no_allocation(p.name + " Simulator::step diverging", [&] {
+        for (int k = 0; k < kSteps; ++k) diverged += sim.step(h0, tau).ok() ? 0 : 1;
+        for (int k = 0; k < 3; ++k) rejected += sim.step(h0_nan, tau).ok() ? 0 : 1;
+      });
+      EXPECT_GT(diverged, 0) << p.name;
+      EXPECT_EQ(rejected, 3) << p.name;
+      EXPECT_EQ(sim.last_status().quantity, SimQuantity::h0) << p.name;
+      EXPECT_TRUE(first_non_finite(sim.state()).ok()) << p.name;
+    }
   }
 }
 

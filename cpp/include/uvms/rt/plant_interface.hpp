@@ -78,7 +78,8 @@ class SimulatorPlant final : public PlantInterface {
   bool write_command(std::int64_t /*cycle*/, const Vector6& h0, const VectorX& tau,
                      bool /*safe*/) noexcept override {
     const std::int64_t t0 = clock_.now();
-    for (int k = 0; k < substeps_; ++k) sim_.step(h0, tau);
+    for (int k = 0; k < substeps_; ++k)
+      if (!sim_.step(h0, tau).ok()) break;  // diverged: the simulator kept its last finite state
     plant_ns_ = clock_.now() - t0;
     return true;
   }

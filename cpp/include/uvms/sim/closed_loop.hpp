@@ -4,6 +4,8 @@
 /// the modular adaptive controller (Eqs. (10)-(18)) → the plant simulator, at a fixed control
 /// period with an integer number of plant steps per period, and a preallocated log; with the
 /// faults of sim/faults.hpp injected between the halves (sensors, actuators, plant).
+/// A non-finite command or plant state stops a period (step() returns its StepStatus, the plant
+/// keeps its last finite state) and run() with a DivergenceError, the log kept up to it.
 
 #include <cmath>
 #include <string>
@@ -47,6 +49,14 @@ struct ClosedLoopLog {
     for (MatrixXr* m : {&nu0, &h0}) m->resize(N, 6);
     for (MatrixXr* m : {&q, &qdot, &q_d, &qdot_d, &tau}) m->resize(N, n);
     theta_hat.resize(N, kParamsPerBody * (n + 1));
+  }
+  /// Keep the first `r` rows (after a divergence). Allocates.
+  void truncate(Eigen::Index r) {
+    rows = r;
+    t.conservativeResize(r);
+    for (MatrixXr* m : {&p0_W, &Q0, &nu0, &q, &qdot, &q_d, &qdot_d, &p_e, &p_e_d, &Q_e, &Q_e_d,
+                        &e_p, &e_o, &h0, &tau, &theta_hat})
+      m->conservativeResize(r, m->cols());
   }
 };
 
@@ -92,11 +102,12 @@ class ClosedLoop {
   /// One control period: reference → IK → control law → plant. No allocation.
   /// Exactly control(state, time) then actuate(h0_command(), tau_command()): the RT executable
   /// calls the two halves around its plant interface, so its lockstep runs equal this loop bit
-  /// for bit.
-  void step() noexcept {
+  /// for bit. Returns the status of the plant steps: not ok() for a non-finite command (h0,
+  /// tau: not applied) or plant state (the plant keeps its last finite state).
+  StepStatus step() noexcept {
     control(sim_.state(), sim_.time());
     const Vector6 h0 = h0_cmd_;
-    actuate(h0, tau_cmd_);
+    return actuate(h0, tau_cmd_);
   }
 
   /// The controller half of step(): the plant faults due at time t (applied to this loop's
@@ -118,14 +129,21 @@ class ClosedLoop {
   /// The fault machinery (configuration, plant events applied).
   [[nodiscard]] const FaultInjector& faults() const noexcept { return faults_; }
 
-  /// The plant half of step(): plant_substeps simulator steps with h₀ and τ held.
-  void actuate(const Vector6& h0, const Eigen::Ref<const VectorX>& tau) noexcept {
-    for (int k = 0; k < substeps_; ++k) sim_.step(h0, tau);
+  /// The plant half of step(): plant_substeps simulator steps with h₀ and τ held, up to the
+  /// first one that is not ok() (its status is returned).
+  StepStatus actuate(const Vector6& h0, const Eigen::Ref<const VectorX>& tau) noexcept {
+    for (int k = 0; k < substeps_; ++k) {
+      const StepStatus s = sim_.step(h0, tau);
+      if (!s.ok()) return s;
+    }
+    return StepStatus{};
   }
 
   [[nodiscard]] int plant_substeps() const noexcept { return substeps_; }
 
   /// Run n_steps control periods, logging every `log_every`-th one (resizes `log` first).
+  /// Throws DivergenceError at the first period that is not ok() (its number counted from 1),
+  /// with `log` cut to the rows logged before it and the plant at its last finite state.
   void run(Eigen::Index n_steps, ClosedLoopLog& log, int log_every = 1) {
     if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
     if (log_every < 1) detail::fail("log_every", "must be >= 1", std::to_string(log_every));
@@ -133,7 +151,11 @@ class ClosedLoop {
     log.resize(rows, sim_.model().n_links());
     Eigen::Index r = 0;
     for (Eigen::Index k = 0; k < n_steps; ++k) {
-      step();
+      const StepStatus s = step();
+      if (!s.ok()) {
+        log.truncate(r);
+        throw sim_.divergence_error(s, k + 1, "closed loop", "control period");
+      }
       if ((k + 1) % log_every == 0 && r < rows) record(log, r++);
     }
   }

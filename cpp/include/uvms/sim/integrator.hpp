@@ -4,7 +4,11 @@
 /// semi-implicit Euler as a cheap alternative). The quaternion is integrated as a 4-vector with
 /// Q̇ = ½ Q ⊗ {0, ω} and projected back to unit norm at the end of every step (the RK4 drift
 /// before projection is O(dt⁵) per step; afterwards |‖Q‖ − 1| is at round-off, ~1e-16).
+/// stable_speed_limits() gives the largest speed of each body for which a step is stable
+/// against the body's own damping (the limit of an explicit scheme on the quadratic drag).
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -99,6 +103,52 @@ inline void integrate_step(const ChainModel& model, ChainData& data, IntegratorW
   }
   // keep the quaternion unit: projection onto ‖Q‖ = 1
   x.Q0 /= x.Q0.norm();
+}
+
+/// Real-axis stability bound of a scheme: the largest |λ dt| for which its step of ẋ = λ x
+/// (λ < 0) does not grow. RK4: |1 + z + z²/2 + z³/6 + z⁴/24| ≤ 1 on z ∈ [−2.78529356, 0];
+/// semi-implicit Euler: its velocity update is explicit Euler, |1 + z| ≤ 1 on z ∈ [−2, 0].
+[[nodiscard]] constexpr double stability_bound(Integrator scheme) noexcept {
+  return scheme == Integrator::RK4 ? 2.785293563405282 : 2.0;
+}
+
+/// The largest speed of each body axis for which a step of `dt` is stable against that body's
+/// own damping: row i is body i (0 the vehicle), columns the axes of its twist relative to the
+/// water, ν_r = [v_r; ω] in its frame [m/s, rad/s].
+///
+/// Derivation: along axis k the body obeys m_k ν̇_k = −(d_k + q_k |ν_k|) ν_k + …, with m_k the
+/// diagonal entry of M_RB + M_A (mass or inertia, plus added mass, about the body origin), d_k
+/// the diagonal of D_lin and q_k the quadratic coefficient D_quad,k (plus the isotropic
+/// drag_norm on the linear axes: its derivative along the velocity is 2 drag_norm ‖v‖).
+/// Linearised about the speed |ν_k| = s, the eigenvalue is λ = −(d_k + 2 q_k s) / m_k, and the
+/// step is stable while |λ| dt ≤ c = stability_bound(scheme), that is, while
+///     s ≤ s_max = (c m_k / dt − d_k) / (2 q_k).
+/// s_max = +inf without quadratic damping (when c m_k / dt ≥ d_k) and 0 when even the linear
+/// damping alone is too stiff for dt (c m_k / dt < d_k).
+///
+/// A per-body, per-axis estimate: the joints couple the bodies (the arm adds mass to the
+/// vehicle's axes, a link with more drag per mass lowers the chain's limit) and the off-diagonal
+/// terms of M and D are left out. Above s_max a steady speed and small oscillations about it
+/// are integrated wrong (a spurious oscillation); further above, the step diverges to
+/// non-finite values within a few steps, which Simulator::step() detects. For one axis with
+/// quadratic drag and RK4: when the steady speed of a constant force exceeds about 1.4 s_max,
+/// or when a body coasting to rest starts above 1.76 s_max.
+[[nodiscard]] inline MatrixX stable_speed_limits(const ChainModel& model, double dt,
+                                                 Integrator scheme) {
+  const double c = stability_bound(scheme);
+  MatrixX limits(model.n_bodies(), 6);
+  for (int i = 0; i < model.n_bodies(); ++i) {
+    const BodyModel& b = model.body(i);
+    const Damping& d = b.params.damping;
+    for (int k = 0; k < 6; ++k) {
+      const double headroom = c * b.M(k, k) / dt - d.D_lin(k, k);
+      const double q = d.D_quad[k] + (k < 3 ? d.drag_norm : 0.0);
+      limits(i, k) = headroom < 0.0 ? 0.0
+                     : q > 0.0      ? headroom / (2.0 * q)
+                                    : std::numeric_limits<double>::infinity();
+    }
+  }
+  return limits;
 }
 
 }  // namespace uvms
