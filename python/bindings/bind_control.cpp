@@ -407,7 +407,18 @@ void bind_control(py::module_& m) {
       .def(py::init([](const CaseStudy& c) { return make_closed_loop(c); }), py::arg("cs"),
            "The closed loop of a case study, set to its initial state.")
       .def("reset", &ClosedLoop::reset, py::arg("x"), "Set the plant state; restart the IK.")
-      .def("step", &ClosedLoop::step, "One control period (reference, IK, control, plant).")
+      .def(
+          "step",
+          [](ClosedLoop& loop) {
+            const StepStatus st = loop.step();
+            if (!st.ok())
+              uvms::bind::raise_divergence(
+                  loop.simulator().divergence_error(st, 1, "closed loop", "control period"),
+                  py::none());
+          },
+          "One control period (reference, IK, control, plant). Raises DivergenceError (step 1, "
+          "rows None) for a non-finite command or plant state; the plant keeps its last finite "
+          "state.")
       .def(
           "run",
           [](ClosedLoop& loop, Eigen::Index n_steps, int log_every) {
@@ -416,14 +427,19 @@ void bind_control(py::module_& m) {
             uvms::bind::check_log_size("n_steps", n_steps / log_every,
                                        closed_loop_log_width(loop.simulator().model().n_links()));
             ClosedLoopLog log;
-            {
+            try {
               py::gil_scoped_release release;
               loop.run(n_steps, log, log_every);
+            } catch (const DivergenceError& e) {
+              uvms::bind::raise_divergence(e, log_to_dict(std::move(log)));
             }
             return log_to_dict(std::move(log));
           },
           py::arg("n_steps"), py::arg("log_every") = 1,
-          "Run n_steps control periods in C++ without the GIL; returns a dict of arrays.")
+          "Run n_steps control periods in C++ without the GIL; returns a dict of arrays. Raises "
+          "DivergenceError at the first period with a non-finite command or plant state (its "
+          "step is that period, counted from 1): its rows are the rows logged before it, all "
+          "finite, and the plant keeps its last finite state.")
       .def_property_readonly(
           "state", [](ClosedLoop& l) { return State(l.simulator().state()); }, "Plant state.")
       .def_property_readonly("time", &ClosedLoop::time, "[s]")

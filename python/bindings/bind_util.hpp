@@ -35,7 +35,16 @@ void bind_sim(py::module_& m);
 /// Scenario files: load_scenario, dump_scenario (bind_io.cpp).
 void bind_io(py::module_& m);
 
+namespace uvms {
+class DivergenceError;
+}
+
 namespace uvms::bind {
+
+/// Raise uvms.DivergenceError (a RuntimeError; bind_sim.cpp) from the C++ one, with the
+/// attributes step, time, quantity ("nu0[0]"), value and rows (the run's samples before the
+/// divergence as a dict of arrays, None for a single step).
+[[noreturn]] void raise_divergence(const DivergenceError& e, py::object rows);
 
 /// pybind11's C-contiguous float64 array type; other array-likes (ints, lists, strided or
 /// big-endian arrays) are converted to it.

@@ -29,6 +29,7 @@ __all__: list[str] = [
     "ControllerConfig",
     "Damping",
     "Desired",
+    "DivergenceError",
     "Environment",
     "FaultConfig",
     "IkConfig",
@@ -150,6 +151,30 @@ class Transform:
         """
     @r.setter
     def r(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
+
+class DivergenceError(RuntimeError):
+    """
+    A simulation met a non-finite value (the integrator diverged, or a command was non-finite) and stopped there; nothing non-finite was handed back.
+
+    Attributes
+    ----------
+    step : int
+        the step (Simulator) or control period (ClosedLoop) of the call that met it, counted from 1
+    time : float
+        the time of the non-finite value [s] (the end of the step for the state)
+    quantity : str
+        the first non-finite value, e.g. 'nu0[0]' (the inputs or commands h0, tau first, then the state's velocities nu0, qdot and poses p0_W, Q0, q)
+    value : float
+        its value (nan, inf or -inf)
+    rows : dict of arrays or None
+        what the run logged before it (all finite; None for a single step); the simulator keeps the last finite state.
+    """
+
+    step: int | None
+    time: float | None
+    quantity: str | None
+    value: float | None
+    rows: dict[str, numpy.ndarray] | None
 
 class Environment:
     """
@@ -957,6 +982,10 @@ class Simulator:
         -------
         dict of NumPy arrays (copies), one row per sample (the initial state, then one per step): t (N+1,) [s], p0_W (N+1, 3), Q0 (N+1, 4), nu0 (N+1, 6), q (N+1, n), qdot (N+1, n).
 
+        Raises
+        ------
+        DivergenceError at the first step whose new state holds a non-finite value: its rows are the samples before that step (all finite), and the Simulator keeps the last finite state and its time.
+
         The GIL is released during the loop; do not use this Simulator from another thread meanwhile.
         """
     def run_inputs(
@@ -976,6 +1005,10 @@ class Simulator:
         -------
         dict of NumPy arrays (copies), one row per sample (the initial state, then one per step): t (N+1,) [s], p0_W (N+1, 3), Q0 (N+1, 4), nu0 (N+1, 6), q (N+1, n), qdot (N+1, n).
 
+        Raises
+        ------
+        DivergenceError at the first step whose new state holds a non-finite value: its rows are the samples before that step (all finite), and the Simulator keeps the last finite state and its time.
+
         The GIL is released during the loop; do not use this Simulator from another thread meanwhile.
         """
     def set_dt(self, dt: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -990,13 +1023,21 @@ class Simulator:
         """
         Set the simulated time [s].
         """
+    def speed_ratio(self) -> dict[str, float | int]:
+        """
+        How close the current state is to stable_speed_limits(): {ratio, body, axis, speed, limit} of the body axis with the largest |nu_rel| / limit (ratio < 1: every body slower than the step is stable for).
+        """
+    def stable_speed_limits(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The largest speed of each body axis for which a step of dt is stable against the body's own damping, (n+1, 6): row i body i (0 the vehicle), columns the axes of its twist relative to the water [m/s, rad/s]. Per axis k, s_max = (c m_k / dt - d_k) / (2 q_k), with m_k the diagonal of M_RB + M_A, d_k of D_lin, q_k = D_quad,k (+ drag_norm on the linear axes) and c the real-axis stability bound of the scheme (2.785 for RK4, 2 for semi-implicit Euler); inf without quadratic damping.
+        """
     def step(
         self,
         h0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
         tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
     ) -> None:
         """
-        One step of dt with h0 (6,) [N, N m] (vehicle body frame) and tau (n,) [N m or N] held over the step.
+        One step of dt with h0 (6,) [N, N m] (vehicle body frame) and tau (n,) [N m or N] held over the step. Raises DivergenceError (step 1, rows None) if the new state would hold a non-finite value: the state and time then stay those before the step.
         """
     @property
     def dt(self) -> float:
@@ -1844,11 +1885,11 @@ class ClosedLoop:
         log_every: typing.SupportsInt | typing.SupportsIndex = 1,
     ) -> dict[str, numpy.ndarray]:
         """
-        Run n_steps control periods in C++ without the GIL; returns a dict of arrays.
+        Run n_steps control periods in C++ without the GIL; returns a dict of arrays. Raises DivergenceError at the first period with a non-finite command or plant state (its step is that period, counted from 1): its rows are the rows logged before it, all finite, and the plant keeps its last finite state.
         """
     def step(self) -> None:
         """
-        One control period (reference, IK, control, plant).
+        One control period (reference, IK, control, plant). Raises DivergenceError (step 1, rows None) for a non-finite command or plant state; the plant keeps its last finite state.
         """
     @property
     def dt(self) -> float:

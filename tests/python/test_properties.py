@@ -461,13 +461,32 @@ def ctrl_case(method: str, *args: Arg) -> Callable[[st.DrawFn], Call]:
     return on(controller(), method, *args)
 
 
-def sim_case(method: str, *args: Callable[[int], Arg]) -> Callable[[st.DrawFn], Call]:
+def sim_case(
+    method: str, *args: Callable[[int], Arg], errors: tuple[type, ...] = ()
+) -> Callable[[st.DrawFn], Call]:
     def case(draw: st.DrawFn) -> Call:
         n, m = n_model(draw)
         sim = uvms.Simulator(m, 1e-3)
-        return call(draw, getattr(sim, method), *(a(n) for a in args))
+        return call(draw, getattr(sim, method), *(a(n) for a in args), errors=errors)
 
     return case
+
+
+def speed_limits_case(draw: st.DrawFn) -> Call:
+    """Simulator.stable_speed_limits(): +inf is a limit (an axis without quadratic damping), so
+    the finiteness check sees it as 0; a NaN or -inf still fails it."""
+    sim = uvms.Simulator(n_model(draw)[1], draw(DT.sane))
+
+    def limits() -> np.ndarray:
+        lim = sim.stable_speed_limits()
+        return np.where(np.isposinf(lim), 0.0, lim)
+
+    return Call(limits, [], {}, True)
+
+
+# finite but absurd inputs (1e308) drive the plant past the integrator's stability limit: the
+# step raises DivergenceError (a RuntimeError naming the step and the value), never NaN
+DIVERGES = (uvms.DivergenceError,)
 
 
 def loop_case(method: str, *args: Arg) -> Callable[[st.DrawFn], Call]:
@@ -718,15 +737,17 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
         uvms.integrator_from_string, S(["rk4", "semi_implicit_euler"])
     ),
     "Simulator": model_case(uvms.Simulator, const(DT), const(S(["rk4", "semi_implicit_euler"]))),
-    "Simulator.step": sim_case("step", const(V(6)), V),
-    "Simulator.run": sim_case("run", const(N_STEPS), const(V(6)), V),
+    "Simulator.step": sim_case("step", const(V(6)), V, errors=DIVERGES),
+    "Simulator.run": sim_case("run", const(N_STEPS), const(V(6)), V, errors=DIVERGES),
     "Simulator.run_inputs": lambda draw: (
-        lambda k: sim_case("run_inputs", const(M(k, 6)), lambda n: M(k, n))(draw)
+        lambda k: sim_case("run_inputs", const(M(k, 6)), lambda n: M(k, n), errors=DIVERGES)(draw)
     )(draw(st.integers(0, 20))),
     "Simulator.set_state": sim_case("set_state", STATE),
     "Simulator.set_dt": sim_case("set_dt", const(DT)),
     "Simulator.set_time": sim_case("set_time", const(F)),
     "Simulator.kinetic_energy": sim_case("kinetic_energy"),
+    "Simulator.stable_speed_limits": speed_limits_case,
+    "Simulator.speed_ratio": sim_case("speed_ratio"),
     # io
     "Scenario": no_constructor(uvms.Scenario),
     "load_scenario_file": simple(uvms.load_scenario_file, path_arg(_TMP)),
@@ -775,6 +796,7 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
 
 # Not called here, and why.
 EXEMPT = {
+    "DivergenceError": "an exception class (tests/python/test_divergence.py)",
     "HAVE_YAML": "a constant",
     "__version__": "a constant",
 }
