@@ -24,6 +24,9 @@ from typing import IO, Any
 #: Exit status after Ctrl-C (128 + SIGINT, as shells report it).
 EXIT_INTERRUPTED = 130
 
+#: Exit status of ``uvms run`` for a run that diverged (as uvms-rt's for a non-finite value).
+EXIT_DIVERGED = 3
+
 
 class CliError(Exception):
     """An error of the user's input reported in one line (exit status 1)."""
@@ -159,16 +162,20 @@ def _load(name: str, rate_hz: float | None, duration: float | None) -> tuple[Any
 
 
 def _run(args: argparse.Namespace) -> int:
+    from ._core import DivergenceError
     from .rt_log import RunInterrupted, run_closed_loop, write_rt_log
 
     cs, name = _load(args.scenario, args.rate_hz, args.duration)
     out = _out_dir(args.out)
     progress = None if args.quiet else ProgressLine("uvms run", sys.stderr, args.progress_every)
     interrupted = False
+    diverged: DivergenceError | None = None
     try:
         log, wall = run_closed_loop(cs, name, progress=progress)
     except RunInterrupted as stop:  # Ctrl-C: keep the periods run so far
         log, wall, interrupted = stop.log, stop.wall_time_s, True
+    except DivergenceError as e:  # keep the periods before it
+        log, wall, diverged = e.log, e.wall_time_s, e
     finally:
         if progress is not None:
             progress.close()
@@ -176,6 +183,7 @@ def _run(args: argparse.Namespace) -> int:
     write_rt_log(out / "log.uvmslog", log)
     summary = {
         "scenario": name,
+        "status": "diverged" if diverged else "interrupted" if interrupted else "completed",
         "cycles": log.rows,
         "rate_hz": log.meta["rate_hz"],
         "duration_s": log.rows * log.meta["dt"],
@@ -185,12 +193,24 @@ def _run(args: argparse.Namespace) -> int:
         "interrupted": interrupted,
         "log": str(out / "log.uvmslog"),
     }
+    if diverged is not None:
+        summary["diverged"] = log.meta["diverged"]
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if args.json:
         print(json.dumps(summary))
     else:
         for k, v in summary.items():
-            print(f"{k:28s} {v}")
+            if k != "diverged":
+                print(f"{k:28s} {v}")
+    if diverged is not None:
+        print(
+            f"uvms run: diverged at t = {diverged.time:g} s ({diverged.quantity} = "
+            f"{diverged.value}, control period {diverged.step}); the {log.rows} "
+            f"{'cycle before it is' if log.rows == 1 else 'cycles before it are'} in "
+            f"{out / 'log.uvmslog'}",
+            file=sys.stderr,
+        )
+        return EXIT_DIVERGED
     if interrupted:
         print(
             f"uvms run: interrupted at t = {summary['duration_s']:.3f} s; "

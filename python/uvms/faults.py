@@ -213,12 +213,14 @@ def fault_case(name: str, duration: float | None = None) -> Any:
 
 @dataclass
 class FaultRun:
-    """One run of the table: the fault, its case study, the log and the wall time."""
+    """One run of the table: the fault, its case study, the log and the wall time; for a run
+    that diverged, ``diverged`` says where (the log then holds the rows before it)."""
 
     fault: Fault
     case: Any
     log: dict[str, np.ndarray]
     wall_time_s: float
+    diverged: dict[str, Any] | None = None
 
 
 def run_fault(name: str, duration: float | None = None, log_every: int = 10) -> FaultRun:
@@ -226,7 +228,11 @@ def run_fault(name: str, duration: float | None = None, log_every: int = 10) -> 
     cs = fault_case(name, duration)
     loop = _core.ClosedLoop(cs)
     t0 = time.perf_counter()
-    log = loop.run(round(cs.duration / cs.dt), log_every)
+    try:
+        log = loop.run(round(cs.duration / cs.dt), log_every)
+    except _core.DivergenceError as e:
+        where = {"time_s": e.time, "quantity": e.quantity, "message": str(e)}
+        return FaultRun(fault(name), cs, e.rows, time.perf_counter() - t0, where)
     return FaultRun(fault(name), cs, log, time.perf_counter() - t0)
 
 
@@ -237,7 +243,31 @@ def theta_bounds(cs: Any) -> np.ndarray:
 
 def fault_metrics(run: FaultRun) -> dict[str, Any]:
     """The row of the table: end-effector errors (max over the run, final), peak efforts, and
-    whether θ̂ stayed finite and inside its box (its largest |θ̂| / box half-width)."""
+    whether θ̂ stayed finite and inside its box (its largest |θ̂| / box half-width). A run that
+    diverged gives no figures (None), only ``diverged``: where and how."""
+    if run.diverged is not None:
+        figures = (
+            "ee_position_error_max_m",
+            "ee_position_error_final_m",
+            "ee_orientation_error_max",
+            "ee_orientation_error_final",
+            "vehicle_force_peak_N",
+            "vehicle_moment_peak_Nm",
+            "joint_torque_peak_Nm",
+            "theta_hat_max_over_bound",
+            "ee_position_error_max_after_fault_m",
+        )
+        return {
+            "fault": run.fault.name,
+            "description": run.fault.description,
+            "duration_s": run.diverged["time_s"],
+            **dict.fromkeys(figures),
+            "finite": False,
+            "theta_hat_bounded": False,
+            "wall_time_s": run.wall_time_s,
+            "fault_time_s": fault_time(run.case),
+            "diverged": run.diverged,
+        }
     log = run.log
     t = log["t"]
     ep = np.linalg.norm(log["e_p"], axis=1)
@@ -292,16 +322,26 @@ def fault_table(rows: Sequence[dict[str, Any]]) -> str:
         "final e_o | peak force [N] | peak moment [N m] | peak τ [N m] | θ̂ bounded (max/bound) |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n"
     )
-    body = "".join(
+    return head + "".join(_table_row(m) for m in rows)
+
+
+def _table_row(m: dict[str, Any]) -> str:
+    """One row of fault_table(); a diverged run says where instead of figures."""
+    if m.get("diverged"):
+        d = m["diverged"]
+        return (
+            f"| {m['fault']} | diverged at t = {d['time_s']:.4g} s ({d['quantity']}) | "
+            + "- | " * 7
+            + "NO (diverged) |\n"
+        )
+    return (
         f"| {m['fault']} | {m['ee_position_error_max_m'] * 1e3:.1f} | "
         f"{_mm(m['ee_position_error_max_after_fault_m'])} | "
         f"{m['ee_position_error_final_m'] * 1e3:.1f} | {m['ee_orientation_error_max']:.2e} | "
         f"{m['ee_orientation_error_final']:.2e} | {m['vehicle_force_peak_N']:.0f} | "
         f"{m['vehicle_moment_peak_Nm']:.0f} | {m['joint_torque_peak_Nm']:.0f} | "
         f"{'yes' if m['theta_hat_bounded'] else 'NO'} ({m['theta_hat_max_over_bound']:.2f}) |\n"
-        for m in rows
     )
-    return head + body
 
 
 def write_fault_scenarios(out_dir: str | os.PathLike[str]) -> list[Path]:

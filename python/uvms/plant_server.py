@@ -11,6 +11,9 @@ period of simulation; BYE (4) ends a run.
 Loopback only (binds 127.0.0.1). A bounded run: the server stops by itself after
 ``idle_timeout`` seconds without packets, or after ``max_runs`` BYEs. Packet loss and delay can
 be injected (``drop``, ``delay_us``) to test the client's timeouts and safe command.
+A command that makes the simulator diverge is answered with the last finite state carrying the
+first non-finite value (``DivergenceError.quantity``), so that the client's non-finite check
+stops it safely; the simulator itself keeps its last finite state.
 """
 
 from __future__ import annotations
@@ -44,6 +47,7 @@ class ServerStats:
     dropped: int = 0
     delayed: int = 0
     bad_packets: int = 0
+    diverged: int = 0
     wall_time_s: float = 0.0
 
 
@@ -96,9 +100,14 @@ def serve(
         sim.set_state(cs.initial)
         sim.set_time(0.0)
 
-    def state_packet(seq: int, plant_ns: int) -> bytes:
+    offsets = {"p0_W": 1, "Q0": 4, "nu0": 8, "q": 14, "qdot": 14 + n}
+
+    def state_packet(seq: int, plant_ns: int, diverged: Any = None) -> bytes:
         x = sim.state
         body = np.concatenate(([sim.time], x.p0_W, x.Q0, x.nu0, x.q, x.qdot)).astype("<f8")
+        if diverged is not None:  # the value the simulator did not keep, for the client to see
+            field, index = diverged.quantity.rstrip("]").split("[")
+            body[offsets[field] + int(index)] = diverged.value
         return (
             HEADER.pack(b"UVMS", VERSION, STATE, n, seq)
             + body.tobytes()
@@ -138,11 +147,15 @@ def serve(
                 h0 = np.frombuffer(data, "<f8", 6, HEADER.size)
                 tau = np.frombuffer(data, "<f8", n, HEADER.size + 48)
                 t0 = time.perf_counter_ns()
+                diverged = None
                 try:
                     for _ in range(substeps):
                         sim.step(h0, tau)
                 except ValueError:  # a non-finite command: hold the state
                     stats.bad_packets += 1
+                except _core.DivergenceError as e:
+                    stats.diverged += 1
+                    diverged = e
                 plant_ns = time.perf_counter_ns() - t0
                 if drop > 0.0 and rng.random() < drop:
                     stats.dropped += 1
@@ -150,7 +163,7 @@ def serve(
                 if delay_us > 0.0 and rng.random() < delay_prob:
                     stats.delayed += 1
                     time.sleep(delay_us * 1e-6)
-                sock.sendto(state_packet(seq + 1, plant_ns), addr)
+                sock.sendto(state_packet(seq + 1, plant_ns, diverged), addr)
             elif kind == BYE:
                 stats.byes += 1
                 if max_runs and stats.byes >= max_runs:

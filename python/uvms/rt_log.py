@@ -253,6 +253,12 @@ def run_closed_loop(
     The loop runs ``chunk_steps`` periods per call (the rows are the same, bit for bit, as one
     call's); ``progress`` is called after each chunk. Ctrl-C raises :class:`RunInterrupted`
     (a KeyboardInterrupt) holding the log of the periods run so far.
+
+    A run that diverges (a non-finite command or plant state, see ``ClosedLoop.run``) raises
+    ``DivergenceError``: its ``step`` is the control period of the whole run (counted from 1),
+    ``rows`` the raw rows of every period before it, and two more attributes: ``log``, the RtLog
+    of those periods (all finite; its meta says ``"status": "diverged"`` and where), and
+    ``wall_time_s``.
     """
     if not isinstance(cs, _core.CaseStudy):
         raise TypeError(f"cs: must be a CaseStudy (got {type(cs).__name__})")
@@ -278,8 +284,38 @@ def run_closed_loop(
     except KeyboardInterrupt:
         wall = time.perf_counter() - t0
         raise RunInterrupted(_rt_log(cs, name, x0, r0, chunks or [empty]), wall) from None
+    except _core.DivergenceError as e:
+        wall = time.perf_counter() - t0
+        chunks.append(e.rows)
+        e.rows = {key: np.concatenate([c[key] for c in chunks]) for key in chunks[0]}
+        _diverged(e, done, _rt_log(cs, name, x0, r0, chunks), wall)
+        raise
     wall = time.perf_counter() - t0
     return _rt_log(cs, name, x0, r0, chunks or [empty]), wall
+
+
+def _diverged(e: Any, done: int, log: RtLog, wall: float) -> None:
+    """A DivergenceError of the chunk after ``done`` periods, told in terms of the whole run."""
+    period = done + int(e.step)
+    if done:  # the message counts the periods of its chunk
+        chunk_words = f"at control period {e.step} ("
+        e.args = (str(e).replace(chunk_words, f"at control period {period} (", 1),)
+    e.step = period
+    # the errors of a diverged run are not results: only where and how it diverged
+    log.meta.update(
+        status="diverged",
+        ee_position_error_final_m=None,
+        ee_orientation_error_final=None,
+        diverged={
+            "control_period": period,
+            "time_s": e.time,
+            "quantity": e.quantity,
+            "value": str(e.value),
+            "message": str(e),
+        },
+    )
+    e.log = log
+    e.wall_time_s = wall
 
 
 def _rt_log(cs: Any, name: str, x0: Any, r0: Any, chunks: list[dict[str, np.ndarray]]) -> RtLog:
