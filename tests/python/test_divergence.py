@@ -344,3 +344,19 @@ def test_plant_server_answers_a_diverging_command_with_the_non_finite_value():
     assert not np.isfinite(bodies[1]).all()  # step 2 diverged: the client sees it
     assert np.isfinite(bodies[1][0])  # at the time of the last finite state
     assert stats[0].diverged >= 1
+
+
+@pytest.mark.parametrize("chunk_steps", [1, 1000])
+def test_run_closed_loop_counts_the_periods_of_the_whole_run(tmp_path, chunk_steps):
+    """uvms run's loop runs in chunks: the period named is the run's, not the chunk's."""
+    cs = uvms.load_scenario_file(str(diverging_scenario(tmp_path))).cs
+    cs.duration = 0.01
+    with pytest.raises(uvms.DivergenceError) as err:
+        uvms.run_closed_loop(cs, "diverging", chunk_steps=chunk_steps)
+    e = err.value
+    assert e.step == 2
+    assert str(e).startswith("closed loop diverged at control period 2 (t = 0.002 s): ")
+    assert len(e.rows["t"]) == 1
+    assert e.log.rows == 1
+    assert e.log.meta["diverged"]["control_period"] == 2
+    assert e.wall_time_s >= 0.0
