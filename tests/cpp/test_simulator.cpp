@@ -208,8 +208,8 @@ TEST(Simulator, FirstNonFiniteNamesTheVelocitiesFirstThenThePoses) {
 }
 
 TEST(Simulator, AbsurdFiniteInputsRaiseDivergenceAtStepTwoKeepingTheRowsBefore) {
-  // h0 = 1e12 N and N m, tau = 1e9 N m: after one step the vehicle yaws at ~5e4 rad/s, 5x the
-  // 8.8e3 rad/s RK4 is stable for at 1 kHz; the second step overflows
+  // h0 = 1e12 N and N m, tau = 1e9 N m: after one step the light links move at ~3e17 m/s,
+  // ~3e15 times the ~100 m/s RK4 is stable for at 1 kHz; the second step overflows
   Simulator sim(ChainModel(paper_parameters()), 1e-3);
   Vector6 h0;
   h0 << 1e12, 0, 0, 0, 0, 1e12;
@@ -241,8 +241,9 @@ TEST(Simulator, AbsurdFiniteInputsRaiseDivergenceAtStepTwoKeepingTheRowsBefore) 
   EXPECT_NEAR(sim.time(), 1e-3, 1e-15);
   EXPECT_EQ(Vector6(log.nu0.row(1).transpose()), sim.state().nu0);
   const SpeedRatio r = sim.speed_ratio();
-  EXPECT_GT(r.ratio, 1.0);
-  EXPECT_EQ(r.body, 0);
+  EXPECT_GT(r.ratio, 1e10);
+  EXPECT_GE(r.body, 1);  // a link: the lightest bodies spin fastest
+  EXPECT_LE(r.body, 6);
   // the limit named is the model's
   EXPECT_EQ(r.limit, sim.stable_speed_limits()(r.body, r.axis));
   // with per-step inputs the same
@@ -267,7 +268,7 @@ TEST(Simulator, ARunBelowTheLimitIsUnchangedByTheChecks) {
   sim.run(500, h0, VectorX::Constant(6, 1.0), log);
   EXPECT_EQ(log.t.size(), 501);
   EXPECT_TRUE(sim.last_status().ok());
-  EXPECT_LT(sim.speed_ratio().ratio, 1e-3);
+  EXPECT_LT(sim.speed_ratio().ratio, 0.05);
 }
 
 TEST(ClosedLoop, AnAbsurdGainRaisesDivergenceWithTheRowsBeforeAndAFinitePlant) {
