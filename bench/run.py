@@ -1090,6 +1090,65 @@ def run_rt(ctx: Context) -> Result:
 
 
 # --------------------------------------------------------------------------------------------
+# Section "campaign": campaigns on local Dask workers (bench/bench_campaign.py, own process)
+
+
+def render_campaign(result: Result) -> list[str]:
+    sec = result.get("sections", {}).get("campaign")
+    if not sec:
+        return []
+    if "skipped" in sec:
+        return [f"> **campaign**: {sec['skipped']}", ""]
+    lines = [
+        f"Campaigns on local Dask workers ({sec['n_work_cases']} cases of "
+        f"{sec['work_case_duration_sim_s']:g} s simulated, {sec['direct_case_s']:.2f} s each "
+        f"directly; load average at start {sec['loadavg_at_start'][0]:.1f}): "
+        f"**{sec['throughput_1w_cases_per_s']:.2f} cases/s on 1 worker, "
+        f"{sec['throughput_2w_cases_per_s']:.2f} on 2 "
+        f"(× {result['campaign_scaling_2w_over_1w']:.2f})**; "
+        f"campaign on 1 worker ÷ direct loop **{result['campaign_overhead_over_direct']:.3f}**; "
+        f"cluster start-up {sec['cluster_start_1w_s']:.1f} s / {sec['cluster_start_2w_s']:.1f} s "
+        "(not in the figures).",
+        "",
+    ]
+    rows = [
+        [
+            str(r["cases"]),
+            f"{r['wall_s']:.2f}",
+            f"{1e3 * r['per_case_s']:.1f}",
+            f"{r['driver_rss_peak_mb']:.0f}",
+            f"{r['driver_rss_growth_mb']:.1f}",
+        ]
+        for r in sec["count_scaling"]
+    ]
+    head = ["cases (2 workers)", "wall [s]", "per case [ms]", "driver RSS [MB]", "growth [MB]"]
+    return lines + table(head, rows) + [""]
+
+
+@section("campaign", render_campaign)
+def run_campaign_section(ctx: Context) -> Result:
+    try:
+        import distributed  # noqa: F401
+        import pyarrow  # noqa: F401
+    except ImportError as e:
+        note = f"needs the campaign extra (pip install '.[campaign]'): {e}"
+        print(f"NOTE: campaign section skipped: {note}", file=sys.stderr)
+        return {"sections": {"campaign": {"skipped": note}}}
+    out_json = ctx.workdir / "campaign.json"
+    cmd = [sys.executable, str(REPO / "bench" / "bench_campaign.py"), "--json", str(out_json)]
+    cmd += ["--quick"] if ctx.quick else []
+    print("+ " + " ".join(cmd), file=sys.stderr)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    raw = json.loads(out_json.read_text())
+    return {
+        "campaign_scaling_2w_over_1w": raw["scaling_2w_over_1w"],
+        "campaign_overhead_over_direct": raw["overhead_campaign_1w_over_direct"],
+        "campaign_throughput_2w_cases_per_s": raw["throughput_2w_cases_per_s"],
+        "sections": {"campaign": {"script": "bench/bench_campaign.py", **raw}},
+    }
+
+
+# --------------------------------------------------------------------------------------------
 
 
 def render_machine(result: Result) -> list[str]:

@@ -380,6 +380,110 @@ def _plant_server(args: argparse.Namespace) -> int:
     return EXIT_INTERRUPTED if interrupted else 0
 
 
+def _campaign_run(args: argparse.Namespace) -> int:
+    from .campaign import load_campaign, run_campaign
+
+    spec = load_campaign(args.file)  # every key checked before any work
+    try:
+        r = run_campaign(
+            spec,
+            args.out,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            batch_size=args.batch_size,
+            progress=None if args.quiet else sys.stderr,
+        )
+    except KeyboardInterrupt:
+        print(
+            f"uvms campaign: interrupted; the finished cases are in {args.out}; "
+            "rerun the same command to resume",
+            file=sys.stderr,
+        )
+        return 130
+    done = {
+        "out": str(r.out),
+        "cases": r.total,
+        "skipped_already_done": r.skipped,
+        "ran": r.ran,
+        "failed": r.failed,
+        "stopped_by_rule": r.stopped_by_rule,
+        "workers": r.n_workers,
+        "batch_size": r.batch_size,
+        "wall_time_s": r.wall_time_s,
+    }
+    if args.json:
+        print(json.dumps(done))
+    else:
+        for k, v in done.items():
+            print(f"{k:22s} {v}")
+    return 0
+
+
+def _campaign_report(args: argparse.Namespace) -> int:
+    from .campaign import write_report
+
+    data = write_report(args.dir, args.report_dir, confidence=args.confidence)
+    if args.json:
+        print(json.dumps({k: data[k] for k in ("rates", "figures", "summary_md")}))
+    else:
+        print(Path(data["summary_md"]).read_text().split("\n## ")[0])
+        print(f"wrote {data['summary_md']}, summary.json and " + ", ".join(data["figures"]))
+    return 0
+
+
+def _campaign_replay(args: argparse.Namespace) -> int:
+    from .campaign import replay
+
+    row = replay(args.file, args.case_id, args.out)
+    if args.json:
+        print(json.dumps(row, default=str))
+    else:
+        for k, v in row.items():
+            print(f"{k:28s} {v}")
+        print(f"wrote {args.out}/scenario.yaml, row.json, log.uvmslog, fig1.png ... fig8.png")
+    return 0
+
+
+def _add_campaign_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    c = sub.add_parser("campaign", help="many closed-loop cases on Dask: run, report, replay")
+    csub = c.add_subparsers(dest="campaign_command", required=True)
+    r = csub.add_parser("run", help="run (or resume) a campaign file's cases on Dask")
+    r.add_argument("file", help="campaign YAML file (see campaigns/paper_robustness.yaml)")
+    r.add_argument("--out", required=True, help="results directory (rerun to resume)")
+    r.add_argument(
+        "--workers", type=_positive_int, default=None, help="local worker processes (default: CPUs)"
+    )
+    r.add_argument(
+        "--scheduler", default=None, metavar="ADDRESS", help="a running scheduler, tcp://HOST:PORT"
+    )
+    r.add_argument("--batch-size", type=_positive_int, default=None, help="cases per Dask task")
+    r.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=_campaign_run)
+    p = csub.add_parser("report", help="summary table and figures of a campaign's results")
+    p.add_argument("dir", help="results directory of `uvms campaign run`")
+    p.add_argument("--report-dir", default=None, help="where to write (default DIR/report)")
+    p.add_argument("--confidence", type=_fraction, default=0.95, help="of the intervals")
+    p.add_argument("--json", action="store_true", help="print the rates as JSON on stdout")
+    p.set_defaults(func=_campaign_report)
+    y = csub.add_parser("replay", help="re-run one case: full log, figures, its scenario file")
+    y.add_argument("file", help="the campaign YAML file")
+    y.add_argument("case_id", help="the case's case_id (a column of the results)")
+    y.add_argument("--out", required=True, help="output directory")
+    y.add_argument("--json", action="store_true", help="print the case's row as JSON on stdout")
+    y.set_defaults(func=_campaign_replay)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1 (got {text!r})")
+    return value
+
+
 def _fraction(text: str) -> float:
     try:
         value = float(text)
@@ -520,6 +624,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--delay-prob", type=_fraction, default=1.0, help="fraction of replies delayed")
     s.add_argument("--seed", type=int, default=1, help="seed of the injected loss and delay")
     s.set_defaults(func=_plant_server)
+
+    _add_campaign_parser(sub)
     return parser
 
 

@@ -1,0 +1,522 @@
+"""Campaigns on a real Dask cluster (a LocalCluster of 2 worker processes on loopback): results
+equal to the same cases run directly, resume without duplicates or holes, a killed worker, a case
+that always fails, bad campaign files rejected before any work, the report and the replay."""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import io
+import json
+import math
+import os
+import signal
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import uvms
+
+pytest.importorskip("distributed", reason="campaigns need dask.distributed")  # the `test` extra
+
+import cloudpickle
+import dask
+import pandas as pd
+import pyarrow as pa
+import uvms.campaign as uc
+from distributed import Client, LocalCluster
+from uvms.campaign import runner, spec
+from uvms.cli import main
+
+# The workers unpickle the case functions below: send them by value (this module is not
+# importable on the workers' sys.path).
+cloudpickle.register_pickle_by_value(sys.modules[__name__])
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "scenarios" / "paper.yaml"
+
+# pyproject turns warnings into errors. Dask warns when a worker process dies (the killed-worker
+# tests kill them on purpose) and when the cluster's processes are torn down.
+pytestmark = [
+    pytest.mark.filterwarnings("ignore:.*[Ww]orker.*:UserWarning"),
+    pytest.mark.filterwarnings("ignore:.*[Nn]anny.*:UserWarning"),
+    pytest.mark.filterwarnings("ignore::ResourceWarning"),
+    pytest.mark.filterwarnings("ignore:.*Port .* is already in use.*:UserWarning"),
+]
+
+SMALL = f"""\
+uvms_campaign: 1
+name: small
+base: {PAPER}
+overrides: {{run.duration: 0.5}}
+seed: 11
+draws: 12
+parameters:
+  adaptation: {{path: "controller.bodies.*.adapt", grid: [true, false]}}
+  buoyancy_error: {{path: faults.buoyancy_error, dist: uniform, low: -0.03, high: 0.03}}
+  estimate_factor: {{path: "controller.bodies.*.theta_hat0", op: scale,
+                     dist: uniform, low: 0.5, high: 1.5}}
+  current_speed: {{dist: uniform, low: 0, high: 0.6}}
+  current_direction_deg: {{dist: uniform, low: 0, high: 360}}
+derived:
+  plant.environment.current_W: {{horizontal_polar: [current_speed, current_direction_deg]}}
+success: {{ee_position_error_final_m: {{max: 0.03}}}}
+log_every: 10
+"""
+
+VOLATILE = ("wall_time_s", "worker")
+
+
+@pytest.fixture(scope="module")
+def client() -> Any:
+    # one retry of a task whose worker died (the default 3 would make the always-killing case
+    # kill 8 workers); the scheduler runs in this process and reads it when created
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        cluster = LocalCluster(
+            n_workers=2,
+            processes=True,
+            threads_per_worker=1,
+            dashboard_address=None,
+            host="127.0.0.1",
+        )
+        c = Client(cluster)
+        try:
+            yield c
+        finally:
+            c.close()
+            cluster.close()
+
+
+@pytest.fixture(autouse=True)
+def _workers_back(request: pytest.FixtureRequest) -> None:
+    """Each cluster test starts with both workers up (the killed-worker tests kill some; their
+    nannies restart them)."""
+    if "client" in request.fixturenames:
+        request.getfixturevalue("client").wait_for_workers(2, timeout=120)
+
+
+def write(tmp: Path, text: str, name: str = "campaign.yaml") -> Path:
+    p = tmp / name
+    p.write_text(text)
+    return p
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return write(tmp_path_factory.mktemp("small"), SMALL)
+
+
+@pytest.fixture(scope="module")
+def direct(small: Path) -> pd.DataFrame:
+    """The campaign's cases run directly in this process, one after the other."""
+    return pd.DataFrame(uc.run_direct(uc.load_campaign(small)))
+
+
+def same_rows(got: pd.DataFrame, want: pd.DataFrame) -> None:
+    """Bit-for-bit equal rows (NaN == NaN), in case order, but for the timing columns."""
+    cols = [c for c in want.columns if c not in VOLATILE]
+    g = got.sort_values("index").reset_index(drop=True)[cols]
+    w = want.sort_values("index").reset_index(drop=True)[cols]
+    assert list(g["case_id"]) == list(w["case_id"])
+    for c in cols:
+        a, b = g[c].to_numpy(), w[c].to_numpy()
+        if a.dtype.kind == "f" or b.dtype.kind == "f":
+            a, b = a.astype(float), b.astype(float)
+            assert np.array_equal(a, b, equal_nan=True), c
+        else:
+            assert [None if (isinstance(x, float) and math.isnan(x)) else x for x in a] == [
+                None if (isinstance(x, float) and math.isnan(x)) else x for x in b
+            ], c
+
+
+# --- the file, the cases and their ids --------------------------------------------------------
+
+
+def test_cases_grid_draws_and_values(small: Path) -> None:
+    s = uc.load_campaign(small)
+    cases = list(s.cases())
+    assert s.n_cases() == len(cases) == 24
+    assert [c.index for c in cases] == list(range(24))
+    assert len({c.case_id for c in cases}) == 24
+    # draw-major, the grid inside: each draw's random values shared by adaptation on and off
+    for a, b in zip(cases[::2], cases[1::2], strict=True):
+        assert (a.values["adaptation"], b.values["adaptation"]) == (True, False)
+        assert a.draw == b.draw
+        assert a.seed == b.seed
+        assert {k: v for k, v in a.values.items() if k != "adaptation"} == {
+            k: v for k, v in b.values.items() if k != "adaptation"
+        }
+    # the draws follow the documented generator, one stream per parameter
+    c5 = cases[10]
+    key = int.from_bytes(hashlib.sha256(b"buoyancy_error").digest()[:4], "little")
+    want = np.random.default_rng([11, c5.draw, key]).uniform(-0.03, 0.03)
+    assert c5.values["buoyancy_error"] == want
+    # a second reading gives the same ids; the id is the documented hash
+    assert [c.case_id for c in uc.load_campaign(small).cases()] == [c.case_id for c in cases]
+    base = spec.load_yaml(PAPER.read_text(), "paper")
+    base["run"]["duration"] = 0.5
+    digest = hashlib.sha256(
+        json.dumps(base, sort_keys=True, separators=(",", ":")).encode()
+    ).hexdigest()
+    text = json.dumps(
+        {"base": digest, "parameters": c5.values, "seed": c5.seed},
+        sort_keys=True,
+        separators=(",", ":"),
+    )
+    assert c5.case_id == hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def test_case_scenario_matches_the_bindings(small: Path) -> None:
+    """The scenario a case runs, built from its paths, equals the case study changed through the
+    bindings; its metrics agree with a log of every period."""
+    s = uc.load_campaign(small)
+    case = list(s.cases())[3]
+    v = case.values
+    cs = uc.build_case(s.applier, case)
+    ref = uvms.load_scenario_file(str(PAPER)).cs
+    ref.duration = 0.5
+    plant = ref.plant
+    env = plant.environment
+    psi = math.radians(v["current_direction_deg"])
+    env.current_W = np.array(
+        [v["current_speed"] * math.cos(psi), v["current_speed"] * math.sin(psi), 0.0]
+    )
+    plant.environment = env
+    ref.plant = plant
+    f = uvms.FaultConfig()
+    f.buoyancy_error = v["buoyancy_error"]
+    ref.faults = f
+    cfg = ref.controller
+    bodies = cfg.bodies
+    for b in bodies:
+        b.adapt = v["adaptation"]
+    cfg.bodies = bodies
+    cfg.theta_hat0 = [np.asarray(t) * v["estimate_factor"] for t in cfg.theta_hat0]
+    ref.controller = cfg
+    assert uvms.same_case_study(cs, ref)
+    row = uc.run_case(uc.payload_of(s), case)
+    log = uvms.ClosedLoop(ref).run(500, 1)
+    ep = np.linalg.norm(log["e_p"], axis=1)
+    assert row["status"] == "ok"
+    assert row["ee_position_error_final_m"] == ep[-1]
+    assert row["ee_position_error_max_m"] <= ep.max()
+    assert row["ee_position_error_max_m"] == ep[9::10].max()
+    assert row["joint_torque_peak_Nm"] == np.abs(log["tau"][9::10]).max()
+    assert row["saturation_time_s"] == 0.0  # no limits in the paper's scenario
+    assert row["success"] == (row["ee_position_error_final_m"] <= 0.03)
+
+
+def test_metrics_of_a_diverged_and_a_saturated_log() -> None:
+    cs = uvms.load_scenario_file(str(PAPER)).cs
+    cfg = cs.controller
+    cfg.h0_max = np.array([1e9, 1e9, 10.0, 1e9, 1e9, 1e9])
+    cs.controller = cfg
+    n = len(cs.initial.q)
+    rows = 6
+    log = {
+        "t": np.arange(1, rows + 1) * 0.01,
+        "e_p": np.tile([0.0, 0.3, 0.4], (rows, 1)),
+        "e_o": np.zeros((rows, 3)),
+        "h0": np.zeros((rows, 6)),
+        "tau": np.zeros((rows, n)),
+        "theta_hat": np.zeros((rows, 9 * (n + 1))),
+    }
+    log["h0"][1:3, 2] = -10.0  # two rows at the heave limit
+    log["e_p"][4, 0] = np.nan  # non-finite from row 4
+    m = runner.case_metrics(cs, log, 10)
+    assert m["status"] == "diverged"
+    assert m["diverged_time_s"] == log["t"][4]
+    assert m["ee_position_error_max_m"] == 0.5
+    assert m["saturation_time_s"] == pytest.approx(2 * cs.dt * 10)
+    assert m["theta_hat_bounded"] is False  # a diverged run is not bounded
+
+
+@pytest.mark.parametrize(
+    ("change", "where"),
+    [
+        (("draws: 12", "drawz: 12"), "drawz: unknown key"),
+        (("faults.buoyancy_error", "faults.buoyancy_eror"), "parameters.buoyancy_error.path"),
+        (("plant.environment.current_W", "plant.environmnt.current_W"), "derived.plant.environmnt"),
+        (("dist: uniform, low: -0.03", "dist: unifrom, low: -0.03"), "buoyancy_error.dist"),
+        (
+            ("low: -0.03, high: 0.03", "low: 0.03, high: -0.03"),
+            "buoyancy_error.high: must be > low",
+        ),
+        (("low: 0, high: 0.6", "low: 0, hihg: 0.6"), "current_speed.hihg: unknown key"),
+        (("bodies.*.adapt", "bodies.9.adapt"), "index 9 at controller.bodies.9"),
+        (("max: 0.03", "mx: 0.03"), "success.ee_position_error_final_m.mx"),
+        (("{run.duration: 0.5}", "{run.durations: 0.5}"), "overrides.run.durations"),
+        (("horizontal_polar", "polar"), "unknown derivation"),
+        (("grid: [true, false]", "grid: []"), "adaptation.grid"),
+    ],
+)
+def test_bad_campaign_file_names_the_key(
+    tmp_path: Path, change: tuple[str, str], where: str
+) -> None:
+    assert change[0] in SMALL
+    path = write(tmp_path, SMALL.replace(change[0], change[1]))
+    out = tmp_path / "out"
+    with pytest.raises(ValueError, match=r"campaign\.yaml: ") as e:
+        uc.run_campaign(path, out)  # no cluster: the error comes first
+    assert where in str(e.value)
+    assert not out.exists()  # no work started
+
+
+def test_cli_bad_file_is_a_clear_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = write(tmp_path, SMALL.replace("faults.buoyancy_error", "faults.buoyancy_eror"))
+    assert main(["campaign", "run", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "parameters.buoyancy_error.path" in err
+    assert "buoyancy_eror" in err
+    assert "unknown key" in err
+
+
+def test_wilson_interval() -> None:
+    lo, hi = uc.wilson_interval(5, 10)
+    assert (lo, hi) == pytest.approx((0.2366, 0.7634), abs=1e-4)  # the textbook value
+    lo, hi = uc.wilson_interval(0, 10)
+    z2 = 1.959963984540054**2
+    assert lo == pytest.approx(0.0, abs=1e-15)
+    assert hi == pytest.approx(z2 / (10 + z2))  # closed form at p = 0
+    lo, hi = uc.wilson_interval(10, 10)
+    assert hi == 1.0
+    assert lo == pytest.approx(10 / (10 + z2))
+    assert uc.wilson_interval(0, 0) == (0.0, 1.0)
+    with pytest.raises(ValueError, match="successes"):
+        uc.wilson_interval(3, 2)
+
+
+def test_progress_line_has_rate_and_eta() -> None:
+    buf = io.StringIO()
+    p = runner.Progress("x", 10, 2, buf)
+    p.t0 -= 2.0  # as if started 2 s ago
+    p.update(4, 1)
+    line = buf.getvalue()
+    assert "6/10" in line
+    assert "cases/s" in line
+    assert "ETA" in line
+    assert "failed 1" in line
+    rate = float(line.split("cases/s")[0].split()[-1])
+    assert rate == pytest.approx(2.0, rel=0.1)
+
+
+# --- on the cluster --------------------------------------------------------------------------
+
+
+def test_campaign_equals_direct_run(
+    client: Any, small: Path, direct: pd.DataFrame, tmp_path: Path
+) -> None:
+    r = uc.run_campaign(small, tmp_path / "out", client=client, batch_size=3)
+    assert (r.total, r.ran, r.skipped) == (24, 24, 0)
+    df = uc.results(tmp_path / "out")
+    assert len(df) == 24
+    assert df["case_id"].is_unique
+    same_rows(df, direct)
+    table = uc.results_table(tmp_path / "out")
+    assert isinstance(table, pa.Table)
+    assert table.num_rows == 24
+    assert table.schema.field("adaptation").type == pa.bool_()
+    # rerunning finds every case done
+    again = uc.run_campaign(small, tmp_path / "out", client=client)
+    assert (again.ran, again.skipped) == (0, 24)
+    assert len(uc.results(tmp_path / "out")) == 24
+
+    # the report: rates counted independently, figures written
+    rep = uc.write_report(tmp_path / "out")
+    rates = {r["group"]: r for r in rep["rates"]}
+    assert rates["all"]["n"] == 24
+    assert rates["all"]["successes"] == int((direct["ee_position_error_final_m"] <= 0.03).sum())
+    on = direct[direct["adaptation"]]
+    assert rates["adaptation = True"]["successes"] == int(
+        (on["ee_position_error_final_m"] <= 0.03).sum()
+    )
+    lo, hi = uc.wilson_interval(rates["all"]["successes"], 24)
+    assert (rates["all"]["ci_low"], rates["all"]["ci_high"]) == (lo, hi)
+    pct = uc.summarize(tmp_path / "out").percentiles
+    p50 = pct[(pct.group == "all") & (pct.metric == "ee_position_error_max_m")]["p50"].item()
+    assert p50 == np.percentile(direct["ee_position_error_max_m"], 50)
+    for f in ("errors.png", "vs_parameters.png", "worst.png", "summary.md", "summary.json"):
+        assert (tmp_path / "out" / "report" / f).stat().st_size > 500
+    worst = uc.summarize(tmp_path / "out").worst
+    assert worst["ee_position_error_final_m"].iloc[0] == direct["ee_position_error_final_m"].max()
+
+    # replay re-creates a case exactly
+    cid = worst["case_id"].iloc[0]
+    row = uc.replay(small, cid, tmp_path / "case")
+    want = direct[direct["case_id"] == cid].iloc[0]
+    for k, v in row.items():
+        if k not in VOLATILE and not (isinstance(v, float) and math.isnan(v)):
+            assert v == want[k], k
+    replayed = uvms.load_scenario_file(str(tmp_path / "case" / "scenario.yaml")).cs
+    assert uvms.same_case_study(
+        replayed, uc.build_case(uc.load_campaign(small).applier, uc.load_campaign(small).find(cid))
+    )
+    log = uvms.read_rt_log(tmp_path / "case" / "log.uvmslog")
+    assert log.rows == 500
+    assert (tmp_path / "case" / "fig1.png").exists()
+
+
+class _Stop(Exception):
+    pass
+
+
+def _stop_after(n: int) -> Any:
+    seen = [0]
+
+    def on_batch(done: int, _pending: int) -> None:
+        seen[0] += done
+        if seen[0] >= n:
+            raise _Stop
+
+    return on_batch
+
+
+def test_resume_after_interruption(
+    client: Any, small: Path, direct: pd.DataFrame, tmp_path: Path
+) -> None:
+    out = tmp_path / "out"
+    with pytest.raises(_Stop):
+        uc.run_campaign(
+            small, out, client=client, batch_size=2, flush_rows=4, on_batch=_stop_after(9)
+        )
+    first = uc.results(out)
+    assert 9 <= len(first) < 24
+    assert first["case_id"].is_unique
+    # a part file whose write was cut off is not read
+    (out / "parts" / "part-000099.parquet.123.tmp").write_bytes(b"PAR1 cut off")
+    r = uc.run_campaign(small, out, client=client, batch_size=2)
+    assert r.skipped == len(first)
+    assert r.ran == 24 - len(first)
+    df = uc.results(out)
+    assert len(df) == 24
+    assert df["case_id"].is_unique
+    same_rows(df, direct)
+
+
+def _kill_once(marker: str, target: str, payload: Any, case: Any) -> dict[str, Any]:
+    """Kill this worker process the first time it runs the target case."""
+    if case.case_id == target and not os.path.exists(marker):
+        Path(marker).write_text(str(os.getpid()))
+        os.kill(os.getpid(), signal.SIGKILL)
+    return runner.run_case(payload, case)
+
+
+def _kill_always(target: str, payload: Any, case: Any) -> dict[str, Any]:
+    if case.case_id == target:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return runner.run_case(payload, case)
+
+
+def test_killed_worker_loses_no_result(
+    client: Any, small: Path, direct: pd.DataFrame, tmp_path: Path
+) -> None:
+    target = direct["case_id"].iloc[7]
+    marker = tmp_path / "killed"
+    fn = functools.partial(_kill_once, str(marker), target)
+    r = uc.run_campaign(small, tmp_path / "out", client=client, batch_size=3, case_fn=fn)
+    assert marker.exists()  # a worker died in the middle of a task
+    df = uc.results(tmp_path / "out")
+    assert r.ran == 24
+    assert len(df) == 24
+    assert df["case_id"].is_unique
+    same_rows(df, direct)
+    killed_pid = marker.read_text()
+    assert not df.loc[df.case_id == target, "worker"].item().endswith(f":{killed_pid}")
+
+
+def test_case_that_always_fails_is_recorded(
+    client: Any, small: Path, direct: pd.DataFrame, tmp_path: Path
+) -> None:
+    target = direct["case_id"].iloc[4]
+    fn = functools.partial(_kill_always, target)
+    uc.run_campaign(small, tmp_path / "out", client=client, batch_size=3, case_fn=fn)
+    df = uc.results(tmp_path / "out")
+    assert len(df) == 24
+    assert df["case_id"].is_unique
+    bad = df[df.case_id == target].iloc[0]
+    assert bad["status"] == "error"
+    assert not bad["success"]
+    assert "died" in bad["message"]
+    assert "KilledWorker" in bad["message"]
+    assert math.isnan(bad["ee_position_error_final_m"])
+    same_rows(df[df.case_id != target], direct[direct.case_id != target])
+
+
+def test_bad_case_value_is_an_error_row(client: Any, tmp_path: Path) -> None:
+    text = SMALL.replace("draws: 12", "draws: 1").replace(
+        "  adaptation:", "  duration: {path: run.duration, values: [0.3, -1.0, 0.2]}\n  adaptation:"
+    )
+    r = uc.run_campaign(write(tmp_path, text), tmp_path / "out", client=client)
+    df = uc.results(tmp_path / "out")
+    assert r.ran == len(df) == 6
+    bad = df[df["duration"] == -1.0]
+    assert len(bad) == 2
+    assert (bad["status"] == "error").all()
+    assert bad["message"].str.contains("run.duration: must be in").all()
+    good = df[df["duration"] != -1.0]
+    assert (good["status"] == "ok").all()
+    assert set(good["sim_time_s"].round(9)) == {0.3, 0.2}
+
+
+def test_stop_rule(client: Any, tmp_path: Path) -> None:
+    text = SMALL.replace("{max: 0.03}", "{max: 100.0}") + (
+        "stop: {ci_width: 0.6, confidence: 0.95, min_cases: 4}\n"
+    )
+    r = uc.run_campaign(write(tmp_path, text), tmp_path / "out", client=client, batch_size=1)
+    df = uc.results(tmp_path / "out")
+    assert r.stopped_by_rule
+    assert 4 <= len(df) < 24
+    assert df["success"].all()
+    lo, hi = uc.wilson_interval(4, 4)
+    assert hi - lo <= 0.6  # why it could stop at 4
+
+
+def test_cli_run_report_replay_on_a_scheduler(
+    client: Any, small: Path, direct: pd.DataFrame, tmp_path: Path, capsys: Any
+) -> None:
+    out = tmp_path / "out"
+    address = client.scheduler.address
+    assert (
+        main(
+            [
+                "campaign",
+                "run",
+                str(small),
+                "--out",
+                str(out),
+                "--scheduler",
+                address,
+                "--quiet",
+                "--json",
+            ]
+        )
+        == 0
+    )
+    done = json.loads(capsys.readouterr().out)
+    assert done["ran"] == 24
+    assert done["workers"] == 2
+    same_rows(uc.results(out), direct)
+    assert main(["campaign", "report", str(out), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["rates"][0]["n"] == 24
+    assert len(rep["figures"]) == 3
+    cid = direct["case_id"].iloc[0]
+    assert (
+        main(["campaign", "replay", str(small), cid, "--out", str(tmp_path / "c"), "--json"]) == 0
+    )
+    row = json.loads(capsys.readouterr().out)
+    assert row["case_id"] == cid
+    assert row["ee_position_error_final_m"] == direct["ee_position_error_final_m"].iloc[0]
+    assert main(["campaign", "replay", str(small), "0000000000000000", "--out", str(tmp_path)]) == 2
+    assert "no case with case_id '0000000000000000'" in capsys.readouterr().err
+
+
+def test_other_campaign_in_the_same_directory_is_refused(
+    client: Any, small: Path, tmp_path: Path
+) -> None:
+    other = write(tmp_path, SMALL.replace("draws: 12", "draws: 1").replace("seed: 11", "seed: 12"))
+    uc.run_campaign(other, tmp_path / "out", client=client)
+    with pytest.raises(ValueError, match="another campaign"):
+        uc.run_campaign(small, tmp_path / "out", client=client)
