@@ -63,16 +63,6 @@ class RssSampler:
         self.peak = max(self.peak, self.proc.memory_info().rss)
 
 
-def cluster(n: int) -> tuple[Any, Any, float]:
-    from distributed import Client, LocalCluster
-
-    t0 = time.perf_counter()
-    c = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
-    client = Client(c)
-    client.run(lambda: __import__("uvms.campaign"))  # the workers import uvms before the clock
-    return c, client, time.perf_counter() - t0
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="a few tiny cases (smoke figures)")
@@ -116,43 +106,57 @@ def main(argv: list[str] | None = None) -> int:
     out["direct_case_s"] = t_direct / n_work
     assert all(r["status"] == "ok" for r in rows)
 
-    for n_workers in (1, 2):
-        c, client, startup = cluster(n_workers)
-        try:
+    # one cluster: 1 worker, then scaled to 2 (one scheduler start-up); each measurement after
+    # an untimed warm-up campaign of one case (the workers' first task imports and unpickles)
+    from distributed import Client, LocalCluster
+
+    t0 = time.perf_counter()
+    c = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0")
+    client = Client(c)
+    out["cluster_start_1w_s"] = time.perf_counter() - t0
+    try:
+        for n_workers in (1, 2):
+            if n_workers == 2:
+                t0 = time.perf_counter()
+                c.scale(2)
+                client.wait_for_workers(2)
+                out["cluster_scale_to_2w_s"] = time.perf_counter() - t0
+            client.run(lambda: __import__("uvms.campaign"))
+            uc.run_campaign(
+                spec(1, short, seed=100 + n_workers), tmp / f"warm_{n_workers}", client=client
+            )
             res = tmp / f"work_{n_workers}"
             t0 = time.perf_counter()
             s = uc.run_campaign(work, res, client=client)
             wall = time.perf_counter() - t0
             assert s.ran == n_work
-            out[f"cluster_start_{n_workers}w_s"] = startup
             out[f"campaign_{n_workers}w_s"] = wall
             out[f"throughput_{n_workers}w_cases_per_s"] = n_work / wall
             out[f"batch_size_{n_workers}w"] = s.batch_size
-            if n_workers == 2:
-                scaling = []
-                for n in counts:
-                    sp = spec(n, short, seed=3)
-                    with RssSampler() as rss:
-                        t0 = time.perf_counter()
-                        r = uc.run_campaign(sp, tmp / f"count_{n}", client=client)
-                        wall_n = time.perf_counter() - t0
-                    assert r.ran == n
-                    scaling.append(
-                        {
-                            "cases": n,
-                            "wall_s": wall_n,
-                            "per_case_s": wall_n / n,
-                            "driver_rss_base_mb": rss.base / 2**20,
-                            "driver_rss_peak_mb": rss.peak / 2**20,
-                            "driver_rss_growth_mb": (rss.peak - rss.base) / 2**20,
-                            "batch_size": r.batch_size,
-                            "parts": r.parts_written,
-                        }
-                    )
-                out["count_scaling"] = scaling
-        finally:
-            client.close()
-            c.close()
+        scaling = []
+        for n in counts:
+            sp = spec(n, short, seed=3)
+            with RssSampler() as rss:
+                t0 = time.perf_counter()
+                r = uc.run_campaign(sp, tmp / f"count_{n}", client=client)
+                wall_n = time.perf_counter() - t0
+            assert r.ran == n
+            scaling.append(
+                {
+                    "cases": n,
+                    "wall_s": wall_n,
+                    "per_case_s": wall_n / n,
+                    "driver_rss_base_mb": rss.base / 2**20,
+                    "driver_rss_peak_mb": rss.peak / 2**20,
+                    "driver_rss_growth_mb": (rss.peak - rss.base) / 2**20,
+                    "batch_size": r.batch_size,
+                    "parts": r.parts_written,
+                }
+            )
+        out["count_scaling"] = scaling
+    finally:
+        client.close()
+        c.close()
     out["scaling_2w_over_1w"] = out["throughput_2w_cases_per_s"] / out["throughput_1w_cases_per_s"]
     out["overhead_campaign_1w_over_direct"] = out["campaign_1w_s"] / t_direct
     per_case_2w = 1.0 / out["throughput_2w_cases_per_s"]

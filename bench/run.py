@@ -1107,8 +1107,8 @@ def render_campaign(result: Result) -> list[str]:
         f"{sec['throughput_2w_cases_per_s']:.2f} on 2 "
         f"(× {result['campaign_scaling_2w_over_1w']:.2f})**; "
         f"campaign on 1 worker ÷ direct loop **{result['campaign_overhead_over_direct']:.3f}**; "
-        f"cluster start-up {sec['cluster_start_1w_s']:.1f} s / {sec['cluster_start_2w_s']:.1f} s "
-        "(not in the figures).",
+        f"cluster start-up {sec['cluster_start_1w_s']:.1f} s, scaling to 2 workers "
+        f"{sec['cluster_scale_to_2w_s']:.1f} s (not in the figures).",
         "",
     ]
     rows = [

@@ -15,16 +15,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-import pytest
-import uvms
-
-pytest.importorskip("distributed", reason="campaigns need dask.distributed")  # the `test` extra
-
 import cloudpickle
 import dask
+import numpy as np
 import pandas as pd
 import pyarrow as pa
+import pytest
+import uvms
 import uvms.campaign as uc
 from distributed import Client, LocalCluster
 from uvms.campaign import runner, spec
@@ -43,7 +40,6 @@ pytestmark = [
     pytest.mark.filterwarnings("ignore:.*[Ww]orker.*:UserWarning"),
     pytest.mark.filterwarnings("ignore:.*[Nn]anny.*:UserWarning"),
     pytest.mark.filterwarnings("ignore::ResourceWarning"),
-    pytest.mark.filterwarnings("ignore:.*Port .* is already in use.*:UserWarning"),
 ]
 
 SMALL = f"""\
@@ -71,14 +67,15 @@ VOLATILE = ("wall_time_s", "worker")
 
 @pytest.fixture(scope="module")
 def client() -> Any:
-    # one retry of a task whose worker died (the default 3 would make the always-killing case
-    # kill 8 workers); the scheduler runs in this process and reads it when created
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+    # no retry by Dask of a task whose worker died (the default 3 would make the always-killing
+    # case kill 4 workers at each of its 3 attempts: batch, single, alone); the campaign's own
+    # retries still run every case again. The scheduler runs here and reads it when created.
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
         cluster = LocalCluster(
             n_workers=2,
             processes=True,
             threads_per_worker=1,
-            dashboard_address=None,
+            dashboard_address=":0",  # any free port (None: 8787, maybe taken)
             host="127.0.0.1",
         )
         c = Client(cluster)
@@ -233,6 +230,38 @@ def test_metrics_of_a_diverged_and_a_saturated_log() -> None:
     assert m["theta_hat_bounded"] is False  # a diverged run is not bounded
 
 
+def test_metrics_of_a_run_stopped_by_the_loop() -> None:
+    """A loop that raises at a non-finite value (its rows before it attached) is diverged."""
+
+    class Stopped(RuntimeError):
+        time = 0.035
+        rows: dict[str, np.ndarray] | None = None
+
+    cs = uvms.load_scenario_file(str(PAPER)).cs
+    n = len(cs.initial.q)
+    e = Stopped("non-finite nu0[0] at t = 0.035 s")
+    e.rows = {
+        "t": np.array([0.01, 0.02, 0.03]),
+        "e_p": np.array([[0.0, 0.0, 0.1], [0.0, 0.0, 0.2], [0.0, 0.0, 0.15]]),
+        "e_o": np.zeros((3, 3)),
+        "h0": np.ones((3, 6)),
+        "tau": np.ones((3, n)),
+        "theta_hat": np.zeros((3, 9 * (n + 1))),
+    }
+    m = runner._diverged(cs, e, 10)
+    assert m["status"] == "diverged"
+    assert m["diverged_time_s"] == 0.035
+    assert m["ee_position_error_max_m"] == 0.2
+    assert m["ee_position_error_final_m"] == 0.15
+    assert m["sim_time_s"] == 0.03
+    assert m["theta_hat_bounded"] is False
+    assert "non-finite nu0[0]" in m["message"]
+    e.rows = None
+    m = runner._diverged(cs, e, 10)
+    assert m["status"] == "diverged"
+    assert math.isnan(m["ee_position_error_final_m"])
+
+
 @pytest.mark.parametrize(
     ("change", "where"),
     [
@@ -323,40 +352,6 @@ def test_campaign_equals_direct_run(
     assert (again.ran, again.skipped) == (0, 24)
     assert len(uc.results(tmp_path / "out")) == 24
 
-    # the report: rates counted independently, figures written
-    rep = uc.write_report(tmp_path / "out")
-    rates = {r["group"]: r for r in rep["rates"]}
-    assert rates["all"]["n"] == 24
-    assert rates["all"]["successes"] == int((direct["ee_position_error_final_m"] <= 0.03).sum())
-    on = direct[direct["adaptation"]]
-    assert rates["adaptation = True"]["successes"] == int(
-        (on["ee_position_error_final_m"] <= 0.03).sum()
-    )
-    lo, hi = uc.wilson_interval(rates["all"]["successes"], 24)
-    assert (rates["all"]["ci_low"], rates["all"]["ci_high"]) == (lo, hi)
-    pct = uc.summarize(tmp_path / "out").percentiles
-    p50 = pct[(pct.group == "all") & (pct.metric == "ee_position_error_max_m")]["p50"].item()
-    assert p50 == np.percentile(direct["ee_position_error_max_m"], 50)
-    for f in ("errors.png", "vs_parameters.png", "worst.png", "summary.md", "summary.json"):
-        assert (tmp_path / "out" / "report" / f).stat().st_size > 500
-    worst = uc.summarize(tmp_path / "out").worst
-    assert worst["ee_position_error_final_m"].iloc[0] == direct["ee_position_error_final_m"].max()
-
-    # replay re-creates a case exactly
-    cid = worst["case_id"].iloc[0]
-    row = uc.replay(small, cid, tmp_path / "case")
-    want = direct[direct["case_id"] == cid].iloc[0]
-    for k, v in row.items():
-        if k not in VOLATILE and not (isinstance(v, float) and math.isnan(v)):
-            assert v == want[k], k
-    replayed = uvms.load_scenario_file(str(tmp_path / "case" / "scenario.yaml")).cs
-    assert uvms.same_case_study(
-        replayed, uc.build_case(uc.load_campaign(small).applier, uc.load_campaign(small).find(cid))
-    )
-    log = uvms.read_rt_log(tmp_path / "case" / "log.uvmslog")
-    assert log.rows == 500
-    assert (tmp_path / "case" / "fig1.png").exists()
-
 
 class _Stop(Exception):
     pass
@@ -393,6 +388,98 @@ def test_resume_after_interruption(
     assert len(df) == 24
     assert df["case_id"].is_unique
     same_rows(df, direct)
+
+
+def test_bad_case_value_is_an_error_row(client: Any, tmp_path: Path) -> None:
+    text = SMALL.replace("draws: 12", "draws: 1").replace(
+        "  adaptation:", "  duration: {path: run.duration, values: [0.3, -1.0, 0.2]}\n  adaptation:"
+    )
+    r = uc.run_campaign(write(tmp_path, text), tmp_path / "out", client=client)
+    df = uc.results(tmp_path / "out")
+    assert r.ran == len(df) == 6
+    bad = df[df["duration"] == -1.0]
+    assert len(bad) == 2
+    assert (bad["status"] == "error").all()
+    assert bad["message"].str.contains("run.duration: must be in").all()
+    good = df[df["duration"] != -1.0]
+    assert (good["status"] == "ok").all()
+    assert set(good["sim_time_s"].round(9)) == {0.3, 0.2}
+
+
+def test_stop_rule(client: Any, tmp_path: Path) -> None:
+    text = SMALL.replace("{max: 0.03}", "{max: 100.0}") + (
+        "stop: {ci_width: 0.6, confidence: 0.95, min_cases: 4}\n"
+    )
+    r = uc.run_campaign(write(tmp_path, text), tmp_path / "out", client=client, batch_size=1)
+    df = uc.results(tmp_path / "out")
+    assert r.stopped_by_rule
+    assert 4 <= len(df) < 24
+    assert df["success"].all()
+    lo, hi = uc.wilson_interval(4, 4)
+    assert hi - lo <= 0.6  # why it could stop at 4
+
+
+def test_cli_run_report_replay_on_a_scheduler(
+    client: Any, small: Path, direct: pd.DataFrame, tmp_path: Path, capsys: Any
+) -> None:
+    out = tmp_path / "out"
+    cmd = ["campaign", "run", str(small), "--out", str(out), "--quiet", "--json"]
+    assert main([*cmd, "--scheduler", client.scheduler.address]) == 0
+    done = json.loads(capsys.readouterr().out)
+    assert done["ran"] == 24
+    assert done["workers"] == 2
+    same_rows(uc.results(out), direct)
+
+    # the report: rates counted independently, figures written
+    assert main(["campaign", "report", str(out), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert len(rep["figures"]) == 3
+    rates = {r["group"]: r for r in rep["rates"]}
+    assert rates["all"]["n"] == 24
+    assert rates["all"]["successes"] == int((direct["ee_position_error_final_m"] <= 0.03).sum())
+    on = direct[direct["adaptation"]]
+    assert rates["adaptation = True"]["successes"] == int(
+        (on["ee_position_error_final_m"] <= 0.03).sum()
+    )
+    lo, hi = uc.wilson_interval(rates["all"]["successes"], 24)
+    assert (rates["all"]["ci_low"], rates["all"]["ci_high"]) == (lo, hi)
+    summary = uc.summarize(out)
+    pct = summary.percentiles
+    p50 = pct[(pct.group == "all") & (pct.metric == "ee_position_error_max_m")]["p50"].item()
+    assert p50 == np.percentile(direct["ee_position_error_max_m"], 50)
+    for f in ("errors.png", "vs_parameters.png", "worst.png", "summary.md", "summary.json"):
+        assert (out / "report" / f).stat().st_size > 500
+    worst = summary.worst
+    assert worst["ee_position_error_final_m"].iloc[0] == direct["ee_position_error_final_m"].max()
+
+    # replay re-creates the worst case exactly
+    cid = worst["case_id"].iloc[0]
+    case_dir = tmp_path / "case"
+    assert main(["campaign", "replay", str(small), cid, "--out", str(case_dir), "--json"]) == 0
+    row = json.loads(capsys.readouterr().out)
+    want = direct[direct["case_id"] == cid].iloc[0]
+    for k, v in row.items():
+        if k not in VOLATILE and v is not None and not (isinstance(v, float) and math.isnan(v)):
+            assert v == want[k], k
+    replayed = uvms.load_scenario_file(str(case_dir / "scenario.yaml")).cs
+    s = uc.load_campaign(small)
+    assert uvms.same_case_study(replayed, uc.build_case(s.applier, s.find(cid)))
+    assert uvms.read_rt_log(case_dir / "log.uvmslog").rows == 500
+    assert (case_dir / "fig1.png").exists()
+    assert main(["campaign", "replay", str(small), "0000000000000000", "--out", str(tmp_path)]) == 2
+    assert "no case with case_id '0000000000000000'" in capsys.readouterr().err
+
+
+def test_other_campaign_in_the_same_directory_is_refused(
+    client: Any, small: Path, tmp_path: Path
+) -> None:
+    other = write(tmp_path, SMALL.replace("draws: 12", "draws: 1").replace("seed: 11", "seed: 12"))
+    uc.run_campaign(other, tmp_path / "out", client=client)
+    with pytest.raises(ValueError, match="another campaign"):
+        uc.run_campaign(small, tmp_path / "out", client=client)
+
+
+# --- last: these kill workers (their nannies restart them) --------------------------------
 
 
 def _kill_once(marker: str, target: str, payload: Any, case: Any) -> dict[str, Any]:
@@ -442,81 +529,3 @@ def test_case_that_always_fails_is_recorded(
     assert "KilledWorker" in bad["message"]
     assert math.isnan(bad["ee_position_error_final_m"])
     same_rows(df[df.case_id != target], direct[direct.case_id != target])
-
-
-def test_bad_case_value_is_an_error_row(client: Any, tmp_path: Path) -> None:
-    text = SMALL.replace("draws: 12", "draws: 1").replace(
-        "  adaptation:", "  duration: {path: run.duration, values: [0.3, -1.0, 0.2]}\n  adaptation:"
-    )
-    r = uc.run_campaign(write(tmp_path, text), tmp_path / "out", client=client)
-    df = uc.results(tmp_path / "out")
-    assert r.ran == len(df) == 6
-    bad = df[df["duration"] == -1.0]
-    assert len(bad) == 2
-    assert (bad["status"] == "error").all()
-    assert bad["message"].str.contains("run.duration: must be in").all()
-    good = df[df["duration"] != -1.0]
-    assert (good["status"] == "ok").all()
-    assert set(good["sim_time_s"].round(9)) == {0.3, 0.2}
-
-
-def test_stop_rule(client: Any, tmp_path: Path) -> None:
-    text = SMALL.replace("{max: 0.03}", "{max: 100.0}") + (
-        "stop: {ci_width: 0.6, confidence: 0.95, min_cases: 4}\n"
-    )
-    r = uc.run_campaign(write(tmp_path, text), tmp_path / "out", client=client, batch_size=1)
-    df = uc.results(tmp_path / "out")
-    assert r.stopped_by_rule
-    assert 4 <= len(df) < 24
-    assert df["success"].all()
-    lo, hi = uc.wilson_interval(4, 4)
-    assert hi - lo <= 0.6  # why it could stop at 4
-
-
-def test_cli_run_report_replay_on_a_scheduler(
-    client: Any, small: Path, direct: pd.DataFrame, tmp_path: Path, capsys: Any
-) -> None:
-    out = tmp_path / "out"
-    address = client.scheduler.address
-    assert (
-        main(
-            [
-                "campaign",
-                "run",
-                str(small),
-                "--out",
-                str(out),
-                "--scheduler",
-                address,
-                "--quiet",
-                "--json",
-            ]
-        )
-        == 0
-    )
-    done = json.loads(capsys.readouterr().out)
-    assert done["ran"] == 24
-    assert done["workers"] == 2
-    same_rows(uc.results(out), direct)
-    assert main(["campaign", "report", str(out), "--json"]) == 0
-    rep = json.loads(capsys.readouterr().out)
-    assert rep["rates"][0]["n"] == 24
-    assert len(rep["figures"]) == 3
-    cid = direct["case_id"].iloc[0]
-    assert (
-        main(["campaign", "replay", str(small), cid, "--out", str(tmp_path / "c"), "--json"]) == 0
-    )
-    row = json.loads(capsys.readouterr().out)
-    assert row["case_id"] == cid
-    assert row["ee_position_error_final_m"] == direct["ee_position_error_final_m"].iloc[0]
-    assert main(["campaign", "replay", str(small), "0000000000000000", "--out", str(tmp_path)]) == 2
-    assert "no case with case_id '0000000000000000'" in capsys.readouterr().err
-
-
-def test_other_campaign_in_the_same_directory_is_refused(
-    client: Any, small: Path, tmp_path: Path
-) -> None:
-    other = write(tmp_path, SMALL.replace("draws: 12", "draws: 1").replace("seed: 11", "seed: 12"))
-    uc.run_campaign(other, tmp_path / "out", client=client)
-    with pytest.raises(ValueError, match="another campaign"):
-        uc.run_campaign(small, tmp_path / "out", client=client)

@@ -22,8 +22,9 @@ The driver keeps a bounded number of tasks in flight, writes the rows in Parquet
 (atomically: written aside, then renamed) every few seconds, and on a rerun skips the cases whose
 ``case_id`` is already in a part, so an interrupted campaign resumes where it stopped. A task lost
 with its worker is retried by Dask (``distributed.scheduler.allowed-failures``); a batch that
-still fails is split into single cases, and a single case that still fails is recorded as
-``error`` with the reason, never dropped.
+still fails is split into single cases; a single case that still fails is run again alone (no
+other task in flight, so a neighbour's crash cannot be blamed on it), and if it fails alone it is
+recorded as ``error`` with the reason, never dropped.
 """
 
 from __future__ import annotations
@@ -149,6 +150,22 @@ def case_metrics(cs: Any, log: Mapping[str, np.ndarray], log_every: int) -> dict
     return out
 
 
+def _diverged(cs: Any, e: Any, log_every: int) -> dict[str, Any]:
+    """Status and metrics of a run the loop stopped at a non-finite value (the rows it logged
+    before, all finite, and the time it met the value)."""
+    rows = getattr(e, "rows", None)
+    if rows is not None and len(rows.get("t", ())):
+        m = case_metrics(cs, rows, log_every)
+    else:
+        m = {k: math.nan for k in METRICS}
+        m["sim_time_s"] = 0.0
+    m["theta_hat_bounded"] = False
+    m["status"] = "diverged"
+    m["diverged_time_s"] = float(getattr(e, "time", math.nan))
+    m["message"] = f"{type(e).__name__}: {e}"
+    return m
+
+
 def successful(row: Mapping[str, Any], rule: Mapping[str, Mapping[str, float]]) -> bool:
     """Whether a row meets the success rule: status ok and every criterion (NaN fails)."""
     if row.get("status") != "ok":
@@ -200,11 +217,17 @@ def run_case(payload: Payload, case: Case) -> dict[str, Any]:
     from .. import _core
 
     t0 = time.perf_counter()
+    divergence = getattr(_core, "DivergenceError", None)  # where the loop raises on non-finite
     try:
         cs = build_case(payload.applier, case)
         n_steps = round(cs.duration / cs.dt)
-        log = _core.ClosedLoop(cs).run(n_steps, payload.log_every)  # C++, GIL released
-        m = case_metrics(cs, log, payload.log_every)
+        try:
+            log = _core.ClosedLoop(cs).run(n_steps, payload.log_every)  # C++, GIL released
+            m = case_metrics(cs, log, payload.log_every)
+        except Exception as e:
+            if divergence is None or not isinstance(e, divergence):
+                raise
+            m = _diverged(cs, e, payload.log_every)
     except (ValueError, RuntimeError, TypeError, KeyError, IndexError) as e:
         return error_row(case, payload.metrics, f"{type(e).__name__}: {e}")
     row = _base_row(case)
@@ -335,8 +358,10 @@ def _open_client(client: Any, scheduler: str | None, workers: int | None) -> tup
         c = Client(scheduler)
         return c, [c]
     n = workers or os.cpu_count() or 1
+    # the scheduler's HTTP server always starts (None means its default port 8787, taken by a
+    # second campaign); ":0" takes any free port
     cluster = LocalCluster(
-        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0"
     )
     c = Client(cluster)
     return c, [c, cluster]
@@ -409,34 +434,50 @@ def run_campaign(
                 yield chunk
 
         source = batches()
-        pending: dict[Any, list[Case]] = {}
+        # future -> (its cases, whether it runs alone: nothing else in flight)
+        pending: dict[Any, tuple[list[Case], bool]] = {}
         ac = as_completed()
-        retry: list[list[Case]] = []
+        retry: list[list[Case]] = []  # cases of a failed batch, one task each
+        isolate: list[Case] = []  # single cases that failed beside others: rerun alone
 
-        def submit(cases: list[Case]) -> None:
+        def submit(cases: list[Case], alone: bool = False) -> None:
             fut = c.submit(run_batch, payload, cases, case_fn, pure=False)
-            pending[fut] = cases
+            pending[fut] = (cases, alone)
             ac.add(fut)
 
         in_flight = 2 * n_workers + 1
-        for _ in range(in_flight):
-            nxt = next(source, None)
-            if nxt is None:
-                break
-            submit(nxt)
+
+        def refill() -> None:
+            """Keep in_flight tasks running; a suspect case runs alone, once the others are
+            done, so that a worker's death is blamed on the case that caused it."""
+            if isolate:
+                if not pending:
+                    submit([isolate.pop(0)], alone=True)
+                return
+            while retry and len(pending) < in_flight:
+                submit(retry.pop(0))
+            while len(pending) < in_flight:
+                nxt = next(source, None)
+                if nxt is None:
+                    break
+                submit(nxt)
+
+        refill()
         buffer: list[dict[str, Any]] = []
         last_flush = time.perf_counter()
         n_ok = n_success_prior
         n_all = n_prior
         try:
             for fut in ac:
-                cases = pending.pop(fut)
+                cases, alone = pending.pop(fut)
                 rows: list[dict[str, Any]] = []
                 try:
                     rows = fut.result()
                 except Exception as exc:  # the task failed as a whole (its worker died...)
                     if len(cases) > 1:
                         retry.extend([x] for x in cases)  # find the case that fails
+                    elif not alone:
+                        isolate.append(cases[0])  # maybe a neighbour's fault: alone again
                     else:
                         msg = f"{type(exc).__name__}: {exc}"
                         if type(exc).__name__ == "KilledWorker":
@@ -450,13 +491,7 @@ def run_campaign(
                 n_all += len(rows)
                 n_ok += len(rows) - failed
                 bar.update(len(rows), failed)
-                while retry and len(pending) < in_flight:
-                    submit(retry.pop())
-                while len(pending) < in_flight:
-                    nxt = next(source, None)
-                    if nxt is None:
-                        break
-                    submit(nxt)
+                refill()
                 now = time.perf_counter()
                 if buffer and (len(buffer) >= flush_rows or now - last_flush >= flush_seconds):
                     write_part(spec, out, buffer)
@@ -470,7 +505,7 @@ def run_campaign(
                     if hi - lo <= spec.stop["ci_width"]:
                         summary.stopped_by_rule = True
                         break
-                if not pending and not retry:
+                if not pending:
                     break
         finally:
             if buffer:
