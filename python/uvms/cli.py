@@ -2,7 +2,8 @@
 ``uvms run SCENARIO --out DIR`` runs a scenario file's closed loop (with its faults) and writes
 its log; ``uvms faults --out DIR`` writes the fault table of the README;
 ``uvms animate LOG --out FILE`` animates a log (GIF, MP4 or an interactive HTML page);
-``uvms plant-server --port PORT --scenario FILE`` serves the simulator to ``uvms-rt`` over UDP.
+``uvms plant-server --port PORT --scenario FILE`` serves the simulator to ``uvms-rt`` over UDP;
+``uvms campaign run|report|replay`` runs many cases on Dask, reports on them, replays one.
 
 Exit status: 0 done, 1 a file that cannot be read or written, 2 bad arguments or a bad scenario,
 130 interrupted (Ctrl-C). Errors of the user's input are one line ``uvms: error: ...``; any other
@@ -399,7 +400,7 @@ def _campaign_run(args: argparse.Namespace) -> int:
             "rerun the same command to resume",
             file=sys.stderr,
         )
-        return 130
+        return EXIT_INTERRUPTED
     done = {
         "out": str(r.out),
         "cases": r.total,
@@ -472,16 +473,6 @@ def _add_campaign_parser(sub: argparse._SubParsersAction) -> None:  # type: igno
     y.add_argument("--out", required=True, help="output directory")
     y.add_argument("--json", action="store_true", help="print the case's row as JSON on stdout")
     y.set_defaults(func=_campaign_replay)
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1 (got {text!r})")
-    return value
 
 
 def _fraction(text: str) -> float:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -65,7 +66,7 @@ def _worst_key(meta: dict[str, Any]) -> tuple[str, bool]:
     return "ee_position_error_final_m", True
 
 
-def summarize(out: str | Path, confidence: float = 0.95) -> Summary:
+def summarize(out: str | os.PathLike[str], confidence: float = 0.95) -> Summary:
     """Success rates (with the Wilson interval), percentiles and the worst cases of a campaign's
     results (pandas DataFrames)."""
     import pandas as pd
@@ -255,7 +256,9 @@ def write_figures(df: Any, meta: dict[str, Any], s: Summary, out: Path) -> list[
 
 
 def write_report(
-    out: str | Path, report_dir: str | Path | None = None, confidence: float = 0.95
+    out: str | os.PathLike[str],
+    report_dir: str | os.PathLike[str] | None = None,
+    confidence: float = 0.95,
 ) -> dict[str, Any]:
     """Write summary.md, summary.json and the figures; returns the summary as plain data."""
     out = Path(out)
@@ -289,7 +292,9 @@ def _json_default(o: Any) -> Any:
     raise TypeError(f"not JSON: {type(o).__name__}")
 
 
-def replay(spec: CampaignSpec | str | Path, case_id: str, out: str | Path) -> dict[str, Any]:
+def replay(
+    spec: CampaignSpec | str | os.PathLike[str], case_id: str, out: str | os.PathLike[str]
+) -> dict[str, Any]:
     """Re-create one case exactly and write, in ``out``: ``scenario.yaml`` (``uvms run`` reads
     it back to the same case), ``row.json`` (the case's result row, as in the campaign),
     ``log.uvmslog`` (every control period, the log of ``uvms run``) and ``fig1.png`` ...

@@ -162,7 +162,7 @@ def write_meta(spec: CampaignSpec, out: Path) -> None:
     mpath.write_text(json.dumps(meta, indent=2) + "\n")
 
 
-def read_meta(out: str | Path) -> dict[str, Any]:
+def read_meta(out: str | os.PathLike[str]) -> dict[str, Any]:
     path = Path(out) / "campaign.json"
     if not path.exists():
         raise ValueError(f"{out}: not a campaign results directory (no campaign.json)")
@@ -181,7 +181,7 @@ def existing_rows(out: Path) -> dict[str, list[Any]]:
     return {"case_id": ids, "success": ok}
 
 
-def read_table(out: str | Path) -> pa.Table:
+def read_table(out: str | os.PathLike[str]) -> pa.Table:
     """All the rows of a campaign's results, sorted by case index (a pyarrow Table)."""
     out = Path(out)
     read_meta(out)
@@ -192,6 +192,6 @@ def read_table(out: str | Path) -> pa.Table:
     return table.sort_by("index")
 
 
-def read_frame(out: str | Path) -> Any:
+def read_frame(out: str | os.PathLike[str]) -> Any:
     """All the rows as a pandas DataFrame, sorted by case index."""
     return read_table(out).to_pandas().reset_index(drop=True)

@@ -33,7 +33,6 @@ import contextlib
 import math
 import os
 import socket
-import sys
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -44,7 +43,6 @@ import numpy as np
 
 from .results import (
     existing_rows,
-    part_paths,
     write_meta,
     write_part,
 )
@@ -368,8 +366,8 @@ def _open_client(client: Any, scheduler: str | None, workers: int | None) -> tup
 
 
 def run_campaign(
-    spec: CampaignSpec | str | Path,
-    out: str | Path,
+    spec: CampaignSpec | str | os.PathLike[str],
+    out: str | os.PathLike[str],
     *,
     workers: int | None = None,
     scheduler: str | None = None,
@@ -520,11 +518,3 @@ def run_campaign(
                 obj.close()
     summary.wall_time_s = time.perf_counter() - t_start
     return summary
-
-
-def parts_count(out: str | Path) -> int:
-    return len(part_paths(Path(out)))
-
-
-def default_stream() -> TextIO:
-    return sys.stderr

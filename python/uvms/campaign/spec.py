@@ -46,6 +46,7 @@ import hashlib
 import itertools
 import json
 import math
+import os
 import re
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -409,7 +410,7 @@ def _derive(sc: Any, d: Derived, values: Mapping[str, Any]) -> None:
 # --- reading a campaign file ------------------------------------------------------------------
 
 
-def load_campaign(path: str | Path) -> CampaignSpec:
+def load_campaign(path: str | os.PathLike[str]) -> CampaignSpec:
     """Read and check a campaign file (ValueError naming the file, key path and value)."""
     p = Path(path)
     try:
@@ -419,7 +420,9 @@ def load_campaign(path: str | Path) -> CampaignSpec:
     return parse_campaign(text, str(path), p.parent)
 
 
-def parse_campaign(text: str, source: str = "<string>", root: str | Path = ".") -> CampaignSpec:
+def parse_campaign(
+    text: str, source: str = "<string>", root: str | os.PathLike[str] = "."
+) -> CampaignSpec:
     """Read and check a campaign from YAML text; ``root`` resolves a relative ``base``."""
     from .. import _core
 
