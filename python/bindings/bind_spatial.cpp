@@ -7,9 +7,11 @@
 
 #include "bind_fields.hpp"
 #include "bind_util.hpp"
+#include "uvms/spatial/cross.hpp"
+#include "uvms/spatial/inertia.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/skew.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/spatial/transform.hpp"
 
 using uvms::bind::ArrayD;
 using uvms::bind::Finite;

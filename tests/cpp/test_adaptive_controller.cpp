@@ -26,7 +26,7 @@
 #include "uvms/sim/case_study.hpp"
 #include "uvms/sim/closed_loop.hpp"
 #include "uvms/spatial/quaternion.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/spatial/transform.hpp"
 
 namespace uvms::adaptive_controller_test {
 namespace {

@@ -17,9 +17,9 @@
 #include "uvms/model/case_study.hpp"
 #include "uvms/model/hydrodynamics.hpp"
 #include "uvms/sim/simulator.hpp"
+#include "uvms/spatial/cross.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/skew.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
 
 namespace uvms::hydrodynamics_test {
 namespace {
@@ -28,7 +28,7 @@ constexpr int kSamples = 100;
 constexpr double kPi = 3.14159265358979323846;
 
 // RK4 at 1 kHz drifts by O(dt⁴) per unit time on this smooth free motion: ~1e-12 per step, so
-// 10 000 steps stay orders of magnitude below the 1e-6 relative bound.
+// 10 000 steps stay orders of magnitude below the required 1e-6 relative bound.
 constexpr double kEnergyDriftRelTol = 1e-6;
 
 // A dissipative step may gain at most the RK4 truncation error, far below 1e-12 relative.
@@ -41,7 +41,7 @@ constexpr double kPowerRelTol = 1e-13;
 constexpr double kKnownValueTol = 1e-9;
 
 // At rest in equilibrium the only motion comes from W − B ~ 1 ulp of m g (volume = m/ρ is
-// rounded): ~1e-16 m/s² over 1 s moves nothing by more than ~1e-15; 1e-12 is the bound.
+// rounded): ~1e-16 m/s² over 1 s moves nothing by more than ~1e-15; 1e-12 is the required bound.
 constexpr double kAtRestTol = 1e-12;
 
 /// The paper model in a flow-free, weightless world with its added mass kept: g = 0 (so no

@@ -1,5 +1,6 @@
-// Tests of spatial/wrench_transport.hpp: the matrix U below Eq. (2), the transports of Eqs. (1)
-// and (2), the spatial cross products of the body equations (3) and the inertia shifts.
+// Tests of spatial/transform.hpp, spatial/cross.hpp and spatial/inertia.hpp: the matrix U below
+// Eq. (2), the transports of Eqs. (1) and (2), the spatial cross products of the body equations
+// (3) and the inertia transports and shifts.
 
 #include <gtest/gtest.h>
 
@@ -8,9 +9,12 @@
 
 #include "support/expect.hpp"
 #include "support/random.hpp"
+#include "uvms/detail/spatial_kernels.hpp"
 #include "uvms/model/rigid_body.hpp"
+#include "uvms/spatial/cross.hpp"
+#include "uvms/spatial/inertia.hpp"
 #include "uvms/spatial/skew.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/spatial/transform.hpp"
 
 namespace uvms::wrench_transport_test {
 namespace {
@@ -165,7 +169,7 @@ TEST(WrenchTransport, ComposeAndMultiply3MatchEigensProductsAlsoInPlace) {
     EXPECT_MATRIX_NEAR(rhs.R, expected.R, kTransportTol) << "sample " << k;
     EXPECT_MATRIX_NEAR(rhs.r, expected.r, kTransportTol) << "sample " << k;
     Matrix3 C = b.R;
-    multiply3(a.R, C, C);
+    detail::multiply3(a.R, C, C);
     EXPECT_MATRIX_NEAR(C, expected.R, kTransportTol) << "sample " << k;
   }
 }

@@ -2,7 +2,7 @@
 /// @file
 /// Scalar and fixed-size Eigen aliases, and the ordering conventions of the whole library.
 ///
-/// Conventions (fixed once, tested in test_types.cpp; symbol table in README "Equation map"):
+/// Conventions (fixed once; symbol table in README "Equation map"):
 ///  - inertial frame NED (z down); body frames x forward, z down;
 ///  - 6-vectors: twists [linear; angular], wrenches [force; moment] (paper Sec. 2);
 ///  - quaternions scalar first (η, ε) at every API boundary, as a Vector4 [η, ε_x, ε_y, ε_z];
@@ -13,7 +13,6 @@
 
 namespace uvms {
 
-using Scalar = double;
 using Vector3 = Eigen::Matrix<double, 3, 1>;
 using Vector4 = Eigen::Matrix<double, 4, 1>;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
@@ -30,8 +29,5 @@ using MatrixXr = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::Ro
 
 /// Number of adapted parameters per body in the paper's minimum regressor, Eq. (14).
 inline constexpr int kParamsPerBody = 9;
-
-/// The inertial z axis (down, NED): the direction of gravity.
-inline const Vector3 kZ = Vector3::UnitZ();
 
 }  // namespace uvms

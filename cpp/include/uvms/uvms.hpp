@@ -4,6 +4,7 @@
 
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
+#include "uvms/control/reference.hpp"
 #include "uvms/control/regressor.hpp"
 #include "uvms/control/trajectory.hpp"
 #include "uvms/dynamics/kinematics.hpp"
@@ -17,7 +18,9 @@
 #include "uvms/sim/closed_loop.hpp"
 #include "uvms/sim/integrator.hpp"
 #include "uvms/sim/simulator.hpp"
+#include "uvms/spatial/cross.hpp"
+#include "uvms/spatial/inertia.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/skew.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/spatial/transform.hpp"
 #include "uvms/types.hpp"

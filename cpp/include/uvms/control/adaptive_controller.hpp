@@ -8,21 +8,23 @@
 /// Names: the paper writes ν_r both for the reference velocity of Eq. (10) and for the velocity
 /// relative to the current (Sec. 2). Here the first is `nu_ref`, the second `nu_rel`.
 
-#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
-#include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "uvms/control/reference.hpp"
 #include "uvms/control/regressor.hpp"
+#include "uvms/detail/regressor_kernels.hpp"
+#include "uvms/detail/spatial_kernels.hpp"
 #include "uvms/detail/validate.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/spatial/cross.hpp"
 #include "uvms/spatial/quaternion.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/spatial/transform.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -90,39 +92,6 @@ struct ControllerConfig {
   }
 };
 
-/// Desired motion of the vehicle and the joints (output of the inverse kinematics).
-struct Desired {
-  Vector3 p0_W = Vector3::Zero();     ///< p_d,0 [m], inertial
-  Vector4 Q0 = quat_identity();       ///< Q_d,0, [η, ε]
-  Vector6 nu0 = Vector6::Zero();      ///< ν_d,0 in the desired vehicle frame
-  Vector6 nu0_dot = Vector6::Zero();  ///< its derivative (desired frame)
-  VectorX q;                          ///< q_d
-  VectorX qdot;                       ///< q̇_d
-  VectorX qddot;                      ///< q̈_d
-
-  Desired() = default;
-  explicit Desired(int n) : q(VectorX::Zero(n)), qdot(VectorX::Zero(n)), qddot(VectorX::Zero(n)) {}
-};
-
-/// Throws std::invalid_argument naming the field if a Desired does not fit an n-link chain or
-/// holds a non-finite value or a quaternion far from unit.
-inline void validate_desired(int n, const Desired& d) {
-  using namespace detail;
-  for (const auto& [name, v] : {std::pair<const char*, const VectorX*>{"desired.q", &d.q},
-                                {"desired.qdot", &d.qdot},
-                                {"desired.qddot", &d.qddot}}) {
-    if (v->size() != n)
-      fail(name, "must have size n = " + std::to_string(n), std::to_string(v->size()));
-    require_finite(name, *v);
-  }
-  require_finite("desired.p0_W", d.p0_W);
-  require_finite("desired.Q0", d.Q0);
-  if (std::abs(d.Q0.norm() - 1.0) > 1e-6)
-    fail("desired.Q0", "must be a unit quaternion [eta, eps]", format_value(d.Q0));
-  require_finite("desired.nu0", d.nu0);
-  require_finite("desired.nu0_dot", d.nu0_dot);
-}
-
 /// One body's controller: the required wrench of Eq. (13) and the update law of Eq. (16).
 /// Identical code for the vehicle and every link: the modularity of the paper.
 class BodyController {
@@ -152,10 +121,9 @@ class BodyController {
     required_wrench(R_W, s, h);
     return h;
   }
-  /// The same, written into h (coefficient by coefficient, like the regressor product: see
-  /// transport_wrench); h must not alias s.
+  /// The same, written into h; h must not alias s.
   void required_wrench(const Matrix3& R_W, const Vector6& s, Vector6& h) const noexcept {
-    regressor_times(R_W, theta_hat_, h);
+    detail::regressor_times(R_W, theta_hat_, h);
     if (K_v_is_diagonal_) {
       for (int k = 0; k < 6; ++k) h[k] += K_v_diag_[k] * s[k];
     } else {
@@ -168,7 +136,7 @@ class BodyController {
   /// K_θ (Eq. (20)) takes 9 products instead of 81.
   void update(const Matrix3& R_W, const Vector6& s, double dt) noexcept {
     if (!gains_.adapt) return;
-    const Vector9 g = regressor_transpose_times(R_W, s);
+    const Vector9 g = detail::regressor_transpose_times(R_W, s);
     if (K_theta_is_diagonal_) {
       for (int k = 0; k < 9; ++k) theta_dot_[k] = K_theta_inv_diag_[k] * g[k];  // by coefficients
     } else {
@@ -221,6 +189,7 @@ class AdaptiveController {
     s_.assign(n + 1, Vector6::Zero());
     h_r_.assign(n + 1, Vector6::Zero());
     h_c_.assign(n + 1, Vector6::Zero());
+    h_ff_.assign(n + 1, Vector6::Zero());
     qdot_ref_ = VectorX::Zero(n);
     qddot_ref_ = VectorX::Zero(n);
     s_q_ = VectorX::Zero(n);
@@ -239,115 +208,16 @@ class AdaptiveController {
     if (dt > 0.0) adapt(dt);
   }
 
-  /// Eqs. (10)-(15), (17), (18) without touching θ̂.
-  ///
-  /// One forward pass carries s_i = ν_ref,i − ν_i itself: Eqs. (2) and (10) are linear in the
-  /// twist, so their difference obeys the same recursion, s_i = U_iᵀ s_{i−1} + s_q,i z_{i−1}^i,
-  /// from s_0 = ν_ref,0 − ν_0. Neither ν_i nor ν_ref,i is needed for Eqs. (12)-(18), and only
-  /// the body rotations R_i are (not the positions). The feed-forward, which needs ν_i, ν_ref,i
-  /// and ν̇_ref,i, runs the full recursions; without it nu_ref() computes ν_ref,i on demand.
+  /// Eqs. (10)-(15), (17), (18) without touching θ̂, in the order of the paper's summary
+  /// (Sec. 3): the errors forward from the vehicle to the tip, the optional feed-forward, the
+  /// wrenches backward from the tip to the vehicle.
   void compute(const State& x, const Desired& d) noexcept {
-    const int n = model_.n_links();
-    const bool ff = cfg_.feedforward;
     nu0_meas_ = x.nu0;
     qdot_meas_ = x.qdot;
-    nu_ref_current_ = ff;
-    if (ff) {
-      forward_kinematics(model_, data_, x.p0_W, x.Q0, x.q);
-      forward_velocity(model_, data_, x.nu0, x.qdot);
-    } else {
-      data_.T_W[0].R = quat_to_rotation(x.Q0);  // the rest in the forward pass below
-    }
-    const Matrix3& R0 = data_.T_W[0].R;
-
-    // e₀ = [R₀ᵀ p̃₀; ε̃₀], Q̃₀ = Q₀⁻¹ ⊗ Q_d,0   (11)
-    const Vector4 Q_err = quat_error(x.Q0, d.Q0);
-    const Matrix3 R_err = quat_to_rotation(Q_err);  // R₀ᵀ R_d,0
-    const Vector3 p_err_b = R0.transpose() * (d.p0_W - x.p0_W);
-    e0_.head<3>() = p_err_b;
-    e0_.tail<3>() = Q_err.tail<3>();
-    // desired twist and its derivative, from the desired frame to the actual one
-    Vector6 nu_d0;
-    nu_d0.head<3>() = R_err * d.nu0.head<3>();
-    nu_d0.tail<3>() = R_err * d.nu0.tail<3>();
-
-    // ν_ref,0 = ν_d,0 + Λ₀ e₀   (10);  s₀ = ν_ref,0 − ν₀   (12)
-    nu_ref_[0].head<3>() = nu_d0.head<3>() + cfg_.lambda_p0 * e0_.head<3>();
-    nu_ref_[0].tail<3>() = nu_d0.tail<3>() + cfg_.lambda_o0 * e0_.tail<3>();
-    s_[0] = nu_ref_[0] - x.nu0;
-    bodies_[0].required_wrench(R0, s_[0], h_r_[0]);
-
-    if (ff) {
-      // analytic ν̇_ref,0 = ν̇_d,0 + Λ₀ ė₀ (only needed by the feed-forward)
-      const Vector3 w0 = x.nu0.tail<3>();
-      const Vector3 wd = d.nu0.tail<3>();  // desired frame
-      Vector6 nu_d0_dot;
-      // d/dt (R̃ a) = −ω₀ × (R̃ a) + R̃ (ω_d × a + ȧ)
-      nu_d0_dot.head<3>() =
-          -w0.cross(nu_d0.head<3>()) + R_err * (wd.cross(d.nu0.head<3>()) + d.nu0_dot.head<3>());
-      nu_d0_dot.tail<3>() =
-          -w0.cross(nu_d0.tail<3>()) + R_err * (wd.cross(d.nu0.tail<3>()) + d.nu0_dot.tail<3>());
-      // d/dt (R₀ᵀ p̃) = −ω₀ × R₀ᵀ p̃ + R₀ᵀ ṗ_d − v₀, with R₀ᵀ ṗ_d = ν_d,0 linear part
-      const Vector3 e_p_dot = -w0.cross(p_err_b) + nu_d0.head<3>() - x.nu0.head<3>();
-      // Q̃̇ = −½ {0, ω₀} ⊗ Q̃ + ½ Q̃ ⊗ {0, ω_d}
-      Vector4 w0q, wdq;
-      w0q << 0.0, w0;
-      wdq << 0.0, wd;
-      const Vector4 Q_err_dot = -0.5 * quat_multiply(w0q, Q_err) + 0.5 * quat_multiply(Q_err, wdq);
-      nu_ref_dot_[0].head<3>() = nu_d0_dot.head<3>() + cfg_.lambda_p0 * e_p_dot;
-      nu_ref_dot_[0].tail<3>() = nu_d0_dot.tail<3>() + cfg_.lambda_o0 * Q_err_dot.tail<3>();
-      h_r_[0] += feedforward_wrench(0);
-    }
-
-    // forward: q̇_ref,i = q̇_d,i + λ_i q̃_i (10);  s_q,i = q̇_ref,i − q̇_i (12);
-    // s_i = U_iᵀ s_{i−1} + s_q,i z_{i−1}^i;  h_r,i = Y(R_i) θ̂_i + K_v,i s_i (+ feed-forward) (13)
-    for (int i = 1; i <= n; ++i) {
-      const Vector6& z = model_.joint_axis(i);
-      if (!ff) {
-        model_.joint_transform(i, x.q[i - 1], data_.X[i]);
-        multiply3(data_.T_W[i - 1].R, data_.X[i].R, data_.T_W[i].R);
-      }
-      const Transform& X = data_.X[i];
-      const double q_err = d.q[i - 1] - x.q[i - 1];
-      qdot_ref_[i - 1] = d.qdot[i - 1] + cfg_.lambda[i - 1] * q_err;
-      s_q_[i - 1] = qdot_ref_[i - 1] - x.qdot[i - 1];
-      propagate_twist(X, s_[i - 1], s_q_[i - 1], z, s_[i]);
-      bodies_[i].required_wrench(data_.T_W[i].R, s_[i], h_r_[i]);
-      if (ff) {
-        // ν_ref,i = U_iᵀ ν_ref,i−1 + q̇_ref,i z_i   (10)
-        // ν̇_ref,i = U_iᵀ ν̇_ref,i-1 + (U_iᵀ ν_ref,i-1) × z_i q̇_i + z_i q̈_ref,i
-        qddot_ref_[i - 1] = d.qddot[i - 1] + cfg_.lambda[i - 1] * (d.qdot[i - 1] - x.qdot[i - 1]);
-        nu_ref_[i] = transport_twist(X, nu_ref_[i - 1]);
-        nu_ref_dot_[i] = transport_twist(X, nu_ref_dot_[i - 1]);
-        nu_ref_dot_[i] += motion_cross(nu_ref_[i], x.qdot[i - 1] * z);
-        nu_ref_dot_[i] += qddot_ref_[i - 1] * z;
-        nu_ref_[i] += qdot_ref_[i - 1] * z;
-        h_r_[i] += feedforward_wrench(i);
-      }
-    }
-    // backward: h_c,i = h_r,i + U_{i+1} h_c,i+1   (15);  τ_i = z_{i-1}^iᵀ h_c,i   (17)
-    saturated_ = false;
-    for (int i = n; i >= 0; --i) {
-      if (i < n)
-        propagate_wrench(h_r_[i], data_.X[i + 1], h_c_[i + 1], h_c_[i]);
-      else
-        h_c_[i] = h_r_[i];
-      if (i > 0) {
-        const Vector6& z = model_.joint_axis(i);
-        const Vector6& h = h_c_[i];
-        double t = ((z[0] * h[0] + z[1] * h[1]) + (z[2] * h[2] + z[3] * h[3])) +
-                   (z[4] * h[4] + z[5] * h[5]);  // z_iᵀ h_c,i, by coefficients
-        if (cfg_.feedforward) t += model_.joint(i).friction * qdot_ref_[i - 1];
-        tau_unsat_[i - 1] = t;
-        const double lim = cfg_.tau_max[i - 1];
-        tau_[i - 1] = std::clamp(t, -lim, lim);
-        saturated_ = saturated_ || tau_[i - 1] != t;
-      }
-    }
-    // vehicle generalized force   (18)
-    h0_unsat_ = h_c_[0];
-    h0_ = h0_unsat_.cwiseMax(-cfg_.h0_max).cwiseMin(cfg_.h0_max);
-    saturated_ = saturated_ || h0_ != h0_unsat_;
+    nu_ref_current_ = cfg_.feedforward;
+    forward_errors(x, d);
+    if (cfg_.feedforward) feedforward(x, d);
+    backward_wrenches();
   }
 
   /// Eq. (16) for every body over dt, with the s and R of the last compute(); while saturated,
@@ -421,6 +291,126 @@ class AdaptiveController {
   }
 
  private:
+  /// The forward pass, i = 0..n: e₀ (11), ν_ref,0 (10) and s₀ (12) of the vehicle, then for each
+  /// joint q̇_ref,i (10), s_q,i (12) and s_i.
+  ///
+  /// One recursion carries s_i = ν_ref,i − ν_i itself: Eqs. (2) and (10) are linear in the twist,
+  /// so their difference obeys the same recursion, s_i = U_iᵀ s_{i−1} + s_q,i z_{i−1}^i, from s₀.
+  /// Neither ν_i nor ν_ref,i is needed for Eqs. (12)-(18), and of the kinematics only the body
+  /// rotations R_i are (for the regressor (14)); with the feed-forward, which needs ν_i, the full
+  /// kinematics are computed first.
+  [[gnu::always_inline]] void forward_errors(const State& x, const Desired& d) noexcept {
+    const int n = model_.n_links();
+    const bool ff = cfg_.feedforward;
+    if (ff) {
+      forward_kinematics(model_, data_, x.p0_W, x.Q0, x.q);
+      forward_velocity(model_, data_, x.nu0, x.qdot);
+    } else {
+      data_.T_W[0].R = quat_to_rotation(x.Q0);  // the links' R_i in the loop below
+    }
+    const Matrix3& R0 = data_.T_W[0].R;
+
+    // e₀ = [R₀ᵀ p̃₀; ε̃₀], ε̃₀ the vector part of Q̃₀ = Q₀⁻¹ ⊗ Q_d,0   (11)
+    Q_err_ = quat_error(x.Q0, d.Q0);
+    R_err_ = quat_to_rotation(Q_err_);  // R₀ᵀ R_d,0
+    e0_.head<3>() = R0.transpose() * (d.p0_W - x.p0_W);
+    e0_.tail<3>() = Q_err_.tail<3>();
+    // ν_d,0 from the desired vehicle frame to the actual one
+    nu_d0_.head<3>() = R_err_ * d.nu0.head<3>();
+    nu_d0_.tail<3>() = R_err_ * d.nu0.tail<3>();
+    // ν_ref,0 = ν_d,0 + blockdiag(λ_p,0 I, λ_o,0 I) e₀   (10);   s₀ = ν_ref,0 − ν₀   (12)
+    nu_ref_[0].head<3>() = nu_d0_.head<3>() + cfg_.lambda_p0 * e0_.head<3>();
+    nu_ref_[0].tail<3>() = nu_d0_.tail<3>() + cfg_.lambda_o0 * e0_.tail<3>();
+    s_[0] = nu_ref_[0] - x.nu0;
+
+    for (int i = 1; i <= n; ++i) {
+      if (!ff) {  // R_i = R_{i−1} R^{i−1}_i
+        model_.joint_transform(i, x.q[i - 1], data_.X[i]);
+        detail::multiply3(data_.T_W[i - 1].R, data_.X[i].R, data_.T_W[i].R);
+      }
+      // q̇_ref,i = q̇_d,i + λ_i q̃_i   (10);   s_q,i = q̇_ref,i − q̇_i   (12)
+      qdot_ref_[i - 1] = d.qdot[i - 1] + cfg_.lambda[i - 1] * (d.q[i - 1] - x.q[i - 1]);
+      s_q_[i - 1] = qdot_ref_[i - 1] - x.qdot[i - 1];
+      // s_i = U_iᵀ s_{i−1} + s_q,i z_{i−1}^i   ((10) minus (2))
+      detail::propagate_twist(data_.X[i], s_[i - 1], s_q_[i - 1], model_.joint_axis(i), s_[i]);
+    }
+  }
+
+  /// The optional feed-forward: the nominal model's part of Y' in Eq. (13) for every body
+  /// (feedforward_wrench), from ν_ref,i by Eq. (10) and ν̇_ref,i by its derivative. Needs the
+  /// kinematics, twists, Q̃₀, R₀ᵀ R_d,0 and ν_d,0 of forward_errors.
+  void feedforward(const State& x, const Desired& d) noexcept {
+    const int n = model_.n_links();
+    // ν̇_ref,0 = ν̇_d,0 + Λ₀ ė₀   (the derivative of Eq. (10))
+    const Vector3 w0 = x.nu0.tail<3>();
+    const Vector3 wd = d.nu0.tail<3>();  // desired frame
+    Vector6 nu_d0_dot;
+    // d/dt (R̃ a) = −ω₀ × (R̃ a) + R̃ (ω_d × a + ȧ)
+    nu_d0_dot.head<3>() =
+        -w0.cross(nu_d0_.head<3>()) + R_err_ * (wd.cross(d.nu0.head<3>()) + d.nu0_dot.head<3>());
+    nu_d0_dot.tail<3>() =
+        -w0.cross(nu_d0_.tail<3>()) + R_err_ * (wd.cross(d.nu0.tail<3>()) + d.nu0_dot.tail<3>());
+    // d/dt (R₀ᵀ p̃) = −ω₀ × R₀ᵀ p̃ + R₀ᵀ ṗ_d − v₀, with R₀ᵀ ṗ_d = ν_d,0 linear part
+    const Vector3 e_p_dot = -w0.cross(e0_.head<3>()) + nu_d0_.head<3>() - x.nu0.head<3>();
+    // Q̃̇ = −½ {0, ω₀} ⊗ Q̃ + ½ Q̃ ⊗ {0, ω_d}
+    Vector4 w0q, wdq;
+    w0q << 0.0, w0;
+    wdq << 0.0, wd;
+    const Vector4 Q_err_dot = -0.5 * quat_multiply(w0q, Q_err_) + 0.5 * quat_multiply(Q_err_, wdq);
+    nu_ref_dot_[0].head<3>() = nu_d0_dot.head<3>() + cfg_.lambda_p0 * e_p_dot;
+    nu_ref_dot_[0].tail<3>() = nu_d0_dot.tail<3>() + cfg_.lambda_o0 * Q_err_dot.tail<3>();
+    h_ff_[0] = feedforward_wrench(0);
+
+    for (int i = 1; i <= n; ++i) {
+      const Vector6& z = model_.joint_axis(i);
+      const Transform& X = data_.X[i];
+      // q̈_ref,i = q̈_d,i + λ_i (q̇_d,i − q̇_i)   (the derivative of Eq. (10))
+      qddot_ref_[i - 1] = d.qddot[i - 1] + cfg_.lambda[i - 1] * (d.qdot[i - 1] - x.qdot[i - 1]);
+      // ν_ref,i = U_iᵀ ν_ref,i−1 + q̇_ref,i z_i   (10)
+      // ν̇_ref,i = U_iᵀ ν̇_ref,i−1 + (U_iᵀ ν_ref,i−1) × z_i q̇_i + z_i q̈_ref,i   (its derivative)
+      nu_ref_[i] = transport_twist(X, nu_ref_[i - 1]);
+      nu_ref_dot_[i] = transport_twist(X, nu_ref_dot_[i - 1]);
+      nu_ref_dot_[i] += motion_cross(nu_ref_[i], x.qdot[i - 1] * z);
+      nu_ref_dot_[i] += qddot_ref_[i - 1] * z;
+      nu_ref_[i] += qdot_ref_[i - 1] * z;
+      h_ff_[i] = feedforward_wrench(i);
+    }
+  }
+
+  /// The backward pass, i = n..0: the required wrench h_r,i (13), the control wrench h_c,i (15),
+  /// the joint torque τ_i (17) and the vehicle's generalized force h_c,0 (18), each output
+  /// saturated to its limit.
+  [[gnu::always_inline]] void backward_wrenches() noexcept {
+    const int n = model_.n_links();
+    saturated_ = false;
+    for (int i = n; i >= 0; --i) {
+      // h_r,i = Y(R_i) θ̂_i + K_v,i s_i (+ the feed-forward)   (13), (14)
+      bodies_[i].required_wrench(data_.T_W[i].R, s_[i], h_r_[i]);
+      if (cfg_.feedforward) h_r_[i] += h_ff_[i];
+      // h_c,i = h_r,i + U_{i+1} h_c,i+1   (15); at i = 0 this is (18)
+      if (i < n)
+        detail::propagate_wrench(h_r_[i], data_.X[i + 1], h_c_[i + 1], h_c_[i]);
+      else
+        h_c_[i] = h_r_[i];
+      if (i > 0) {
+        // τ_i = z_{i−1}^iᵀ h_c,i   (17) (+ the nominal joint friction with the feed-forward)
+        const Vector6& z = model_.joint_axis(i);
+        const Vector6& h = h_c_[i];
+        double t = ((z[0] * h[0] + z[1] * h[1]) + (z[2] * h[2] + z[3] * h[3])) +
+                   (z[4] * h[4] + z[5] * h[5]);
+        if (cfg_.feedforward) t += model_.joint(i).friction * qdot_ref_[i - 1];
+        tau_unsat_[i - 1] = t;
+        const double lim = cfg_.tau_max[i - 1];
+        tau_[i - 1] = std::clamp(t, -lim, lim);
+        saturated_ = saturated_ || tau_[i - 1] != t;
+      }
+    }
+    // the vehicle's generalized force h_c,0   (18)
+    h0_unsat_ = h_c_[0];
+    h0_ = h0_unsat_.cwiseMax(-cfg_.h0_max).cwiseMin(cfg_.h0_max);
+    saturated_ = saturated_ || h0_ != h0_unsat_;
+  }
+
   /// Nominal model's inertial, Coriolis and damping terms of Y' in Eq. (13), for body i:
   ///     M ν̇_ref + C_RB(ν) ν_ref + C_A(ν_rel)(ν_ref − ν_c) + M_A [ω × v_c; 0] + D(ν_rel) ν_rel
   /// (at ν_ref = ν this is exactly the body's bias without the restoring part, see body.hpp).
@@ -452,7 +442,11 @@ class AdaptiveController {
   mutable std::vector<Vector6> nu_ref_;  // ν_ref,0 always; i ≥ 1 filled by nu_ref() on demand
   mutable bool nu_ref_current_ = false;
   std::vector<Vector6> nu_ref_dot_, s_, h_r_, h_c_;
+  std::vector<Vector6> h_ff_;  // the feed-forward wrenches of Eq. (13)
   VectorX qdot_ref_, qddot_ref_, s_q_, tau_, tau_unsat_, qdot_meas_;
+  Vector4 Q_err_ = quat_identity();      // Q̃₀ of Eq. (11)
+  Matrix3 R_err_ = Matrix3::Identity();  // its rotation R₀ᵀ R_d,0
+  Vector6 nu_d0_ = Vector6::Zero();      // ν_d,0 in the actual vehicle frame
   Vector6 nu0_meas_ = Vector6::Zero();
   Vector6 e0_ = Vector6::Zero();
   Vector6 h0_ = Vector6::Zero();

@@ -15,8 +15,7 @@
 #include <utility>
 #include <vector>
 
-#include "uvms/control/adaptive_controller.hpp"
-#include "uvms/control/trajectory.hpp"
+#include "uvms/control/reference.hpp"
 #include "uvms/detail/small_ldlt.hpp"
 #include "uvms/detail/validate.hpp"
 #include "uvms/dynamics/kinematics.hpp"
@@ -218,7 +217,6 @@ class InverseKinematics {
   /// (prismatic: u_i = z_{i-1} is fixed in body i−1 and i, d/dt u_i = Ω_i × u_i). The vehicle's
   /// columns add Ω₀ × ṗ_e (their angular part R₀ω₀ is constant), so
   ///     J̇_W ζ = [Ω₀ × ṗ_e + Σ q̇_i (Ω_i × u_i + w_i × S_{i+1});  Σ q̇_i Ω_i × w_i].
-  /// Coefficient by coefficient on plain arrays (see transport_wrench).
   void end_effector_rates(Vector3& v_e, Vector3& w_e, Vector3& a_lin, Vector3& a_ang) noexcept {
     const int n = model_.n_links();
     const auto cross = [](const double* x, const double* y, double* out) {
@@ -284,7 +282,7 @@ class InverseKinematics {
   /// (ratio (σ₁² + μ²)/(σ₂² + μ²) per iteration). exact_sigma_min = true uses a 6 × 6
   /// eigen-solver every step instead.
   void factor(int first_col) noexcept {
-    // lower triangle of J_c J_cᵀ, coefficient by coefficient (see transport_wrench), mirrored
+    // lower triangle of J_c J_cᵀ, mirrored
     double acc[21] = {};
     for (int c = first_col; c < J_W_.cols(); ++c) {
       const double* j = J_W_.col(c).data();

@@ -30,21 +30,12 @@ namespace uvms {
   return Y;
 }
 
-/// Y(R) θ without forming Y (the same product, 27 multiply-adds), written into w (coefficient
-/// by coefficient, see transport_wrench in spatial/wrench_transport.hpp).
+/// Y(R) θ without forming Y, Eqs. (13)-(14), written into w: with θ = [θ_r; θ_f; θ_m] (3 each),
+///     Y(R) θ = [Rᵀ θ_f;  S(Rᵀz) θ_r + Rᵀ θ_m]
 inline void regressor_times(const Matrix3& R_W, const Vector9& theta, Vector6& w) noexcept {
-  const Matrix3& R = R_W;
-  // Rᵀ z = R's last row
-  const double z0 = R(2, 0), z1 = R(2, 1), z2 = R(2, 2);
-  w[0] = R(0, 0) * theta[3] + R(1, 0) * theta[4] + R(2, 0) * theta[5];
-  w[1] = R(0, 1) * theta[3] + R(1, 1) * theta[4] + R(2, 1) * theta[5];
-  w[2] = R(0, 2) * theta[3] + R(1, 2) * theta[4] + R(2, 2) * theta[5];
-  w[3] = R(0, 0) * theta[6] + R(1, 0) * theta[7] + R(2, 0) * theta[8] +
-         (z1 * theta[2] - z2 * theta[1]);
-  w[4] = R(0, 1) * theta[6] + R(1, 1) * theta[7] + R(2, 1) * theta[8] +
-         (z2 * theta[0] - z0 * theta[2]);
-  w[5] = R(0, 2) * theta[6] + R(1, 2) * theta[7] + R(2, 2) * theta[8] +
-         (z0 * theta[1] - z1 * theta[0]);
+  const Vector3 z_b = R_W.row(2).transpose();  // Rᵀ z: R's last row
+  w.head<3>() = R_W.transpose() * theta.segment<3>(3);
+  w.tail<3>() = R_W.transpose() * theta.segment<3>(6) + z_b.cross(theta.head<3>());
 }
 
 /// The same, returned.
@@ -54,22 +45,13 @@ inline void regressor_times(const Matrix3& R_W, const Vector9& theta, Vector6& w
   return w;
 }
 
-/// Y(R)ᵀ s without forming Y: the direction of the update law, Eq. (16).
+/// Y(R)ᵀ s without forming Y: the direction of the update law, Eq. (16). With s = [s_f; s_m],
+///     Y(R)ᵀ s = [S(Rᵀz)ᵀ s_m;  R s_f;  R s_m],   S(Rᵀz)ᵀ s_m = s_m × Rᵀz
 [[nodiscard]] inline Vector9 regressor_transpose_times(const Matrix3& R_W,
                                                        const Vector6& s) noexcept {
-  const Matrix3& R = R_W;
-  const double z0 = R(2, 0), z1 = R(2, 1), z2 = R(2, 2);
+  const Vector3 z_b = R_W.row(2).transpose();
   Vector9 g;
-  // S(Rᵀz)ᵀ s_m = −(Rᵀz) × s_m = s_m × Rᵀz
-  g[0] = s[4] * z2 - s[5] * z1;
-  g[1] = s[5] * z0 - s[3] * z2;
-  g[2] = s[3] * z1 - s[4] * z0;
-  g[3] = R(0, 0) * s[0] + R(0, 1) * s[1] + R(0, 2) * s[2];
-  g[4] = R(1, 0) * s[0] + R(1, 1) * s[1] + R(1, 2) * s[2];
-  g[5] = R(2, 0) * s[0] + R(2, 1) * s[1] + R(2, 2) * s[2];
-  g[6] = R(0, 0) * s[3] + R(0, 1) * s[4] + R(0, 2) * s[5];
-  g[7] = R(1, 0) * s[3] + R(1, 1) * s[4] + R(1, 2) * s[5];
-  g[8] = R(2, 0) * s[3] + R(2, 1) * s[4] + R(2, 2) * s[5];
+  g << s.tail<3>().cross(z_b), R_W * s.head<3>(), R_W * s.tail<3>();
   return g;
 }
 

@@ -7,8 +7,10 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "uvms/control/reference.hpp"
 #include "uvms/detail/validate.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/types.hpp"
@@ -28,22 +30,6 @@ struct QuinticLaw {
   return {u3 * (10.0 - 15.0 * u + 6.0 * u2), u2 * (30.0 - 60.0 * u + 30.0 * u2) / T,
           u * (60.0 - 180.0 * u + 120.0 * u2) / (T * T)};
 }
-
-/// A pose in the inertial frame: position [m] and unit quaternion [η, ε].
-struct Pose {
-  Vector3 p = Vector3::Zero();
-  Vector4 Q = quat_identity();
-};
-
-/// End-effector reference at one instant, all in the inertial frame.
-struct PoseReference {
-  Vector3 p = Vector3::Zero();          ///< p_d,e [m]
-  Vector3 v = Vector3::Zero();          ///< ṗ_d,e [m/s]
-  Vector3 a = Vector3::Zero();          ///< p̈_d,e [m/s²]
-  Vector4 Q = quat_identity();          ///< Q_d,e
-  Vector3 omega = Vector3::Zero();      ///< ω_d,e [rad/s]
-  Vector3 omega_dot = Vector3::Zero();  ///< ω̇_d,e [rad/s²]
-};
 
 /// Waypoints W_0..W_m reached at the ends of segments of given durations, then held.
 /// Segment k: p = p_k + s (p_{k+1} − p_k); Q = Q_k ⊗ exp(s φ_k), φ_k the rotation vector of

@@ -3,9 +3,10 @@
 /// Kinematics of the floating-base chain: the pose of every body frame and of the end effector,
 /// the twist recursion (2), and the system Jacobian J of Eq. (7) in body-fixed and inertial form.
 
+#include "uvms/detail/spatial_kernels.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/spatial/quaternion.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/spatial/transform.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -27,10 +28,10 @@ inline void forward_kinematics(const ChainModel& model, ChainData& data, const V
   data.T_W[0].r = p0_W;
   for (int i = 1; i <= n; ++i) {
     model.joint_transform(i, q[i - 1], data.X[i]);
-    compose(data.T_W[i - 1], data.X[i], data.T_W[i]);
+    detail::compose(data.T_W[i - 1], data.X[i], data.T_W[i]);
   }
   data.X[n + 1] = model.parameters().tool;
-  compose(data.T_W[n], data.X[n + 1], data.T_W[n + 1]);
+  detail::compose(data.T_W[n], data.X[n + 1], data.T_W[n + 1]);
 }
 
 /// Body twists ν_i^i, i = 0..n, by the forward recursion (2). Needs forward_kinematics().
@@ -40,7 +41,8 @@ inline void forward_velocity(const ChainModel& model, ChainData& data, const Vec
   data.nu[0] = nu0;
   for (int i = 1; i <= model.n_links(); ++i) {
     // ν_{i} = U_iᵀ ν_{i-1} + q̇_i z_{i-1}^i   (2)
-    propagate_twist(data.X[i], data.nu[i - 1], qdot[i - 1], model.joint_axis(i), data.nu[i]);
+    detail::propagate_twist(data.X[i], data.nu[i - 1], qdot[i - 1], model.joint_axis(i),
+                            data.nu[i]);
   }
 }
 

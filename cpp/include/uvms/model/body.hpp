@@ -15,7 +15,7 @@
 #include "uvms/detail/validate.hpp"
 #include "uvms/model/hydrodynamics.hpp"
 #include "uvms/model/rigid_body.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/spatial/cross.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -85,8 +85,7 @@ struct BodyModel {
     return Vector6::Map(p);
   }
 
-  /// The same, written into the plain array `p` coefficient by coefficient (see transport_wrench
-  /// in spatial/wrench_transport.hpp): the form bias() uses, which keeps it in registers.
+  /// The same, written into the plain array `p` (the form detail::body_bias uses).
   void rigid_body_momentum(const Vector6& nu, double (&p)[6]) const noexcept {
     const double v0 = nu[0], v1 = nu[1], v2 = nu[2], w0 = nu[3], w1 = nu[4], w2 = nu[5];
     const double m = params.mass;
@@ -117,65 +116,28 @@ struct BodyModel {
   /// Bias wrench b(ν, R) of the body equation (3) with the added mass inside M (see @file):
   /// everything but M ν̇. O(1), no allocation.
   ///
+  ///     b = C_RB(ν) ν + C_A(ν_r) ν_r + M_A [ω × Rᵀv_c; 0] + D(ν_r) ν_r + g(R)
+  ///
+  /// with C(ν) ν = ν ×* (M ν) (force_cross), D(ν_r) ν_r = −damping(ν_r) and g(R) =
+  /// −restoring_wrench(R).
+  ///
   /// @param nu         body twist [v; ω] in the body frame
   /// @param R_W        body orientation (body → inertial)
   /// @param current_W  current velocity in the inertial frame
   [[nodiscard]] Vector6 bias(const Vector6& nu, const Matrix3& R_W,
                              const Vector3& current_W) const noexcept {
-    Vector6 b;
-    bias(nu, R_W, current_W, b);
-    return b;
+    const Vector6 nu_r = relative_twist(nu, R_W, current_W);
+    Vector6 rotating_current = Vector6::Zero();  // [ω × Rᵀv_c; 0]
+    rotating_current.head<3>() = nu.tail<3>().cross(R_W.transpose() * current_W);
+    return force_cross(nu, M_RB * nu) + force_cross(nu_r, params.M_A * nu_r) +
+           params.M_A * rotating_current - damping(nu_r) -
+           restoring_wrench(R_W, weight, buoyancy, params.r_G, params.r_B);
   }
 
-  /// The same, written into `out` (which must not alias nu): the terms of b in Eq. (3), in order,
-  ///     ν ×* (M_RB ν) + ν_r ×* (M_A ν_r) + M_A [ω × Rᵀv_c; 0] − w_D(ν_r) − g_w(R),
-  /// with ×* the force cross product (force_cross: C(ν) ν = ν ×* (M ν)), w_D the damping wrench
-  /// (damping_wrench) and g_w the restoring one (restoring_wrench). One pass coefficient by
-  /// coefficient (see transport_wrench in wrench_transport.hpp), sharing M_RB ν
-  /// (rigid_body_momentum), ×* (detail::force_cross_into) and the damping law
-  /// (detail::damping_wrench_into) in the same form.
+  /// The same, written into `out`.
   void bias(const Vector6& nu, const Matrix3& R_W, const Vector3& current_W,
             Vector6& out) const noexcept {
-    const Matrix3& R = R_W;
-    const Vector3& c = current_W;
-    const double v0 = nu[0], v1 = nu[1], v2 = nu[2], w0 = nu[3], w1 = nu[4], w2 = nu[5];
-    // Rᵀ v_c and ν_r = [v − Rᵀ v_c; ω]
-    const double c0 = R(0, 0) * c[0] + R(1, 0) * c[1] + R(2, 0) * c[2];
-    const double c1 = R(0, 1) * c[0] + R(1, 1) * c[1] + R(2, 1) * c[2];
-    const double c2 = R(0, 2) * c[0] + R(1, 2) * c[1] + R(2, 2) * c[2];
-    const double r[6] = {v0 - c0, v1 - c1, v2 - c2, w0, w1, w2};
-    // p = M_RB ν
-    double p[6];
-    rigid_body_momentum(nu, p);
-    // C_RB(ν) ν = ν ×* (M_RB ν)
-    double b[6];
-    detail::force_cross_into(nu.data(), p, b);
-    // q = M_A ν_r; e = M_A [ω × Rᵀv_c; 0] (the added mass's current term, see @file)
-    const Matrix6& MA = params.M_A;
-    const double d0 = w1 * c2 - w2 * c1, d1 = w2 * c0 - w0 * c2, d2 = w0 * c1 - w1 * c0;
-    double q[6], e[6];
-    for (int k = 0; k < 6; ++k) {
-      q[k] = (MA(k, 0) * r[0] + MA(k, 1) * r[1] + MA(k, 2) * r[2]) +
-             (MA(k, 3) * r[3] + MA(k, 4) * r[4] + MA(k, 5) * r[5]);
-      e[k] = MA(k, 0) * d0 + MA(k, 1) * d1 + MA(k, 2) * d2;
-    }
-    // C_A(ν_r) ν_r = ν_r ×* q
-    double a_cor[6];
-    detail::force_cross_into(r, q, a_cor);
-    for (int k = 0; k < 6; ++k) b[k] += a_cor[k] + e[k];
-    // w_D(ν_r): the damping wrench about the origin (see Damping)
-    double wD[6];
-    detail::damping_wrench_into(params.damping, D_lin_is_diagonal, D_lin_diagonal.data(), r, wD);
-    // restoring wrench: f = (W − B) Rᵀz, m = (W r_G − B r_B) × Rᵀz, Rᵀz = R's last row
-    const double z0 = R(2, 0), z1 = R(2, 1), z2 = R(2, 2);
-    const double fw = weight - buoyancy;
-    const Vector3& a = restoring_arm;
-    out[0] = b[0] - wD[0] - fw * z0;
-    out[1] = b[1] - wD[1] - fw * z1;
-    out[2] = b[2] - wD[2] - fw * z2;
-    out[3] = b[3] - wD[3] - (a[1] * z2 - a[2] * z1);
-    out[4] = b[4] - wD[4] - (a[2] * z0 - a[0] * z2);
-    out[5] = b[5] - wD[5] - (a[0] * z1 - a[1] * z0);
+    out = bias(nu, R_W, current_W);
   }
 
   /// Kinetic energy ½ νᵀ M_RB ν + ½ ν_rᵀ M_A ν_r of the body and its added fluid [J].

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "uvms/model/chain.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/spatial/inertia.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {

@@ -10,10 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "uvms/detail/spatial_kernels.hpp"
 #include "uvms/detail/validate.hpp"
 #include "uvms/model/body.hpp"
 #include "uvms/spatial/quaternion.hpp"
-#include "uvms/spatial/wrench_transport.hpp"
+#include "uvms/spatial/transform.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -45,7 +46,7 @@ struct ChainParameters {
 
 /// Standard-DH transform of frame i in frame i-1 for the joint value q (without the mount),
 /// given ca = cos α and sa = sin α (constant: ChainModel computes them once).
-/// Writes into X (coefficient by coefficient, see transport_wrench in wrench_transport.hpp).
+/// Writes into X.
 inline void dh_transform(const JointParameters& j, double q, double ca, double sa,
                          Transform& X) noexcept {
   const bool revolute = j.type == JointType::Revolute;
@@ -153,7 +154,7 @@ class ChainModel {
     if (i == 1) {
       Transform A;
       dh_transform(j, q_i, cos_alpha_[i], sin_alpha_[i], A);
-      compose(params_.mount, A, X);
+      detail::compose(params_.mount, A, X);
     } else {
       dh_transform(j, q_i, cos_alpha_[i], sin_alpha_[i], X);
     }
@@ -217,13 +218,14 @@ struct ChainData {
   std::vector<Vector6> bias;    ///< per-body bias b_i (see model/body.hpp)
   std::vector<Vector6> h;       ///< h_i^i: wrench of body i-1 on body i, Eq. (1)
   /// forward_dynamics: the articulated inertia I^A_0 of the vehicle and, for the links, the
-  /// projected I^a_i = I^A_i − U_i U_iᵀ / D_i; mass_matrix: the composite inertias
+  /// projected I^a_i = I^A_i − (I^A_i z_i)(I^A_i z_i)ᵀ / (z_iᵀ I^A_i z_i); mass_matrix: the
+  /// composite inertias
   std::vector<Matrix6> IA;
-  std::vector<Vector6> pA;            ///< articulated bias wrenches
-  std::vector<Vector6> UA;            ///< I^A_i z_i
+  std::vector<Vector6> pA;            ///< articulated bias wrenches p^A_i
+  std::vector<Vector6> IA_z;          ///< I^A_i z_i (Featherstone's U_i)
   std::vector<Vector6> c;             ///< velocity-product accelerations ν_i × z_i q̇_i
-  std::vector<double> D_inv;          ///< 1 / (z_iᵀ I^A_i z_i)
-  std::vector<double> u;              ///< τ_i − z_iᵀ p^A_i
+  std::vector<double> inv_z_IA_z;     ///< 1 / (z_iᵀ I^A_i z_i) (Featherstone's 1 / D_i)
+  std::vector<double> u;              ///< τ_i − f_v q̇_i − z_iᵀ p^A_i (Featherstone's u_i)
   VectorX generalized_force;          ///< [h₀; τ] of Eq. (8), output of inverse dynamics
   Vector6 nu0_dot = Vector6::Zero();  ///< output of forward dynamics
   VectorX qddot;                      ///< output of forward dynamics
@@ -240,9 +242,9 @@ struct ChainData {
     h.assign(nb, Vector6::Zero());
     IA.assign(nb, Matrix6::Zero());
     pA.assign(nb, Vector6::Zero());
-    UA.assign(nb, Vector6::Zero());
+    IA_z.assign(nb, Vector6::Zero());
     c.assign(nb, Vector6::Zero());
-    D_inv.assign(nb, 0.0);
+    inv_z_IA_z.assign(nb, 0.0);
     u.assign(nb, 0.0);
     generalized_force = VectorX::Zero(model.nv());
     qddot = VectorX::Zero(model.n_links());

@@ -27,8 +27,8 @@ namespace uvms {
 /// Identity quaternion [1, 0, 0, 0].
 [[nodiscard]] inline Vector4 quat_identity() noexcept { return Vector4(1.0, 0.0, 0.0, 0.0); }
 
-/// Rotation matrix R of a unit quaternion [η, ε]: R = (η² − εᵀε) I + 2 ε εᵀ + 2 η S(ε).
-/// Coefficient by coefficient (see transport_wrench in wrench_transport.hpp).
+/// Rotation matrix R of a unit quaternion [η, ε]: R = (η² − εᵀε) I + 2 ε εᵀ + 2 η S(ε)
+/// (written out: 28 flops).
 [[nodiscard]] inline Matrix3 quat_to_rotation(const Vector4& q) noexcept {
   const double eta = q[0], x = q[1], y = q[2], z = q[3];
   const double d = eta * eta - (x * x + y * y + z * z);
@@ -49,7 +49,7 @@ namespace uvms {
 
 /// Unit quaternion [η, ε] (η ≥ 0) of a rotation matrix, by Shepperd's method (the largest of
 /// 4η², 4ε_x², 4ε_y², 4ε_z² taken from the diagonal, the rest from the off-diagonal sums and
-/// differences), normalised; coefficient by coefficient (see transport_wrench).
+/// differences), normalised.
 [[nodiscard]] inline Vector4 rotation_to_quat(const Matrix3& R) noexcept {
   const double t = R(0, 0) + R(1, 1) + R(2, 2);
   double w, x, y, z;

@@ -1,0 +1,190 @@
+// The hand-scalarised kernels of cpp/include/uvms/detail/ against the readable forms of the
+// public headers they stand for, on random inputs: equal to 1e-14 relative to the size of the
+// result (most are equal bit for bit, which is not required), aliasing included where allowed.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <random>
+
+#include "support/expect.hpp"
+#include "support/random.hpp"
+#include "uvms/control/regressor.hpp"
+#include "uvms/detail/body_kernels.hpp"
+#include "uvms/detail/regressor_kernels.hpp"
+#include "uvms/detail/spatial_kernels.hpp"
+#include "uvms/model/body.hpp"
+#include "uvms/model/hydrodynamics.hpp"
+#include "uvms/spatial/cross.hpp"
+#include "uvms/spatial/transform.hpp"
+
+namespace uvms::detail_kernels_test {
+namespace {
+
+constexpr int kSamples = 200;
+constexpr double kRel = 1e-14;
+
+/// 1e-14 of the larger of 1 and the size of the expected result.
+template <typename Derived>
+double tol(const Eigen::MatrixBase<Derived>& expected) {
+  return kRel * std::max(1.0, expected.cwiseAbs().maxCoeff());
+}
+
+Transform random_transform(std::mt19937& rng) {
+  Transform X;
+  X.R = test::random_rotation(rng);
+  X.r = test::random_vector3(rng, -2.0, 2.0);
+  return X;
+}
+
+TEST(DetailKernels, ComposeAndMultiply3EqualTheReadableComposition) {
+  std::mt19937 rng(test::kSeed);
+  for (int k = 0; k < kSamples; ++k) {
+    const Transform a = random_transform(rng), b = random_transform(rng);
+    Transform expected;
+    compose(a, b, expected);
+    Transform out;
+    detail::compose(a, b, out);
+    EXPECT_MATRIX_NEAR(out.R, expected.R, tol(expected.R)) << "sample " << k;
+    EXPECT_MATRIX_NEAR(out.r, expected.r, tol(expected.r)) << "sample " << k;
+    Transform lhs = a, rhs = b;
+    detail::compose(lhs, b, lhs);
+    detail::compose(a, rhs, rhs);
+    EXPECT_MATRIX_NEAR(lhs.R, expected.R, tol(expected.R)) << "sample " << k;
+    EXPECT_MATRIX_NEAR(rhs.r, expected.r, tol(expected.r)) << "sample " << k;
+    Matrix3 C = b.R;
+    detail::multiply3(a.R, C, C);
+    EXPECT_MATRIX_NEAR(C, expected.R, tol(expected.R)) << "sample " << k;
+  }
+}
+
+TEST(DetailKernels, Eq1Eq2TransportsAndPropagationsEqualTheReadableForms) {
+  std::mt19937 rng(test::kSeed);
+  std::uniform_real_distribution<double> rate(-2.0, 2.0);
+  for (int k = 0; k < kSamples; ++k) {
+    const Transform X = random_transform(rng);
+    const Vector6 nu = test::random_vector6(rng, -3.0, 3.0);
+    const Vector6 h = test::random_vector6(rng, -30.0, 30.0);
+    const Vector6 own = test::random_vector6(rng, -30.0, 30.0);
+    const Vector6 axis = test::random_vector6(rng);
+    const double qdot = rate(rng);
+    // Eq. (1)
+    const Vector6 w = transport_wrench(X, h);
+    EXPECT_MATRIX_NEAR(detail::transport_wrench(X, h), w, tol(w)) << "sample " << k;
+    Vector6 expected;
+    propagate_wrench(own, X, h, expected);
+    Vector6 out;
+    detail::propagate_wrench(own, X, h, out);
+    EXPECT_MATRIX_NEAR(out, expected, tol(expected)) << "sample " << k;
+    Vector6 a = own, b = h;
+    detail::propagate_wrench(a, X, h, a);
+    detail::propagate_wrench(own, X, b, b);
+    EXPECT_MATRIX_NEAR(a, expected, tol(expected)) << "sample " << k;
+    EXPECT_MATRIX_NEAR(b, expected, tol(expected)) << "sample " << k;
+    // Eq. (2)
+    const Vector6 t = transport_twist(X, nu);
+    EXPECT_MATRIX_NEAR(detail::transport_twist(X, nu), t, tol(t)) << "sample " << k;
+    double t_arr[6];
+    detail::transport_twist_into(X, nu.data(), t_arr);
+    EXPECT_MATRIX_NEAR(Vector6::Map(t_arr), t, tol(t)) << "sample " << k;
+    propagate_twist(X, nu, qdot, axis, expected);
+    detail::propagate_twist(X, nu, qdot, axis, out);
+    EXPECT_MATRIX_NEAR(out, expected, tol(expected)) << "sample " << k;
+    Vector6 in_place = nu;
+    detail::propagate_twist(X, in_place, qdot, axis, in_place);
+    EXPECT_MATRIX_NEAR(in_place, expected, tol(expected)) << "sample " << k;
+  }
+}
+
+TEST(DetailKernels, Eq3CrossProductsEqualTheReadableForms) {
+  std::mt19937 rng(test::kSeed);
+  for (int k = 0; k < kSamples; ++k) {
+    const Vector6 nu = test::random_vector6(rng, -3.0, 3.0);
+    const Vector6 m = test::random_vector6(rng, -30.0, 30.0);
+    const Vector6 mc = motion_cross(nu, m);
+    EXPECT_MATRIX_NEAR(detail::motion_cross(nu, m), mc, tol(mc)) << "sample " << k;
+    const Vector6 fc = force_cross(nu, m);
+    double f_arr[6];
+    detail::force_cross_into(nu.data(), m.data(), f_arr);
+    EXPECT_MATRIX_NEAR(Vector6::Map(f_arr), fc, tol(fc)) << "sample " << k;
+  }
+}
+
+TEST(DetailKernels, Eq14Eq16RegressorProductsEqualTheReadableForms) {
+  std::mt19937 rng(test::kSeed);
+  for (int k = 0; k < kSamples; ++k) {
+    const Matrix3 R = test::random_rotation(rng);
+    const Vector9 theta = test::random_vector(rng, 9, -300.0, 300.0);
+    const Vector6 s = test::random_vector6(rng, -2.0, 2.0);
+    const Vector6 w = regressor_times(R, theta);
+    Vector6 w_kernel;
+    detail::regressor_times(R, theta, w_kernel);
+    EXPECT_MATRIX_NEAR(w_kernel, w, tol(w)) << "sample " << k;
+    const Vector9 g = regressor_transpose_times(R, s);
+    EXPECT_MATRIX_NEAR(detail::regressor_transpose_times(R, s), g, tol(g)) << "sample " << k;
+  }
+}
+
+Damping random_damping(std::mt19937& rng, int k) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Damping d;
+  d.D_lin = test::random_spd6(rng, 0.1, 100.0);
+  if (k % 2 == 0) d.D_lin = Matrix6(d.D_lin.diagonal().asDiagonal());
+  d.D_quad = test::random_vector6(rng, 0.0, 100.0);
+  d.drag_norm = k % 5 == 0 ? 0.0 : 50.0 * unit(rng);
+  d.r_D = test::random_vector3(rng, -1.0, 1.0);
+  return d;
+}
+
+TEST(DetailKernels, Eq3DampingEqualsTheReadableLawOnBothDLinPaths) {
+  std::mt19937 rng(test::kSeed);
+  for (int k = 0; k < kSamples; ++k) {
+    const Damping d = random_damping(rng, k);
+    const Vector6 nu = test::random_vector6(rng, -2.0, 2.0);
+    const Vector6 dense = damping_wrench(d, nu);
+    double w[6];
+    detail::damping_wrench_into(d, false, nullptr, nu.data(), w);
+    EXPECT_MATRIX_NEAR(Vector6::Map(w), dense, tol(dense)) << "sample " << k;
+    const Vector6 diag = d.D_lin.diagonal();
+    Damping unread = d;
+    unread.D_lin.setConstant(std::numeric_limits<double>::quiet_NaN());
+    Damping diagonal = d;
+    diagonal.D_lin = Matrix6(diag.asDiagonal());
+    const Vector6 expected = damping_wrench(diagonal, nu);
+    detail::damping_wrench_into(unread, true, diag.data(), nu.data(), w);
+    EXPECT_MATRIX_NEAR(Vector6::Map(w), expected, tol(expected)) << "sample " << k;
+    // in place (w may alias nu_rel)
+    double inout[6];
+    for (int j = 0; j < 6; ++j) inout[j] = nu[j];
+    detail::damping_wrench_into(d, false, nullptr, inout, inout);
+    EXPECT_MATRIX_NEAR(Vector6::Map(inout), dense, tol(dense)) << "sample " << k;
+  }
+}
+
+TEST(DetailKernels, Eq3BodyBiasEqualsTheReadableBias) {
+  // random bodies (full M_A, both D_lin paths, drag, offset r_D, r_G, r_B), attitudes, currents
+  std::mt19937 rng(test::kSeed);
+  const Environment env;
+  for (int k = 0; k < kSamples; ++k) {
+    BodyParameters p;
+    p.mass = 10.0 + 40.0 * (k % 3);
+    p.r_G = test::random_vector3(rng, -0.5, 0.5);
+    p.r_B = test::random_vector3(rng, -0.5, 0.5);
+    p.I_G = test::random_spd3(rng, 1.0, 10.0);
+    p.volume = 0.01 * (1 + k % 4);
+    p.M_A = test::random_spd6(rng, 0.01, 30.0);
+    p.damping = random_damping(rng, k);
+    const BodyModel body(p, env, "body");
+    const Matrix3 R = test::random_rotation(rng);
+    const Vector3 v_c = test::random_vector3(rng, -1.0, 1.0);
+    const Vector6 nu = test::random_vector6(rng, -2.0, 2.0);
+    const Vector6 expected = body.bias(nu, R, v_c);
+    Vector6 out;
+    detail::body_bias(body, nu, R, v_c, out);
+    EXPECT_MATRIX_NEAR(out, expected, tol(expected)) << "sample " << k;
+  }
+}
+
+}  // namespace
+}  // namespace uvms::detail_kernels_test
