@@ -1,4 +1,4 @@
-"""Long runs (issue 6): the case-study task repeated for an hour of simulated time, the real-time
+"""Long runs: the case-study task repeated for an hour of simulated time, the real-time
 executable for ten minutes of wall time, and determinism of the logs.
 
     python bench/soak.py                       # 1 h simulated + 10 min uvms-rt + determinism

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzz the scenario loader (issue 6): build the libFuzzer target tests/fuzz/fuzz_scenario.cpp with
+# Fuzz the scenario loader: build the libFuzzer target tests/fuzz/fuzz_scenario.cpp with
 # clang (-fsanitize=fuzzer,address,undefined) in build/fuzz and run it for a fixed budget.
 #
 #     scripts/fuzz.sh [SECONDS]        # default 60 (the CI budget)

@@ -1,5 +1,5 @@
 /// @file
-/// uvms-rt: the standalone fixed-rate controller (STYLE.md §5, issue 4). The trajectory, the
+/// uvms-rt: the standalone fixed-rate controller. The trajectory, the
 /// inverse kinematics and the modular adaptive controller of Eqs. (10)-(18) run at a fixed rate
 /// against a plant: the in-process simulator (software in the loop) or an external plant over UDP
 /// on loopback. Modes: realtime (absolute deadlines on CLOCK_MONOTONIC) and lockstep (as fast as

@@ -28,7 +28,7 @@ void bind_spatial(py::module_& m);
 void bind_model(py::module_& m);
 /// Kinematics and dynamics free functions, Eqs. (1)-(9) (bind_dynamics.cpp).
 void bind_dynamics(py::module_& m);
-/// The adaptive controller, Eqs. (10)-(18) (bind_control.cpp; filled by the controller issue).
+/// The adaptive controller, Eqs. (10)-(18) (bind_control.cpp).
 void bind_control(py::module_& m);
 /// The simulator (bind_sim.cpp).
 void bind_sim(py::module_& m);

@@ -172,7 +172,7 @@ void expect_no_allocation(const std::string& what, F&& f) {
                                 << ")";
 }
 
-/// The two models of the issue: the paper's case study and a 12-link chain on the same vehicle.
+/// The two models: the paper's case study and a 12-link chain on the same vehicle.
 std::vector<ChainParameters> models() {
   return {paper_parameters(), nps_auv2_chain_parameters(12)};
 }

@@ -238,7 +238,7 @@ bool any_nan(const std::vector<double>& v) {
 // quaternion error (11)): two runs whose desired attitudes differ by a constant rotation
 // C Q_d(t) have the same errors at the same times. Each comparison pairs a run through an
 // Euler-angle singularity with such a run through non-singular (small) angles, over the same
-// time window; the ratio of the maxima is 1 up to round-off, the threshold is the issue's.
+// time window; the ratio of the maxima is 1 up to round-off, the threshold is the required one.
 constexpr double kAttitudeDt = 2e-3;
 constexpr double kRampTime = 4.0;
 constexpr double kRate = 0.3;                   // [rad/s]

@@ -42,7 +42,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 constexpr double kDt = 1e-3;  // the case study's control period [s]
 
-// The bound on the CLIK task error after the initial transient. The position error
+// The required bound on the CLIK task error after the initial transient. The position error
 // decays as exp(−K_p t), the attitude error as exp(−K_o t / 2) (ε̇̃ = −½ K_o η̃ ε̃), with
 // K_p = K_o = 20 1/s: 1 s is 10 time constants of the slower one.
 constexpr double kTaskTol = 1e-4;

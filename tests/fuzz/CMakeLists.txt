@@ -1,4 +1,4 @@
-# libFuzzer target of the scenario loader (issue 6). A project of its own, configured by
+# libFuzzer target of the scenario loader. A project of its own, configured by
 # scripts/fuzz.sh with clang++: cmake -S tests/fuzz -B build/fuzz -DCMAKE_CXX_COMPILER=clang++
 cmake_minimum_required(VERSION 3.21)
 project(uvms_fuzz LANGUAGES CXX)

@@ -1,5 +1,5 @@
 /// @file
-/// libFuzzer target of the scenario loader (issue 6): the input is YAML text handed to
+/// libFuzzer target of the scenario loader: the input is YAML text handed to
 /// load_scenario_string(). The documented failure is std::invalid_argument naming the source,
 /// the key path and the value; any other exception escapes and aborts (a finding), as do
 /// crashes, hangs and sanitizer reports. A scenario that loads must also survive the writer:

@@ -1,4 +1,4 @@
-"""Bad input found by the audit of issue 6 (bindings, Python functions) and by fuzzing the scenario
+"""Bad input found by an audit of the bindings and the Python functions and by fuzzing the scenario
 loader: each raises ValueError or TypeError naming the argument or field and the value, before any
 work. Before the fix these were NaN results, out-of-bounds reads, hangs or empty messages.
 """

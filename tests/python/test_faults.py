@@ -1,4 +1,4 @@
-"""Faults (issue 6, cpp/include/uvms/sim/faults.hpp) from Python: FaultConfig through the
+"""Faults (cpp/include/uvms/sim/faults.hpp) from Python: FaultConfig through the
 bindings, the shipped scenarios/faults/*.yaml, and the essential property of each fault of the
 README's table on the paper's case study (python/uvms/faults.py), with projection on:
 

@@ -1,4 +1,4 @@
-"""Property-based tests of the whole Python API (issue 6): random shapes, dtypes (int, float32,
+"""Property-based tests of the whole Python API: random shapes, dtypes (int, float32,
 complex, object, bool), NaN, inf, huge and tiny values and wrong types for every public function,
 constructor and method of ``uvms._core`` and the Python functions of ``uvms``.
 
@@ -6,7 +6,7 @@ The property: a call either works, and then returns finite values when every inp
 sane (a unit quaternion where one is expected, a rotation matrix, sizes that fit the model, ...),
 or raises ValueError or TypeError with a non-empty message (IndexError for an index out of range,
 OSError for a path that cannot be read). Sane inputs must work. The interpreter never crashes:
-the calls that read out of bounds before issue 6 also run in a subprocess (test_no_crash_*).
+the calls that once read out of bounds also run in a subprocess (test_no_crash_*).
 
 Every public callable must have a case here: test_every_public_callable_is_covered fails when a
 new function, class or method appears without one. Profiles: ``ci`` (CI=true: fixed seed, fewer

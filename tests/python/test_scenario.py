@@ -1,4 +1,4 @@
-"""Scenario files through the bindings (issue 4): the one C++ loader (io/scenario.hpp) serves
+"""Scenario files through the bindings: the one C++ loader (io/scenario.hpp) serves
 Python; the shipped scenarios/paper.yaml is the case study; every bad value is an error naming
 the file, the key path and the value."""
 

@@ -1,4 +1,4 @@
-"""Singular tasks (issue 6): the case-study loop driven through the wrist singularity and out of
+"""Singular tasks: the case-study loop driven through the wrist singularity and out of
 the arm's workspace (uvms.singularity)."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Shortened long runs of bench/soak.py (issue 6), a few seconds in all: the case-study task
+"""Shortened long runs of bench/soak.py, a few seconds in all: the case-study task
 repeated past one period end (no NaN, unit quaternion to 1e-12, the vehicle holds its pose,
 theta_hat bounded, constant memory), uvms-rt in real time for 3 s (every overrun accounted for,
 constant memory) and the determinism of the logs (uvms-rt lockstep twice, the Python run twice in

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Faults injected into the closed loop of sim/closed_loop.hpp (issue 6): what the paper's
+/// Faults injected into the closed loop of sim/closed_loop.hpp: what the paper's
 /// Sec. 4 study does not model, to measure how the controller of Eqs. (10)-(18) copes.
 ///
 ///  - sensor faults act on the state the controller sees: white noise on p₀, the attitude, ν₀,
