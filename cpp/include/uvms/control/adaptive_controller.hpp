@@ -170,9 +170,10 @@ class BodyController {
 
 /// The modular adaptive controller of Sec. 3 for a vehicle with an n-link arm.
 ///
-/// step() follows the paper's summary: (2) from i = 0..n the errors s_i by Eqs. (10)-(12);
-/// (3) from i = n..0 the control wrenches by Eq. (15) and the updates by Eq. (16); (4) the
-/// projections (17) and (18). O(n), no allocation, no exceptions.
+/// step() follows the paper's summary: (2) from i = 0..n the errors s_i by Eqs. (10)-(12)
+/// (forward_errors); (3) from i = n..0 the control wrenches by Eq. (15) (backward_wrenches) and
+/// the updates by Eq. (16) (adapt); (4) the projections (17) and (18) (backward_wrenches).
+/// O(n), no allocation, no exceptions.
 class AdaptiveController {
  public:
   /// @param model   kinematics of the chain (DH, mount), and the nominal dynamic model used by
