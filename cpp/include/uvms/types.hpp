@@ -30,4 +30,7 @@ using MatrixXr = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::Ro
 /// Number of adapted parameters per body in the paper's minimum regressor, Eq. (14).
 inline constexpr int kParamsPerBody = 9;
 
+/// The inertial z axis (down, NED): the direction of gravity.
+inline const Vector3 kZ = Vector3::UnitZ();
+
 }  // namespace uvms
