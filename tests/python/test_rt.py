@@ -50,7 +50,7 @@ UVMS_RT = _find_uvms_rt()
 
 
 def test_uvms_rt_is_installed_beside_the_interpreter() -> None:
-    # `pip install .` puts the executable in this environment's scripts directory (issue 4)
+    # `pip install .` puts the executable in this environment's scripts directory
     installed = Path(sysconfig.get_paths()["scripts"]) / "uvms-rt"
     assert installed.is_file(), f"{installed} missing: `pip install .` must install uvms-rt"
     assert os.access(installed, os.X_OK), f"{installed} is not executable"
