@@ -39,13 +39,14 @@ ENGINE = {
 
 
 def bound_classes() -> dict[str, type]:
-    """Every pybind11 class of uvms._core but the enums."""
+    """Every pybind11 class of uvms._core but the enums and the exceptions (no fields)."""
     out = {}
     for name, obj in vars(_core).items():
         if (
             inspect.isclass(obj)
             and obj.__module__ == "uvms._core"
             and "__members__" not in dir(obj)
+            and not issubclass(obj, BaseException)
         ):
             out[name] = obj
     return out
