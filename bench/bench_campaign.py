@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import sys
 import tempfile
 import threading
@@ -86,6 +87,7 @@ def main(argv: list[str] | None = None) -> int:
     per_sim_s = (time.perf_counter() - t0) / 5.0
     work_duration = 0.2 if q else max(1.0, round(1.0 / per_sim_s))
     n_work = 4 if q else 16
+    rounds = 1 if q else 3
     counts = [5, 10, 20] if q else [10, 100, 1000]
     short = 0.05 if q else 0.1
     out: dict[str, Any] = {
@@ -97,42 +99,64 @@ def main(argv: list[str] | None = None) -> int:
         "short_case_duration_sim_s": short,
     }
 
-    # direct loop: the reference of the overhead
-    work = spec(n_work, work_duration, seed=2)
-    t0 = time.perf_counter()
-    rows = uc.run_direct(work)
-    t_direct = time.perf_counter() - t0
-    out["direct_s"] = t_direct
-    out["direct_case_s"] = t_direct / n_work
-    assert all(r["status"] == "ok" for r in rows)
-
-    # one cluster: 1 worker, then scaled to 2 (one scheduler start-up); each measurement after
-    # an untimed warm-up campaign of one case (the workers' first task imports and unpickles)
+    # The direct loop (the reference of the overhead), the campaign on 1 worker and on 2 workers,
+    # measured in alternating rounds and reported as medians: on a shared machine a slow spell
+    # then hits all three alike instead of one of them (a single pass has given overhead ratios
+    # from 0.93 to 1.22 on the same machine). Both clusters are started before the clock starts;
+    # each takes an untimed warm-up campaign of one case first (imports, unpickling).
     from distributed import Client, LocalCluster
 
-    t0 = time.perf_counter()
-    c = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0")
-    client = Client(c)
-    out["cluster_start_1w_s"] = time.perf_counter() - t0
+    work = spec(n_work, work_duration, seed=2)
+    clusters: dict[int, Any] = {}
+    clients: dict[int, Any] = {}
     try:
         for n_workers in (1, 2):
-            if n_workers == 2:
-                t0 = time.perf_counter()
-                c.scale(2)
-                client.wait_for_workers(2)
-                out["cluster_scale_to_2w_s"] = time.perf_counter() - t0
-            client.run(lambda: __import__("uvms.campaign"))
-            uc.run_campaign(
-                spec(1, short, seed=100 + n_workers), tmp / f"warm_{n_workers}", client=client
-            )
-            res = tmp / f"work_{n_workers}"
             t0 = time.perf_counter()
-            s = uc.run_campaign(work, res, client=client)
-            wall = time.perf_counter() - t0
-            assert s.ran == n_work
-            out[f"campaign_{n_workers}w_s"] = wall
-            out[f"throughput_{n_workers}w_cases_per_s"] = n_work / wall
-            out[f"batch_size_{n_workers}w"] = s.batch_size
+            clusters[n_workers] = LocalCluster(
+                n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0"
+            )
+            clients[n_workers] = Client(clusters[n_workers])
+            clients[n_workers].wait_for_workers(n_workers)
+            out[f"cluster_start_{n_workers}w_s"] = time.perf_counter() - t0
+            clients[n_workers].run(lambda: __import__("uvms.campaign"))
+            uc.run_campaign(
+                spec(1, short, seed=100 + n_workers),
+                tmp / f"warm_{n_workers}",
+                client=clients[n_workers],
+            )
+        walls: dict[str, list[float]] = {"direct": [], "1w": [], "2w": []}
+        in_cases_1w: list[float] = []
+        for k in range(rounds):
+            t0 = time.perf_counter()
+            rows = uc.run_direct(work)
+            walls["direct"].append(time.perf_counter() - t0)
+            assert all(r["status"] == "ok" for r in rows)
+            for n_workers in (1, 2):
+                res = tmp / f"work_{n_workers}_{k}"
+                t0 = time.perf_counter()
+                s = uc.run_campaign(work, res, client=clients[n_workers])
+                walls[f"{n_workers}w"].append(time.perf_counter() - t0)
+                assert s.ran == n_work
+                out[f"batch_size_{n_workers}w"] = s.batch_size
+                if n_workers == 1:
+                    in_cases_1w.append(float(uc.results(res)["wall_time_s"].sum()))
+        med = {k: statistics.median(v) for k, v in walls.items()}
+        out["rounds"] = rounds
+        out["walls_s"] = walls
+        out["direct_s"] = med["direct"]
+        out["direct_case_s"] = med["direct"] / n_work
+        for n_workers in (1, 2):
+            out[f"campaign_{n_workers}w_s"] = med[f"{n_workers}w"]
+            out[f"throughput_{n_workers}w_cases_per_s"] = n_work / med[f"{n_workers}w"]
+        # the machinery's own share on 1 worker, from the same runs: the campaign's wall time
+        # over the time its cases spent inside run_case (no second measurement, no drift)
+        out["machinery_1w_over_in_case"] = statistics.median(
+            w / c for w, c in zip(walls["1w"], in_cases_1w, strict=True)
+        )
+        out["overhead_campaign_1w_over_direct_rounds"] = [
+            w / d for w, d in zip(walls["1w"], walls["direct"], strict=True)
+        ]
+        client = clients[2]
         scaling = []
         for n in counts:
             sp = spec(n, short, seed=3)
@@ -155,10 +179,10 @@ def main(argv: list[str] | None = None) -> int:
             )
         out["count_scaling"] = scaling
     finally:
-        client.close()
-        c.close()
+        for c in list(clients.values()) + list(clusters.values()):
+            c.close()
     out["scaling_2w_over_1w"] = out["throughput_2w_cases_per_s"] / out["throughput_1w_cases_per_s"]
-    out["overhead_campaign_1w_over_direct"] = out["campaign_1w_s"] / t_direct
+    out["overhead_campaign_1w_over_direct"] = out["campaign_1w_s"] / out["direct_s"]
     per_case_2w = 1.0 / out["throughput_2w_cases_per_s"]
     out["cost_10000_cases_this_machine_s"] = 10000 * per_case_2w
     out["per_case_core_s_paper_60s"] = 60.0 * per_sim_s

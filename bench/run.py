@@ -1106,9 +1106,13 @@ def render_campaign(result: Result) -> list[str]:
         f"**{sec['throughput_1w_cases_per_s']:.2f} cases/s on 1 worker, "
         f"{sec['throughput_2w_cases_per_s']:.2f} on 2 "
         f"(× {result['campaign_scaling_2w_over_1w']:.2f})**; "
-        f"campaign on 1 worker ÷ direct loop **{result['campaign_overhead_over_direct']:.3f}**; "
-        f"cluster start-up {sec['cluster_start_1w_s']:.1f} s, scaling to 2 workers "
-        f"{sec['cluster_scale_to_2w_s']:.1f} s (not in the figures).",
+        f"campaign on 1 worker ÷ direct loop **{result['campaign_overhead_over_direct']:.3f}** "
+        f"(medians of {sec['rounds']} alternating rounds; per round "
+        + ", ".join(f"{r:.3f}" for r in sec["overhead_campaign_1w_over_direct_rounds"])
+        + f"; the campaign's wall ÷ the time inside its cases "
+        f"{sec['machinery_1w_over_in_case']:.3f}); cluster start-up "
+        f"{sec['cluster_start_1w_s']:.1f} s (1 worker), {sec['cluster_start_2w_s']:.1f} s "
+        "(2 workers), not in the figures.",
         "",
     ]
     rows = [
