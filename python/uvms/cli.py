@@ -475,55 +475,31 @@ def _add_campaign_parser(sub: argparse._SubParsersAction) -> None:  # type: igno
     y.set_defaults(func=_campaign_replay)
 
 
-def _fraction(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number (got {text!r})") from None
-    if not 0.0 <= value <= 1.0:
-        raise argparse.ArgumentTypeError(f"must be in [0, 1] (got {text!r})")
-    return value
+def _bounded(
+    kind: type, low: float, high: float = math.inf, *, open_low: bool = False, what: str
+) -> Callable[[str], Any]:
+    """An argparse type: a finite int or float in [low, high] (or (low, high] with open_low),
+    rejected with ``must be <what> (got '<text>')``."""
+
+    def parse(text: str) -> Any:
+        try:
+            value = kind(text)
+        except ValueError:
+            noun = "an integer" if kind is int else "a number"
+            raise argparse.ArgumentTypeError(f"must be {noun} (got {text!r})") from None
+        above = value > low if open_low else value >= low
+        if not (math.isfinite(value) and above and value <= high):
+            raise argparse.ArgumentTypeError(f"must be {what} (got {text!r})")
+        return value
+
+    return parse
 
 
-def _port(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
-    if not 0 <= value <= 65535:
-        raise argparse.ArgumentTypeError(f"must be in [0, 65535] (got {text!r})")
-    return value
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (got {text!r})")
-    return value
-
-
-def _seconds(text: str) -> float:
-    """A finite number >= 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number (got {text!r})") from None
-    if not (math.isfinite(value) and value >= 0.0):
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0 (got {text!r})")
-    return value
-
-
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number (got {text!r})") from None
-    if not value > 0 or value != value or value == float("inf"):
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0 (got {text!r})")
-    return value
+_fraction = _bounded(float, 0.0, 1.0, what="in [0, 1]")
+_port = _bounded(int, 0, 65535, what="in [0, 65535]")
+_positive_int = _bounded(int, 1, what="an integer >= 1")
+_seconds = _bounded(float, 0.0, what="a finite number >= 0")
+_positive_float = _bounded(float, 0.0, open_low=True, what="a finite number > 0")
 
 
 def build_parser() -> argparse.ArgumentParser:
