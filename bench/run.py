@@ -39,6 +39,18 @@ REPO = Path(__file__).resolve().parent.parent
 BUILD_DIR = REPO / "build" / "bench"
 BENCH_EXE = BUILD_DIR / "bench" / "uvms_bench_dynamics"
 CONTROLLER_EXE = BUILD_DIR / "bench" / "uvms_bench_controller"
+NATIVE_FLAGS: list[str] = []  # --native: -march=native for the library and the peers alike
+
+
+def use_native_build() -> None:
+    """--native: a separate build directory compiled with -march=native (uvms and the peers'
+    headers alike; the generic x86-64 build stays what the wheel ships and the default here)."""
+    global BUILD_DIR, BENCH_EXE, CONTROLLER_EXE
+    BUILD_DIR = REPO / "build" / "bench-native"
+    BENCH_EXE = BUILD_DIR / "bench" / "uvms_bench_dynamics"
+    CONTROLLER_EXE = BUILD_DIR / "bench" / "uvms_bench_controller"
+    NATIVE_FLAGS[:] = ["-DCMAKE_CXX_FLAGS=-march=native"]
+
 
 Result = dict[str, Any]
 
@@ -180,6 +192,7 @@ def cmake_build(target: str = "uvms_bench_dynamics", apps: bool = False, both: b
         "-DUVMS_BUILD_PYTHON=OFF",
         "-DCMAKE_BUILD_TYPE=Release",
         f"-DPython_EXECUTABLE={sys.executable}",
+        *NATIVE_FLAGS,
     ]
     print("+ " + " ".join(cmd), file=sys.stderr)
     subprocess.run(cmd, check=True, stdout=sys.stderr)
@@ -1155,9 +1168,79 @@ def run_campaign_section(ctx: Context) -> Result:
 # --------------------------------------------------------------------------------------------
 
 
+# --------------------------------------------------------------------------------------------
+# Performance targets: each one line, checked on every run and printed as met or MISSED
+
+
+@dataclass(frozen=True)
+class Target:
+    key: str  # a ratio (result["ratios"][key]["median"]) or a scalar figure (result[key])
+    op: str  # "<=" or ">="
+    bound: float
+    what: str
+
+
+TARGETS = [
+    Target("control_step_vs_pinocchio_rnea", "<=", 0.5, "control step ÷ Pinocchio RNEA"),
+    Target("control_ik_step_vs_pinocchio_rnea", "<=", 1.0, "control step + IK ÷ Pinocchio RNEA"),
+    Target("control_step_vs_flop_bound", "<=", 3.0, "control step ÷ its flop bound (FMA peak)"),
+    Target("forward_dynamics_vs_pinocchio_aba", "<=", 1.0, "forward dynamics ÷ Pinocchio ABA"),
+    Target("rk4_step_vs_mujoco_step", "<=", 0.5, "RK4 step ÷ MuJoCo mj_step (RK4, fluid)"),
+    Target("control_step_scaling_64_over_8", "<=", 9.0, "control step, time(64) ÷ time(8)"),
+    Target("forward_dynamics_scaling_64_over_8", "<=", 9.0, "forward dynamics, time(64) ÷ time(8)"),
+    Target("python_control_step_overhead_ns", "<=", 1000.0, "Python control step − C++ [ns]"),
+    Target("python_simulator_step_overhead_ns", "<=", 1000.0, "Python simulator step − C++ [ns]"),
+    Target("realtime_factor_python", ">=", 100.0, "case study from Python, × real time"),
+    Target("realtime_factor_rt", ">=", 100.0, "case study from uvms-rt, × real time"),
+    Target("numpy_over_cpp_control_step", ">=", 50.0, "NumPy control step ÷ C++"),
+    Target("rt_10khz_controller_p99_ns_warm", "<=", 5000.0, "uvms-rt 10 kHz controller p99 [ns]"),
+    Target("campaign_scaling_2w_over_1w", ">=", 1.8, "campaign throughput, 2 ÷ 1 worker"),
+    Target("campaign_overhead_over_direct", "<=", 1.05, "campaign on 1 worker ÷ direct loop"),
+]
+
+
+def target_value(result: Result, key: str) -> float | None:
+    ratio = result.get("ratios", {}).get(key)
+    value = ratio["median"] if isinstance(ratio, dict) else result.get(key)
+    return float(value) if isinstance(value, int | float) else None
+
+
+def render_targets(result: Result) -> list[str]:
+    rows, missed = [], 0
+    for t in TARGETS:
+        v = target_value(result, t.key)
+        if v is None:
+            state = "not measured"
+        elif (v <= t.bound) if t.op == "<=" else (v >= t.bound):
+            state = "met"
+        else:
+            state, missed = "**MISSED**", missed + 1
+        shown = "–" if v is None else f"{v:.3g}"
+        rows.append([t.what, f"`{t.key}`", f"{t.op} {t.bound:g}", shown, state])
+    head = "Performance targets" + (
+        " (quick run: smoke figures, not a verdict)" if result.get("quick") else ""
+    )
+    lines = [f"### {head}", "", *table(["target", "figure", "bound", "median", ""], rows)]
+    return [*lines, "", f"{missed} of {len(TARGETS)} targets missed.", ""]
+
+
+def cpu_flags() -> dict[str, str]:
+    """The SIMD extensions this CPU offers (from /proc/cpuinfo; the default build uses SSE2)."""
+    try:
+        line = next(
+            x for x in Path("/proc/cpuinfo").read_text().splitlines() if x.startswith("flags")
+        )
+    except (OSError, StopIteration):
+        return {}
+    have = set(line.split(":", 1)[1].split())
+    wanted = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512vl", "amx_tile")
+    return {"cpu_simd_flags": " ".join(f for f in wanted if f in have)}
+
+
 def render_machine(result: Result) -> list[str]:
     m = result.get("machine", {})
-    keys = ["cpu_model", "cpu_mhz", "logical_cpus", "kernel", "compiler", "cxx_flags"]
+    keys = ["cpu_model", "cpu_mhz", "cpu_simd_flags", "logical_cpus", "kernel", "compiler"]
+    keys += ["cxx_flags"]
     keys += ["eigen", "pinocchio", "mujoco", "mujoco_c_api", "loadavg_at_start"]
     return ["Machine: " + "; ".join(f"{k} {m[k]}" for k in keys if k in m), ""]
 
@@ -1176,9 +1259,17 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="time MuJoCo through Python too, even with the C API linked",
     )
+    parser.add_argument(
+        "--native",
+        action="store_true",
+        help="build the C++ benchmarks with -march=native in build/bench-native (measured apart)",
+    )
     args = parser.parse_args(argv)
+    if args.native:
+        use_native_build()
 
     result: Result = json.loads(args.json.read_text()) if args.json.exists() else {}
+    merge(result, {"machine": {**cpu_flags(), "native_build": args.native}})
     chosen = args.section or names
     with tempfile.TemporaryDirectory(prefix="uvms_bench_") as tmp:
         ctx = Context(args.quick, args.force_mujoco_python, Path(tmp), result)
@@ -1195,6 +1286,7 @@ def main(argv: list[str] | None = None) -> int:
     lines = ["## uvms benchmarks" + (" (quick: smoke figures only)" if args.quick else ""), ""]
     for sec in SECTIONS:
         lines += sec.render(result)
+    lines += render_targets(result)
     lines += render_machine(result)
     report = "\n".join(lines)
     print(report)
