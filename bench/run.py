@@ -1225,21 +1225,35 @@ def render_targets(result: Result) -> list[str]:
 
 
 def cpu_flags() -> dict[str, str]:
-    """The SIMD extensions this CPU offers (from /proc/cpuinfo; the default build uses SSE2)."""
+    """What tells two CPUs of one model name apart (from /proc/cpuinfo): the family, model and
+    stepping numbers (virtual machines often report only "Intel(R) Xeon(R) Processor") and the
+    SIMD extensions the CPU offers (the default build uses SSE2 only)."""
     try:
-        line = next(
-            x for x in Path("/proc/cpuinfo").read_text().splitlines() if x.startswith("flags")
-        )
-    except (OSError, StopIteration):
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
         return {}
-    have = set(line.split(":", 1)[1].split())
+    first: dict[str, str] = {}
+    for line in text.splitlines():
+        key, sep, value = line.partition(":")
+        if not sep:
+            break  # the first processor's block ends at its blank line
+        first.setdefault(key.strip(), value.strip())
+    out = {}
+    if {"cpu family", "model", "stepping"} <= first.keys():
+        out["cpu_id"] = (
+            f"family {first['cpu family']} model {first['model']} stepping {first['stepping']}"
+        )
+    have = set(first.get("flags", "").split())
     wanted = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512vl", "amx_tile")
-    return {"cpu_simd_flags": " ".join(f for f in wanted if f in have)}
+    if have:
+        out["cpu_simd_flags"] = " ".join(f for f in wanted if f in have)
+    return out
 
 
 def render_machine(result: Result) -> list[str]:
     m = result.get("machine", {})
-    keys = ["cpu_model", "cpu_mhz", "cpu_simd_flags", "logical_cpus", "kernel", "compiler"]
+    keys = ["cpu_model", "cpu_id", "cpu_mhz", "cpu_simd_flags", "logical_cpus", "kernel"]
+    keys += ["compiler"]
     keys += ["cxx_flags"]
     keys += ["eigen", "pinocchio", "mujoco", "mujoco_c_api", "loadavg_at_start"]
     return ["Machine: " + "; ".join(f"{k} {m[k]}" for k in keys if k in m), ""]
