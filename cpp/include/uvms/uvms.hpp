@@ -9,6 +9,7 @@
 #include "uvms/control/trajectory.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/dynamics/newton_euler.hpp"
+#include "uvms/model/bluerov2_alpha5.hpp"
 #include "uvms/model/body.hpp"
 #include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "uvms/model/bluerov2_alpha5.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/spatial/inertia.hpp"
 #include "uvms/types.hpp"
@@ -156,7 +157,9 @@ inline Smart3SLink smart3s_link(int k) {
 }
 
 /// Models by name: "paper" (the case study), "paper_dry", "paper_chain_N" and
-/// "paper_chain_N_dry" (the same vehicle with N links). Throws std::invalid_argument otherwise.
+/// "paper_chain_N_dry" (the same vehicle with N links), "bluerov2_alpha5" and
+/// "bluerov2_alpha5_dry" (the second platform, model/bluerov2_alpha5.hpp). Throws
+/// std::invalid_argument otherwise.
 [[nodiscard]] inline ChainParameters parameters_by_name(const std::string& name) {
   std::string base = name;
   bool dry = false;
@@ -170,6 +173,8 @@ inline Smart3SLink smart3s_link(int k) {
   const std::string chain = "paper_chain_";
   if (base == "paper") {
     p = paper_parameters();
+  } else if (base == "bluerov2_alpha5") {
+    p = bluerov2_alpha5_parameters();
   } else if (base.rfind(chain, 0) == 0 && base.size() > chain.size() &&
              base.find_first_not_of("0123456789", chain.size()) == std::string::npos &&
              base.size() - chain.size() <= 4) {
@@ -177,7 +182,8 @@ inline Smart3SLink smart3s_link(int k) {
   } else {
     throw std::invalid_argument(
         "model name: unknown (got '" + name +
-        "'); known: 'paper', 'paper_dry', 'paper_chain_N', 'paper_chain_N_dry'");
+        "'); known: 'paper', 'paper_dry', 'paper_chain_N', 'paper_chain_N_dry', "
+        "'bluerov2_alpha5', 'bluerov2_alpha5_dry'");
   }
   return dry ? make_dry(p) : p;
 }
