@@ -337,10 +337,11 @@ struct Models {
   Kd = 2.0 * Kp.cwiseSqrt();
 }
 
-std::unique_ptr<Models> build_models(int n, std::mt19937& rng) {
+std::unique_ptr<Models> build_models(const uvms::ChainParameters& params, std::mt19937& rng) {
   auto m = std::make_unique<Models>();
+  const int n = static_cast<int>(params.joints.size());
   m->n = n;
-  m->params = uvms::nps_auv2_chain_parameters(n);
+  m->params = params;
   m->dry_params = uvms::make_dry(m->params);
   m->name = m->params.name;
   m->model = std::make_unique<uvms::ChainModel>(m->params);
@@ -348,7 +349,10 @@ std::unique_ptr<Models> build_models(int n, std::mt19937& rng) {
   m->ctrl = std::make_unique<uvms::AdaptiveController>(*m->model, m->config);
   m->ctrl_compute = std::make_unique<uvms::AdaptiveController>(*m->model, m->config);
   m->ctrl_ik = std::make_unique<uvms::AdaptiveController>(*m->model, m->config);
-  const uvms::IkConfig ik_config;  // the case study's (ArmOnly, K_p = K_o = 20 1/s)
+  // the case study's IK (ArmOnly, K_p = K_o = 20 1/s); the second platform's 4-joint arm cannot
+  // hold a 6-D pose alone, so its scenario (scenarios/bluerov2_alpha5.yaml) uses WholeSystem
+  uvms::IkConfig ik_config;
+  if (m->name == "bluerov2_alpha5") ik_config.mode = uvms::IkMode::WholeSystem;
   m->ik = std::make_unique<uvms::InverseKinematics>(*m->model, ik_config);
   m->ik_alone = std::make_unique<uvms::InverseKinematics>(*m->model, ik_config);
 
@@ -639,7 +643,8 @@ struct RatioDef {
 };
 
 std::vector<RatioDef> ratio_definitions() {
-  const std::string cs = "paper", c8 = "paper_chain_8", c64 = "paper_chain_64";
+  const std::string cs = "paper", c8 = "paper_chain_8", c64 = "paper_chain_64",
+                    br = "bluerov2_alpha5";
   return {
       {"control_step_vs_pinocchio_rnea", "uvms_control_step", cs, "pinocchio_rnea_ctrl", cs},
       {"control_ik_step_vs_pinocchio_rnea", "uvms_control_ik_step", cs, "pinocchio_rnea_ctrl", cs},
@@ -659,6 +664,11 @@ std::vector<RatioDef> ratio_definitions() {
        "pinocchio_joint_space_law_nosolve", c64},
       {"closed_loop_step_over_control_ik_step", "uvms_closed_loop_step", cs, "uvms_control_ik_step",
        cs},
+      // the second platform, against the same targets as the case study
+      {"control_step_vs_pinocchio_rnea_bluerov2_alpha5", "uvms_control_step", br,
+       "pinocchio_rnea_ctrl", br},
+      {"control_ik_step_vs_pinocchio_rnea_bluerov2_alpha5", "uvms_control_ik_step", br,
+       "pinocchio_rnea_ctrl", br},
   };
 }
 
@@ -769,9 +779,12 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<Models>> models;
   try {
     for (const int n : lengths) {
-      models.push_back(build_models(n, rng));
+      models.push_back(build_models(uvms::nps_auv2_chain_parameters(n), rng));
       verify(*models.back(), rng);
     }
+    // the second platform (BlueROV2 Heavy + Reach Alpha 5, model/bluerov2_alpha5.hpp)
+    models.push_back(build_models(uvms::bluerov2_alpha5_parameters(), rng));
+    verify(*models.back(), rng);
   } catch (const std::exception& e) {
     std::cerr << "\n*** FATAL: " << e.what() << " ***\n\n";
     return 2;

@@ -213,10 +213,21 @@ struct Models {
   }
 };
 
-std::unique_ptr<Models> build_models(int n, std::mt19937& rng, bool perturb_peers) {
+/// The models timed: the paper's vehicle with chains of every length, then the second platform
+/// (BlueROV2 Heavy + Reach Alpha 5, model/bluerov2_alpha5.hpp).
+std::vector<uvms::ChainParameters> timed_models(bool quick) {
+  std::vector<uvms::ChainParameters> out;
+  for (const int n : chain_lengths(quick)) out.push_back(uvms::nps_auv2_chain_parameters(n));
+  out.push_back(uvms::bluerov2_alpha5_parameters());
+  return out;
+}
+
+std::unique_ptr<Models> build_models(const uvms::ChainParameters& wet, std::mt19937& rng,
+                                     bool perturb_peers) {
   auto m = std::make_unique<Models>();
+  const int n = static_cast<int>(wet.joints.size());
   m->n = n;
-  m->wet_params = uvms::nps_auv2_chain_parameters(n);
+  m->wet_params = wet;
   m->dry_params = uvms::make_dry(m->wet_params);
   m->name = m->wet_params.name;
   // the peers get the dry parameters (with --perturb-peers: a vehicle 1e-6 heavier, which the
@@ -487,7 +498,7 @@ struct RatioDef {
 };
 
 std::vector<RatioDef> ratio_definitions() {
-  const std::string cs = "paper";
+  const std::string cs = "paper", br = "bluerov2_alpha5";
   return {
       {"forward_dynamics_vs_pinocchio_aba", "uvms_forward_dynamics", cs, "pinocchio_aba", cs},
       {"forward_dynamics_dry_vs_pinocchio_aba", "uvms_forward_dynamics_dry", cs, "pinocchio_aba",
@@ -509,6 +520,19 @@ std::vector<RatioDef> ratio_definitions() {
        "paper_chain_8"},
       {"mujoco_step_scaling_64_over_8", "mujoco_step_rk4_fluid", "paper_chain_64",
        "mujoco_step_rk4_fluid", "paper_chain_8"},
+      // the second platform, against the same targets as the case study
+      {"forward_dynamics_vs_pinocchio_aba_bluerov2_alpha5", "uvms_forward_dynamics", br,
+       "pinocchio_aba", br},
+      {"forward_dynamics_dry_vs_pinocchio_aba_bluerov2_alpha5", "uvms_forward_dynamics_dry", br,
+       "pinocchio_aba", br},
+      {"inverse_dynamics_vs_pinocchio_rnea_bluerov2_alpha5", "uvms_inverse_dynamics", br,
+       "pinocchio_rnea", br},
+      {"mass_matrix_vs_pinocchio_crba_bluerov2_alpha5", "uvms_mass_matrix", br, "pinocchio_crba",
+       br},
+      {"rk4_step_vs_mujoco_step_bluerov2_alpha5", "uvms_rk4_step", br, "mujoco_step_rk4_fluid",
+       br},
+      {"rk4_step_dry_vs_mujoco_step_dry_bluerov2_alpha5", "uvms_rk4_step_dry", br,
+       "mujoco_step_rk4", br},
   };
 }
 
@@ -594,24 +618,24 @@ std::string jsummary(const Summary& s) {
 
 int main(int argc, char** argv) {
   const Options opt = parse_options(argc, argv);
-  const std::vector<int> lengths = chain_lengths(opt.quick);
 
+  const std::vector<uvms::ChainParameters> timed = timed_models(opt.quick);
   if (!opt.mjcf_dir.empty()) {  // for run.py's Python fallback: the MuJoCo models as files
-    for (const int n : lengths) {
-      const uvms::ChainParameters dry = uvms::make_dry(uvms::nps_auv2_chain_parameters(n));
-      const std::string base = opt.mjcf_dir + "/" + uvms::nps_auv2_chain_parameters(n).name;
+    for (const uvms::ChainParameters& p : timed) {
+      const uvms::ChainParameters dry = uvms::make_dry(p);
+      const std::string base = opt.mjcf_dir + "/" + p.name;
       std::ofstream(base + ".xml") << uvms_bench::build_mjcf(dry, false);
       std::ofstream(base + "_fluid.xml") << uvms_bench::build_mjcf(dry, true);
     }
-    std::cout << "wrote MJCF for " << lengths.size() << " models to " << opt.mjcf_dir << "\n";
+    std::cout << "wrote MJCF for " << timed.size() << " models to " << opt.mjcf_dir << "\n";
     return 0;
   }
 
   std::mt19937 rng(20240607u);
   std::vector<std::unique_ptr<Models>> models;
   try {
-    for (const int n : lengths) {
-      models.push_back(build_models(n, rng, opt.perturb_peers));
+    for (const uvms::ChainParameters& p : timed) {
+      models.push_back(build_models(p, rng, opt.perturb_peers));
       verify_peers(*models.back(), rng);
     }
   } catch (const std::exception& e) {

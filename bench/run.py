@@ -142,13 +142,19 @@ def models_by_size(result: Result) -> list[tuple[int, str]]:
     return sorted((n, m) for m, n in seen.items())
 
 
+def model_label(model: str, n: int) -> str:
+    """A table row's label: the links count, with the named models said."""
+    names = {"paper": "case study", "bluerov2_alpha5": "BlueROV2 Heavy + Alpha 5"}
+    return f"{n} ({names[model]})" if model in names else str(n)
+
+
 def kernel_table(result: Result, columns: list[tuple[str, str]]) -> list[str]:
     """One row per model, one column per (kernel, heading) that has any data."""
     kernels = result.get("kernels", {})
     cols = [(k, h) for k, h in columns if k in kernels]
     rows = []
     for n, model in models_by_size(result):
-        label = f"{n} (case study)" if model == "paper" else str(n)
+        label = model_label(model, n)
         rows.append([label] + [fmt_cell(kernels[k].get(model)) for k, _ in cols])
     return table(["links n"] + [h for _, h in cols], rows)
 
@@ -444,6 +450,8 @@ CONTROLLER_RATIOS = [
     "control_step_vs_flop_bound",
     "control_step_vs_flop_bound_muladd",
     "closed_loop_step_over_control_ik_step",
+    "control_step_vs_pinocchio_rnea_bluerov2_alpha5",
+    "control_ik_step_vs_pinocchio_rnea_bluerov2_alpha5",
 ]
 PYTHON_RATIOS = ["numpy_over_cpp_control_step", "numpy_over_bindings_control_step"]
 FLOP_RATIOS = ["control_step_vs_counted_flop_bound"]
@@ -485,7 +493,7 @@ def render_controller(result: Result) -> list[str]:
     models = sorted(by_model.items(), key=lambda kv: kv[1]["n_links"])
 
     def label(model: str, n: int) -> str:
-        return f"{n} (case study)" if model == "paper" else str(n)
+        return model_label(model, n)
 
     def cell(kernel: str, model: str) -> str:
         return fmt_cell(kernels.get(kernel, {}).get(model))

@@ -32,8 +32,10 @@ def _set_adapt(cfg: Any, on: bool) -> None:
         b.adapt = on
 
 
-def configure(name: str, reading: Any = None) -> Any:
-    """The case study for a named configuration: ``paper`` or one of :data:`COMPARISONS`.
+def configure(name: str, reading: Any = None, base: Any = None) -> Any:
+    """The case study for a named configuration: ``paper`` or one of :data:`COMPARISONS`,
+    applied to the paper's case study or, given ``base`` (a CaseStudy, e.g. a scenario file's),
+    to a copy of that one (``reading`` then does not apply: the gains are the scenario's).
 
     - ``paper``: Eqs. (10)-(18) with the gains of Eq. (20), adaptation on, no feed-forward;
     - ``adaptation_off``: the same with the update law (16) off (theta_hat frozen at its guess);
@@ -42,9 +44,14 @@ def configure(name: str, reading: Any = None) -> Any:
       adaptation;
     - ``feedforward_adaptive``: the feed-forward with adaptation.
     """
-    cs = _core.paper_case_study(
-        reading if reading is not None else _core.KThetaReading.AdaptationGain
-    )
+    if base is not None:
+        if reading is not None:
+            raise ValueError("reading: only for the paper's case study (base must be None)")
+        cs = base.copy()
+    else:
+        cs = _core.paper_case_study(
+            reading if reading is not None else _core.KThetaReading.AdaptationGain
+        )
     cfg = cs.controller
     if name == "paper":
         pass
@@ -245,9 +252,9 @@ def write_comparison_figure(
     return path
 
 
-def comparison_table(metrics: dict[str, Any]) -> str:
-    """Markdown table of the paper's run against the comparison runs."""
-    rows = [("paper (adaptive, Eq. (20))", metrics)] + [
+def comparison_table(metrics: dict[str, Any], first: str = "paper (adaptive, Eq. (20))") -> str:
+    """Markdown table of the paper's run (named ``first``) against the comparison runs."""
+    rows = [(first, metrics)] + [
         (name, metrics[name]) for name in COMPARISONS if name in metrics
     ]
     if "literal_k_theta" in metrics:
@@ -272,8 +279,13 @@ def run_paper(
     figures: bool = True,
     duration: float | None = None,
     progress: Callable[[str], None] | None = None,
+    base: Any = None,
 ) -> dict[str, Any]:
-    """Run the case study, the comparison runs, write the figures and ``metrics.json``."""
+    """Run the case study, the comparison runs, write the figures and ``metrics.json``.
+
+    With ``base`` (a CaseStudy, e.g. ``load_scenario_file(path).cs``) the same study runs on
+    that system with its own gains: the adaptive controller as configured, then the same
+    comparison runs (the ``literal_k_theta`` run only concerns the paper's Eq. (20), so not)."""
     if duration is not None:
         if isinstance(duration, bool) or not isinstance(duration, int | float):
             kind = type(duration).__name__
@@ -285,7 +297,7 @@ def run_paper(
     say = progress or (lambda _msg: None)
 
     def case(name: str, reading: Any = None) -> Any:
-        cs = configure(name, reading)
+        cs = configure(name, reading, base)
         if duration is not None:
             cs.duration = float(duration)
         return cs
@@ -298,10 +310,11 @@ def run_paper(
         for name in COMPARISONS:
             say(f"running comparison: {name}")
             others[name] = run_case(case(name), name)
-        say("running comparison: literal_k_theta")
-        others["literal_k_theta"] = run_case(
-            case("paper", _core.KThetaReading.Literal), "literal_k_theta"
-        )
+        if base is None:
+            say("running comparison: literal_k_theta")
+            others["literal_k_theta"] = run_case(
+                case("paper", _core.KThetaReading.Literal), "literal_k_theta"
+            )
     metrics = paper_metrics(paper, others)
     metrics["wall_time_s"] = paper.wall_time_s
     metrics["total_wall_time_s"] = time.perf_counter() - t0
@@ -314,6 +327,7 @@ def run_paper(
             write_comparison_figure(paper, others, out)
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
     if comparisons:
-        (out / "comparison.md").write_text(comparison_table(metrics))
+        first = "paper (adaptive, Eq. (20))" if base is None else "adaptive (the scenario's gains)"
+        (out / "comparison.md").write_text(comparison_table(metrics, first))
     np.savez_compressed(out / "paper_log.npz", **paper.log)  # type: ignore[arg-type]
     return metrics

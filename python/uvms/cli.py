@@ -101,6 +101,7 @@ def _paper(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"uvms paper: {msg}", file=sys.stderr)
 
+    base = _load(args.scenario, None, None)[0] if args.scenario is not None else None
     _out_dir(args.out)
     metrics = run_paper(
         args.out,
@@ -108,6 +109,7 @@ def _paper(args: argparse.Namespace) -> int:
         figures=not args.no_figures,
         duration=args.duration,
         progress=say,
+        base=base,
     )
     if args.json:
         print(json.dumps(metrics))
@@ -125,10 +127,11 @@ def _paper(args: argparse.Namespace) -> int:
             print(f"{k:32s} {metrics[k]}")
         if not args.no_comparisons:
             print()
-            print(comparison_table(metrics))
+            first = "paper (adaptive, Eq. (20))" if base is None else "adaptive (the scenario's gains)"
+            print(comparison_table(metrics, first))
         print(f"wrote {args.out}/fig1.png ... fig8.png and {args.out}/metrics.json")
     if args.animate:
-        return _paper_animate(args)
+        return _paper_animate(args, base)
     return 0
 
 
@@ -196,12 +199,19 @@ def _run(args: argparse.Namespace) -> int:
     }
     if diverged is not None:
         summary["diverged"] = log.meta["diverged"]
+    if args.figures and diverged is None and not interrupted:
+        from .case_study import run_case, write_figures
+
+        # the figures of `uvms paper`, from the same loop logged every 10th period
+        summary["figures"] = [str(f) for f in write_figures(run_case(cs, name), out)]
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if args.json:
         print(json.dumps(summary))
     else:
         for k, v in summary.items():
-            if k != "diverged":
+            if k == "figures":
+                print(f"{'figures':28s} {out}/fig1.png ... fig{len(v)}.png")
+            elif k != "diverged":
                 print(f"{k:28s} {v}")
     if diverged is not None:
         print(
@@ -314,13 +324,13 @@ def _animate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _paper_animate(args: argparse.Namespace) -> int:
+def _paper_animate(args: argparse.Namespace, base: Any = None) -> int:
     import numpy as np
 
     from .animate import animate_run
     from .case_study import configure
 
-    cs = configure("paper")
+    cs = configure("paper", base=base)
     if args.duration is not None:
         cs.duration = float(args.duration)
     with np.load(Path(args.out) / "paper_log.npz") as z:
@@ -332,7 +342,7 @@ def _paper_animate(args: argparse.Namespace) -> int:
                 cs,
                 raw,
                 out,
-                title="paper",
+                title="paper" if base is None else str(args.scenario),
                 progress=_frame_progress(args.quiet, f"uvms paper: {out.name}"),
             )
         except RuntimeError as exc:
@@ -518,6 +528,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the metrics as JSON on stdout")
     p.add_argument("--quiet", action="store_true", help="no progress messages")
     p.add_argument(
+        "--scenario",
+        default=None,
+        help="run the same study (the adaptive run and the comparison runs) on this scenario "
+        "file's system and gains instead of the paper's (e.g. bluerov2_alpha5)",
+    )
+    p.add_argument(
         "--animate",
         nargs="?",
         const=["html"],
@@ -535,6 +551,12 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--rate-hz", type=_positive_float, default=None, help="control rate [Hz]")
     r.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     r.add_argument("--quiet", action="store_true", help="no progress messages")
+    r.add_argument(
+        "--figures",
+        action="store_true",
+        help="also write fig1.png ... fig8.png, the figures of `uvms paper` (a second run of the "
+        "same loop, logged every 10th period)",
+    )
     r.add_argument(
         "--progress-every",
         type=_seconds,

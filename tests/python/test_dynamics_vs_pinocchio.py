@@ -121,16 +121,17 @@ def check_against_pinocchio(
 # --- 1. dry dynamics vs Pinocchio -------------------------------------------------------------
 
 
-def test_paper_dry_model_matches_pinocchio(paper_dry_model, rng, make_state):
-    params = paper_dry_model.parameters
+@pytest.mark.parametrize("name", ["paper_dry", "bluerov2_alpha5_dry"])
+def test_dry_named_models_match_pinocchio(name, rng, make_state):
+    """The paper's robot and the second platform (BlueROV2 Heavy + Reach Alpha 5), dry."""
+    model = uvms.model(name)
+    params = model.parameters
     assert params.environment.rho == 0.0
     oracle = PinOracle(params)
-    n = paper_dry_model.n_links
+    n = model.n_links
     for k in range(N_STATES):
-        state = make_state(paper_dry_model, rng)
-        check_against_pinocchio(
-            paper_dry_model, oracle, state, random_inputs(rng, n), f"paper_dry sample {k}"
-        )
+        state = make_state(model, rng)
+        check_against_pinocchio(model, oracle, state, random_inputs(rng, n), f"{name} sample {k}")
 
 
 def test_random_chains_match_pinocchio(rng, make_state):

@@ -13,10 +13,10 @@ import uvms
 LOG_KEYS = ("t", "p0_W", "Q0", "nu0", "q", "qdot")
 
 
-def conservative_parameters(dry: bool) -> uvms.ChainParameters:
-    """The paper's system with no gravity, current, damping or friction: kinetic energy (with the
-    added fluid's) is conserved. dry=True also drops the water."""
-    p = uvms.paper_parameters()
+def conservative_parameters(dry: bool, name: str = "paper") -> uvms.ChainParameters:
+    """A named system (default the paper's) with no gravity, current, damping or friction:
+    kinetic energy (with the added fluid's) is conserved. dry=True also drops the water."""
+    p = uvms.parameters_by_name(name)
     if dry:
         p = uvms.make_dry(p)
     p.environment.g = 0.0
@@ -202,11 +202,12 @@ def test_run_in_a_thread_does_not_block_the_main_thread(paper_model):
     assert gaps.max() < 0.5 * result["duration"]
 
 
+@pytest.mark.parametrize("name", ["paper", "bluerov2_alpha5"])
 @pytest.mark.parametrize("dry", [True, False], ids=["dry", "added_mass"])
-def test_kinetic_energy_is_conserved_in_free_motion(dry, rng, make_state):
+def test_kinetic_energy_is_conserved_in_free_motion(dry, name, rng, make_state):
     """No gravity, damping, current or friction: T (bodies + added fluid) is constant; RK4 at
     1 kHz over 1 s keeps it to ~1e-10 relative (error O(dt^4) per unit time)."""
-    model = uvms.ChainModel(conservative_parameters(dry))
+    model = uvms.ChainModel(conservative_parameters(dry, name))
     sim = uvms.Simulator(model)
     sim.set_state(make_state(model, rng, speed=0.5))
     T0 = sim.kinetic_energy()

@@ -15,10 +15,9 @@
 ///    Aug. 2022: Table 1 (standard DH), Table 2 (link mass, CoM, inertia), Table 3 (displaced
 ///    volume and centre of buoyancy) (§2.3).
 ///  - The public URDFs of the Alpha 5 and of the BlueROV2-with-arm (RDML `reach`, edxmorgan
-///    `uvms-simulator`, TUHH `uvms`; §2.1, §2.6) for the mount, and edxmorgan's identified joint
-///    friction (§2.3). Those files are FLU (x forward, y left, z up); every number taken from
-///    them is converted here to the NED body frame (x forward, y starboard, z down) with
-///    FLU → NED = Rx(π) = diag(1, −1, −1).
+///    `uvms-simulator`, TUHH `uvms`; §2.1, §2.6) for the mount. Those files are FLU (x forward,
+///    y left, z up); every number taken from them is converted here to the NED body frame
+///    (x forward, y starboard, z down) with FLU → NED = Rx(π) = diag(1, −1, −1).
 ///
 /// Choices between disagreeing sources:
 ///  - Vehicle: von Benzon's Table A1, not Wu 2018 (m 11.5 kg, damping 2-10 × smaller, §1.1):
@@ -73,7 +72,6 @@ struct AlphaLink {
   Vector3 products;           // I_COM products xy, xz, yz, SolidWorks sign +∫xy dm [kg mm²]
   double volume_L;            // displaced volume [L]
   Vector3 cob_mm;             // centre of buoyancy in {k} [mm]
-  double friction;            // identified viscous joint friction [N m s/rad] (edxmorgan, §2.3)
 };
 
 /// θ_c = atan(40 / 145.3) and a₂ = √(40² + 145.3²) mm: the elbow's offset in the data sheet's
@@ -86,13 +84,13 @@ inline AlphaLink alpha5_link(int k) {
   const double pi = kAlphaPi;
   const AlphaLink links[4] = {
       {0.020, pi / 2, 0.0462, pi, 0.161, {7.746, 0.112, 25.038}, {109.469, 122.362, 43.987},
-       {0.808, 29.828, 0.544}, 0.032, {2, -4, 31}, 2.396},
+       {0.808, 29.828, 0.544}, 0.032, {2, -4, 31}},
       {kAlphaA2, pi, 0.0, kAlphaThetaC - pi / 2, 0.38, {73.563, -0.091, -0.734},
-       {82.697, 847.148, 868.483}, {-74.836, -1.866, 0.317}, 0.218, {76, 0, -1}, 2.236},
+       {82.697, 847.148, 868.483}, {-74.836, -1.866, 0.317}, 0.218, {76, 0, -1}},
       {0.020, -pi / 2, 0.0, kAlphaThetaC - pi / 2, 0.142, {11.188, -16.660, 0.148},
-       {63.596, 40.651, 75.158}, {-21.363, -0.802, 0.337}, 0.032, {2, -4, 29}, 0.820},
+       {63.596, 40.651, 75.158}, {-21.363, -0.802, 0.337}, 0.032, {2, -4, 29}},
       {0.0, pi / 2, -0.180, pi / 2, 0.355, {-0.030, -1.482, -100.881}, {615.921, 625.307, 62.574},
-       {0.067, -7.916, -0.428}, 0.134, {0, 0, -97}, 0.357},
+       {0.067, -7.916, -0.428}, 0.134, {0, 0, -97}},
   };
   return links[k];
 }
@@ -100,7 +98,7 @@ inline AlphaLink alpha5_link(int k) {
 /// The housing (Reach link 0, fixed to the vehicle), in DH frame {0} (Table 2-3, §2.3 note).
 inline AlphaLink alpha5_housing() {
   return {0, 0, 0, 0, 0.234, {-52.425, -7.120, -0.037}, {45.012, 393.932, 397.995},
-          {2.832, -4.115, -0.010}, 0.157, {-53, -3, -1}, 0.0};
+          {2.832, -4.115, -0.010}, 0.157, {-53, -3, -1}};
 }
 
 /// The inertia tensor of a data-sheet row [kg m²]: the off-diagonals are minus the SolidWorks
@@ -296,8 +294,13 @@ struct TrimFloat {
 /// The platform: BlueROV2 Heavy (body 0, with the arm's housing and trim float), the Alpha 5's
 /// four joints in standard DH (data sheet Table 1, §3: a, α, d, θ offset per row, q_DH = q_URDF),
 /// links 1-4 from alpha5_link_body, the tool frame Rz(−π/2) at frame 4's origin (Table 1's
-/// tool row; x₅ is the approach direction), no current (a scenario sets it). Joint friction:
-/// edxmorgan's identified viscous values 2.396, 2.236, 0.820, 0.357 N m s/rad (§2.3).
+/// tool row; x₅ is the approach direction), no current (a scenario sets it).
+///
+/// No joint friction (ASSUMPTION). edxmorgan's identified viscous values (2.396, 2.236, 0.820,
+/// 0.357 N m s/rad, §2.3) belong with the gear motors' reflected rotor inertia, which neither
+/// the data sheet nor this model has: on the bare links they give time constants I/b down to
+/// 0.2 ms (wrist roll: 6.3e-5 kg m² against 0.357 N m s/rad), a stiffness that RK4 at 1 ms
+/// cannot integrate (it diverges in a few steps).
 [[nodiscard]] inline ChainParameters bluerov2_alpha5_parameters() {
   ChainParameters p;
   p.name = "bluerov2_alpha5";
@@ -312,7 +315,6 @@ struct TrimFloat {
     j.alpha = L.alpha;
     j.d = L.d;
     j.theta = L.theta;
-    j.friction = L.friction;
     p.joints.push_back(j);
     p.links.push_back(alpha5_link_body(k, p.environment.rho));
   }
