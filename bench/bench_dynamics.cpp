@@ -529,8 +529,7 @@ std::vector<RatioDef> ratio_definitions() {
        "pinocchio_rnea", br},
       {"mass_matrix_vs_pinocchio_crba_bluerov2_alpha5", "uvms_mass_matrix", br, "pinocchio_crba",
        br},
-      {"rk4_step_vs_mujoco_step_bluerov2_alpha5", "uvms_rk4_step", br, "mujoco_step_rk4_fluid",
-       br},
+      {"rk4_step_vs_mujoco_step_bluerov2_alpha5", "uvms_rk4_step", br, "mujoco_step_rk4_fluid", br},
       {"rk4_step_dry_vs_mujoco_step_dry_bluerov2_alpha5", "uvms_rk4_step_dry", br,
        "mujoco_step_rk4", br},
   };

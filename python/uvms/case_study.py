@@ -254,9 +254,7 @@ def write_comparison_figure(
 
 def comparison_table(metrics: dict[str, Any], first: str = "paper (adaptive, Eq. (20))") -> str:
     """Markdown table of the paper's run (named ``first``) against the comparison runs."""
-    rows = [(first, metrics)] + [
-        (name, metrics[name]) for name in COMPARISONS if name in metrics
-    ]
+    rows = [(first, metrics)] + [(name, metrics[name]) for name in COMPARISONS if name in metrics]
     if "literal_k_theta" in metrics:
         rows.append(("literal K_θ of Eq. (20)", metrics["literal_k_theta"]))
     head = (

@@ -127,7 +127,9 @@ def _paper(args: argparse.Namespace) -> int:
             print(f"{k:32s} {metrics[k]}")
         if not args.no_comparisons:
             print()
-            first = "paper (adaptive, Eq. (20))" if base is None else "adaptive (the scenario's gains)"
+            first = (
+                "paper (adaptive, Eq. (20))" if base is None else "adaptive (the scenario's gains)"
+            )
             print(comparison_table(metrics, first))
         print(f"wrote {args.out}/fig1.png ... fig8.png and {args.out}/metrics.json")
     if args.animate:

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 import uvms
 from uvms.case_study import configure, error_metrics, run_case
+from uvms.rt_log import model_fingerprint
 
 SCENARIO = Path(__file__).parents[2] / "scenarios" / "bluerov2_alpha5.yaml"
 G = 9.82  # von Benzon's g
@@ -26,7 +27,8 @@ def params() -> uvms.ChainParameters:
 
 def test_named_model_and_its_dry_variant(params):
     m = uvms.model("bluerov2_alpha5")
-    assert m.n_links == 4 and m.nv == 10
+    assert m.n_links == 4
+    assert m.nv == 10
     assert params.name == "bluerov2_alpha5"
     dry = uvms.model("bluerov2_alpha5_dry").parameters
     assert dry.environment.rho == 0.0
@@ -53,7 +55,8 @@ def test_links_in_dh_frames_match_the_reference_table(params):
     ]
     masses, volumes = (0.161, 0.38, 0.142, 0.355), (3.2e-5, 2.18e-4, 3.2e-5, 1.34e-4)
     for k, b in enumerate(params.links):
-        assert b.mass == masses[k] and b.volume == pytest.approx(volumes[k], rel=1e-12)
+        assert b.mass == masses[k]
+        assert b.volume == pytest.approx(volumes[k], rel=1e-12)
         np.testing.assert_allclose(b.r_G, r_G[k], atol=6e-6, err_msg=f"link {k + 1} r_G")
         np.testing.assert_allclose(b.r_B, r_B[k], atol=1e-6, err_msg=f"link {k + 1} r_B")
         xx, yy, zz, xy, xz, yz = inertia[k]
@@ -115,7 +118,7 @@ def test_buoyancy_figures_as_published(params):
     model = uvms.ChainModel(params)
     W = sum(model.body(i).weight for i in range(model.n_bodies))
     B = sum(model.body(i).buoyancy for i in range(model.n_bodies))
-    assert B - W == pytest.approx(131.59 - 132.57, abs=0.005)
+    assert pytest.approx(131.59 - 132.57, abs=0.005) == B - W
     arm_mass = 0.234 + sum(b.mass for b in params.links)  # housing + links 1-4
     assert arm_mass == pytest.approx(1.272, abs=1e-12)
     link_volume = sum(b.volume for b in params.links)
@@ -134,8 +137,9 @@ def test_vehicle_numbers_of_von_benzon(params):
     np.testing.assert_array_equal(np.diag(v.damping.D_lin), [13.7, 0, 33.0, 0, 0.8, 0])
     np.testing.assert_array_equal(v.damping.D_quad, [141, 217, 190, 1.19, 0.47, 1.5])
     # I_G: the vehicle's diag(0.26, 0.23, 0.37) plus the housing (0.234 kg at ~0.2 m)
-    I = np.asarray(v.I_G)
-    assert np.all(np.diag(I) - [0.26, 0.23, 0.37] > 0) and np.all(np.diag(I) - [0.26, 0.23, 0.37] < 0.01)
+    extra = np.diag(np.asarray(v.I_G)) - [0.26, 0.23, 0.37]
+    assert np.all(extra > 0)
+    assert np.all(extra < 0.01)
 
 
 def test_dissipation_with_damping(params, rng, make_state):
@@ -169,11 +173,87 @@ def test_scenario_plant_is_the_named_model_in_a_current(scenario, params):
     expected = params.copy()
     expected.environment.current_W = plant.environment.current_W
     assert np.linalg.norm(plant.environment.current_W) > 0.1
-    assert plant == expected
+    assert model_fingerprint(plant) == model_fingerprint(expected)  # every number, exactly
+    assert plant.name == "bluerov2_alpha5"
     assert not np.any(scenario.cs.nominal.environment.current_W)  # the controller does not know it
 
 
 @pytest.fixture(scope="module")
 def runs(scenario):
-    return {name: run_case(configure(name, base=scenario.cs), name) for name in
-            ("paper", "adaptation_off")}
+    return {
+        name: run_case(configure(name, base=scenario.cs), name)
+        for name in ("paper", "adaptation_off")
+    }
+
+
+def test_task_converges_with_adaptation(runs):
+    """Bounds from a run of the scenario as shipped (RMS 9.4 mm during the motion, max 14.3 mm,
+    final 1e-6 m, orientation final < 1e-6), with margin."""
+    m = error_metrics(runs["paper"])
+    assert m["ee_position_error_rms_m"] < 0.015
+    assert m["ee_position_error_max_m"] < 0.025
+    assert m["ee_position_error_final_m"] < 1e-4
+    assert m["ee_orientation_error_final"] < 1e-4
+    assert m["vehicle_force_peak_N"] < 30.0  # within a BlueROV2 Heavy's thrust (measured 16.4 N)
+    assert m["joint_torque_peak_Nm"] < 2.0  # measured 0.99 N m
+
+
+def test_adaptation_beats_thirty_percent_wrong_estimates(runs):
+    """Same controller, 9 parameters per body, estimates 30 % off (and 0 for the current):
+    adaptation off keeps a steady error (measured 18.5 mm), adaptation removes it."""
+    on, off = error_metrics(runs["paper"]), error_metrics(runs["adaptation_off"])
+    assert off["ee_position_error_final_m"] > 0.01
+    assert on["ee_position_error_final_m"] < 0.01 * off["ee_position_error_final_m"]
+    assert on["ee_position_error_rms_m"] < 0.7 * off["ee_position_error_rms_m"]
+    cfg = runs["paper"].case.controller
+    assert len(cfg.bodies) == 5
+    assert all(b.adapt for b in cfg.bodies)
+    assert runs["paper"].log["theta_hat"].shape[1] == 45  # 9 per body, nothing new per body
+
+
+def test_uvms_run_writes_the_figures(tmp_path):
+    from uvms.cli import main
+
+    assert (
+        main(
+            [
+                "run",
+                str(SCENARIO),
+                "--duration",
+                "0.5",
+                "--out",
+                str(tmp_path),
+                "--figures",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
+    for k in range(1, 9):
+        assert (tmp_path / f"fig{k}.png").stat().st_size > 1000
+    assert (tmp_path / "log.uvmslog").exists()
+
+
+def test_uvms_paper_runs_the_study_on_the_scenario(tmp_path):
+    from uvms.cli import main
+
+    assert (
+        main(
+            [
+                "paper",
+                "--scenario",
+                str(SCENARIO),
+                "--duration",
+                "1",
+                "--no-figures",
+                "--out",
+                str(tmp_path),
+                "--quiet",
+            ]
+        )
+        == 0
+    )
+    table = (tmp_path / "comparison.md").read_text()
+    assert "adaptive (the scenario's gains)" in table
+    assert "adaptation_off" in table
+    assert "literal" not in table  # that run concerns only the paper's Eq. (20)

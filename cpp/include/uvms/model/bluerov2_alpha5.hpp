@@ -79,6 +79,10 @@ struct AlphaLink {
 inline const double kAlphaThetaC = std::atan2(40.0, 145.3);
 inline const double kAlphaA2 = std::sqrt(40.0 * 40.0 + 145.3 * 145.3) * 1e-3;
 
+// The data sheet's rows, two lines each: a, α, d, θ offset; mass; CoM; I_COM diagonal; products;
+// volume; CoB.
+// clang-format off
+
 /// Links 1..4 of the Alpha 5 (k = 0..3); link 4 includes the closed jaws, as in Table 2.
 inline AlphaLink alpha5_link(int k) {
   const double pi = kAlphaPi;
@@ -100,6 +104,8 @@ inline AlphaLink alpha5_housing() {
   return {0, 0, 0, 0, 0.234, {-52.425, -7.120, -0.037}, {45.012, 393.932, 397.995},
           {2.832, -4.115, -0.010}, 0.157, {-53, -3, -1}};
 }
+
+// clang-format on
 
 /// The inertia tensor of a data-sheet row [kg m²]: the off-diagonals are minus the SolidWorks
 /// products (§2.3).
@@ -136,9 +142,9 @@ inline AlphaCylinder alpha5_cylinder(int k) {
   return cyl[k];
 }
 
-inline constexpr double kAlphaRadius = 0.020;  ///< tube radius [m] (product sheet: 40 mm OD)
-inline constexpr double kCylinderCd = 1.1;     ///< transverse C_D, subcritical cylinder
-inline constexpr double kEndCd = 0.8;          ///< axial C_D of a free end (link 4 only)
+inline constexpr double kAlphaRadius = 0.020;   ///< tube radius [m] (product sheet: 40 mm OD)
+inline constexpr double kCylinderCd = 1.1;      ///< transverse C_D, subcritical cylinder
+inline constexpr double kEndCd = 0.8;           ///< axial C_D of a free end (link 4 only)
 inline constexpr double kJawDragArea = 0.0054;  ///< two closed plates ≈ 90 × 30 mm [m²]
 inline constexpr double kJawCd = 1.2;           ///< flat plate
 inline constexpr double kJawAddedMass = 0.13;   ///< [kg], transverse (§2.5 table)
@@ -256,7 +262,7 @@ inline constexpr double kJawAddedMass = 0.13;   ///< [kg], transverse (§2.5 tab
 /// own mass neglected, centred 0.10 m above the mount's x (the top of the 0.254 m high frame).
 /// With it the whole system is as buoyant as the vehicle alone: B − W = −0.98 N.
 struct TrimFloat {
-  double volume;  ///< [m³]
+  double volume;   ///< [m³]
   Vector3 centre;  ///< in the vehicle frame [m]
 };
 
