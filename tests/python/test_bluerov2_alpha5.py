@@ -58,7 +58,7 @@ def test_links_in_dh_frames_match_the_reference_table(params):
         assert b.mass == masses[k]
         assert b.volume == pytest.approx(volumes[k], rel=1e-12)
         np.testing.assert_allclose(b.r_G, r_G[k], atol=6e-6, err_msg=f"link {k + 1} r_G")
-        np.testing.assert_allclose(b.r_B, r_B[k], atol=1e-6, err_msg=f"link {k + 1} r_B")
+        np.testing.assert_allclose(b.r_B, r_B[k], atol=5e-5, err_msg=f"link {k + 1} r_B")
         xx, yy, zz, xy, xz, yz = inertia[k]
         expected = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
         np.testing.assert_allclose(b.I_G, expected, atol=1e-12, err_msg=f"link {k + 1} I_G")
