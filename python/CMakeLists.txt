@@ -50,6 +50,8 @@ else()
 endif()
 
 install(TARGETS _core LIBRARY DESTINATION uvms COMPONENT python)
-# The scenario files shipped with the package (uvms run paper, uvms plant-server).
-install(FILES "${PROJECT_SOURCE_DIR}/scenarios/paper.yaml" DESTINATION uvms/scenarios
-        COMPONENT python)
+# The scenario files shipped with the package (uvms run paper, uvms run bluerov2_alpha5,
+# uvms plant-server).
+install(FILES "${PROJECT_SOURCE_DIR}/scenarios/paper.yaml"
+              "${PROJECT_SOURCE_DIR}/scenarios/bluerov2_alpha5.yaml"
+        DESTINATION uvms/scenarios COMPONENT python)

@@ -227,7 +227,10 @@ def write_figures(run: Run, out: str | os.PathLike[str]) -> list[Path]:
 
 
 def write_comparison_figure(
-    paper: Run, others: dict[str, Run], out: str | os.PathLike[str]
+    paper: Run,
+    others: dict[str, Run],
+    out: str | os.PathLike[str],
+    title: str = "End-effector position error, paper's controller and comparison runs",
 ) -> Path:
     """``comparison.png``: end-effector position error norm of every run on the same task."""
     out = Path(out)
@@ -239,7 +242,7 @@ def write_comparison_figure(
     fig, ax = plt.subplots(figsize=(7.0, 3.6), dpi=110)
     for run in [paper, *others.values()]:
         ax.plot(run.log["t"], _norms(run.log["e_p"]) * 1e3, label=run.name, linewidth=1.2)
-    ax.set_title("End-effector position error, paper's controller and comparison runs")
+    ax.set_title(title)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("|e_p| [mm]")
     ax.set_yscale("log")
@@ -302,7 +305,7 @@ def run_paper(
 
     t0 = time.perf_counter()
     say("running the paper's controller")
-    paper = run_case(case("paper"), "paper")
+    paper = run_case(case("paper"), "paper" if base is None else "adaptive")
     others: dict[str, Run] = {}
     if comparisons:
         for name in COMPARISONS:
@@ -321,8 +324,11 @@ def run_paper(
     if figures:
         say("writing figures")
         write_figures(paper, out)
-        if others:
+        if others and base is None:
             write_comparison_figure(paper, others, out)
+        elif others:
+            title = "End-effector position error, the adaptive controller and comparison runs"
+            write_comparison_figure(paper, others, out, title)
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
     if comparisons:
         first = "paper (adaptive, Eq. (20))" if base is None else "adaptive (the scenario's gains)"
