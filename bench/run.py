@@ -1188,12 +1188,19 @@ class Target:
     what: str
 
 
+BR = "bluerov2_alpha5"
+
 TARGETS = [
     Target("control_step_vs_pinocchio_rnea", "<=", 0.5, "control step ÷ Pinocchio RNEA"),
     Target("control_ik_step_vs_pinocchio_rnea", "<=", 1.0, "control step + IK ÷ Pinocchio RNEA"),
     Target("control_step_vs_flop_bound", "<=", 3.0, "control step ÷ its flop bound (FMA peak)"),
     Target("forward_dynamics_vs_pinocchio_aba", "<=", 1.0, "forward dynamics ÷ Pinocchio ABA"),
     Target("rk4_step_vs_mujoco_step", "<=", 0.5, "RK4 step ÷ MuJoCo mj_step (RK4, fluid)"),
+    # the same four on the second platform (BlueROV2 Heavy + Reach Alpha 5)
+    Target(f"control_step_vs_pinocchio_rnea_{BR}", "<=", 0.5, "control step ÷ RNEA, BlueROV2"),
+    Target(f"control_ik_step_vs_pinocchio_rnea_{BR}", "<=", 1.0, "control + IK ÷ RNEA, BlueROV2"),
+    Target(f"forward_dynamics_vs_pinocchio_aba_{BR}", "<=", 1.0, "forward dyn. ÷ ABA, BlueROV2"),
+    Target(f"rk4_step_vs_mujoco_step_{BR}", "<=", 0.5, "RK4 step ÷ mj_step, BlueROV2"),
     Target("control_step_scaling_64_over_8", "<=", 9.0, "control step, time(64) ÷ time(8)"),
     Target("forward_dynamics_scaling_64_over_8", "<=", 9.0, "forward dynamics, time(64) ÷ time(8)"),
     Target("python_control_step_overhead_ns", "<=", 1000.0, "Python control step − C++ [ns]"),
