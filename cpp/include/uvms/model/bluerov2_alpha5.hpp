@@ -25,8 +25,8 @@
 ///    use; Wu's vehicle predates the kit's extra ballast (§1.1, forum note). ρ = 1000 kg/m³ and
 ///    g = 9.82 m/s² as in von Benzon.
 ///  - Arm base height d₁: the data sheet's 46.2 mm, not the URDFs' 47.0 mm (14 + 33 mm; the only
-///    disagreement between the data sheet and the URDF, 0.8 mm at the tool, §3): the issue asks
-///    for the data sheet, the manufacturer's own document.
+///    disagreement between the data sheet and the URDF, 0.8 mm at the tool, §3): the data sheet
+///    is the manufacturer's own document, the source of every other number of the arm here.
 ///  - Inertial frame {0} of the housing: Fig. 7 of the data sheet, not its text (§2.3 note): with
 ///    the text's "rotation π" the housing's CoM would lie outside the housing.
 ///  - Mount: edxmorgan's (0.19, 0, −0.12) m FLU from base_link with rpy (π, 0, 0), i.e. DH frame 0
