@@ -111,6 +111,35 @@ def test_dh_table_reproduces_the_urdf_chain(params, rng):
         np.testing.assert_allclose(T45[:3, :3], _rz(-np.pi / 2), atol=1e-15)
 
 
+def test_link_cylinders_match_the_reference_table(params):
+    """The ASSUMED cylinder hydrodynamics against the reference's §2.5 table (computed there,
+    rounded): transverse added mass and added inertia about the cylinder's centre, transverse
+    drag; link 4 adds the jaws (0.13 kg, 3.24 N s^2/m^2) and its free end's axial drag."""
+    centres = [(-0.020, -0.0165, 0), (-0.0755, 0, 0), (0, 0, -0.0165), (0, 0.092, 0)]
+    added_mass = (0.050, 0.188, 0.050, 0.138)
+    added_inertia = (6.7e-6, 3.5e-4, 6.7e-6, 1.4e-4)
+    drag = (0.88, 3.30, 0.88, 2.42)
+    for k, b in enumerate(params.links):
+        c = np.array(centres[k], dtype=float)
+        S = np.array([[0, -c[2], c[1]], [c[2], 0, -c[0]], [-c[1], c[0], 0]])
+        X_inv = np.eye(6)
+        X_inv[:3, 3:] = S  # the inverse of the twist map origin -> centre
+        M_c = X_inv.T @ np.asarray(b.M_A) @ X_inv  # the added mass about the centre
+        jaw = 0.13 if k == 3 else 0.0
+        trans = np.sort(np.linalg.eigvalsh(M_c[:3, :3]))
+        np.testing.assert_allclose(trans, [0, added_mass[k] + jaw, added_mass[k] + jaw], atol=6e-4)
+        if k < 3:  # link 4's jaws sit off the centre, coupling its rotations
+            rot = np.sort(np.linalg.eigvalsh(M_c[3:, 3:]))
+            np.testing.assert_allclose(
+                rot, [0, added_inertia[k], added_inertia[k]], rtol=0.05, atol=1e-15
+            )
+        transverse = np.sort(np.asarray(b.damping.D_quad[:3]))[1:]
+        expected = drag[k] + (0.5 * 1000 * 1.2 * 0.0054 if k == 3 else 0.0)
+        np.testing.assert_allclose(transverse, [expected, expected], atol=0.006)
+    assert params.links[3].damping.D_quad[1] == pytest.approx(0.50, abs=0.005)  # free end
+    np.testing.assert_array_equal(np.asarray(params.links[3].damping.r_D)[[0, 2]], [0, 0])
+
+
 def test_buoyancy_figures_as_published(params):
     """von Benzon: W = 132.57 N, B = 131.59 N (B - W = -0.98 N); the data sheet's arm (housing
     and links) weighs 1.272 kg and displaces 0.573 L; the trim float cancels the arm's wet

@@ -259,7 +259,8 @@ inline constexpr double kJawAddedMass = 0.13;   ///< [kg], transverse (§2.5 tab
 /// The float that trims the arm (ASSUMPTION, as §1.3 recommends; TUHH carry 0.899 kg-equivalent
 /// and Reach's product sheet gives 0.9 kg in water): a displaced volume whose buoyancy cancels
 /// the wet weight of the housing and links 1-4 (the data sheet's masses minus ρ × volumes), its
-/// own mass neglected, centred 0.10 m above the mount's x (the top of the 0.254 m high frame).
+/// own mass neglected, centred at the mount's x, 0.10 m above the CoG (near the top of the
+/// 0.254 m high frame).
 /// With it the whole system is as buoyant as the vehicle alone: B − W = −0.98 N.
 struct TrimFloat {
   double volume;   ///< [m³]
