@@ -459,5 +459,6 @@ void bind_model(py::module_& m) {
   m.def("make_dry", &make_dry, py::arg("p"),
         "The dry variant of p: rho = 0, no added mass, damping, current or friction.");
   m.def("parameters_by_name", &parameters_by_name, py::arg("name"),
-        "Parameters by name: 'paper', 'paper_dry', 'paper_chain_N', 'paper_chain_N_dry'.");
+        "Parameters by name: 'paper', 'paper_dry', 'paper_chain_N', 'paper_chain_N_dry', "
+        "'bluerov2_alpha5' (BlueROV2 Heavy + Reach Alpha 5), 'bluerov2_alpha5_dry'.");
 }

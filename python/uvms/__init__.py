@@ -107,7 +107,8 @@ except _metadata.PackageNotFoundError:  # a source tree on sys.path, not an inst
 def model(name: str) -> ChainModel:
     """The validated ChainModel of a named model: ``ChainModel(parameters_by_name(name))``.
 
-    Names: 'paper' (the Sec. 4 case study), 'paper_dry', 'paper_chain_N', 'paper_chain_N_dry'.
+    Names: 'paper' (the Sec. 4 case study), 'paper_dry', 'paper_chain_N', 'paper_chain_N_dry',
+    'bluerov2_alpha5' (BlueROV2 Heavy + Reach Alpha 5, the second platform), 'bluerov2_alpha5_dry'.
     """
     return ChainModel(parameters_by_name(name))
 

@@ -2165,7 +2165,7 @@ def paper_parameters() -> ChainParameters:
 
 def parameters_by_name(name: str) -> ChainParameters:
     """
-    Parameters by name: 'paper', 'paper_dry', 'paper_chain_N', 'paper_chain_N_dry'.
+    Parameters by name: 'paper', 'paper_dry', 'paper_chain_N', 'paper_chain_N_dry', 'bluerov2_alpha5' (BlueROV2 Heavy + Reach Alpha 5), 'bluerov2_alpha5_dry'.
     """
 
 def quat_conjugate(
