@@ -48,8 +48,8 @@
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
 #include "uvms/control/trajectory.hpp"
-#include "uvms/sim/case_study.hpp"
 #include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/paper.hpp"
 #include "uvms/uvms.hpp"  // does not include control/ and sim/{case_study,closed_loop}
 
 #ifndef UVMS_BENCH_CXX_FLAGS
@@ -130,7 +130,7 @@ Options parse_options(int argc, char** argv) {
     if (!samples_set) o.samples = 5;
     if (!target_set) o.target_ns = 2e5;
   }
-  if (std::isnan(o.sim_time)) o.sim_time = uvms::paper_case_study().duration;
+  if (std::isnan(o.sim_time)) o.sim_time = uvms::paper_scenario().duration;
   if (o.runs < 1 || o.samples < 1 || !(o.target_ns > 0.0) || !(o.sim_time > 0.0))
     usage("runs, samples, target, sim-time > 0");
   return o;
@@ -356,7 +356,7 @@ std::unique_ptr<Models> build_models(int n, std::mt19937& rng) {
   // is that state perturbed, with desired motions and end-effector references near it
   State base(n);
   if (m->name == "paper") {
-    base = uvms::paper_case_study().initial;
+    base = uvms::paper_scenario().initial;
   } else {
     base.q = randomX(rng, n, 1.0);
   }
@@ -580,7 +580,7 @@ void add_kernels(Models& mm, std::vector<Kernel>& ks) {
 
 /// The case study's closed loop and plant (paper model only).
 struct CaseStudyKernels {
-  uvms::CaseStudy cs = uvms::paper_case_study();
+  uvms::Scenario cs = uvms::paper_scenario();
   uvms::ClosedLoop loop = uvms::make_closed_loop(cs);
   uvms::Simulator sim{uvms::ChainModel(cs.plant), cs.dt};
   Vector6 h0 = Vector6::Zero();
@@ -686,7 +686,7 @@ struct CaseStudyRun {
 };
 
 CaseStudyRun case_study_once(double sim_time) {
-  const uvms::CaseStudy cs = uvms::paper_case_study();
+  const uvms::Scenario cs = uvms::paper_scenario();
   uvms::ClosedLoop loop = uvms::make_closed_loop(cs);
   uvms::ClosedLoopLog log;
   const auto steps = static_cast<Eigen::Index>(std::lround(sim_time / cs.dt));
@@ -883,7 +883,7 @@ int main(int argc, char** argv) {
     << "    \"state_pool\": " << kPool << ",\n"
     << "    \"wall_s\": " << jnum(wall_s) << ",\n"
     << "    \"case_study\": "
-    << jstr("uvms::make_closed_loop(paper_case_study()).run(" +
+    << jstr("uvms::make_closed_loop(paper_scenario()).run(" +
             std::to_string(std::lround(opt.sim_time / kDt)) +
             " steps, log every step): IK + control + RK4 plant at 1 kHz, once per run")
     << ",\n"

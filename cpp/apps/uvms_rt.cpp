@@ -47,8 +47,8 @@
 #include "uvms/rt/plant_interface.hpp"
 #include "uvms/rt/realtime_setup.hpp"
 #include "uvms/rt/ring_log.hpp"
-#include "uvms/sim/case_study.hpp"
 #include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/paper.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #ifdef UVMS_HAVE_YAML
 #include "uvms/io/scenario.hpp"
@@ -282,7 +282,7 @@ std::string non_finite_field(const State& x) {
 /// The whole run: built before the loop (the only place that allocates).
 class Runner {
  public:
-  Runner(const Args& a, CaseStudy cs, std::string scenario_name)
+  Runner(const Args& a, Scenario cs, std::string scenario_name)
       : args_(a),
         cs_(std::move(cs)),
         name_(std::move(scenario_name)),
@@ -604,7 +604,7 @@ class Runner {
 
  private:
   Args args_;
-  CaseStudy cs_;
+  Scenario cs_;
   std::string name_;
   ClosedLoop loop_;
   ChainModel plant_model_;
@@ -640,18 +640,17 @@ class Runner {
 
 int main(int argc, char** argv) {
   const Args args = parse_args(argc, argv);
-  CaseStudy cs;
+  Scenario cs;
   std::string name = "paper";
   std::string mode = "realtime";
   try {
     if (args.scenario.empty()) {
-      cs = paper_case_study();
+      cs = paper_scenario();
     } else {
 #ifdef UVMS_HAVE_YAML
-      Scenario sc = load_scenario_file(args.scenario);
-      cs = std::move(sc.cs);
-      name = sc.name;
-      mode = sc.mode;
+      cs = load_scenario_file(args.scenario);
+      name = cs.name;
+      mode = cs.mode;
 #else
       throw std::invalid_argument("--scenario: this uvms-rt was built without yaml-cpp");
 #endif

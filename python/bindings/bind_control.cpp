@@ -17,8 +17,9 @@
 #include "uvms/control/inverse_kinematics.hpp"
 #include "uvms/control/regressor.hpp"
 #include "uvms/control/trajectory.hpp"
-#include "uvms/sim/case_study.hpp"
 #include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/paper.hpp"
+#include "uvms/sim/scenario.hpp"
 
 using namespace uvms;
 using uvms::bind::ArrayD;
@@ -35,7 +36,7 @@ void retire_members(ControllerConfig& c) {
   retire_views(c.bodies);
   retire_views(c.theta_hat0);
 }
-void retire_members(CaseStudy& cs) {
+void retire_members(Scenario& cs) {
   retire_members(cs.plant);
   retire_members(cs.nominal);
   retire_members(cs.controller);
@@ -121,32 +122,13 @@ void bind_control(py::module_& m) {
   uvms::bind::def_copy(bg);
   uvms::bind::bind_list_view<BodyGains>(m, "BodyGainsList", "BodyGains");
   uvms::bind::bind_list_view<Vector9>(m, "ArrayList", "arrays");
-  prop(bg, "K_v", &BodyGains::K_v, "K_v,i of Eq. (13), (6, 6), SPD.");
-  prop(bg, "K_theta", &BodyGains::K_theta, "K_theta,i of Eq. (16) (the law uses its inverse).");
-  prop(bg, "adapt", &BodyGains::adapt, "Integrate the update law (16) for this body.");
-  prop(bg, "theta_min", &BodyGains::theta_min, "Lower projection bounds of theta_hat (9,).");
-  prop(bg, "theta_max", &BodyGains::theta_max, "Upper projection bounds of theta_hat (9,).");
+  uvms::bind::bind_fields(bg);
 
   py::class_<ControllerConfig> cc(m, "ControllerConfig",
                                   "Configuration of the adaptive controller, Eqs. (10)-(18).");
   cc.def(py::init<>());
   uvms::bind::def_copy(cc);
-  prop(cc, "lambda_p0", &ControllerConfig::lambda_p0, "lambda_p,0 of Eq. (10) [1/s].");
-  prop(cc, "lambda_o0", &ControllerConfig::lambda_o0, "lambda_o,0 of Eq. (10) [1/s].");
-  prop(cc, "lambda_", &ControllerConfig::lambda, "lambda_i of Eq. (10), (n,) [1/s].");
-  prop(cc, "bodies", &ControllerConfig::bodies,
-       "BodyGains of bodies 0..n: a live BodyGainsList (cfg.bodies[0].adapt = False changes cfg).");
-  prop(cc, "theta_hat0", &ControllerConfig::theta_hat0,
-       "Initial estimates, n+1 arrays (9,): a live ArrayList (cfg.theta_hat0[0] = a changes cfg).");
-  prop(cc, "feedforward", &ControllerConfig::feedforward,
-       "Add the nominal model's inertial, Coriolis and damping terms of Y' (Eq. (13)).");
-  prop(cc, "h0_max", &ControllerConfig::h0_max, "Saturation |h0| (6,) [N, N m]; inf = none.");
-  prop(cc, "tau_max", &ControllerConfig::tau_max, "Saturation |tau| (n,) [N m]; inf = none.");
-  prop(cc, "freeze_adaptation_when_saturated", &ControllerConfig::freeze_adaptation_when_saturated,
-       "Hold theta_hat while saturated.");
-  prop(cc, "adaptation_scale_when_saturated", &ControllerConfig::adaptation_scale_when_saturated,
-       "While saturated, integrate Eq. (16) over this fraction of dt, in [0, 1] (1 = unchanged, "
-       "0 = freeze).");
+  uvms::bind::bind_fields(cc);
   cc.def(
       "validate", [](const ControllerConfig& c, int n) { c.validate(n); }, py::arg("n"),
       "Raise ValueError naming the field if the configuration does not fit n links.");
@@ -311,25 +293,7 @@ void bind_control(py::module_& m) {
   py::class_<IkConfig> ikc(m, "IkConfig", "Gains of the closed-loop inverse kinematics.");
   ikc.def(py::init<>());
   uvms::bind::def_copy(ikc);
-  prop(ikc, "mode", &IkConfig::mode, "IkMode.ArmOnly (paper) or IkMode.WholeSystem.");
-  prop(ikc, "K_p", &IkConfig::K_p, "CLIK position gain [1/s].");
-  prop(ikc, "K_o", &IkConfig::K_o, "CLIK orientation gain [1/s].");
-  prop(ikc, "damping_max", &IkConfig::damping_max, "Largest DLS damping.");
-  prop(ikc, "sigma_threshold", &IkConfig::sigma_threshold, "DLS active below this sigma_min.");
-  prop(ikc, "exact_sigma_min", &IkConfig::exact_sigma_min,
-       "sigma_min(J) by an eigen-solver every step (the slow reference path) instead of tracking "
-       "it by inverse iteration (default False).");
-  prop(ikc, "max_error_p", &IkConfig::max_error_p,
-       "Norm the position error is clamped to in the CLIK feedback [m] (inf: none).");
-  prop(ikc, "max_error_o", &IkConfig::max_error_o,
-       "Norm the attitude error (eps) is clamped to in the CLIK feedback (inf: none).");
-  prop(ikc, "qdot_max", &IkConfig::qdot_max,
-       "Largest |qdot_d,i| (and |nu_d,0| entries in WholeSystem); larger rates are scaled down "
-       "uniformly (inf: none).");
-  prop(ikc, "qddot_max", &IkConfig::qddot_max,
-       "Largest |qddot_d,i| (and |nu_dot_d,0| entries in WholeSystem), as qdot_max.");
-  prop(ikc, "K_vehicle_p", &IkConfig::K_vehicle_p, "WholeSystem vehicle position gain [1/s].");
-  prop(ikc, "K_vehicle_o", &IkConfig::K_vehicle_o, "WholeSystem vehicle attitude gain [1/s].");
+  uvms::bind::bind_fields(ikc);
   py::class_<InverseKinematics>(m, "InverseKinematics",
                                 "Closed-loop inverse kinematics of Eq. (7) with DLS.")
       .def(py::init<const ChainModel&, const IkConfig&>(), py::arg("model"), py::arg("config"))
@@ -366,24 +330,16 @@ void bind_control(py::module_& m) {
   py::enum_<KThetaReading>(m, "KThetaReading", "How Eq. (20)'s K_theta enters Eq. (16).")
       .value("AdaptationGain", KThetaReading::AdaptationGain)
       .value("Literal", KThetaReading::Literal);
-  py::class_<CaseStudy> cs(m, "CaseStudy", "All the pieces of the Sec. 4 closed-loop study.");
+  py::class_<Scenario> cs(m, "Scenario",
+                          "One closed-loop study (sim/scenario.hpp): plant, controller's model "
+                          "and gains, inverse kinematics, task, initial state, faults, rate. "
+                          "CaseStudy is the same class (its former name).");
   cs.def(py::init<>());
   uvms::bind::def_copy(cs);
-  prop(cs, "plant", &CaseStudy::plant, "ChainParameters of the simulated system (a live view).");
-  prop(cs, "nominal", &CaseStudy::nominal,
-       "ChainParameters of the controller's model (a live view).");
-  prop(cs, "controller", &CaseStudy::controller,
-       "ControllerConfig (a live view: cs.controller.feedforward = True changes cs).");
-  prop(cs, "ik", &CaseStudy::ik, "IkConfig (a live view).");
-  prop(cs, "initial", &CaseStudy::initial, "Initial State (a live view).");
-  prop(cs, "line_displacement", &CaseStudy::line_displacement, "Line of the task (3,) [m].");
-  prop(cs, "n_travels", &CaseStudy::n_travels, "Number of travels along the line.");
-  prop(cs, "travel_time", &CaseStudy::travel_time, "Duration of one travel [s].");
-  prop(cs, "dt", &CaseStudy::dt, "Control period [s].");
-  prop(cs, "plant_substeps", &CaseStudy::plant_substeps, "Plant steps per control period.");
-  prop(cs, "duration", &CaseStudy::duration, "Run length [s].");
-  prop(cs, "faults", &CaseStudy::faults, "FaultConfig injected into the loop (a live view).");
-  m.def("paper_case_study", &paper_case_study, py::arg("reading") = KThetaReading::AdaptationGain,
+  uvms::bind::bind_fields(cs);
+  // Scenario.cs (the scenario itself, for code of the CaseStudy days): python/uvms/__init__.py
+  m.attr("CaseStudy") = cs;
+  m.def("paper_case_study", &paper_scenario, py::arg("reading") = KThetaReading::AdaptationGain,
         "The paper's case study (Sec. 4), with the gains of Eq. (20).");
   m.def(
       "paper_controller_config",
@@ -396,7 +352,7 @@ void bind_control(py::module_& m) {
       "The gains of Eq. (20) and initial estimates for a model.");
   m.def("true_restoring_parameters", &true_restoring_parameters, py::arg("model"),
         "True theta of Eq. (14) of every body with no current, n+1 arrays (9,).");
-  m.def("case_study_trajectory", &case_study_trajectory, py::arg("cs"),
+  m.def("case_study_trajectory", &scenario_trajectory, py::arg("cs"),
         "The line task of a case study, from its initial end-effector pose.");
 
   py::class_<ClosedLoop>(m, "ClosedLoop", "Trajectory, IK, controller and plant, stepped together.")
@@ -404,7 +360,7 @@ void bind_control(py::module_& m) {
                     const WaypointTrajectory&, double, int, const FaultConfig&>(),
            py::arg("plant"), py::arg("controller"), py::arg("ik"), py::arg("trajectory"),
            py::arg("dt_control"), py::arg("plant_substeps") = 1, py::arg("faults") = FaultConfig())
-      .def(py::init([](const CaseStudy& c) { return make_closed_loop(c); }), py::arg("cs"),
+      .def(py::init([](const Scenario& c) { return make_closed_loop(c); }), py::arg("cs"),
            "The closed loop of a case study, set to its initial state.")
       .def("reset", &ClosedLoop::reset, py::arg("x"), "Set the plant state; restart the IK.")
       .def(

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Attributes of the plain-data classes (ChainParameters, BodyParameters, ControllerConfig,
-/// CaseStudy, FaultConfig, State, ...), bound by one rule so that a write through an attribute
+/// Scenario, FaultConfig, State, ...), bound by one rule so that a write through an attribute
 /// is never lost without a word (the module docstring states it for users):
 ///
 /// - a struct attribute (cs.controller, p.vehicle) is a live view of the owner's member: writes
@@ -17,11 +17,14 @@
 ///   write (a[0] = 1, a += 1) raises ValueError, assign the whole array instead. A view would
 ///   dangle once the attribute's length changes, and a writable copy drops the write silently.
 ///
-/// field(cls, name, &T::member, doc) chooses the rule from the member's type.
+/// field(cls, name, &T::member, doc) chooses the rule from the member's type; bind_fields(cls)
+/// binds every field of T's table (uvms/fields.hpp), so that a field added to a struct's table
+/// is a Python attribute with no edit here.
 
 #include <pybind11/typing.h>
 
 #include <cstddef>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -29,11 +32,12 @@
 #include <vector>
 
 #include "bind_util.hpp"
+#include "uvms/fields.hpp"
 
 namespace uvms {
 struct ChainParameters;
 struct ControllerConfig;
-struct CaseStudy;
+struct Scenario;
 }  // namespace uvms
 
 namespace uvms::bind {
@@ -98,7 +102,7 @@ void retire_members(M&) {}
 // the structs that hold lists (defined in bind_control.cpp, where their setters are bound)
 void retire_members(ChainParameters& p);
 void retire_members(ControllerConfig& c);
-void retire_members(CaseStudy& cs);
+void retire_members(Scenario& sc);
 
 /// A live view of a std::vector member of a Python-owned object (see the file comment).
 template <class E>
@@ -266,6 +270,36 @@ void field(py::class_<T>& cls, const char* name, M T::*pm, const char* doc) {
     cls.def_property(
         name, [pm](const T& o) -> M { return o.*pm; }, [pm](T& o, const M& v) { o.*pm = v; }, doc);
   }
+}
+
+/// The Python docstring of a table field: its description, then how the attribute behaves.
+template <class F>
+std::string field_doc(const F& f) {
+  using M = typename F::Member;
+  std::string d = f.doc;
+  if (!d.empty() && d[0] >= 'a' && d[0] <= 'z') d[0] = static_cast<char>(d[0] - 'a' + 'A');
+  if (!d.empty() && d.back() != '.') d += '.';
+  if constexpr (is_eigen_plain_v<M>) {
+    d += " A read-only copy: assign a whole array.";
+  } else if constexpr (is_std_vector<M>::value) {
+    d += " A live list view: assign a whole list to change its length.";
+  } else if constexpr (std::is_class_v<M> && !std::is_same_v<M, std::string>) {
+    d += " A live view: writes through it change this object.";
+  }
+  return d;
+}
+
+/// Every field of T's table as an attribute (by field(); `lambda` becomes `lambda_`, a Python
+/// keyword otherwise), but those in `skip`, which the caller binds itself.
+template <class T>
+void bind_fields(py::class_<T>& cls, std::initializer_list<const char*> skip = {}) {
+  uvms::for_each_field<T>([&](const auto& f) {
+    for (const char* s : skip)
+      if (std::string(s) == f.name) return;
+    std::string name = f.name;
+    if (name == "lambda") name += "_";
+    field(cls, name.c_str(), f.member, field_doc(f).c_str());
+  });
 }
 
 }  // namespace uvms::bind

@@ -1,12 +1,15 @@
 /// @file
-/// Bindings of cpp/include/uvms/io/: scenario files. The ONE loader (io/scenario.hpp) serves
+/// Bindings of cpp/include/uvms/io/: scenario files. The ONE loader (io/scenario_reader.hpp) serves
 /// Python and the uvms-rt executable, so the two cannot disagree. Errors arrive as ValueError
 /// naming the file, the key path and the value.
 
+#include <pybind11/stl.h>
+
+#include <optional>
 #include <string>
 
 #include "bind_util.hpp"
-#include "uvms/sim/case_study.hpp"
+#include "uvms/sim/scenario.hpp"
 #ifdef UVMS_HAVE_YAML
 #include "uvms/io/scenario.hpp"
 #endif
@@ -62,44 +65,54 @@ void bind_io(py::module_& m) {
   using namespace uvms;
 #ifdef UVMS_HAVE_YAML
   m.attr("HAVE_YAML") = true;
-  py::class_<Scenario>(m, "Scenario", "A loaded scenario file: the case study and run options.")
-      .def_property_readonly(
-          "cs", [](Scenario& s) -> CaseStudy& { return s.cs; },
-          py::return_value_policy::reference_internal,
-          "The CaseStudy (a live view: writes through it change this Scenario).")
-      .def_readonly("name", &Scenario::name, "The scenario's name.")
-      .def_readonly("mode", &Scenario::mode, "Default uvms-rt mode: 'realtime' or 'lockstep'.");
   m.def(
       "load_scenario_file",
       [](const bind::FsPath& path) { return load_scenario_file(checked_name(path.bytes, "path")); },
       py::arg("path"),
-      "Load a YAML scenario file; ValueError naming file, key path and value on a bad one.");
+      "Load a YAML scenario file (its base: files merged in) as a Scenario; ValueError naming "
+      "file, key path and value on a bad one.");
   m.def(
       "load_scenario",
-      [](const bind::FsPath& path) {
-        return CaseStudy(load_scenario_file(checked_name(path.bytes, "path")).cs);
-      },
-      py::arg("path"), "The CaseStudy of a YAML scenario file (see load_scenario_file).");
+      [](const bind::FsPath& path) { return load_scenario_file(checked_name(path.bytes, "path")); },
+      py::arg("path"), "The Scenario of a YAML scenario file (as load_scenario_file).");
   m.def(
       "load_scenario_string",
       [](const std::string& text, const std::string& source) {
         return load_scenario_string(text, checked_name(source, "source"));
       },
       py::arg("text"), py::arg("source") = "<string>",
-      "Parse a scenario from YAML text; `source` names it in error messages.");
-  m.def("scenario_to_yaml", &scenario_to_yaml, py::arg("cs"), py::arg("name") = "scenario",
-        py::arg("mode") = "realtime",
-        "The scenario as commented YAML text; loading it gives back cs exactly.");
+      "Parse a scenario from YAML text; `source` names it in error messages (and a base: is "
+      "resolved relative to its directory).");
+  m.def(
+      "scenario_to_yaml",
+      [](const Scenario& sc, const std::optional<std::string>& name,
+         const std::optional<std::string>& mode, const std::optional<Scenario>& base,
+         const std::string& base_path) {
+        Scenario s = sc;
+        if (name) s.name = *name;
+        if (mode) s.mode = *mode;
+        if (base) return scenario_to_yaml(s, *base, base_path);
+        return scenario_to_yaml(s);
+      },
+      py::arg("cs"), py::arg("name") = py::none(), py::arg("mode") = py::none(), py::kw_only(),
+      py::arg("base") = py::none(), py::arg("base_path") = "",
+      "The scenario as commented YAML text (name, mode: None keeps the scenario's own); loading "
+      "it gives back cs exactly. With base (the Scenario of the file base_path): only the keys "
+      "that differ, after `base: base_path`.");
   m.def(
       "dump_scenario",
-      [](const CaseStudy& cs, const bind::FsPath& path, const std::string& name,
-         const std::string& mode) {
-        dump_scenario_file(cs, checked_name(path.bytes, "path"), name, mode);
+      [](const Scenario& sc, const bind::FsPath& path, const std::optional<std::string>& name,
+         const std::optional<std::string>& mode) {
+        Scenario s = sc;
+        if (name) s.name = *name;
+        if (mode) s.mode = *mode;
+        dump_scenario_file(s, checked_name(path.bytes, "path"));
       },
-      py::arg("cs"), py::arg("path"), py::arg("name") = "scenario", py::arg("mode") = "realtime",
-      "Write a CaseStudy as a YAML scenario file (exact round trip).");
-  m.def("same_case_study", &same_case_study, py::arg("a"), py::arg("b"),
-        "Exact equality of two case studies (every number compared with ==).");
+      py::arg("cs"), py::arg("path"), py::arg("name") = py::none(), py::arg("mode") = py::none(),
+      "Write a Scenario as a YAML scenario file (exact round trip).");
+  m.def("same_case_study", &same_scenario, py::arg("a"), py::arg("b"),
+        "Exact equality of two scenarios (every number compared with ==; name and mode, labels, "
+        "not compared).");
 #else
   m.attr("HAVE_YAML") = false;
   auto missing = [](const py::args&, const py::kwargs&) {

@@ -17,9 +17,9 @@
 #include "bind_fields.hpp"
 #include "bind_util.hpp"
 #include "uvms/model/body.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/model/hydrodynamics.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/model/rigid_body.hpp"
 
 using uvms::bind::ArrayD;
@@ -88,11 +88,8 @@ void bind_model(py::module_& m) {
             return e;
           }),
           py::kw_only(), py::arg("rho") = 1000.0, py::arg("g") = 9.81,
-          py::arg("current_W") = py::none(), "Environment (current_W None: no current).")
-      .def_readwrite("rho", &Environment::rho, "Fluid density [kg/m^3]; 0 gives the dry system.")
-      .def_readwrite("g", &Environment::g, "Gravitational acceleration [m/s^2].");
-  field(env, "current_W", &Environment::current_W,
-        "Current velocity v_c in the inertial frame (3,) [m/s]. A read-only copy.");
+          py::arg("current_W") = py::none(), "Environment (current_W None: no current).");
+  uvms::bind::bind_fields(env);
   uvms::bind::def_copy(env);
 
   py::class_<Damping> damp(m, "Damping",
@@ -108,14 +105,9 @@ void bind_model(py::module_& m) {
              return d;
            }),
            py::kw_only(), py::arg("D_lin") = py::none(), py::arg("D_quad") = py::none(),
-           py::arg("drag_norm") = 0.0, py::arg("r_D") = py::none(), "Damping (None entries: zero).")
-      .def_readwrite("drag_norm", &Damping::drag_norm,
-                     "Isotropic quadratic drag on the speed of r_D [N s^2/m^2].");
-  field(damp, "D_lin", &Damping::D_lin, "Linear damping (6, 6) [N s/m, N m s]. A read-only copy.");
-  field(damp, "D_quad", &Damping::D_quad,
-        "Diagonal quadratic damping (6,) [N s^2/m^2, N m s^2]. A read-only copy.");
-  field(damp, "r_D", &Damping::r_D,
-        "Damping reference point, body frame (3,) [m]. A read-only copy.");
+           py::arg("drag_norm") = 0.0, py::arg("r_D") = py::none(),
+           "Damping (None entries: zero).");
+  uvms::bind::bind_fields(damp);
   uvms::bind::def_copy(damp);
 
   m.def(
@@ -182,21 +174,9 @@ void bind_model(py::module_& m) {
            py::arg("r_B") = py::none(), py::arg("M_A") = py::none(),
            py::arg("damping") = py::none(),
            "Body parameters (None entries: the C++ defaults, zero vectors, I_G = I, M_A = 0).")
-      .def_readwrite("name", &BodyParameters::name, "Body name.")
-      .def_readwrite("mass", &BodyParameters::mass, "Mass [kg], > 0.")
-      .def_readwrite("volume", &BodyParameters::volume, "Displaced volume [m^3], > 0.")
       .def("validate", &BodyParameters::validate, py::arg("prefix"),
            "Raise ValueError naming prefix.field for any bad entry (called by ChainModel).");
-  field(body, "damping", &BodyParameters::damping,
-        "Damping coefficients (a live view: writes through it change this object).");
-  field(body, "r_G", &BodyParameters::r_G,
-        "Centre of gravity, body frame (3,) [m]. A read-only copy.");
-  field(body, "I_G", &BodyParameters::I_G,
-        "Inertia about the CoG, body axes (3, 3) [kg m^2], SPD. A read-only copy.");
-  field(body, "r_B", &BodyParameters::r_B,
-        "Centre of buoyancy, body frame (3,) [m]. A read-only copy.");
-  field(body, "M_A", &BodyParameters::M_A,
-        "Added mass about the body origin (6, 6), symmetric PSD. A read-only copy.");
+  uvms::bind::bind_fields(body);
   uvms::bind::def_copy(body);
 
   py::class_<BodyModel>(m, "BodyModel",
@@ -264,15 +244,9 @@ void bind_model(py::module_& m) {
           [](JointParameters& j, const JointTypeLike& t) {
             j.type = joint_type_from(t, "JointParameters.type");
           },
-          "JointType (assign a JointType or 'revolute' / 'prismatic').")
-      .def_readwrite("a", &JointParameters::a, "Link length [m].")
-      .def_readwrite("alpha", &JointParameters::alpha, "Link twist [rad].")
-      .def_readwrite("d", &JointParameters::d, "Link offset [m] (prismatic: added to q).")
-      .def_readwrite("theta", &JointParameters::theta,
-                     "Joint angle offset [rad] (revolute: added to q).")
-      .def_readwrite("friction", &JointParameters::friction,
-                     "Viscous joint friction [N m s/rad or N s/m], >= 0 (Eq. (5)).");
+          "JointType (assign a JointType or 'revolute' / 'prismatic').");
   auto joint = py::reinterpret_borrow<py::class_<JointParameters>>(m.attr("JointParameters"));
+  uvms::bind::bind_fields(joint, {"type"});  // type: above, a JointType or its name
   uvms::bind::def_copy(joint);
 
   uvms::bind::bind_list_view<JointParameters>(m, "JointParametersList", "JointParameters");
@@ -283,41 +257,27 @@ void bind_model(py::module_& m) {
       "Everything that defines a UVMS (Sec. 2), as plain data: vehicle (body 0), mount (DH frame "
       "0 in the vehicle frame), joints and links (1..n), tool (frame n+1 in frame n), "
       "environment, name.");
-  chain
-      .def(py::init([](const std::string& name, const std::optional<Environment>& environment,
-                       const std::optional<BodyParameters>& vehicle,
-                       const std::optional<Transform>& mount,
-                       const std::optional<std::vector<JointParameters>>& joints,
-                       const std::optional<std::vector<BodyParameters>>& links,
-                       const std::optional<Transform>& tool) {
-             ChainParameters p;
-             p.name = name;
-             if (environment) p.environment = *environment;
-             if (vehicle) p.vehicle = *vehicle;
-             if (mount) p.mount = *mount;
-             if (joints) p.joints = *joints;
-             if (links) p.links = *links;
-             if (tool) p.tool = *tool;
-             return p;
-           }),
-           py::kw_only(), py::arg("name") = "uvms", py::arg("environment") = py::none(),
-           py::arg("vehicle") = py::none(), py::arg("mount") = py::none(),
-           py::arg("joints") = py::none(), py::arg("links") = py::none(),
-           py::arg("tool") = py::none(), "Chain parameters (None entries: the C++ defaults).")
-      .def_readwrite("name", &ChainParameters::name, "Model name.");
-  field(chain, "environment", &ChainParameters::environment,
-        "The water (a live view: writes through it change this object).");
-  field(chain, "vehicle", &ChainParameters::vehicle,
-        "Body 0 (a live view: writes through it change this object).");
-  field(chain, "mount", &ChainParameters::mount,
-        "Arm base (DH frame 0) in the vehicle frame (a live view).");
-  field(chain, "tool", &ChainParameters::tool, "End-effector frame n+1 in frame n (a live view).");
-  field(chain, "joints", &ChainParameters::joints,
-        "Joints 1..n: a live JointParametersList (p.joints[0].a = 0.2 changes p); assign a whole "
-        "list to change their number.");
-  field(chain, "links", &ChainParameters::links,
-        "Link bodies 1..n, each in its DH frame: a live BodyParametersList (p.links[0].mass = 2 "
-        "changes p); assign a whole list to change their number.");
+  chain.def(py::init([](const std::string& name, const std::optional<Environment>& environment,
+                        const std::optional<BodyParameters>& vehicle,
+                        const std::optional<Transform>& mount,
+                        const std::optional<std::vector<JointParameters>>& joints,
+                        const std::optional<std::vector<BodyParameters>>& links,
+                        const std::optional<Transform>& tool) {
+              ChainParameters p;
+              p.name = name;
+              if (environment) p.environment = *environment;
+              if (vehicle) p.vehicle = *vehicle;
+              if (mount) p.mount = *mount;
+              if (joints) p.joints = *joints;
+              if (links) p.links = *links;
+              if (tool) p.tool = *tool;
+              return p;
+            }),
+            py::kw_only(), py::arg("name") = "uvms", py::arg("environment") = py::none(),
+            py::arg("vehicle") = py::none(), py::arg("mount") = py::none(),
+            py::arg("joints") = py::none(), py::arg("links") = py::none(),
+            py::arg("tool") = py::none(), "Chain parameters (None entries: the C++ defaults).");
+  uvms::bind::bind_fields(chain);
   uvms::bind::def_copy(chain);
 
   m.def(
@@ -414,13 +374,7 @@ void bind_model(py::module_& m) {
           [](const State& x, const py::typing::Dict<py::int_, py::object>&) { return x; },
           py::arg("memo"))
       .def("__repr__", &state_repr);
-  field(st, "p0_W", &State::p0_W, "Vehicle position, inertial frame (3,) [m]. A read-only copy.");
-  field(st, "Q0", &State::Q0,
-        "Vehicle attitude, unit quaternion [eta, eps] scalar first (4,). A read-only copy.");
-  field(st, "nu0", &State::nu0,
-        "Vehicle body twist nu_0^0 = [v; w] (6,) [m/s, rad/s], Eq. (6). A read-only copy.");
-  field(st, "q", &State::q, "Joint positions (n,) [rad or m]. A read-only copy.");
-  field(st, "qdot", &State::qdot, "Joint velocities (n,) [rad/s or m/s]. A read-only copy.");
+  uvms::bind::bind_fields(st);
 
   m.def("validate_state", &validate_state, py::arg("model"), py::arg("state"),
         "Raise ValueError naming the field if state does not fit model (sizes), is not finite or "

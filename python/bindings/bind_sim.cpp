@@ -121,35 +121,7 @@ void bind_sim(py::module_& m) {
       "array (cs.faults.current_step_W = [0.2, 0, 0]); cs.faults is a live view.");
   fc.def(py::init<>());
   uvms::bind::def_copy(fc);
-  // the rule of bind_fields.hpp: array attributes are read-only copies (assign whole arrays)
-  auto rw = [&fc](const char* name, auto pm, const char* doc) {
-    uvms::bind::field(fc, name, pm, doc);
-  };
-  rw("noise_p0_W", &FaultConfig::noise_p0_W, "Std dev of the vehicle position (3,) [m].");
-  rw("noise_attitude", &FaultConfig::noise_attitude,
-     "Std dev of a small rotation about the body axes (3,) [rad].");
-  rw("noise_nu0", &FaultConfig::noise_nu0, "Std dev of the vehicle twist (6,) [m/s, rad/s].");
-  rw("noise_q", &FaultConfig::noise_q, "Std dev of q (n,) or empty [rad].");
-  rw("noise_qdot", &FaultConfig::noise_qdot, "Std dev of qdot (n,) or empty [rad/s].");
-  rw("seed", &FaultConfig::seed, "Seed of the noise (mt19937_64 + Box-Muller).");
-  rw("delay_periods", &FaultConfig::delay_periods, "Measurement delay [control periods], >= 0.");
-  rw("h0_max", &FaultConfig::h0_max, "Actuator limits |h0| (6,) [N, N m]; inf = none.");
-  rw("tau_max", &FaultConfig::tau_max, "Actuator limits |tau| (n,) or empty [N m].");
-  rw("lost_vehicle_direction", &FaultConfig::lost_vehicle_direction,
-     "Index 0..5 of the h0 entry lost ([force; moment]).");
-  rw("lost_vehicle_direction_time", &FaultConfig::lost_vehicle_direction_time,
-     "From then on that entry of h0 is 0 [s].");
-  rw("lost_joint", &FaultConfig::lost_joint, "Joint 1..n whose torque is lost.");
-  rw("lost_joint_time", &FaultConfig::lost_joint_time, "From then on its torque is 0 [s].");
-  rw("payload_mass", &FaultConfig::payload_mass, "Payload mass at the end effector [kg].");
-  rw("payload_volume", &FaultConfig::payload_volume, "Payload displaced volume [m^3].");
-  rw("payload_time", &FaultConfig::payload_time, "Time the payload is picked up [s].");
-  rw("current_step_W", &FaultConfig::current_step_W, "The new current, inertial (3,) [m/s].");
-  rw("current_step_time", &FaultConfig::current_step_time, "Time of the current step [s].");
-  rw("buoyancy_error", &FaultConfig::buoyancy_error,
-     "Relative error of the plant vehicle's volume (the plant's is (1 + e) x nominal).");
-  rw("buoyancy_error_time", &FaultConfig::buoyancy_error_time,
-     "Time the buoyancy error appears [s] (0: from the start).");
+  uvms::bind::bind_fields(fc);
   fc.def("any", &FaultConfig::any, "True if any fault is set.");
   fc.def(
       "validate", [](const FaultConfig& f, int n) { f.validate(n); }, py::arg("n"),

@@ -99,10 +99,7 @@ void bind_spatial(py::module_& m) {
                 }),
                 py::arg("R") = py::none(), py::arg("r") = py::none(),
                 "Transform from R (3, 3) and r (3,) [m]; None: identity rotation, zero offset.");
-  uvms::bind::field(transform, "R", &Transform::R,
-                    "Orientation of frame b in frame a (3, 3). A read-only copy.");
-  uvms::bind::field(transform, "r", &Transform::r,
-                    "Origin of frame b in frame a (3,) [m]. A read-only copy.");
+  uvms::bind::bind_fields(transform);
   uvms::bind::def_copy(transform);
   transform.def("matrix", &Transform::matrix, "4x4 homogeneous matrix [[R, r], [0, 1]].")
       .def("inverse", &Transform::inverse, "Inverse transform (frame a in frame b).")

@@ -13,7 +13,7 @@ PYBIND11_MODULE(_core, m) {
       "models, Newton-Euler dynamics, the simulator and the adaptive controller. Names equal the "
       "C++ ones.\n\n"
       "Attributes of the plain-data classes (ChainParameters, BodyParameters, ControllerConfig, "
-      "CaseStudy, FaultConfig, State, ...) follow one rule, so that no write through an attribute "
+      "Scenario, FaultConfig, State, ...) follow one rule, so that no write through an attribute "
       "is lost without a word: a struct attribute is a live view of its owner "
       "(cs.controller.feedforward = True changes cs); a list attribute is a live sequence view "
       "(p.links[0].mass = 2 changes p; assign a whole list to change its length; views of the "
@@ -27,5 +27,5 @@ PYBIND11_MODULE(_core, m) {
   bind_dynamics(m);
   bind_sim(m);
   bind_control(m);  // the controller and closed loop use every engine type above
-  bind_io(m);       // scenario files: CaseStudy, from bind_control
+  bind_io(m);       // scenario files: Scenario, from bind_control
 }

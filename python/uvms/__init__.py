@@ -98,6 +98,19 @@ from ._core import (
 from .case_study import run_paper
 from .rt_log import RtLog, read_rt_log, run_closed_loop, write_rt_log
 
+
+class _Itself:
+    """``scenario.cs`` is the scenario itself: a loaded scenario file used to hold its study
+    (then a ``CaseStudy``) under ``.cs``, and code written then keeps working. A plain
+    descriptor, not a property, so that walks over a Scenario's attributes do not loop."""
+
+    def __get__(self, obj: object, cls: type | None = None) -> object:
+        return self if obj is None else obj
+
+
+Scenario.cs = _Itself()  # type: ignore[attr-defined]
+
+
 try:  # the version is pyproject.toml's [project] version, also compiled into _core by CMake
     __version__: str = _metadata.version("uvms")
 except _metadata.PackageNotFoundError:  # a source tree on sys.path, not an installed package

@@ -1,7 +1,7 @@
 """
 uvms._core: C++ engine of uvms (underwater vehicle-manipulator systems): spatial algebra, models, Newton-Euler dynamics, the simulator and the adaptive controller. Names equal the C++ ones.
 
-Attributes of the plain-data classes (ChainParameters, BodyParameters, ControllerConfig, CaseStudy, FaultConfig, State, ...) follow one rule, so that no write through an attribute is lost without a word: a struct attribute is a live view of its owner (cs.controller.feedforward = True changes cs); a list attribute is a live sequence view (p.links[0].mass = 2 changes p; assign a whole list to change its length; views of the elements of a replaced list keep the old values); an array attribute is a read-only copy (cs.faults.current_step_W[0] = 1 raises ValueError: assign the whole array). Views keep their owner alive. Engine objects (ChainModel, Simulator, ClosedLoop, ...) hand out copies: ChainModel.parameters, Simulator.state.
+Attributes of the plain-data classes (ChainParameters, BodyParameters, ControllerConfig, Scenario, FaultConfig, State, ...) follow one rule, so that no write through an attribute is lost without a word: a struct attribute is a live view of its owner (cs.controller.feedforward = True changes cs); a list attribute is a live sequence view (p.links[0].mass = 2 changes p; assign a whole list to change its length; views of the elements of a replaced list keep the old values); an array attribute is a read-only copy (cs.faults.current_step_W[0] = 1 raises ValueError: assign the whole array). Views keep their owner alive. Engine objects (ChainModel, Simulator, ClosedLoop, ...) hand out copies: ChainModel.parameters, Simulator.state.
 """
 
 from __future__ import annotations
@@ -1753,17 +1753,36 @@ class KThetaReading:
     @property
     def value(self) -> int: ...
 
-class CaseStudy:
+class Scenario:
     """
-    All the pieces of the Sec. 4 closed-loop study.
+    One closed-loop study (sim/scenario.hpp): plant, controller's model and gains, inverse kinematics, task, initial state, faults, rate. Scenario is the same class (its former name).
     """
-    def __copy__(self) -> CaseStudy: ...
-    def __deepcopy__(self, memo: dict) -> CaseStudy: ...
+    def __copy__(self) -> Scenario: ...
+    def __deepcopy__(self, memo: dict) -> Scenario: ...
     def __init__(self) -> None: ...
-    def copy(self) -> CaseStudy:
+    def copy(self) -> Scenario:
         """
         An independent copy (struct and list attributes are views of their owner).
         """
+    @property
+    def cs(self) -> Scenario:
+        """
+        This scenario itself (a scenario file's loaded case study under its former name).
+        """
+    @property
+    def mode(self) -> str:
+        """
+        Uvms-rt default: realtime or lockstep.
+        """
+    @mode.setter
+    def mode(self, arg1: str) -> None: ...
+    @property
+    def name(self) -> str:
+        """
+        The scenario's name.
+        """
+    @name.setter
+    def name(self, arg1: str) -> None: ...
     @property
     def controller(self) -> ControllerConfig:
         """
@@ -1851,6 +1870,8 @@ class CaseStudy:
     @travel_time.setter
     def travel_time(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
 
+CaseStudy = Scenario
+
 class ClosedLoop:
     """
     Trajectory, IK, controller and plant, stepped together.
@@ -1867,7 +1888,7 @@ class ClosedLoop:
         faults: FaultConfig = ...,
     ) -> None: ...
     @typing.overload
-    def __init__(self, cs: CaseStudy) -> None:
+    def __init__(self, cs: Scenario) -> None:
         """
         The closed loop of a case study, set to its initial state.
         """
@@ -1942,26 +1963,6 @@ class ClosedLoop:
         [s]
         """
 
-class Scenario:
-    """
-    A loaded scenario file: the case study and run options.
-    """
-    @property
-    def cs(self) -> CaseStudy:
-        """
-        The CaseStudy (a live view: writes through it change this Scenario).
-        """
-    @property
-    def mode(self) -> str:
-        """
-        Default uvms-rt mode: 'realtime' or 'lockstep'.
-        """
-    @property
-    def name(self) -> str:
-        """
-        The scenario's name.
-        """
-
 def body_bias(
     model: ChainModel, state: State
 ) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]"]:
@@ -1976,7 +1977,7 @@ def body_twists(
     Body twists nu_i^i = [v; w] (each in its own frame) of bodies 0..n by the recursion of Eq. (2), shape (n+1, 6) [m/s, rad/s].
     """
 
-def case_study_trajectory(cs: CaseStudy) -> WaypointTrajectory:
+def case_study_trajectory(cs: Scenario) -> WaypointTrajectory:
     """
     The line task of a case study, from its initial end-effector pose.
     """
@@ -2002,10 +2003,13 @@ def dh_transform(j: JointParameters, q: typing.SupportsFloat | typing.SupportsIn
     """
 
 def dump_scenario(
-    cs: CaseStudy, path: os.PathLike | str | bytes, name: str = "scenario", mode: str = "realtime"
+    cs: Scenario,
+    path: os.PathLike | str | bytes,
+    name: str | None = None,
+    mode: str | None = None,
 ) -> None:
     """
-    Write a CaseStudy as a YAML scenario file (exact round trip).
+    Write a Scenario as a YAML scenario file (exact round trip).
     """
 
 def end_effector_twist(
@@ -2097,19 +2101,19 @@ def kinetic_energy(model: ChainModel, state: State) -> float:
     Kinetic energy of the bodies and their added fluid, sum 1/2 nu^T M_RB nu + 1/2 nu_r^T M_A nu_r [J].
     """
 
-def load_scenario(path: os.PathLike | str | bytes) -> CaseStudy:
+def load_scenario(path: os.PathLike | str | bytes) -> Scenario:
     """
-    The CaseStudy of a YAML scenario file (see load_scenario_file).
+    The Scenario of a YAML scenario file (as load_scenario_file).
     """
 
 def load_scenario_file(path: os.PathLike | str | bytes) -> Scenario:
     """
-    Load a YAML scenario file; ValueError naming file, key path and value on a bad one.
+    Load a YAML scenario file (its base: files merged in) as a Scenario; ValueError naming file, key path and value on a bad one.
     """
 
 def load_scenario_string(text: str, source: str = "<string>") -> Scenario:
     """
-    Parse a scenario from YAML text; `source` names it in error messages.
+    Parse a scenario from YAML text; `source` names it in error messages (and a base: is resolved relative to its directory).
     """
 
 def make_dry(p: ChainParameters) -> ChainParameters:
@@ -2144,7 +2148,7 @@ def nps_auv2_chain_parameters(
     NPS AUV II with n_links in [0, 9999] Smart-3S-like links (cyclic); n = 6 is the paper's arm.
     """
 
-def paper_case_study(reading: KThetaReading = KThetaReading.AdaptationGain) -> CaseStudy:
+def paper_case_study(reading: KThetaReading = KThetaReading.AdaptationGain) -> Scenario:
     """
     The paper's case study (Sec. 4), with the gains of Eq. (20).
     """
@@ -2287,14 +2291,21 @@ def rotation_to_quat(
     Unit quaternion [eta, eps] (eta >= 0, scalar first) of a rotation R (3, 3).
     """
 
-def same_case_study(a: CaseStudy, b: CaseStudy) -> bool:
+def same_case_study(a: Scenario, b: Scenario) -> bool:
     """
-    Exact equality of two case studies (every number compared with ==).
+    Exact equality of two scenarios (every number compared with ==; name and mode, labels, not compared).
     """
 
-def scenario_to_yaml(cs: CaseStudy, name: str = "scenario", mode: str = "realtime") -> str:
+def scenario_to_yaml(
+    cs: Scenario,
+    name: str | None = None,
+    mode: str | None = None,
+    *,
+    base: Scenario | None = None,
+    base_path: str = "",
+) -> str:
     """
-    The scenario as commented YAML text; loading it gives back cs exactly.
+    The scenario as commented YAML text (name, mode: None keeps the scenario's own); loading it gives back cs exactly. With base (the Scenario of the file base_path): only the keys that differ, after `base: base_path`.
     """
 
 def shift_inertia(

@@ -14,6 +14,7 @@ writes each as a scenario file (``scenarios/faults/*.yaml``), which ``uvms run``
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -344,22 +345,55 @@ def _table_row(m: dict[str, Any]) -> str:
     )
 
 
-def write_fault_scenarios(out_dir: str | os.PathLike[str]) -> list[Path]:
-    """Each fault of the table as a scenario file ``<out_dir>/<name>.yaml`` (``none`` left out)."""
+def paper_scenario_file() -> Path:
+    """The shipped scenarios/paper.yaml (the case study of ``uvms paper``)."""
+    here = Path(__file__).resolve()
+    for base in (here.parent / "scenarios", here.parents[2] / "scenarios"):
+        if (base / "paper.yaml").exists():
+            return base / "paper.yaml"
+    raise FileNotFoundError(errno.ENOENT, "scenarios/paper.yaml is not shipped here", str(here))
+
+
+#: The scenario every fault file starts from: the paper's with projection bounds on θ̂.
+PROJECTION_SCENARIO = "projection.yaml"
+
+
+def write_fault_scenarios(
+    out_dir: str | os.PathLike[str], paper: str | os.PathLike[str] | None = None
+) -> list[Path]:
+    """Each fault of the table as a scenario file ``<out_dir>/<name>.yaml`` (``none`` left out),
+    a few lines each: ``base: projection.yaml`` and the keys the fault changes. projection.yaml
+    (written too) is ``paper`` (default: the shipped scenarios/paper.yaml, referred to by its
+    path relative to ``out_dir``) with the projection bounds of :func:`with_projection`."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    paths = []
+    paper_path = Path(paper) if paper is not None else paper_scenario_file()
+    paper_cs = _core.load_scenario(paper_path)
+    projected = with_projection(paper_cs.copy())
+    projected.name = "paper_projection"
+    rel = Path(os.path.relpath(paper_path.resolve(), out.resolve())).as_posix()
+    proj_path = out / PROJECTION_SCENARIO
+    proj_path.write_text(
+        "# The paper's case study with projection bounds on theta_hat (Eq. (16) projected onto\n"
+        "# a box per body): the base of every fault scenario here.\n"
+        "# Written by `uvms faults --scenarios scenarios/faults` (python/uvms/faults.py).\n"
+        + _core.scenario_to_yaml(projected, base=paper_cs, base_path=rel)
+    )
+    base = _core.load_scenario(proj_path)
+    paths = [proj_path]
     for f in FAULTS:
         if f.name == "none":
             continue
         path = out / f"{f.name}.yaml"
-        _core.dump_scenario(fault_case(f.name), path, f"paper_{f.name}", "realtime")
-        text = path.read_text()
+        cs = fault_case(f.name)
+        cs.name = f"paper_{f.name}"
         header = (
-            f"# The paper's case study (scenarios/paper.yaml) with projection bounds on theta_hat\n"
-            f"# and one fault: {f.description}.\n"
+            f"# The paper's case study with projection bounds on theta_hat (the base,\n"
+            f"# {PROJECTION_SCENARIO})"
+            f" and one fault: {f.description}.\n"
             f"# Written by `uvms faults --scenarios scenarios/faults` (python/uvms/faults.py).\n"
         )
+        text = _core.scenario_to_yaml(cs, base=base, base_path=PROJECTION_SCENARIO)
         path.write_text(header + text)
         paths.append(path)
     return paths

@@ -25,10 +25,10 @@
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
 #include "uvms/control/trajectory.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
-#include "uvms/sim/case_study.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/paper.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
 namespace uvms {
@@ -48,9 +48,9 @@ void expect_no_allocation(const std::string& what, F&& f) {
 
 /// The paper's case study, and the same study with a 12-link chain on the same vehicle
 /// (Smart-3S rows repeated; a posture away from singularities).
-std::vector<CaseStudy> case_studies() {
-  std::vector<CaseStudy> out{paper_case_study()};
-  CaseStudy cs = paper_case_study();
+std::vector<Scenario> case_studies() {
+  std::vector<Scenario> out{paper_scenario()};
+  Scenario cs = paper_scenario();
   cs.plant = nps_auv2_chain_parameters(12);
   cs.nominal = cs.plant;
   cs.nominal.environment.current_W.setZero();
@@ -98,7 +98,7 @@ TEST(NoAllocController, GuardsSeeAllocationsInThisTranslationUnit) {
 
 TEST(NoAllocController, AdaptiveControllerStepDoesNotAllocate) {
   std::mt19937 rng(test::kSeed);
-  for (const CaseStudy& cs : case_studies()) {
+  for (const Scenario& cs : case_studies()) {
     const ChainModel model(cs.plant);
     const int n = model.n_links();
     for (const bool feedforward : {false, true}) {
@@ -129,9 +129,9 @@ TEST(NoAllocController, AdaptiveControllerStepDoesNotAllocate) {
 }
 
 TEST(NoAllocController, InverseKinematicsStepDoesNotAllocate) {
-  for (const CaseStudy& cs : case_studies()) {
+  for (const Scenario& cs : case_studies()) {
     const ChainModel model(cs.nominal);
-    const WaypointTrajectory traj = case_study_trajectory(cs);
+    const WaypointTrajectory traj = scenario_trajectory(cs);
     for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
       for (const double damping : {cs.ik.damping_max, 0.0}) {
         IkConfig cfg = cs.ik;
@@ -154,8 +154,8 @@ TEST(NoAllocController, InverseKinematicsStepDoesNotAllocate) {
 }
 
 TEST(NoAllocController, TrajectoryEvaluateDoesNotAllocate) {
-  const CaseStudy cs = paper_case_study();
-  const WaypointTrajectory traj = case_study_trajectory(cs);
+  const Scenario cs = paper_scenario();
+  const WaypointTrajectory traj = scenario_trajectory(cs);
   double sum = 0.0;
   expect_no_allocation("WaypointTrajectory::evaluate", [&] {
     for (int k = 0; k < 2000; ++k) sum += traj.evaluate(0.01 * k).p.sum();  // through the hold
@@ -164,10 +164,10 @@ TEST(NoAllocController, TrajectoryEvaluateDoesNotAllocate) {
 }
 
 TEST(NoAllocController, ClosedLoopStepDoesNotAllocate) {
-  for (const CaseStudy& base : case_studies()) {
+  for (const Scenario& base : case_studies()) {
     for (const bool feedforward : {false, true}) {
       for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
-        CaseStudy cs = base;
+        Scenario cs = base;
         cs.controller.feedforward = feedforward;
         cs.ik.mode = mode;
         ClosedLoop loop = make_closed_loop(cs);
@@ -189,7 +189,7 @@ TEST(NoAllocController, ClosedLoopStepDoesNotAllocate) {
 
 TEST(NoAllocController, FaultedClosedLoopStepDoesNotAllocate) {
   // every fault of sim/faults.hpp at once, the timed ones inside the run
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   const int n = static_cast<int>(cs.initial.q.size());
   FaultConfig& f = cs.faults;
   f.noise_p0_W.setConstant(0.02);
@@ -227,7 +227,7 @@ TEST(NoAllocController, WarmDryRunOnScratchCopiesDoesNotAllocate) {
   // what uvms-rt --warm does before each deadline: copy-assign the live IK and controller onto
   // scratch copies made before the loop (same sizes: the vectors and Eigen objects keep their
   // storage), then the next IK step and control computation on the copies
-  for (const CaseStudy& cs : case_studies()) {
+  for (const Scenario& cs : case_studies()) {
     ClosedLoop loop = make_closed_loop(cs);
     for (int k = 0; k < 5; ++k) loop.step();  // live objects away from their initial values
     InverseKinematics warm_ik(loop.inverse_kinematics());

@@ -129,8 +129,8 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
 #include "support/random.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/dynamics/newton_euler.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/sim/simulator.hpp"
 #include "uvms/spatial/quaternion.hpp"
 

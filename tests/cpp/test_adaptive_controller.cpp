@@ -21,10 +21,10 @@
 #include "uvms/control/regressor.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/dynamics/newton_euler.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
-#include "uvms/sim/case_study.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/paper.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/transform.hpp"
 
@@ -410,7 +410,7 @@ TEST(AdaptiveController, Eq16ProjectionKeepsEstimatesWithinTheirBounds) {
   // The paper's case study with tight bounds: the restoring entries within ±2 % of their
   // (30 % wrong) initial values, the current entries within ±5 N or N m. Every step, every
   // estimate is inside its box, and the box is hit (the projection is exercised).
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   for (std::size_t i = 0; i < cs.controller.bodies.size(); ++i) {
     const Vector9& th0 = cs.controller.theta_hat0[i];
     const Vector9 width = (0.02 * th0.cwiseAbs()).cwiseMax(Vector9::Constant(5.0));

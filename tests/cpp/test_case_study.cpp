@@ -7,8 +7,8 @@
 #include <string>
 
 #include "support/expect.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/model/paper.hpp"
 
 namespace uvms::case_study_test {
 namespace {
@@ -17,7 +17,7 @@ namespace {
 // and the rounding of ρΔ.
 constexpr double kTableTol = 0.5;
 
-TEST(CaseStudy, PaperModelHasSixLinksAndTwelveDof) {
+TEST(Scenario, PaperModelHasSixLinksAndTwelveDof) {
   const ChainModel model(paper_parameters());
   EXPECT_EQ(model.n_links(), 6);
   EXPECT_EQ(model.n_bodies(), 7);
@@ -26,7 +26,7 @@ TEST(CaseStudy, PaperModelHasSixLinksAndTwelveDof) {
   for (int i = 1; i <= 6; ++i) EXPECT_EQ(model.joint(i).type, JointType::Revolute) << i;
 }
 
-TEST(CaseStudy, Eq14LinkNetBuoyancyMatchesReferenceTable) {
+TEST(Scenario, Eq14LinkNetBuoyancyMatchesReferenceTable) {
   // restoring_parameters()[5] = B − W, case_study_data.md §3
   const double table[6] = {263.0, -476.6, -155.6, -243.9, -57.5, -152.8};
   const ChainModel model(paper_parameters());
@@ -37,7 +37,7 @@ TEST(CaseStudy, Eq14LinkNetBuoyancyMatchesReferenceTable) {
   }
 }
 
-TEST(CaseStudy, Eq14VehicleFirstMomentIsWeightTimesZG) {
+TEST(Scenario, Eq14VehicleFirstMomentIsWeightTimesZG) {
   // θ₀ = [W r_G − B r_B; ...] with r_B = 0: θ₀[2] = W z_G. The table's 3257.4 N m uses the
   // published W = 53 400 N; the model takes m g = 53 509 N (ASSUMPTION g = 9.81), i.e. 3264.0.
   const ChainModel model(paper_parameters());
@@ -52,7 +52,7 @@ TEST(CaseStudy, Eq14VehicleFirstMomentIsWeightTimesZG) {
   EXPECT_NEAR(v.weight, 5454.54 * 9.81, 1e-9);
 }
 
-TEST(CaseStudy, PaperModelCarriesWaterTerms) {
+TEST(Scenario, PaperModelCarriesWaterTerms) {
   const ChainModel model(paper_parameters());
   EXPECT_MATRIX_NEAR(model.environment().current_W, Vector3(0.1, 0.3, 0.0), 0.0);  // Eq. (19)
   for (int i = 0; i <= 6; ++i) {
@@ -63,7 +63,7 @@ TEST(CaseStudy, PaperModelCarriesWaterTerms) {
   EXPECT_NEAR(model.joint(1).friction, 30.0, 0.0);
 }
 
-TEST(CaseStudy, MakeDryRemovesAddedMassBuoyancyDampingCurrentAndFriction) {
+TEST(Scenario, MakeDryRemovesAddedMassBuoyancyDampingCurrentAndFriction) {
   const ChainModel model(make_dry(paper_parameters()));
   EXPECT_EQ(model.parameters().name, "paper_dry");
   EXPECT_EQ(model.environment().rho, 0.0);
@@ -86,7 +86,7 @@ TEST(CaseStudy, MakeDryRemovesAddedMassBuoyancyDampingCurrentAndFriction) {
   for (int i = 0; i <= 6; ++i) EXPECT_MATRIX_NEAR(model.body(i).M_RB, wet.body(i).M_RB, 0.0) << i;
 }
 
-TEST(CaseStudy, ParametersByNameAcceptsTheKnownModels) {
+TEST(Scenario, ParametersByNameAcceptsTheKnownModels) {
   const ChainParameters paper = parameters_by_name("paper");
   EXPECT_EQ(paper.joints.size(), 6u);
   EXPECT_EQ(paper.environment.rho, 1000.0);
@@ -113,7 +113,7 @@ TEST(CaseStudy, ParametersByNameAcceptsTheKnownModels) {
   EXPECT_EQ(chain12_dry.name, "paper_chain_12_dry");
 }
 
-TEST(CaseStudy, ParametersByNameRejectsUnknownNamesNamingThem) {
+TEST(Scenario, ParametersByNameRejectsUnknownNamesNamingThem) {
   for (const std::string bad : {"bogus", "paper_chain_", "paper_chain_x", "_dry", "Paper"}) {
     try {
       (void)parameters_by_name(bad);

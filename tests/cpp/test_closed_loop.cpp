@@ -18,10 +18,10 @@
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
 #include "uvms/control/trajectory.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
-#include "uvms/sim/case_study.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/paper.hpp"
 #include "uvms/sim/simulator.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
@@ -46,8 +46,8 @@ double max_row_norm(const MatrixXr& e, Eigen::Index from = 0, Eigen::Index to = 
 /// included), the nominal feed-forward on, θ̂ = the true restoring parameters and adaptation
 /// off. With the exact feed-forward the current's wrench is already in the feed-forward (it
 /// uses the model's current), so the current entries of θ̂ are zero.
-CaseStudy exact_feedforward_case(double dt) {
-  CaseStudy cs = paper_case_study();
+Scenario exact_feedforward_case(double dt) {
+  Scenario cs = paper_scenario();
   cs.nominal = cs.plant;
   cs.controller.feedforward = true;
   cs.controller.theta_hat0 = true_restoring_parameters(ChainModel(cs.plant));
@@ -60,12 +60,12 @@ TEST(ClosedLoop, Eq16StationKeepingAtEquilibriumStaysPut) {
   // No current, θ̂ = the true restoring parameters, the plant at rest and a reference that holds
   // the initial end-effector pose: Y θ̂ cancels g(R) on every body, s = 0, so the plant stays
   // at rest to round-off and θ̂ does not move (Eq. (16) with s = 0).
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   cs.plant.environment.current_W.setZero();
   cs.nominal = cs.plant;
   const ChainModel model(cs.plant);
   cs.controller.theta_hat0 = true_restoring_parameters(model);
-  const WaypointTrajectory full = case_study_trajectory(cs);
+  const WaypointTrajectory full = scenario_trajectory(cs);
   const WaypointTrajectory hold({full.waypoints().front()}, {});
   ClosedLoop loop(model, AdaptiveController(model, cs.controller), InverseKinematics(model, cs.ik),
                   hold, cs.dt);
@@ -104,7 +104,7 @@ TEST(ClosedLoop, Eq13ExactFeedforwardTracksToTheOrderOfTheControlPeriod) {
   double e_max[2];
   int j = 0;
   for (const double dt : {2e-3, 1e-3}) {
-    const CaseStudy cs = exact_feedforward_case(dt);
+    const Scenario cs = exact_feedforward_case(dt);
     ClosedLoop loop = make_closed_loop(cs);
     ClosedLoopLog log;
     loop.run(static_cast<Eigen::Index>(std::lround(4.0 / dt)), log);
@@ -122,7 +122,7 @@ TEST(ClosedLoop, Sec4CaseStudyConvergesWithBoundedEstimates) {
   // The paper's case study (30 % wrong restoring estimates, unknown current, 30 s): every
   // estimate stays finite and within 10 |θ̂(0)| + 1e4 of zero, and the end-effector error at
   // the end of the final hold is well below its maximum during the motion (Figs. 1-2).
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   ClosedLoop loop = make_closed_loop(cs);
   ClosedLoopLog log;
   const int log_every = 10;
@@ -198,7 +198,7 @@ std::vector<double> attitude_errors(const MotionOfT& motion, double duration, do
   for (BodyGains& g : cfg.bodies) g.adapt = false;
   AdaptiveController ctrl(model, cfg);
   Simulator sim(model, dt);
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   State x = cs.initial;
   x.Q0 = motion(0.0).Q;
   sim.set_state(x);
@@ -331,7 +331,7 @@ TEST(ClosedLoop, Eq11FullYawTurnAtNinetyDegreesPitchTracksLikeARollThroughLevel)
 TEST(ClosedLoop, LogRecordsTheRun) {
   // A row every log_every periods, the last one at the end of the run; e_p = p_d,e − p_e with
   // the reference at the logged time; the logged state and estimates are the loop's.
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   ClosedLoop loop = make_closed_loop(cs);
   ClosedLoopLog log;
   loop.run(98, log, 7);
@@ -356,12 +356,12 @@ TEST(ClosedLoop, LogRecordsTheRun) {
 }
 
 TEST(ClosedLoop, BadArgumentsAreRejectedNamingTheField) {
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   const ChainModel plant(cs.plant);
   const ChainModel nominal(cs.nominal);
   const AdaptiveController ctrl(nominal, cs.controller);
   const InverseKinematics ik(nominal, cs.ik);
-  const WaypointTrajectory traj = case_study_trajectory(cs);
+  const WaypointTrajectory traj = scenario_trajectory(cs);
   expect_rejects("plant_substeps", [&] { const ClosedLoop l(plant, ctrl, ik, traj, 1e-3, 0); });
   expect_rejects("dt_control", [&] { const ClosedLoop l(plant, ctrl, ik, traj, 0.0); });
   const ChainModel short_plant(nps_auv2_chain_parameters(5));

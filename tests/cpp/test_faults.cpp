@@ -13,11 +13,11 @@
 
 #include "support/expect.hpp"
 #include "uvms/control/adaptive_controller.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
-#include "uvms/sim/case_study.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/sim/closed_loop.hpp"
 #include "uvms/sim/faults.hpp"
+#include "uvms/sim/paper.hpp"
 #include "uvms/sim/simulator.hpp"
 
 namespace uvms::faults_test {
@@ -78,7 +78,7 @@ TEST(Faults, ValidationNamesTheFieldAndTheValue) {
   f.buoyancy_error = -1.0;
   expect_rejected(f, "buoyancy_error");
   // the controller's new option
-  ControllerConfig c = paper_case_study().controller;
+  ControllerConfig c = paper_scenario().controller;
   c.adaptation_scale_when_saturated = 1.5;
   EXPECT_THROW(c.validate(kN), std::invalid_argument);
 }
@@ -162,7 +162,7 @@ TEST(Faults, NoiseHasTheGivenStandardDeviationAndKeepsAUnitQuaternion) {
 }
 
 TEST(Faults, LostDirectionAndLostJointZeroTheCommandFromTheirTime) {
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   cs.faults.lost_vehicle_direction = 2;  // heave force
   cs.faults.lost_vehicle_direction_time = 0.005;
   cs.faults.lost_joint = 6;
@@ -181,7 +181,7 @@ TEST(Faults, LostDirectionAndLostJointZeroTheCommandFromTheirTime) {
 }
 
 TEST(Faults, PlantEventsSwapTheModelAtTheirTimeAndResetUndoesThem) {
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   const ChainParameters p0 = cs.plant;
   cs.faults.payload_mass = 20.0;
   cs.faults.payload_volume = 0.01;
@@ -211,7 +211,7 @@ TEST(Faults, PlantEventsSwapTheModelAtTheirTimeAndResetUndoesThem) {
 }
 
 TEST(Faults, FaultedRunsAreDeterministic) {
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   cs.faults.noise_p0_W.setConstant(0.01);
   cs.faults.delay_periods = 2;
   cs.faults.payload_mass = 20.0;
@@ -231,7 +231,7 @@ TEST(Faults, FaultedRunsAreDeterministic) {
 TEST(Faults, Eq16IsSlowedByTheScaleWhileSaturated) {
   // one compute at the initial state of the case study with tiny limits (saturated), then
   // adapt() with scale 1 and 0.5: the change of θ̂ halves (no projection bound is hit)
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   const ChainModel nominal(cs.nominal);
   ControllerConfig cfg = cs.controller;
   cfg.h0_max.setConstant(1.0);
@@ -259,7 +259,7 @@ TEST(Faults, ShortCaseStudyWithEveryFaultStaysFiniteAndBounded) {
   // 300 periods (0.3 s) of the case study with every fault, the timed ones early, and
   // projection bounds on θ̂ (±3 × the largest true entry of each body, ±500 for the vehicle's
   // current entries); the long runs and the recoveries are in tests/python/test_faults.py
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   const ChainModel plant(cs.plant);
   const std::vector<Vector9> th = true_restoring_parameters(plant);
   for (std::size_t i = 0; i < th.size(); ++i) {

@@ -26,9 +26,9 @@
 #include "uvms/control/trajectory.hpp"
 #include "uvms/detail/small_ldlt.hpp"
 #include "uvms/dynamics/kinematics.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
-#include "uvms/sim/case_study.hpp"
+#include "uvms/model/paper.hpp"
+#include "uvms/sim/paper.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
 namespace uvms::inverse_kinematics_test {
@@ -225,7 +225,7 @@ TEST(SmallLdlt, ReportsAMatrixThatIsNotPositiveDefinite) {
 TEST(InverseKinematics, ResetStartsFromTheActualConfiguration) {
   // After reset the desired state is the actual one; a reference at rest at the current
   // end-effector pose gives q̇_d = q̈_d = 0 and no task error.
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   const ChainModel model(cs.nominal);
   InverseKinematics ik(model, cs.ik);
   ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
@@ -247,9 +247,9 @@ TEST(InverseKinematics, ArmOnlyTracksThePaperLineTask) {
   // The paper's task (35 cm line, 4 travels of 4 s, then a hold), started 0.05 rad away from
   // the reference on every joint so that there is a transient: after 1 s the CLIK error is
   // below 1e-4 m (and rad); the vehicle's desired pose is held exactly (ArmOnly).
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   const ChainModel model(cs.nominal);
-  const WaypointTrajectory traj = case_study_trajectory(cs);
+  const WaypointTrajectory traj = scenario_trajectory(cs);
   InverseKinematics ik(model, cs.ik);
   ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q + VectorX::Constant(6, 0.05));
   const IkRun r = run(ik, traj, 18000);
@@ -273,9 +273,9 @@ TEST(InverseKinematics, ArmOnlyTracksThePaperLineTask) {
 TEST(InverseKinematics, ArmOnlyRatesMatchFiniteDifferences) {
   // q̇_d against the central difference of q_d, and q̈_d against that of q̇_d, on the paper task
   // (sample k compares with steps k ± 1).
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   const ChainModel model(cs.nominal);
-  const WaypointTrajectory traj = case_study_trajectory(cs);
+  const WaypointTrajectory traj = scenario_trajectory(cs);
   InverseKinematics ik(model, cs.ik);
   ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
   const IkRun r = run(ik, traj, 17000);
@@ -295,9 +295,9 @@ TEST(InverseKinematics, ArmOnlyAccelerationsRealizeTheCommandedTaskAcceleration)
   // q̈_d solves J_m q̈ = a_cmd − J̇ ζ: the end-effector acceleration J_W ζ̇_d + J̇_W ζ_d of the
   // desired motion (J̇ by finite differences) equals the CLIK command
   // [p̈_d + K_p (ṗ_d − ṗ_e); ω̇_d + K_o ε̇̃].
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   const ChainModel model(cs.nominal);
-  const WaypointTrajectory traj = case_study_trajectory(cs);
+  const WaypointTrajectory traj = scenario_trajectory(cs);
   InverseKinematics ik(model, cs.ik);
   ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
   for (int k = 0; k < 16000; ++k) {
@@ -314,10 +314,10 @@ TEST(InverseKinematics, WholeSystemAccelerationsRealizeTheCommandedTaskAccelerat
   // The same property with the vehicle in the inverted Jacobian: ζ̇_d = J⁺ (a_cmd − J̇ ζ_d), so
   // J_W ζ̇_d + J̇_W ζ_d = a_cmd (J J⁺ = I away from singularities; the null-space term of the
   // velocity solution is not differentiated, which changes ζ̇_d only within the null space).
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   cs.ik.mode = IkMode::WholeSystem;
   const ChainModel model(cs.nominal);
-  const WaypointTrajectory traj = case_study_trajectory(cs);
+  const WaypointTrajectory traj = scenario_trajectory(cs);
   InverseKinematics ik(model, cs.ik);
   ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
   int failures = 0;
@@ -341,7 +341,7 @@ TEST(InverseKinematics, AccelerationsRealizeTheCommandOnAnArmWithPrismaticJoints
   // exercises the prismatic columns of J_W (jacobian_world_joints) and of J̇_W ζ (the paper's
   // arm is all revolute). The reference is a 5 cm circle about the start pose, reached without
   // DLS damping and rate limits, so J J⁺ = I and J_W ζ̇_d + J̇_W ζ_d = a_cmd must hold.
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   ChainParameters p = cs.nominal;
   for (const int k : {1, 3}) {
     p.joints[k].type = JointType::Prismatic;
@@ -416,7 +416,7 @@ TEST(InverseKinematics, TrackedSigmaMinFollowsTheExactOneThroughTheWristSingular
   // (σ < 2 σ₀, σ₀ = 0.05) the tracked value must equal the exact one to 1e-9; elsewhere it is an
   // upper bound within 1e-6 (it converges slowest when the smallest singular values are close,
   // far from any singularity); the tracked and exact IKs command the same rates to 1e-9.
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   const ChainModel model(cs.nominal);
   for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
     IkConfig tracked = cs.ik, exact = cs.ik;
@@ -471,7 +471,7 @@ TEST(InverseKinematics, DampedLeastSquaresBoundsJointRatesAtTheWristSingularity)
   //    μ² = μ_max² (1 − σ²/σ₀²) below σ₀, has gain σ/(σ² + μ²) = σ/σ₀² ≤ 1/σ₀ on every singular
   //    direction (and 1/σ ≤ 1/σ₀ above σ₀): ‖q̇_d‖ ≤ ‖v_cmd‖ / σ₀ = 2 rad/s;
   //  - undamped (damping_max = 0): ‖q̇_d‖ = 0.1 / σ_min, which blows up as q5 → 0.
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   const ChainModel model(cs.nominal);
   const double speed = 0.1;
   for (const double q5 : {0.3, 0.1, 0.03, 1e-2, 1e-3, 1e-4, 1e-5}) {
@@ -528,7 +528,7 @@ TEST(InverseKinematics, ErrorClampAndRateLimitsBoundTheOutputsOutOfTheWorkspace)
   // not the command v_d + K e, so without the clamp and the limits q̇_d grows with the
   // unreachable error (ArmOnly); with them |q̇_d,i| ≤ qdot_max and |q̈_d,i| ≤ qddot_max, and the
   // direction of q̇_d is kept (the same vector, scaled).
-  const CaseStudy cs = paper_case_study();
+  const Scenario cs = paper_scenario();
   const ChainModel model(cs.nominal);
   for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
     IkConfig limited = cs.ik, free = cs.ik;
@@ -582,7 +582,7 @@ TEST(InverseKinematics, ErrorClampAndRateLimitsBoundTheOutputsOutOfTheWorkspace)
   InverseKinematics ik_l(model, cs.ik), ik_f(model, free);
   ik_l.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
   ik_f.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
-  const WaypointTrajectory traj = case_study_trajectory(cs);
+  const WaypointTrajectory traj = scenario_trajectory(cs);
   for (int k = 0; k < 8000; k += 1) {
     const PoseReference r = traj.evaluate(k * kDt);
     const VectorX a = ik_l.step(r, kDt).qdot;
@@ -597,12 +597,12 @@ TEST(InverseKinematics, WholeSystemTracksTheTaskAndMovesTheVehicleInTheNullSpace
   // space), the task error stays small, the vehicle helps during the motion, and since the task
   // is feasible by the arm alone it returns to its hold pose in the final hold (K = 10 1/s;
   // the null-space projection slows the return, measured 2e-5 m after 10 s).
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   cs.ik.mode = IkMode::WholeSystem;
   cs.ik.K_vehicle_p = 10.0;
   cs.ik.K_vehicle_o = 10.0;
   const ChainModel model(cs.nominal);
-  const WaypointTrajectory traj = case_study_trajectory(cs);
+  const WaypointTrajectory traj = scenario_trajectory(cs);
   InverseKinematics ik(model, cs.ik);
   ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
   double vehicle_excursion = 0.0;

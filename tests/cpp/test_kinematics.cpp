@@ -14,8 +14,8 @@
 #include "support/numdiff.hpp"
 #include "support/random.hpp"
 #include "uvms/dynamics/kinematics.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
 namespace uvms::kinematics_test {

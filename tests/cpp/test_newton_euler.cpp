@@ -15,8 +15,8 @@
 #include "support/random.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/dynamics/newton_euler.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/spatial/quaternion.hpp"
 
 namespace uvms::newton_euler_test {

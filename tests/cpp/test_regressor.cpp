@@ -11,9 +11,9 @@
 #include "support/expect.hpp"
 #include "support/random.hpp"
 #include "uvms/control/regressor.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/model/hydrodynamics.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/skew.hpp"
 

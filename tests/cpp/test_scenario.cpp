@@ -1,28 +1,32 @@
-// Scenario files (io/scenario.hpp): the paper's scenario round-trips exactly, the committed
-// scenarios/paper.yaml reproduces paper_case_study(), and every validation rule gives an error
-// naming the file, the key path and the value.
+// Scenario files (io/scenario_reader.hpp, io/scenario_writer.hpp): the paper's scenario
+// round-trips exactly, the committed scenarios/paper.yaml reproduces paper_scenario(), every
+// validation rule gives an error naming the file, the key path and the value, and `base:` files
+// merge as documented.
 
 #ifdef UVMS_HAVE_YAML
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "uvms/io/scenario.hpp"
-#include "uvms/sim/case_study.hpp"
 #include "uvms/sim/faults.hpp"
+#include "uvms/sim/paper.hpp"
 
 namespace scenario_test {
 namespace {
 
 using uvms::load_scenario_string;
 
-std::string paper_yaml() { return uvms::scenario_to_yaml(uvms::paper_case_study(), "paper"); }
+std::string paper_yaml() { return uvms::scenario_to_yaml(uvms::paper_scenario(), "paper"); }
 
 std::string replace_first(std::string s, const std::string& from, const std::string& to) {
   const auto pos = s.find(from);
@@ -44,24 +48,24 @@ void expect_error(const std::string& text, const std::vector<std::string>& fragm
 }
 
 TEST(Scenario, PaperCaseStudyRoundTripsExactly) {
-  const uvms::CaseStudy cs = uvms::paper_case_study();
+  const uvms::Scenario cs = uvms::paper_scenario();
   const uvms::Scenario sc = load_scenario_string(paper_yaml(), "paper.yaml");
-  EXPECT_TRUE(uvms::same_case_study(sc.cs, cs));
+  EXPECT_TRUE(uvms::same_scenario(sc, cs));
   EXPECT_EQ(sc.name, "paper");
   EXPECT_EQ(sc.mode, "realtime");
-  EXPECT_EQ(uvms::scenario_to_yaml(sc.cs, "paper"), paper_yaml());  // a fixed point
+  EXPECT_EQ(uvms::scenario_to_yaml(sc, "paper"), paper_yaml());  // a fixed point
 }
 
 TEST(Scenario, LiteralKThetaReadingRoundTripsExactly) {
-  const uvms::CaseStudy cs = uvms::paper_case_study(uvms::KThetaReading::Literal);
+  const uvms::Scenario cs = uvms::paper_scenario(uvms::KThetaReading::Literal);
   const uvms::Scenario sc = load_scenario_string(uvms::scenario_to_yaml(cs), "x.yaml");
-  EXPECT_TRUE(uvms::same_case_study(sc.cs, cs));
+  EXPECT_TRUE(uvms::same_scenario(sc, cs));
 }
 
 TEST(Scenario, CommittedPaperFileReproducesTheCaseStudy) {
   const std::string path = std::string(UVMS_SCENARIO_DIR) + "/paper.yaml";
   const uvms::Scenario sc = uvms::load_scenario_file(path);
-  EXPECT_TRUE(uvms::same_case_study(sc.cs, uvms::paper_case_study()));
+  EXPECT_TRUE(uvms::same_scenario(sc, uvms::paper_scenario()));
   // the committed file is the writer's output under a comment header
   std::ifstream in(path);
   std::ostringstream os;
@@ -74,7 +78,7 @@ TEST(Scenario, CommittedPaperFileReproducesTheCaseStudy) {
 TEST(Scenario, ChangedValueIsLoaded) {
   const auto sc = load_scenario_string(
       replace_first(paper_yaml(), "lambda_p0: 0.4", "lambda_p0: 0.5"), "paper.yaml");
-  EXPECT_EQ(sc.cs.controller.lambda_p0, 0.5);
+  EXPECT_EQ(sc.controller.lambda_p0, 0.5);
 }
 
 TEST(Scenario, IkLimitsAreOptionalAcceptInfinityAndRoundTrip) {
@@ -88,11 +92,11 @@ TEST(Scenario, IkLimitsAreOptionalAcceptInfinityAndRoundTrip) {
   }
   const uvms::IkConfig defaults;
   const uvms::Scenario bare = load_scenario_string(text, "paper.yaml");
-  EXPECT_EQ(bare.cs.ik.max_error_p, defaults.max_error_p);
-  EXPECT_EQ(bare.cs.ik.qddot_max, defaults.qddot_max);
-  EXPECT_FALSE(bare.cs.ik.exact_sigma_min);
+  EXPECT_EQ(bare.ik.max_error_p, defaults.max_error_p);
+  EXPECT_EQ(bare.ik.qddot_max, defaults.qddot_max);
+  EXPECT_FALSE(bare.ik.exact_sigma_min);
   // changed, .inf for "no limit", and the exact σ_min path: loaded, and written back exactly
-  uvms::CaseStudy cs = uvms::paper_case_study();
+  uvms::Scenario cs = uvms::paper_scenario();
   cs.ik.max_error_p = 0.25;
   cs.ik.max_error_o = std::numeric_limits<double>::infinity();
   cs.ik.qdot_max = 1.5;
@@ -101,10 +105,10 @@ TEST(Scenario, IkLimitsAreOptionalAcceptInfinityAndRoundTrip) {
   const std::string yaml = uvms::scenario_to_yaml(cs, "limits");
   EXPECT_NE(yaml.find("  max_error_o: .inf"), std::string::npos) << yaml;
   const uvms::Scenario sc = load_scenario_string(yaml, "limits.yaml");
-  EXPECT_TRUE(uvms::same_case_study(sc.cs, cs));
-  EXPECT_EQ(sc.cs.ik.qdot_max, 1.5);
-  EXPECT_TRUE(sc.cs.ik.exact_sigma_min);
-  EXPECT_FALSE(uvms::same_case_study(sc.cs, uvms::paper_case_study()));
+  EXPECT_TRUE(uvms::same_scenario(sc, cs));
+  EXPECT_EQ(sc.ik.qdot_max, 1.5);
+  EXPECT_TRUE(sc.ik.exact_sigma_min);
+  EXPECT_FALSE(uvms::same_scenario(sc, uvms::paper_scenario()));
   // bad values name the key and the value
   expect_error(replace_first(paper_yaml(), "  qdot_max: 2", "  qdot_max: 0"),
                {"ik.qdot_max", "must be > 0", "0"});
@@ -189,8 +193,8 @@ TEST(Scenario, ModelChecksArePrefixedWithFileAndSection) {
 }
 
 /// The paper's case study with every field of FaultConfig set (sim/faults.hpp).
-uvms::CaseStudy faulted_case_study() {
-  uvms::CaseStudy cs = uvms::paper_case_study();
+uvms::Scenario faulted_case_study() {
+  uvms::Scenario cs = uvms::paper_scenario();
   uvms::FaultConfig& f = cs.faults;
   f.seed = 18446744073709551615ULL;  // 2^64 − 1: the whole range of the seed
   f.noise_p0_W << 0.02, 0.02, 0.03;
@@ -217,17 +221,17 @@ uvms::CaseStudy faulted_case_study() {
 }
 
 TEST(Scenario, FaultsRoundTripExactly) {
-  const uvms::CaseStudy cs = faulted_case_study();
+  const uvms::Scenario cs = faulted_case_study();
   const std::string text = uvms::scenario_to_yaml(cs, "faulted");
   EXPECT_NE(text.find("\nfaults:\n"), std::string::npos);
   const uvms::Scenario sc = load_scenario_string(text, "faulted.yaml");
-  EXPECT_TRUE(uvms::same_case_study(sc.cs, cs));
-  EXPECT_EQ(uvms::scenario_to_yaml(sc.cs, "faulted"), text);
+  EXPECT_TRUE(uvms::same_scenario(sc, cs));
+  EXPECT_EQ(uvms::scenario_to_yaml(sc, "faulted"), text);
   // no fault: no faults section (paper.yaml is unchanged)
   EXPECT_EQ(paper_yaml().find("faults:"), std::string::npos);
-  uvms::CaseStudy other = cs;
+  uvms::Scenario other = cs;
   other.faults.payload_time = 21.0;
-  EXPECT_FALSE(uvms::same_case_study(other, cs));
+  EXPECT_FALSE(uvms::same_scenario(other, cs));
 }
 
 TEST(Scenario, FaultErrorsNameKeyAndValue) {
@@ -255,7 +259,130 @@ TEST(Scenario, FaultErrorsNameKeyAndValue) {
   // an empty section and never-times load as no fault
   const uvms::Scenario sc =
       load_scenario_string(base + "  payload_time: .inf\n  payload_mass: 3\n", "paper.yaml");
-  EXPECT_FALSE(sc.cs.faults.any());
+  EXPECT_FALSE(sc.faults.any());
+}
+
+/// A fresh directory for the files of one test.
+std::filesystem::path test_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("uvms_scenario_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "sub");
+  return dir;
+}
+
+void write_file(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p);
+  out << text;
+}
+
+/// The error message of loading `path` (empty when it loads).
+std::string load_error(const std::filesystem::path& path) {
+  try {
+    (void)uvms::load_scenario_file(path.string());
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, BaseMergesMappingsAndReplacesLists) {
+  const auto dir = test_dir("merge");
+  write_file(dir / "paper.yaml", paper_yaml());
+  // relative to the file: sub/child.yaml names ../paper.yaml
+  write_file(dir / "sub" / "child.yaml",
+             "base: ../paper.yaml\nname: child\ncontroller:\n  lambda_p0: 0.5\n"
+             "initial:\n  q: [0.1, 0, 0, 0, 0, 0]\n");
+  const uvms::Scenario child = uvms::load_scenario_file((dir / "sub" / "child.yaml").string());
+  uvms::Scenario want = uvms::paper_scenario();
+  want.controller.lambda_p0 = 0.5;       // a key of a mapping: the others stay
+  want.initial.q << 0.1, 0, 0, 0, 0, 0;  // a list: replaced whole
+  EXPECT_TRUE(uvms::same_scenario(child, want));
+  EXPECT_EQ(child.name, "child");
+  EXPECT_EQ(child.controller.lambda_o0, 0.6);
+  // a base of a base, and a list of mappings replaced whole (not merged entry by entry)
+  write_file(dir / "sub" / "grandchild.yaml",
+             "base: child.yaml\nplant:\n  joints: []\n  links: []\n");
+  const std::string err = load_error(dir / "sub" / "grandchild.yaml");
+  EXPECT_NE(err.find("grandchild.yaml: "), std::string::npos) << err;
+  EXPECT_NE(err.find("controller.lambda: must have 0 entries"), std::string::npos) << err;
+  // errors in the merged result name the file loaded
+  write_file(dir / "sub" / "bad.yaml", "base: ../paper.yaml\ncontroller:\n  lamda_p0: 1\n");
+  EXPECT_NE(load_error(dir / "sub" / "bad.yaml").find("bad.yaml: controller.lamda_p0: unknown key"),
+            std::string::npos);
+}
+
+TEST(Scenario, BaseCyclesAndMissingBasesNameTheFiles) {
+  const auto dir = test_dir("cycle");
+  write_file(dir / "a.yaml", "base: b.yaml\nname: a\n");
+  write_file(dir / "b.yaml", "base: a.yaml\nname: b\n");
+  const std::string cycle = load_error(dir / "a.yaml");
+  EXPECT_NE(cycle.find("base: a cycle of bases"), std::string::npos) << cycle;
+  EXPECT_NE(cycle.find((dir / "a.yaml").string() + " -> " + (dir / "b.yaml").string() + " -> " +
+                       (dir / "a.yaml").string()),
+            std::string::npos)
+      << cycle;
+  write_file(dir / "self.yaml", "base: self.yaml\n");
+  EXPECT_NE(load_error(dir / "self.yaml").find("a cycle of bases"), std::string::npos);
+  write_file(dir / "orphan.yaml", "base: nope.yaml\nname: x\n");
+  const std::string missing = load_error(dir / "orphan.yaml");
+  EXPECT_EQ(missing.rfind((dir / "orphan.yaml").string() + ": base: ", 0), 0u) << missing;
+  EXPECT_NE(missing.find((dir / "nope.yaml").string() + ": cannot open"), std::string::npos)
+      << missing;
+  write_file(dir / "listbase.yaml", "base: [a.yaml]\n");
+  EXPECT_NE(load_error(dir / "listbase.yaml").find("base: must be a file name"), std::string::npos);
+}
+
+TEST(Scenario, DeltaAgainstABaseLoadsBackExactly) {
+  const auto dir = test_dir("delta");
+  write_file(dir / "paper.yaml", paper_yaml());
+  const uvms::Scenario paper = uvms::paper_scenario();
+  uvms::Scenario sc = faulted_case_study();
+  sc.name = "faulted";
+  sc.ik.exact_sigma_min = true;
+  const std::string text = uvms::scenario_to_yaml(sc, paper, "paper.yaml");
+  EXPECT_EQ(text.rfind("base: paper.yaml\n", 0), 0u) << text;
+  EXPECT_EQ(text.find("plant:"), std::string::npos) << text;  // unchanged: not written
+  EXPECT_LT(std::count(text.begin(), text.end(), '\n'), 40) << text;
+  write_file(dir / "faulted.yaml", text);
+  const uvms::Scenario back = uvms::load_scenario_file((dir / "faulted.yaml").string());
+  EXPECT_TRUE(uvms::same_scenario(back, sc));
+  EXPECT_EQ(back.name, "faulted");
+  // a key of the base cannot be removed by a change: refused by name
+  uvms::Scenario no_tool = paper;
+  uvms::Scenario with_tool = paper;
+  with_tool.plant.tool.r << 0, 0, 0.1;
+  try {
+    (void)uvms::scenario_to_yaml(no_tool, with_tool, "x.yaml");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("plant.tool: set in the base"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Scenario, FieldTablesDriveEquality) {
+  // every field of the table takes part: change each scalar field of IkConfig in turn
+  const uvms::Scenario a = uvms::paper_scenario();
+  int fields = 0;
+  uvms::for_each_field<uvms::IkConfig>([&](const auto& f) {
+    using M = typename std::decay_t<decltype(f)>::Member;
+    uvms::Scenario b = a;
+    if constexpr (std::is_same_v<M, double>) {
+      b.ik.*(f.member) += 1.0;
+    } else if constexpr (std::is_same_v<M, bool>) {
+      b.ik.*(f.member) = !(b.ik.*(f.member));
+    } else {
+      b.ik.*(f.member) = uvms::IkMode::WholeSystem;
+    }
+    EXPECT_FALSE(uvms::same_scenario(a, b)) << f.name;
+    ++fields;
+  });
+  EXPECT_EQ(fields, 12);
+  // labels are not compared
+  uvms::Scenario c = a;
+  c.name = "other";
+  c.mode = "lockstep";
+  EXPECT_TRUE(uvms::same_scenario(a, c));
 }
 
 TEST(Scenario, FileErrors) {

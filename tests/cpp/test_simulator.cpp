@@ -12,11 +12,11 @@
 #include <string>
 
 #include "uvms/control/adaptive_controller.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
-#include "uvms/sim/case_study.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/sim/closed_loop.hpp"
 #include "uvms/sim/integrator.hpp"
+#include "uvms/sim/paper.hpp"
 #include "uvms/sim/simulator.hpp"
 
 namespace uvms::simulator_test {
@@ -272,7 +272,7 @@ TEST(Simulator, ARunBelowTheLimitIsUnchangedByTheChecks) {
 }
 
 TEST(ClosedLoop, AnAbsurdGainRaisesDivergenceWithTheRowsBeforeAndAFinitePlant) {
-  CaseStudy cs = paper_case_study();
+  Scenario cs = paper_scenario();
   for (BodyGains& g : cs.controller.bodies) g.K_v *= 1e12;
   ClosedLoop loop = make_closed_loop(cs);
   ClosedLoopLog log;
@@ -301,7 +301,7 @@ TEST(ClosedLoop, AnAbsurdGainRaisesDivergenceWithTheRowsBeforeAndAFinitePlant) {
 }
 
 TEST(ClosedLoop, ANonFiniteCommandIsNotAppliedAndIsNamed) {
-  ClosedLoop loop = make_closed_loop(paper_case_study());
+  ClosedLoop loop = make_closed_loop(paper_scenario());
   ASSERT_TRUE(loop.step().ok());
   const State before = loop.simulator().state();
   const double t = loop.time();

@@ -13,8 +13,8 @@
 
 #include "support/random.hpp"
 #include "uvms/detail/validate.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/sim/simulator.hpp"
 
 namespace uvms::validation_test {

@@ -30,9 +30,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   // a loaded scenario round-trips through the writer exactly
-  const std::string again = uvms::scenario_to_yaml(sc.cs, sc.name, sc.mode);
+  const std::string again = uvms::scenario_to_yaml(sc, sc.name, sc.mode);
   const uvms::Scenario back = uvms::load_scenario_string(again, "fuzz-roundtrip.yaml");
-  if (!uvms::same_case_study(sc.cs, back.cs) || back.name != sc.name || back.mode != sc.mode) {
+  if (!uvms::same_scenario(sc, back) || back.name != sc.name || back.mode != sc.mode) {
     std::fprintf(stderr, "scenario_to_yaml -> load_scenario_string is not exact\n");
     std::abort();
   }

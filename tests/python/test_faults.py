@@ -168,3 +168,19 @@ def test_recoverable_faults_converge_in_180_s(name):
     assert m["finite"], m
     assert m["theta_hat_bounded"], m
     assert m["ee_position_error_final_m"] < 0.012, m
+
+
+def test_shipped_fault_scenarios_are_a_few_lines_on_a_base():
+    """Each fault file is `base: projection.yaml` and the keys the fault changes."""
+    proj = uvms.load_scenario_file(FAULT_SCENARIOS / "projection.yaml")
+    assert uvms.same_case_study(proj, uf.with_projection(uvms.paper_case_study()))
+    for f in uf.FAULTS:
+        if f.name == "none":
+            continue
+        lines = [
+            ln
+            for ln in (FAULT_SCENARIOS / f"{f.name}.yaml").read_text().splitlines()
+            if not ln.startswith("#")
+        ]
+        assert lines[0] == "base: projection.yaml", f.name
+        assert len(lines) <= 12, (f.name, lines)

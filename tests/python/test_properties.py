@@ -624,6 +624,7 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
             "PoseReference",
             "IkConfig",
             "CaseStudy",
+            "Scenario",
             "FaultConfig",
         )
     },
@@ -749,7 +750,7 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "Simulator.stable_speed_limits": speed_limits_case,
     "Simulator.speed_ratio": sim_case("speed_ratio"),
     # io
-    "Scenario": no_constructor(uvms.Scenario),
+    "Scenario": simple(uvms.Scenario),  # CaseStudy's name now (the same class)
     "load_scenario_file": simple(uvms.load_scenario_file, path_arg(_TMP)),
     "load_scenario": simple(uvms.load_scenario, path_arg(_TMP)),
     "load_scenario_string": lambda draw: call(

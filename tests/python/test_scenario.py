@@ -1,4 +1,4 @@
-"""Scenario files through the bindings: the one C++ loader (io/scenario.hpp) serves
+"""Scenario files through the bindings: the one C++ loader (io/scenario_reader.hpp) serves
 Python; the shipped scenarios/paper.yaml is the case study; every bad value is an error naming
 the file, the key path and the value."""
 
@@ -170,3 +170,66 @@ def test_faults_round_trip_and_run_from_the_cli(tmp_path):
     log = uvms.read_rt_log(tmp_path / "o" / "log.uvmslog")
     assert np.all(log["tau"][11:, 2] == 0.0)
     assert np.all(log["tau"][:10, 2] != 0.0)
+
+
+def test_base_merges_mappings_and_replaces_lists(tmp_path):
+    """`base:` (relative to the file): mappings merge key by key, lists replace the base's."""
+    (tmp_path / "sub").mkdir()
+    child = tmp_path / "sub" / "child.yaml"
+    child.write_text(
+        f"base: {PAPER.as_posix()}\nname: child\nik:\n  K_p: 5\n"
+        "controller:\n  lambda: [1, 1, 1, 1, 1, 1]\n"
+    )
+    sc = uvms.load_scenario_file(child)
+    want = uvms.paper_case_study()
+    want.ik.K_p = 5.0
+    want.controller.lambda_ = np.ones(6)
+    assert uvms.same_case_study(sc, want)
+    assert sc.name == "child"
+    assert sc.ik.K_o == 20.0  # the base's, beside the changed key
+    grandchild = tmp_path / "grandchild.yaml"
+    grandchild.write_text("base: sub/child.yaml\nrun:\n  duration: 2\n")
+    g = uvms.load_scenario(grandchild)
+    assert g.duration == 2.0
+    assert g.ik.K_p == 5.0
+    assert g.dt == 0.001
+
+
+def test_base_cycles_and_missing_bases_name_the_files(tmp_path):
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    a.write_text("base: b.yaml\n")
+    b.write_text("base: a.yaml\n")
+    with pytest.raises(ValueError, match=r"base: a cycle of bases") as err:
+        uvms.load_scenario(a)
+    assert f"{a} -> {b} -> {a}" in str(err.value)
+    orphan = tmp_path / "orphan.yaml"
+    orphan.write_text("base: gone.yaml\n")
+    with pytest.raises(ValueError, match=r"orphan\.yaml: base: .*gone\.yaml: cannot open"):
+        uvms.load_scenario(orphan)
+
+
+def test_a_delta_against_a_base_loads_back_exactly(tmp_path):
+    base = uvms.load_scenario(PAPER)
+    sc = base.copy()
+    sc.name = "changed"
+    sc.controller.feedforward = True
+    sc.initial.q = np.array([0.1, -0.5, 0.5, 0.0, 0.8, 0.0])
+    text = uvms.scenario_to_yaml(sc, base=base, base_path=PAPER.as_posix())
+    assert text.startswith(f"base: {PAPER.as_posix()}\n")
+    assert "plant" not in text
+    assert "feedforward: true" in text
+    path = tmp_path / "changed.yaml"
+    path.write_text(text)
+    back = uvms.load_scenario_file(path)
+    assert uvms.same_case_study(back, sc)
+    assert back.name == "changed"
+
+
+def test_scenario_is_the_case_study_class():
+    """One concept, one class: CaseStudy is Scenario's former name; `.cs` gives the scenario."""
+    assert uvms.CaseStudy is uvms.Scenario
+    sc = uvms.load_scenario_file(PAPER)
+    assert isinstance(sc, uvms.Scenario)
+    assert sc.cs is not None
+    sc.cs.ik.K_p = 7.0
+    assert sc.ik.K_p == 7.0  # .cs is the scenario itself, a live view

@@ -38,6 +38,17 @@ struct BodyGains {
   Vector9 theta_max = Vector9::Constant(std::numeric_limits<double>::infinity());   ///< bounds
 };
 
+/// The fields of a BodyGains (see uvms/fields.hpp).
+constexpr auto fields(Tag<BodyGains>) {
+  using G = BodyGains;
+  return std::make_tuple(
+      field("K_v", &G::K_v, "Eq. (13), SPD"),
+      field("K_theta", &G::K_theta, "Eq. (16) (the law uses its inverse), SPD"),
+      field("adapt", &G::adapt, "integrate Eq. (16)"),
+      field("theta_min", &G::theta_min, "projection bounds (default -.inf)").inf().optional(),
+      field("theta_max", &G::theta_max, "projection bounds (default .inf)").inf().optional());
+}
+
 /// Configuration of the whole controller.
 struct ControllerConfig {
   double lambda_p0 = 1.0;           ///< λ_p,0 of Eq. (10) [1/s]
@@ -91,6 +102,29 @@ struct ControllerConfig {
            format_value(adaptation_scale_when_saturated));
   }
 };
+
+/// The fields of a ControllerConfig (see uvms/fields.hpp). In a scenario file theta_hat0[i]
+/// sits in bodies[i], beside that body's gains.
+constexpr auto fields(Tag<ControllerConfig>) {
+  using C = ControllerConfig;
+  return std::make_tuple(
+      field("lambda_p0", &C::lambda_p0, "Eq. (10) [1/s]"),
+      field("lambda_o0", &C::lambda_o0, "Eq. (10) [1/s]"),
+      field("lambda", &C::lambda, "lambda_i, i = 1..n, Eq. (10) [1/s]").per_joint(),
+      field("feedforward", &C::feedforward,
+            "add the nominal model's M nu_ref_dot + C nu_ref + D terms"),
+      field("freeze_adaptation_when_saturated", &C::freeze_adaptation_when_saturated,
+            "hold theta_hat while an output is saturated"),
+      field("adaptation_scale_when_saturated", &C::adaptation_scale_when_saturated,
+            "Eq. (16) over this fraction of dt while saturated, in [0, 1]")
+          .optional(),
+      field("h0_max", &C::h0_max, "|h0| limits [N, N m]; commands are saturated to them").inf(),
+      field("tau_max", &C::tau_max, "|tau| limits [N m]").inf().per_joint(),
+      field("bodies", &C::bodies, "n + 1 entries: the vehicle, then the links").per_body(),
+      field("theta_hat0", &C::theta_hat0, "initial estimates, Eq. (14)")
+          .per_body()
+          .in_list("bodies"));
+}
 
 /// One body's controller: the required wrench of Eq. (13) and the update law of Eq. (16).
 /// Identical code for the vehicle and every link: the modularity of the paper.

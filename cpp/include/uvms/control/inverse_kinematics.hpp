@@ -11,6 +11,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -27,6 +28,11 @@ namespace uvms {
 
 /// Which Jacobian the inverse kinematics inverts.
 enum class IkMode { ArmOnly, WholeSystem };
+
+/// Names of the modes in scenario files.
+constexpr std::array<std::pair<const char*, IkMode>, 2> enum_names(Tag<IkMode>) {
+  return {{{"arm_only", IkMode::ArmOnly}, {"whole_system", IkMode::WholeSystem}}};
+}
 
 /// Gains of the inverse kinematics.
 struct IkConfig {
@@ -64,6 +70,31 @@ struct IkConfig {
       if (!(v > 0.0)) detail::fail(name, "must be > 0 (inf for no limit)", detail::format_value(v));
   }
 };
+
+/// The fields of an IkConfig (see uvms/fields.hpp).
+constexpr auto fields(Tag<IkConfig>) {
+  using K = IkConfig;
+  return std::make_tuple(
+      field("mode", &K::mode, "arm_only (the paper) or whole_system"),
+      field("K_p", &K::K_p, "[1/s]"), field("K_o", &K::K_o, "[1/s]"),
+      field("damping_max", &K::damping_max, "largest DLS damping"),
+      field("sigma_threshold", &K::sigma_threshold, "DLS active below this sigma_min"),
+      field("K_vehicle_p", &K::K_vehicle_p, "whole_system only [1/s]"),
+      field("K_vehicle_o", &K::K_vehicle_o, "whole_system only [1/s]"),
+      field("max_error_p", &K::max_error_p, "CLIK feedback error clamp [m]; .inf = none")
+          .inf()
+          .defaulted(),
+      field("max_error_o", &K::max_error_o, "on |eps| of the attitude error; .inf = none")
+          .inf()
+          .defaulted(),
+      field("qdot_max", &K::qdot_max, "largest |qdot_d,i| [rad/s]; .inf = none").inf().defaulted(),
+      field("qddot_max", &K::qddot_max, "largest |qddot_d,i| [rad/s^2]; .inf = none")
+          .inf()
+          .defaulted(),
+      field("exact_sigma_min", &K::exact_sigma_min,
+            "sigma_min(J) by an eigen-solver every step (the slow reference path)")
+          .optional());
+}
 
 /// Closed-loop inverse kinematics with its own integrated desired state.
 class InverseKinematics {

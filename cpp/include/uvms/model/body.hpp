@@ -13,6 +13,7 @@
 #include <string>
 
 #include "uvms/detail/validate.hpp"
+#include "uvms/fields.hpp"
 #include "uvms/model/hydrodynamics.hpp"
 #include "uvms/model/rigid_body.hpp"
 #include "uvms/spatial/cross.hpp"
@@ -49,6 +50,18 @@ struct BodyParameters {
     require_finite(prefix + ".damping.r_D", damping.r_D);
   }
 };
+
+/// The fields of a BodyParameters (see uvms/fields.hpp).
+constexpr auto fields(Tag<BodyParameters>) {
+  using B = BodyParameters;
+  return std::make_tuple(field("name", &B::name, "body name"), field("mass", &B::mass, "[kg], > 0"),
+                         field("r_G", &B::r_G, "centre of gravity, body frame [m]"),
+                         field("I_G", &B::I_G, "inertia about the CoG [kg m^2], SPD"),
+                         field("volume", &B::volume, "displaced volume [m^3], > 0"),
+                         field("r_B", &B::r_B, "centre of buoyancy [m]"),
+                         field("M_A", &B::M_A, "added mass about the origin, symmetric PSD"),
+                         field("damping", &B::damping, "linear and quadratic damping, Eq. (3)"));
+}
 
 /// A validated body with the constants derived from its parameters and the environment.
 struct BodyModel {

@@ -6,12 +6,15 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "uvms/detail/spatial_kernels.hpp"
 #include "uvms/detail/validate.hpp"
+#include "uvms/fields.hpp"
 #include "uvms/model/body.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/transform.hpp"
@@ -22,6 +25,11 @@ namespace uvms {
 /// Joint kind: a revolute joint adds q to the DH angle θ, a prismatic one adds q to the offset d.
 enum class JointType { Revolute, Prismatic };
 
+/// Names of the joint kinds in scenario files.
+constexpr std::array<std::pair<const char*, JointType>, 2> enum_names(Tag<JointType>) {
+  return {{{"revolute", JointType::Revolute}, {"prismatic", JointType::Prismatic}}};
+}
+
 /// One standard-DH joint: A_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i), joint i moving about z_{i-1}.
 struct JointParameters {
   JointType type = JointType::Revolute;
@@ -31,6 +39,17 @@ struct JointParameters {
   double theta = 0.0;     ///< joint angle offset [rad] (revolute: offset added to q)
   double friction = 0.0;  ///< viscous joint friction [N m s/rad or N s/m], ≥ 0
 };
+
+/// The fields of a JointParameters (see uvms/fields.hpp); one line each in a scenario file.
+constexpr auto fields(Tag<JointParameters>) {
+  using J = JointParameters;
+  return std::make_tuple(
+      field("type", &J::type, "revolute or prismatic").defaulted(),
+      field("a", &J::a, "link length [m]"), field("alpha", &J::alpha, "link twist [rad]"),
+      field("d", &J::d, "link offset [m] (prismatic: added to q)"),
+      field("theta", &J::theta, "joint angle offset [rad] (revolute: added to q)").defaulted(),
+      field("friction", &J::friction, "viscous friction [N m s/rad or N s/m], >= 0"));
+}
 
 /// Everything that defines a UVMS, as plain data. With no joints (n = 0) the mount is unused and
 /// the tool frame is given in the vehicle frame.
@@ -43,6 +62,19 @@ struct ChainParameters {
   std::vector<BodyParameters> links;    ///< bodies 1..n, each in its DH frame i
   Transform tool;                       ///< end-effector frame n+1 in frame n
 };
+
+/// The fields of a ChainParameters (see uvms/fields.hpp), in the order of a scenario file.
+constexpr auto fields(Tag<ChainParameters>) {
+  using C = ChainParameters;
+  return std::make_tuple(
+      field("name", &C::name, "model name"), field("environment", &C::environment, "the water"),
+      field("vehicle", &C::vehicle, "body 0"),
+      field("mount", &C::mount, "arm base (DH frame 0) in the vehicle frame"),
+      field("tool", &C::tool, "end-effector frame in frame n (default: identity)").optional(),
+      field("joints", &C::joints, "standard DH: A_i = Rz(theta + q) Tz(d) Tx(a) Rx(alpha) [m, rad]")
+          .flow(),
+      field("links", &C::links, "bodies 1..n, each in its DH frame"));
+}
 
 /// Standard-DH transform of frame i in frame i-1 for the joint value q (without the mount),
 /// given ca = cos α and sa = sin α (constant: ChainModel computes them once).
@@ -188,6 +220,14 @@ struct State {
   /// The rest state of an n-link chain (n ≥ 0; a negative n gives an empty state).
   explicit State(int n) : q(VectorX::Zero(std::max(n, 0))), qdot(VectorX::Zero(std::max(n, 0))) {}
 };
+
+/// The fields of a State (see uvms/fields.hpp).
+constexpr auto fields(Tag<State>) {
+  return std::make_tuple(
+      field("p0_W", &State::p0_W, "[m]"), field("Q0", &State::Q0, "[eta, eps], unit"),
+      field("nu0", &State::nu0, "body twist"), field("q", &State::q, "[rad]").per_joint(),
+      field("qdot", &State::qdot, "[rad/s]").per_joint());
+}
 
 /// Throws std::invalid_argument naming the field if the state does not fit the model or holds a
 /// non-finite value or a quaternion far from unit (|‖Q‖ − 1| > 1e-6).

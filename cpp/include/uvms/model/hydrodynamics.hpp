@@ -4,6 +4,7 @@
 /// velocity ν_r,i = ν_i − [R_iᵀ v_c; 0] (paper Sec. 2), linear and quadratic damping D(ν_r) ν_r,
 /// the restoring wrench g(R) of gravity and buoyancy [Fossen1994, Ch. 2-4].
 
+#include "uvms/fields.hpp"
 #include "uvms/spatial/skew.hpp"
 #include "uvms/types.hpp"
 
@@ -15,6 +16,14 @@ struct Environment {
   double g = 9.81;                      ///< gravitational acceleration [m/s²]
   Vector3 current_W = Vector3::Zero();  ///< current velocity v_c in the inertial frame [m/s]
 };
+
+/// The fields of an Environment (see uvms/fields.hpp).
+constexpr auto fields(Tag<Environment>) {
+  using E = Environment;
+  return std::make_tuple(field("rho", &E::rho, "water density [kg/m^3]"),
+                         field("g", &E::g, "[m/s^2]"),
+                         field("current_W", &E::current_W, "ocean current, inertial NED [m/s]"));
+}
 
 /// Damping coefficients of one body, acting at a reference point r_D of the body frame.
 ///
@@ -29,6 +38,16 @@ struct Damping {
   double drag_norm = 0.0;            ///< isotropic quadratic drag on ‖v_D‖ [N s²/m²]
   Vector3 r_D = Vector3::Zero();     ///< reference point in the body frame [m]
 };
+
+/// The fields of a Damping (see uvms/fields.hpp).
+constexpr auto fields(Tag<Damping>) {
+  using D = Damping;
+  return std::make_tuple(
+      field("D_lin", &D::D_lin, "linear damping [N s/m, N m s]"),
+      field("D_quad", &D::D_quad, "diagonal quadratic damping"),
+      field("drag_norm", &D::drag_norm, "isotropic drag 1/2 rho C_D A [N s^2/m^2]"),
+      field("r_D", &D::r_D, "damping reference point [m]"));
+}
 
 /// Relative twist ν_r = ν − [R_iᵀ v_c; 0] (paper Sec. 2), with R_i the body's orientation.
 [[nodiscard]] inline Vector6 relative_twist(const Vector6& nu, const Matrix3& R_W,

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "uvms/detail/validate.hpp"
+#include "uvms/fields.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/sim/simulator.hpp"
 #include "uvms/spatial/quaternion.hpp"
@@ -140,6 +141,38 @@ struct FaultConfig {
   /// Largest measurement delay accepted [control periods].
   static constexpr int kMaxDelayPeriods = 10000;
 };
+
+/// The fields of a FaultConfig (see uvms/fields.hpp): every one optional in a scenario file,
+/// written only when set; times .inf = never.
+constexpr auto fields(Tag<FaultConfig>) {
+  using F = FaultConfig;
+  return std::make_tuple(
+      field("seed", &F::seed, "noise generator").optional(),
+      field("noise_p0_W", &F::noise_p0_W, "std dev of the position, inertial [m]").optional(),
+      field("noise_attitude", &F::noise_attitude, "std dev about the body axes [rad]").optional(),
+      field("noise_nu0", &F::noise_nu0, "std dev of the body twist [m/s, rad/s]").optional(),
+      field("noise_q", &F::noise_q, "std dev [rad]").per_joint_or_absent(),
+      field("noise_qdot", &F::noise_qdot, "std dev [rad/s]").per_joint_or_absent(),
+      field("delay_periods", &F::delay_periods, "measurement delay [periods]")
+          .range(0, F::kMaxDelayPeriods)
+          .optional(),
+      field("h0_max", &F::h0_max, "actuator limits [N, N m]").inf().optional(),
+      field("tau_max", &F::tau_max, "actuator limits [N m]").inf().per_joint_or_absent(),
+      field("lost_vehicle_direction", &F::lost_vehicle_direction, "index of h0, [force; moment]")
+          .range(0, 5)
+          .optional(),
+      field("lost_vehicle_direction_time", &F::lost_vehicle_direction_time, "[s]").inf().optional(),
+      field("lost_joint", &F::lost_joint, "1..n").up_to_n(1).optional(),
+      field("lost_joint_time", &F::lost_joint_time, "[s]").inf().optional(),
+      field("payload_mass", &F::payload_mass, "[kg]").optional(),
+      field("payload_volume", &F::payload_volume, "[m^3]").optional(),
+      field("payload_time", &F::payload_time, "[s]").inf().optional(),
+      field("current_step_W", &F::current_step_W, "new current, inertial [m/s]").optional(),
+      field("current_step_time", &F::current_step_time, "[s]").inf().optional(),
+      field("buoyancy_error", &F::buoyancy_error, "relative error of the vehicle volume")
+          .optional(),
+      field("buoyancy_error_time", &F::buoyancy_error_time, "[s]").inf().optional());
+}
 
 /// Link n's parameters with a point payload of mass m and volume V at the point r (frame n)
 /// rigidly attached: combined mass, centre of gravity, inertia about the new centre (parallel

@@ -4,6 +4,7 @@
 /// moves wrenches towards the base, Eq. (1), and (transposed) twists towards the tip, Eq. (2);
 /// 6-vectors in the paper's order, twists [linear; angular] and wrenches [force; moment].
 
+#include "uvms/fields.hpp"
 #include "uvms/spatial/skew.hpp"
 #include "uvms/types.hpp"
 
@@ -31,6 +32,12 @@ struct Transform {
     return T;
   }
 };
+
+/// The fields of a Transform (see uvms/fields.hpp).
+constexpr auto fields(Tag<Transform>) {
+  return std::make_tuple(field("R", &Transform::R, "rotation, child frame to parent frame"),
+                         field("r", &Transform::r, "[m]"));
+}
 
 /// out = a ∘ b: R = R_a R_b, r = R_a r_b + r_a (frame c of b, in frame a of a); out may alias a
 /// or b.

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// The paper's case study (Sec. 4) assembled: the plant with the full model, the controller with
-/// its 9(n+1) = 63 parameters and the gains of Eq. (20), the current of Eq. (19), initial
-/// estimates more than 20 % wrong for the mass and first-moment parameters and zero for the
-/// current ones, the inverse kinematics and the task.
+/// The paper's builders: its case study (Sec. 4) assembled as a Scenario (sim/scenario.hpp): the
+/// plant with the full model, the controller with its 9(n+1) = 63 parameters and the gains of Eq.
+/// (20), the current of Eq. (19), initial estimates more than 20 % wrong for the mass and
+/// first-moment parameters and zero for the current ones, the inverse kinematics and the task.
 ///
 /// ASSUMPTIONS (ours, the paper does not give them):
 ///  - starting posture q₀ = [0, −0.5, 0.5, 0, 0.8, 0] rad (σ_min(J_m) ≈ 0.38, away from
@@ -23,34 +23,17 @@
 ///    available (KThetaReading::Literal; the comparison run `literal_k_theta` of `uvms paper`).
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
-#include "uvms/control/trajectory.hpp"
-#include "uvms/model/case_study.hpp"
 #include "uvms/model/chain.hpp"
-#include "uvms/sim/closed_loop.hpp"
-#include "uvms/sim/faults.hpp"
+#include "uvms/model/paper.hpp"
+#include "uvms/sim/scenario.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
-
-/// All the pieces of a closed-loop study, as plain data.
-struct CaseStudy {
-  ChainParameters plant;    ///< the simulated system (full model, with the current)
-  ChainParameters nominal;  ///< the controller's model (kinematics; feed-forward dynamics)
-  ControllerConfig controller;
-  IkConfig ik;
-  State initial;
-  Vector3 line_displacement = Vector3(0.0, 0.35, 0.0);
-  int n_travels = 4;
-  double travel_time = 4.0;
-  double dt = 1e-3;  ///< control period [s]
-  int plant_substeps = 1;
-  double duration = 60.0;  ///< [s]
-  FaultConfig faults;      ///< faults injected into the loop (none by default; sim/faults.hpp)
-};
 
 /// The true θ of Eq. (14) for every body of a model, with no current (case_study_data.md §3).
 [[nodiscard]] inline std::vector<Vector9> true_restoring_parameters(const ChainModel& model) {
@@ -99,10 +82,11 @@ enum class KThetaReading {
   return c;
 }
 
-/// The paper's case study (see the ASSUMPTIONS in @file).
-[[nodiscard]] inline CaseStudy paper_case_study(
+/// The paper's case study (see the ASSUMPTIONS in @file) as a Scenario named "paper".
+[[nodiscard]] inline Scenario paper_scenario(
     KThetaReading reading = KThetaReading::AdaptationGain) {
-  CaseStudy cs;
+  Scenario cs;
+  cs.name = "paper";
   cs.plant = paper_parameters();
   cs.nominal = cs.plant;
   cs.nominal.environment.current_W.setZero();  // the controller does not know the current
@@ -111,29 +95,6 @@ enum class KThetaReading {
   cs.initial = State(6);
   cs.initial.q << 0.0, -0.5, 0.5, 0.0, 0.8, 0.0;
   return cs;
-}
-
-/// The trajectory of a case study: the line from the initial end-effector pose. Throws
-/// std::invalid_argument (validate_state) when cs.initial does not fit cs.nominal.
-[[nodiscard]] inline WaypointTrajectory case_study_trajectory(const CaseStudy& cs) {
-  const ChainModel model(cs.nominal);
-  validate_state(model, cs.initial);  // sizes, finiteness, unit Q0: before any kinematics
-  ChainData data(model);
-  forward_kinematics(model, data, cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
-  const Transform& T = data.T_W[model.n_links() + 1];
-  const Pose start{T.r, rotation_to_quat(T.R)};
-  return WaypointTrajectory::line(start, cs.line_displacement, cs.n_travels, cs.travel_time);
-}
-
-/// Build the closed loop of a case study, set to its initial state.
-[[nodiscard]] inline ClosedLoop make_closed_loop(const CaseStudy& cs) {
-  const ChainModel plant(cs.plant);
-  const ChainModel nominal(cs.nominal);
-  const AdaptiveController ctrl(nominal, cs.controller);
-  const InverseKinematics ik(nominal, cs.ik);
-  ClosedLoop loop(plant, ctrl, ik, case_study_trajectory(cs), cs.dt, cs.plant_substeps, cs.faults);
-  loop.reset(cs.initial);
-  return loop;
 }
 
 }  // namespace uvms
