@@ -1,28 +1,28 @@
 # The paper's case study (Sec. 4): NPS AUV II with a six-joint Smart-3S-like arm, the current of
 # Eq. (19), the gains of Eq. (20) (K_theta read as the adaptation gain: K_theta = (100 I)^-1 and
-# (40 I)^-1, see cpp/include/uvms/sim/case_study.hpp), initial estimates 1.3 x the true restoring
+# (40 I)^-1, see cpp/include/uvms/sim/paper.hpp), initial estimates 1.3 x the true restoring
 # parameters and 0 for the current ones. Written by
 #     uvms.dump_scenario(uvms.paper_case_study(), "scenarios/paper.yaml")
 # and loading it reproduces paper_case_study() exactly (tests/cpp/test_scenario.cpp). Copy it,
 # change a value and run it: `uvms-rt --scenario my.yaml`, `uvms run my.yaml --out DIR`.
 #
 # uvms scenario (format 1): one closed-loop study, read by uvms-rt and by Python
-# (uvms.load_scenario) through the same C++ loader, cpp/include/uvms/io/scenario.hpp.
+# (uvms.load_scenario) through the same C++ loader, cpp/include/uvms/io/.
 # Conventions: NED inertial frame, twists [linear; angular], wrenches [force;
 # moment], quaternions [eta, eps] scalar first, body 0 = vehicle, 1..n = links.
 # A matrix is a list of rows or {diagonal: [...]}; .inf means no limit.
 uvms_scenario: 1
 name: paper
 
-# --- the simulated system ---------------------------------------------------------
+# --- the simulated system -------------------------------------------------------------
 plant:
-  name: paper
-  environment:
+  name: paper  # model name
+  environment:  # the water
     rho: 1000  # water density [kg/m^3]
     g: 9.81  # [m/s^2]
     current_W: [0.1, 0.3, 0]  # ocean current, inertial NED [m/s]
   vehicle:  # body 0
-    name: vehicle
+    name: vehicle  # body name
     mass: 5454.54  # [kg], > 0
     r_G: [0, 0, 0.061]  # centre of gravity, body frame [m]
     I_G:  # inertia about the CoG [kg m^2], SPD
@@ -38,13 +38,13 @@ plant:
       - [0, -47.34, 0, 2091, 0, 71.09]
       - [0, 0, 2682.8, 0, 35546.6, 0]
       - [0, -473.4, 0, 71.09, 0, 7109.3]
-    damping:
+    damping:  # linear and quadratic damping, Eq. (3)
       D_lin: {diagonal: [100, 400, 400, 2170, 1500, 1500]}  # linear damping [N s/m, N m s]
       D_quad: [54.1, 702, 843, 0, 3921, 3267]  # diagonal quadratic damping
       drag_norm: 0  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
       r_D: [0, 0, 0]  # damping reference point [m]
   mount:  # arm base (DH frame 0) in the vehicle frame
-    R: {diagonal: [1, 1, 1]}
+    R: {diagonal: [1, 1, 1]}  # rotation, child frame to parent frame
     r: [0, 0, 1.5]  # [m]
   joints:  # standard DH: A_i = Rz(theta + q) Tz(d) Tx(a) Rx(alpha) [m, rad]
     - {type: revolute, a: 0.15, alpha: -1.5707963267948966, d: 0, theta: 0, friction: 30}
@@ -54,8 +54,7 @@ plant:
     - {type: revolute, a: 0, alpha: -1.5707963267948966, d: -0.113, theta: 0, friction: 5}
     - {type: revolute, a: 0, alpha: 0, d: 0.103, theta: 0, friction: 6}
   links:  # bodies 1..n, each in its DH frame
-    -
-      name: link1
+    - name: link1  # body name
       mass: 80  # [kg], > 0
       r_G: [-0.15, 0.425, 0]  # centre of gravity, body frame [m]
       I_G: {diagonal: [100, 30, 100]}  # inertia about the CoG [kg m^2], SPD
@@ -68,13 +67,12 @@ plant:
         - [0, 0, 45.39601384437251, 26.863305883858317, 6.809402076655877, 0]
         - [0, 0, 16.022122533307947, 6.809402076655877, 2.403318379996192, 0]
         - [-45.39601384437251, -1.2, 0, 0, 0, 27.043305883858316]
-      damping:
+      damping:  # linear and quadratic damping, Eq. (3)
         D_lin: {diagonal: [0.4, 0.4, 0.4, 0, 0, 0]}  # linear damping [N s/m, N m s]
         D_quad: [0, 0, 0, 0, 0, 0]  # diagonal quadratic damping
         drag_norm: 300  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
         r_D: [-0.15, 0.425, 0]  # damping reference point [m]
-    -
-      name: link2
+    - name: link2  # body name
       mass: 80  # [kg], > 0
       r_G: [-0.5, 0, 0]  # centre of gravity, body frame [m]
       I_G: {diagonal: [20, 80, 80]}  # inertia about the CoG [kg m^2], SPD
@@ -87,13 +85,12 @@ plant:
         - [0, 0, 0, 0, 0, 0]
         - [0, 0, 15.707963267948967, 0, 10.473981633974484, 0]
         - [0, -15.707963267948967, 0, 0, 0, 10.473981633974484]
-      damping:
+      damping:  # linear and quadratic damping, Eq. (3)
         D_lin: {diagonal: [0.4, 0.4, 0.4, 0, 0, 0]}  # linear damping [N s/m, N m s]
         D_quad: [0, 0, 0, 0, 0, 0]  # diagonal quadratic damping
         drag_norm: 300  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
         r_D: [-0.5, 0, 0]  # damping reference point [m]
-    -
-      name: link3
+    - name: link3  # body name
       mass: 30  # [kg], > 0
       r_G: [-0.055, 0, 0]  # centre of gravity, body frame [m]
       I_G: {diagonal: [2, 0.5, 2]}  # inertia about the CoG [kg m^2], SPD
@@ -106,13 +103,12 @@ plant:
         - [0, 0, 0, 0.236, 0, 0]
         - [0, 0, 0.777544181763474, 0, 0.042764929996991066, 0]
         - [0, -0.165, 0, 0, 0, 0.245075]
-      damping:
+      damping:  # linear and quadratic damping, Eq. (3)
         D_lin: {diagonal: [0.4, 0.4, 0.4, 0, 0, 0]}  # linear damping [N s/m, N m s]
         D_quad: [0, 0, 0, 0, 0, 0]  # diagonal quadratic damping
         drag_norm: 300  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
         r_D: [-0.055, 0, 0]  # damping reference point [m]
-    -
-      name: link4
+    - name: link4  # body name
       mass: 50  # [kg], > 0
       r_G: [0, -0.4, -3.735172737399427e-17]  # centre of gravity, body frame [m]
       I_G: {diagonal: [50, 9, 50]}  # inertia about the CoG [kg m^2], SPD
@@ -125,13 +121,12 @@ plant:
         - [0, 1.8675863686997136e-16, -10.05309649148734, 5.701238596594936, 0, 0]
         - [-9.387512985362336e-16, 0, 0, 0, 3.50639825749085e-32, -3.7550051941449343e-16]
         - [10.05309649148734, 0, 0, 0, -3.7550051941449343e-16, 5.701238596594936]
-      damping:
+      damping:  # linear and quadratic damping, Eq. (3)
         D_lin: {diagonal: [0.4, 0.4, 0.4, 0, 0, 0]}  # linear damping [N s/m, N m s]
         D_quad: [0, 0, 0, 0, 0, 0]  # diagonal quadratic damping
         drag_norm: 300  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
         r_D: [0, -0.4, -3.735172737399427e-17]  # damping reference point [m]
-    -
-      name: link5
+    - name: link5  # body name
       mass: 20  # [kg], > 0
       r_G: [0, -0.058, 6.919254415182546e-18]  # centre of gravity, body frame [m]
       I_G: {diagonal: [5, 4, 5]}  # inertia about the CoG [kg m^2], SPD
@@ -144,13 +139,12 @@ plant:
         - [0, -1.3838508830365091e-17, -0.8199556825869362, 0.28355742959004226, 0, 0]
         - [9.781865477575303e-17, 0, 0, 0, 6.7683215894434635e-34, 5.673481976993676e-18]
         - [0.8199556825869362, 0, 0, 0, 5.6734819769936754e-18, 0.28355742959004226]
-      damping:
+      damping:  # linear and quadratic damping, Eq. (3)
         D_lin: {diagonal: [0.4, 0.4, 0.4, 0, 0, 0]}  # linear damping [N s/m, N m s]
         D_quad: [0, 0, 0, 0, 0, 0]  # diagonal quadratic damping
         drag_norm: 300  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
         r_D: [0, -0.058, 6.919254415182546e-18]  # damping reference point [m]
-    -
-      name: link6
+    - name: link6  # body name
       mass: 25  # [kg], > 0
       r_G: [0, 0, -0.153]  # centre of gravity, body frame [m]
       I_G: {diagonal: [5, 5, 3.4]}  # inertia about the CoG [kg m^2], SPD
@@ -163,13 +157,13 @@ plant:
         - [0, 1.441991027997715, 0, 0.4566246272836504, 0, 0]
         - [-1.441991027997715, 0, 0, 0, 0.4566246272836504, 0]
         - [0, 0, 0, 0, 0, 0]
-      damping:
+      damping:  # linear and quadratic damping, Eq. (3)
         D_lin: {diagonal: [0.4, 0.4, 0.4, 0, 0, 0]}  # linear damping [N s/m, N m s]
         D_quad: [0, 0, 0, 0, 0, 0]  # diagonal quadratic damping
         drag_norm: 300  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
         r_D: [0, 0, -0.153]  # damping reference point [m]
 
-# --- the controller's model (kinematics and feed-forward dynamics) -------------------
+# --- the controller's model (kinematics and feed-forward dynamics) --------------------
 nominal:  # the plant's parameters, with this environment
   from_plant: true
   environment:
@@ -177,62 +171,48 @@ nominal:  # the plant's parameters, with this environment
     g: 9.81  # [m/s^2]
     current_W: [0, 0, 0]  # ocean current, inertial NED [m/s]
 
-# --- the modular adaptive controller, Eqs. (10)-(18) --------------------------------
+# --- the modular adaptive controller, Eqs. (10)-(18) ----------------------------------
 controller:
   lambda_p0: 0.4  # Eq. (10) [1/s]
   lambda_o0: 0.6  # Eq. (10) [1/s]
   lambda: [0.9, 0.9, 0.9, 0.9, 0.9, 0.9]  # lambda_i, i = 1..n, Eq. (10) [1/s]
-  feedforward: false  # add the nominal model's M nu_ref_dot + C nu_ref + D terms
+  feedforward: false
   freeze_adaptation_when_saturated: false
   h0_max: [.inf, .inf, .inf, .inf, .inf, .inf]  # |h0| limits [N, N m]; commands are saturated to them
   tau_max: [.inf, .inf, .inf, .inf, .inf, .inf]  # |tau| limits [N m]
   bodies:  # n + 1 entries: the vehicle, then the links
-    # body 0: vehicle
-    -
-      K_v: {diagonal: [9100, 9100, 9100, 9800, 9800, 9800]}  # Eq. (13), SPD
+    - K_v: {diagonal: [9100, 9100, 9100, 9800, 9800, 9800]}  # Eq. (13), SPD
       K_theta: {diagonal: [0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01]}  # Eq. (16) (the law uses its inverse), SPD
-      adapt: true  # integrate Eq. (16)
+      adapt: true
       theta_hat0: [0, 0, 4243.26666582, 0, 0, 0, 0, 0, 0]  # initial estimates, Eq. (14)
-    # body 1: link 1
-    -
-      K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
+    - K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
       K_theta: {diagonal: [0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025]}  # Eq. (16) (the law uses its inverse), SPD
-      adapt: true  # integrate Eq. (16)
+      adapt: true
       theta_hat0: [51.29412866727624, -145.3333645572826, 0, 0, 0, 341.9608577818415, 0, 0, 0]  # initial estimates, Eq. (14)
-    # body 2: link 2
-    -
-      K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
+    - K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
       K_theta: {diagonal: [0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025]}  # Eq. (16) (the law uses its inverse), SPD
-      adapt: true  # integrate Eq. (16)
+      adapt: true
       theta_hat0: [-309.79634444384686, 0, 0, 0, 0, -619.5926888876937, 0, 0, 0]  # initial estimates, Eq. (14)
-    # body 3: link 3
-    -
-      K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
+    - K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
       K_theta: {diagonal: [0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025]}  # Eq. (16) (the law uses its inverse), SPD
-      adapt: true  # integrate Eq. (16)
+      adapt: true
       theta_hat0: [-11.126429049970419, 0, 0, 0, 0, -202.29870999946215, 0, 0, 0]  # initial estimates, Eq. (14)
-    # body 4: link 4
-    -
-      K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
+    - K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
       K_theta: {diagonal: [0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025]}  # Eq. (16) (the law uses its inverse), SPD
-      adapt: true  # integrate Eq. (16)
+      adapt: true
       theta_hat0: [0, -126.85286044406197, -1.184543364979486e-14, 0, 0, -317.1321511101549, 0, 0, 0]  # initial estimates, Eq. (14)
-    # body 5: link 5
-    -
-      K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
+    - K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
       K_theta: {diagonal: [0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025]}  # Eq. (16) (the law uses its inverse), SPD
-      adapt: true  # integrate Eq. (16)
+      adapt: true
       theta_hat0: [0, -4.336585179968804, 5.173437267812818e-16, 0, 0, -74.76870999946215, 0, 0, 0]  # initial estimates, Eq. (14)
-    # body 6: link 6
-    -
-      K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
+    - K_v: {diagonal: [600, 600, 600, 800, 800, 800]}  # Eq. (13), SPD
       K_theta: {diagonal: [0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025, 0.025]}  # Eq. (16) (the law uses its inverse), SPD
-      adapt: true  # integrate Eq. (16)
+      adapt: true
       theta_hat0: [0, 0, -30.390513419945133, 0, 0, -198.6308066663081, 0, 0, 0]  # initial estimates, Eq. (14)
 
-# --- closed-loop inverse kinematics --------------------------------------------------
+# --- closed-loop inverse kinematics ---------------------------------------------------
 ik:
-  mode: arm_only
+  mode: arm_only  # arm_only (the paper) or whole_system
   K_p: 20  # [1/s]
   K_o: 20  # [1/s]
   damping_max: 0.05  # largest DLS damping
@@ -244,14 +224,14 @@ ik:
   qdot_max: 2  # largest |qdot_d,i| [rad/s]; .inf = none
   qddot_max: 20  # largest |qddot_d,i| [rad/s^2]; .inf = none
 
-# --- the task: a line from the initial end-effector pose, out and back ---------------
+# --- the task: a line from the initial end-effector pose, out and back ----------------
 task:
   type: line
   displacement: [0, 0.35, 0]  # inertial [m]
-  n_travels: 4
+  n_travels: 4  # out and back
   travel_time: 4  # [s] each, quintic time law
 
-# --- initial state ------------------------------------------------------------------
+# --- initial state --------------------------------------------------------------------
 initial:
   p0_W: [0, 0, 0]  # [m]
   Q0: [1, 0, 0, 0]  # [eta, eps], unit
@@ -259,7 +239,7 @@ initial:
   q: [0, -0.5, 0.5, 0, 0.8, 0]  # [rad]
   qdot: [0, 0, 0, 0, 0, 0]  # [rad/s]
 
-# --- run -----------------------------------------------------------------------------
+# --- run ------------------------------------------------------------------------------
 run:
   dt: 0.001  # control period [s], in [1e-5, 1]
   plant_substeps: 1  # plant RK4 steps per period

@@ -333,12 +333,11 @@ void bind_control(py::module_& m) {
   py::class_<Scenario> cs(m, "Scenario",
                           "One closed-loop study (sim/scenario.hpp): plant, controller's model "
                           "and gains, inverse kinematics, task, initial state, faults, rate. "
-                          "CaseStudy is the same class (its former name).");
+                          "uvms.CaseStudy is the same class (its former name).");
   cs.def(py::init<>());
   uvms::bind::def_copy(cs);
   uvms::bind::bind_fields(cs);
   // Scenario.cs (the scenario itself, for code of the CaseStudy days): python/uvms/__init__.py
-  m.attr("CaseStudy") = cs;
   m.def("paper_case_study", &paper_scenario, py::arg("reading") = KThetaReading::AdaptationGain,
         "The paper's case study (Sec. 4), with the gains of Eq. (20).");
   m.def(

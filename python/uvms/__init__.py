@@ -13,7 +13,6 @@ from ._core import (
     BodyGains,
     BodyModel,
     BodyParameters,
-    CaseStudy,
     ChainModel,
     ChainParameters,
     ClosedLoop,
@@ -109,6 +108,9 @@ class _Itself:
 
 
 Scenario.cs = _Itself()  # type: ignore[attr-defined]
+
+#: The former name of Scenario (the same class).
+CaseStudy = Scenario
 
 
 try:  # the version is pyproject.toml's [project] version, also compiled into _core by CMake

@@ -22,7 +22,6 @@ __all__: list[str] = [
     "BodyModel",
     "BodyParameters",
     "BodyParametersList",
-    "CaseStudy",
     "ChainModel",
     "ChainParameters",
     "ClosedLoop",
@@ -1755,7 +1754,7 @@ class KThetaReading:
 
 class Scenario:
     """
-    One closed-loop study (sim/scenario.hpp): plant, controller's model and gains, inverse kinematics, task, initial state, faults, rate. Scenario is the same class (its former name).
+    One closed-loop study (sim/scenario.hpp): plant, controller's model and gains, inverse kinematics, task, initial state, faults, rate. uvms.CaseStudy is the same class (its former name).
     """
     def __copy__(self) -> Scenario: ...
     def __deepcopy__(self, memo: dict) -> Scenario: ...
@@ -1870,7 +1869,6 @@ class Scenario:
     @travel_time.setter
     def travel_time(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
 
-CaseStudy = Scenario
 
 class ClosedLoop:
     """

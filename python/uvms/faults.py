@@ -363,11 +363,15 @@ def write_fault_scenarios(
 ) -> list[Path]:
     """Each fault of the table as a scenario file ``<out_dir>/<name>.yaml`` (``none`` left out),
     a few lines each: ``base: projection.yaml`` and the keys the fault changes. projection.yaml
-    (written too) is ``paper`` (default: the shipped scenarios/paper.yaml, referred to by its
-    path relative to ``out_dir``) with the projection bounds of :func:`with_projection`."""
+    (written too) is ``paper`` with the projection bounds of :func:`with_projection`, referred
+    to by its path relative to ``out_dir``; ``paper`` defaults to ``<out_dir>/../paper.yaml``
+    when there is one (scenarios/faults), else to the shipped scenarios/paper.yaml."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    paper_path = Path(paper) if paper is not None else paper_scenario_file()
+    if paper is None:  # scenarios/faults beside scenarios/paper.yaml, else the shipped one
+        beside = out / ".." / "paper.yaml"
+        paper = beside if beside.exists() else paper_scenario_file()
+    paper_path = Path(paper)
     paper_cs = _core.load_scenario(paper_path)
     projected = with_projection(paper_cs.copy())
     projected.name = "paper_projection"

@@ -260,7 +260,7 @@ def run_closed_loop(
     of those periods (all finite; its meta says ``"status": "diverged"`` and where), and
     ``wall_time_s``.
     """
-    if not isinstance(cs, _core.CaseStudy):
+    if not isinstance(cs, _core.Scenario):
         raise TypeError(f"cs: must be a CaseStudy (got {type(cs).__name__})")
     if isinstance(chunk_steps, bool) or not isinstance(chunk_steps, int) or chunk_steps < 1:
         raise ValueError(f"chunk_steps: must be an integer >= 1 (got {chunk_steps!r})")

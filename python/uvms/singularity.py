@@ -29,7 +29,7 @@ import numpy as np
 from uvms import _core
 
 
-def _wrist_direction(cs: _core.CaseStudy, q: np.ndarray) -> tuple[np.ndarray, float]:
+def _wrist_direction(cs: _core.Scenario, q: np.ndarray) -> tuple[np.ndarray, float]:
     """The unit inertial direction of end-effector motion (orientation held) that decreases q5
     fastest at q, and dq5/ds along it (from the arm Jacobian: Δq = J_m⁻¹ [Δp; 0])."""
     model = _core.ChainModel(cs.nominal)
@@ -41,7 +41,7 @@ def _wrist_direction(cs: _core.CaseStudy, q: np.ndarray) -> tuple[np.ndarray, fl
     return -g / np.linalg.norm(g), float(np.linalg.norm(g))
 
 
-def singular_case(task: str) -> _core.CaseStudy:
+def singular_case(task: str) -> _core.Scenario:
     """The case study with the line task of `task` ("wrist" or "reach")."""
     cs = _core.paper_case_study()
     x = cs.initial  # a live view: writes through it change cs

@@ -623,7 +623,6 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
             "Pose",
             "PoseReference",
             "IkConfig",
-            "CaseStudy",
             "Scenario",
             "FaultConfig",
         )

@@ -72,7 +72,7 @@ def payload_of(spec: CampaignSpec) -> Payload:
 
 
 def build_case(applier: Applier, case: Case) -> Any:
-    """The CaseStudy of a case, through the C++ scenario loader (errors name the case)."""
+    """The Scenario of a case, through the C++ scenario loader (errors name the case)."""
     from .. import _core
 
     text = dump_yaml(applier.scenario(case.values))
