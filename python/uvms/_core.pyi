@@ -1869,7 +1869,6 @@ class Scenario:
     @travel_time.setter
     def travel_time(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
 
-
 class ClosedLoop:
     """
     Trajectory, IK, controller and plant, stepped together.
