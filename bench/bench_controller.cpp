@@ -50,7 +50,7 @@
 #include "uvms/control/trajectory.hpp"
 #include "uvms/sim/closed_loop.hpp"
 #include "uvms/sim/paper.hpp"
-#include "uvms/uvms.hpp"  // does not include control/ and sim/{case_study,closed_loop}
+#include "uvms/uvms.hpp"  // does not include control/ and sim/{paper,closed_loop}
 
 #ifndef UVMS_BENCH_CXX_FLAGS
 #define UVMS_BENCH_CXX_FLAGS "unknown"
