@@ -1,5 +1,5 @@
 # uvms scenario (format 1): one closed-loop study, read by uvms-rt and by Python
-# (uvms.load_scenario) through the same C++ loader, cpp/include/uvms/io/scenario.hpp.
+# (uvms.load_scenario) through the same C++ loader, cpp/include/uvms/io/.
 # Conventions: NED inertial frame, twists [linear; angular], wrenches [force;
 # moment], quaternions [eta, eps] scalar first, body 0 = vehicle, 1..n = links.
 # A matrix is a list of rows or {diagonal: [...]}; .inf means no limit.

@@ -1,13 +1,13 @@
 # The paper's case study (Sec. 4): NPS AUV II with a six-joint Smart-3S-like arm, the current of
 # Eq. (19), the gains of Eq. (20) (K_theta read as the adaptation gain: K_theta = (100 I)^-1 and
-# (40 I)^-1, see cpp/include/uvms/sim/case_study.hpp), initial estimates 1.3 x the true restoring
+# (40 I)^-1, see cpp/include/uvms/sim/paper.hpp), initial estimates 1.3 x the true restoring
 # parameters and 0 for the current ones. Written by
 #     uvms.dump_scenario(uvms.paper_case_study(), "scenarios/paper.yaml")
 # and loading it reproduces paper_case_study() exactly (tests/cpp/test_scenario.cpp). Copy it,
 # change a value and run it: `uvms-rt --scenario my.yaml`, `uvms run my.yaml --out DIR`.
 #
 # uvms scenario (format 1): one closed-loop study, read by uvms-rt and by Python
-# (uvms.load_scenario) through the same C++ loader, cpp/include/uvms/io/scenario.hpp.
+# (uvms.load_scenario) through the same C++ loader, cpp/include/uvms/io/.
 # Conventions: NED inertial frame, twists [linear; angular], wrenches [force;
 # moment], quaternions [eta, eps] scalar first, body 0 = vehicle, 1..n = links.
 # A matrix is a list of rows or {diagonal: [...]}; .inf means no limit.
