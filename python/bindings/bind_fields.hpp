@@ -296,7 +296,7 @@ void bind_fields(py::class_<T>& cls, std::initializer_list<const char*> skip = {
   uvms::for_each_field<T>([&](const auto& f) {
     for (const char* s : skip)
       if (std::string(s) == f.name) return;
-    std::string name = f.name;
+    std::string name = f.rule.attribute ? f.rule.attribute : f.name;
     if (name == "lambda") name += "_";
     field(cls, name.c_str(), f.member, field_doc(f).c_str());
   });

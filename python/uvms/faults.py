@@ -365,7 +365,8 @@ def write_fault_scenarios(
     a few lines each: ``base: projection.yaml`` and the keys the fault changes. projection.yaml
     (written too) is ``paper`` with the projection bounds of :func:`with_projection`, referred
     to by its path relative to ``out_dir``; ``paper`` defaults to ``<out_dir>/../paper.yaml``
-    when there is one (scenarios/faults), else to the shipped scenarios/paper.yaml."""
+    when there is one (scenarios/faults), else to the shipped scenarios/paper.yaml. Returns the
+    fault files' paths (projection.yaml is :data:`PROJECTION_SCENARIO` beside them)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     if paper is None:  # scenarios/faults beside scenarios/paper.yaml, else the shipped one
@@ -384,7 +385,7 @@ def write_fault_scenarios(
         + _core.scenario_to_yaml(projected, base=paper_cs, base_path=rel)
     )
     base = _core.load_scenario(proj_path)
-    paths = [proj_path]
+    paths = []
     for f in FAULTS:
         if f.name == "none":
             continue

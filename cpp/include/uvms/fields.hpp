@@ -50,15 +50,16 @@ enum class Count : unsigned char {
 /// How a field is read, written and compared (see Field's modifiers).
 struct FieldRule {
   Presence presence = Presence::Required;
-  bool allow_inf = false;         ///< ±.inf accepted (limits; "never" times)
-  Count count = Count::Any;       ///< dynamic vectors and lists
-  long long lo = 0, hi = -1;      ///< integers: accepted range [lo, hi] (hi < lo: any)
-  bool hi_is_n = false;           ///< integers: the upper bound is n
-  bool flow = false;              ///< a struct written on one line ({a: 1, b: 2})
-  bool compared = true;           ///< part of exact equality (false: a label, e.g. a name)
-  bool custom = false;            ///< read and written by the owner's reader, not generically
-  const char* section = nullptr;  ///< written under this key of the owner (task:, run:)
-  const char* in_list = nullptr;  ///< entry k stored in entry k of the owner's list of this name
+  bool allow_inf = false;           ///< ±.inf accepted (limits; "never" times)
+  Count count = Count::Any;         ///< dynamic vectors and lists
+  long long lo = 0, hi = -1;        ///< integers: accepted range [lo, hi] (hi < lo: any)
+  bool hi_is_n = false;             ///< integers: the upper bound is n
+  bool flow = false;                ///< a struct written on one line ({a: 1, b: 2})
+  bool compared = true;             ///< part of exact equality (false: a label, e.g. a name)
+  bool custom = false;              ///< read and written by the owner's reader, not generically
+  const char* section = nullptr;    ///< written under this key of the owner (task:, run:)
+  const char* in_list = nullptr;    ///< entry k stored in entry k of the owner's list of this name
+  const char* attribute = nullptr;  ///< the Python attribute, where it is not the key (the member)
 };
 
 /// One field of struct S: its key in a scenario file, the member, a description with the unit.
@@ -117,6 +118,9 @@ struct Field {
   }
   constexpr Field in_section(const char* s) const {
     return with([s](FieldRule& r) { r.section = s; });
+  }
+  constexpr Field as_attribute(const char* a) const {
+    return with([a](FieldRule& r) { r.attribute = a; });
   }
   constexpr Field in_list(const char* l) const {
     return with([l](FieldRule& r) { r.in_list = l; });

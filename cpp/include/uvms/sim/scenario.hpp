@@ -54,7 +54,9 @@ constexpr auto fields(Tag<Scenario>) {
           .custom(),
       field("controller", &S::controller, "the modular adaptive controller, Eqs. (10)-(18)"),
       field("ik", &S::ik, "closed-loop inverse kinematics"),
-      field("displacement", &S::line_displacement, "inertial [m]").in_section("task"),
+      field("displacement", &S::line_displacement, "inertial [m]")
+          .in_section("task")
+          .as_attribute("line_displacement"),
       field("n_travels", &S::n_travels, "out and back").range(1, 1000000).in_section("task"),
       field("travel_time", &S::travel_time, "[s] each, quintic time law").in_section("task"),
       field("initial", &S::initial, "initial state"),
