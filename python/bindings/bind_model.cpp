@@ -380,7 +380,7 @@ void bind_model(py::module_& m) {
         "Raise ValueError naming the field if state does not fit model (sizes), is not finite or "
         "Q0 is not unit (1e-6).");
 
-  // --- case_study.hpp --------------------------------------------------------------------------
+  // --- paper.hpp -------------------------------------------------------------------------------
   m.def(
       "smart3s_link_body",
       [](int k, double rho) {

@@ -2,7 +2,7 @@
 /// @file
 /// A second platform: the BlueROV2 Heavy [vonBenzon2022] carrying a Reach Alpha 5 [Reach2022],
 /// the vehicle-arm pair of most recent UVMS experiments. The same engine, the same per-body
-/// equation (3) and the same controller as the paper's robot (model/case_study.hpp); only the
+/// equation (3) and the same controller as the paper's robot (model/paper.hpp); only the
 /// numbers differ. Every number below comes from shared/reference/bluerov2_alpha5.md (cited by
 /// section, §), which names its source; our choices are marked ASSUMPTION.
 ///
