@@ -1,0 +1,476 @@
+#pragma once
+/// @file
+/// Control allocation: the vehicle's generalized force h₀ of Eq. (18) distributed to the
+/// thrusters of model/thrusters.hpp, within their limits, every control period:
+///
+///     minimise  ‖W_v (B u − h₀)‖² + ε ‖W_u (u − u_p)‖²   subject to  u_min ≤ u ≤ u_max
+///
+/// (the weighted least squares of Härkegård, "Efficient active set algorithms for solving
+/// constrained least squares problems in aircraft control allocation", CDC 2002, identical to
+/// the slack formulation of Johansen & Fossen, "Control allocation — a survey", Automatica 49,
+/// 2013). W_v (diagonal) sets the priority of the degrees of freedom, by default attitude
+/// before translation; ε > 0 and W_u > 0 make the solution unique (the stacked matrix
+/// A = [W_v B; √ε W_u] has full column rank).
+///
+/// Solved by a primal active-set method (Björck, Numerical Methods for Least Squares Problems,
+/// SIAM 1996, §5.2), warm-started from the previous period's working set: each iteration solves
+/// the least squares on the free thrusters by Householder QR, then either steps to the first
+/// bound met (adding it to the working set) or, at the subspace minimum, frees the thruster
+/// whose multiplier has the wrong sign. Every iterate is feasible, so stopping at the iteration
+/// cap still returns thrusts within the limits. An unsaturated demand takes the precomputed
+/// weighted pseudo-inverse (no iteration). All storage is fixed-size (kMaxThrusters): the
+/// allocate() step allocates nothing, throws nothing, prints nothing.
+///
+/// Thruster health (model/thrusters.hpp) enters as bounds (failed [0, 0], stuck [s, s]) and
+/// columns (degraded η B_i); a change rebuilds the pseudo-inverse and, through
+/// analyse_layout(), the rank and the capacity per degree of freedom, outside the step.
+
+#include <Eigen/Core>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "uvms/detail/validate.hpp"
+#include "uvms/model/thrusters.hpp"
+#include "uvms/types.hpp"
+
+namespace uvms {
+
+/// Rows of the stacked least-squares matrix A = [W_v B; √ε W_u]: 6 + N.
+inline constexpr int kMaxAllocationRows = 6 + kMaxThrusters;
+
+/// Options of the allocator.
+struct AllocatorConfig {
+  /// W_v: the weight of each degree of freedom of h₀ ([force; moment]); by default attitude
+  /// (moments) before translation (forces).
+  Vector6 dof_weights = (Vector6() << 1.0, 1.0, 1.0, 10.0, 10.0, 10.0).finished();
+  double regularization = 1e-8;  ///< ε > 0
+  VectorX thrust_weights;        ///< W_u diagonal (N entries > 0; empty = ones)
+  VectorX preferred_thrust;      ///< u_p (N entries; empty = zeros) [N]
+  int max_iterations = 0;        ///< active-set iteration cap (≤ 0: 3 N + 6)
+  bool warm_start = true;        ///< start from the previous period's working set
+  /// A degree of freedom k is reported limited when |h₀ − B u|_k > limit_tolerance (1 + |h₀_k|)
+  /// [relative]; above the ε-regularisation's own residual.
+  double limit_tolerance = 1e-5;
+
+  void validate(int n) const {
+    using detail::fail;
+    using detail::format_value;
+    detail::require_finite("dof_weights", dof_weights);
+    if ((dof_weights.array() <= 0.0).any())
+      fail("dof_weights", "entries must be > 0", format_value(dof_weights.transpose()));
+    detail::require_positive("regularization", regularization);
+    if (thrust_weights.size() != 0) {
+      if (thrust_weights.size() != n)
+        fail("thrust_weights", "must have one entry per thruster (" + std::to_string(n) + ")",
+             std::to_string(thrust_weights.size()));
+      detail::require_finite("thrust_weights", thrust_weights);
+      if ((thrust_weights.array() <= 0.0).any())
+        fail("thrust_weights", "entries must be > 0", format_value(thrust_weights.transpose()));
+    }
+    if (preferred_thrust.size() != 0) {
+      if (preferred_thrust.size() != n)
+        fail("preferred_thrust", "must have one entry per thruster (" + std::to_string(n) + ")",
+             std::to_string(preferred_thrust.size()));
+      detail::require_finite("preferred_thrust", preferred_thrust);
+    }
+    detail::require_positive("limit_tolerance", limit_tolerance);
+  }
+};
+
+/// What one allocate() did.
+struct AllocationReport {
+  VectorT thrust;                         ///< u per thruster [N]
+  Vector6 demand = Vector6::Zero();       ///< h₀ asked for
+  Vector6 achieved = Vector6::Zero();     ///< B u (with the allocator's health)
+  Vector6 unallocated = Vector6::Zero();  ///< h₀ − B u
+  std::uint32_t thrusters_limited = 0;    ///< bit i: thruster i at a limit (not by health)
+  std::uint8_t dofs_limited = 0;          ///< bit k: DOF k not achieved (limit_tolerance)
+  int iterations = 0;                     ///< active-set iterations (0: the pseudo-inverse)
+  bool converged = true;                  ///< false: stopped at the iteration cap
+  [[nodiscard]] bool limited() const noexcept { return dofs_limited != 0; }
+  [[nodiscard]] bool thruster_limited(int i) const noexcept {
+    return ((thrusters_limited >> i) & 1u) != 0;
+  }
+  [[nodiscard]] bool dof_limited(int k) const noexcept { return ((dofs_limited >> k) & 1u) != 0; }
+};
+
+namespace detail {
+
+using MatrixA =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxAllocationRows, kMaxThrusters>;
+using VectorA = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxAllocationRows, 1>;
+
+/// x = argmin ‖A x − c‖ for A (m × f, full column rank) by Householder QR; A and c are
+/// overwritten. Fixed-size storage, no allocation.
+inline void householder_least_squares(MatrixA& A, VectorA& c, VectorT& x) noexcept {
+  const Eigen::Index m = A.rows(), f = A.cols();
+  for (Eigen::Index k = 0; k < f; ++k) {
+    double norm2 = 0.0;
+    for (Eigen::Index i = k; i < m; ++i) norm2 += A(i, k) * A(i, k);
+    const double norm = std::sqrt(norm2);
+    if (norm == 0.0) continue;
+    const double alpha = A(k, k) > 0.0 ? -norm : norm;
+    // v = a_k − α e_k (stored in column k below the diagonal), vᵀv = 2 (norm² − α a_kk)
+    const double v0 = A(k, k) - alpha;
+    const double vtv = norm2 - A(k, k) * A(k, k) + v0 * v0;
+    A(k, k) = v0;
+    for (Eigen::Index j = k + 1; j < f; ++j) {
+      double s = 0.0;
+      for (Eigen::Index i = k; i < m; ++i) s += A(i, k) * A(i, j);
+      s *= 2.0 / vtv;
+      for (Eigen::Index i = k; i < m; ++i) A(i, j) -= s * A(i, k);
+    }
+    double s = 0.0;
+    for (Eigen::Index i = k; i < m; ++i) s += A(i, k) * c[i];
+    s *= 2.0 / vtv;
+    for (Eigen::Index i = k; i < m; ++i) c[i] -= s * A(i, k);
+    A(k, k) = alpha;  // R's diagonal
+  }
+  x.resize(f);
+  for (Eigen::Index k = f - 1; k >= 0; --k) {
+    double s = c[k];
+    for (Eigen::Index j = k + 1; j < f; ++j) s -= A(k, j) * x[j];
+    x[k] = s / A(k, k);
+  }
+}
+
+}  // namespace detail
+
+/// The box-constrained weighted least-squares allocator (see the file comment).
+class Allocator {
+ public:
+  Allocator() = default;
+  /// Validates the layout and the options (std::invalid_argument naming the field); all
+  /// thrusters healthy.
+  explicit Allocator(const ThrusterLayout& layout, const AllocatorConfig& config = {})
+      : layout_(layout), cfg_(config) {
+    layout_.validate();
+    if (layout_.ideal()) detail::fail("layout", "has no thrusters to allocate to", "'ideal'");
+    n_ = layout_.size();
+    cfg_.validate(n_);
+    if (cfg_.thrust_weights.size() == 0) cfg_.thrust_weights = VectorX::Ones(n_);
+    if (cfg_.preferred_thrust.size() == 0) cfg_.preferred_thrust = VectorX::Zero(n_);
+    max_iter_ = cfg_.max_iterations > 0 ? cfg_.max_iterations : 3 * n_ + 6;
+    set_health(ThrusterHealthMask(n_));
+  }
+
+  [[nodiscard]] const ThrusterLayout& layout() const noexcept { return layout_; }
+  [[nodiscard]] const AllocatorConfig& config() const noexcept { return cfg_; }
+  [[nodiscard]] int size() const noexcept { return n_; }
+  [[nodiscard]] int max_iterations() const noexcept { return max_iter_; }
+  /// B with the allocator's health (degraded columns scaled by η).
+  [[nodiscard]] const Matrix6T& allocation_matrix() const noexcept { return B_; }
+  [[nodiscard]] const VectorT& lower() const noexcept { return lo_; }
+  [[nodiscard]] const VectorT& upper() const noexcept { return hi_; }
+  [[nodiscard]] const ThrusterHealthMask& health() const noexcept { return health_; }
+  [[nodiscard]] const AllocationReport& report() const noexcept { return rep_; }
+
+  /// Install a health mask (validated): bounds, columns, the stacked matrix and the
+  /// pseudo-inverse of the thrusters left free are rebuilt; the warm start is dropped. Outside
+  /// the step (it may throw). Re-analyse the layout with analyse_layout() for rank/capacity.
+  void set_health(const ThrusterHealthMask& health) {
+    apply_health(layout_, health, B_, lo_, hi_);
+    health_ = health;
+    rebuild();
+  }
+
+  /// Forget the previous working set (the next allocate() starts cold).
+  void reset() noexcept {
+    have_warm_ = false;
+    status_.fill(0);
+  }
+
+  /// Allocate h₀: fills and returns report(). No allocation.
+  const AllocationReport& allocate(const Vector6& h0) noexcept {
+    rep_.demand = h0;
+    build_rhs(h0);
+    // the unconstrained optimum over the free thrusters: the precomputed pseudo-inverse
+    u_ = fixed_u_;
+    bool inside = true;
+    for (int a = 0; a < n_free_; ++a) {
+      const int i = free_idx_[a];
+      double s = c_free_[a];
+      for (int k = 0; k < 6; ++k) s += K_(a, k) * h0[k];
+      u_[i] = s;
+      inside = inside && s >= lo_[i] && s <= hi_[i];
+    }
+    if (inside) {
+      for (int i = 0; i < n_; ++i) status_[i] = fixed_[i] ? kFixed : kFree;
+      have_warm_ = true;
+      finish(0, true);
+      return rep_;
+    }
+    // starting point: the previous working set (warm) or the clipped pseudo-inverse (cold)
+    if (!(cfg_.warm_start && have_warm_)) {
+      for (int i = 0; i < n_; ++i) {
+        if (fixed_[i]) {
+          status_[i] = kFixed;
+        } else if (u_[i] <= lo_[i]) {
+          status_[i] = kLower;
+        } else if (u_[i] >= hi_[i]) {
+          status_[i] = kUpper;
+        } else {
+          status_[i] = kFree;
+        }
+      }
+    }
+    for (int i = 0; i < n_; ++i) {
+      if (status_[i] == kLower) u_[i] = lo_[i];
+      if (status_[i] == kUpper) u_[i] = hi_[i];
+      if (status_[i] == kFree) u_[i] = std::clamp(prev_u_[i], lo_[i], hi_[i]);
+      if (status_[i] == kFixed) u_[i] = lo_[i];
+    }
+    const double gtol =
+        1e-11 * (1.0 + a_scale_ * (a_scale_ * u_scale_ + b_.head(m_).cwiseAbs().maxCoeff()));
+    int it = 0;
+    bool converged = false;
+    while (it < max_iter_) {
+      ++it;
+      // the minimum over the free thrusters, the others held: min ‖A_F x − (b − A_W u_W)‖
+      int f = 0;
+      for (int i = 0; i < n_; ++i)
+        if (status_[i] == kFree) sub_idx_[f++] = i;
+      if (f > 0) {
+        Af_.resize(m_, f);
+        rhs_ = b_;
+        for (int i = 0; i < n_; ++i)
+          if (status_[i] != kFree) rhs_ -= A_.col(i) * u_[i];
+        for (int a = 0; a < f; ++a) Af_.col(a) = A_.col(sub_idx_[a]);
+        detail::householder_least_squares(Af_, rhs_, x_);
+        // step towards x; stop at the first bound met
+        double alpha = 1.0;
+        int block = -1;
+        for (int a = 0; a < f; ++a) {
+          const int i = sub_idx_[a];
+          const double p = x_[a] - u_[i];
+          if (x_[a] < lo_[i] && p < 0.0) {
+            const double t = (lo_[i] - u_[i]) / p;
+            if (t < alpha) alpha = t, block = a;
+          } else if (x_[a] > hi_[i] && p > 0.0) {
+            const double t = (hi_[i] - u_[i]) / p;
+            if (t < alpha) alpha = t, block = a;
+          }
+        }
+        if (block >= 0) {
+          alpha = std::max(alpha, 0.0);
+          for (int a = 0; a < f; ++a) {
+            const int i = sub_idx_[a];
+            u_[i] = std::clamp(u_[i] + alpha * (x_[a] - u_[i]), lo_[i], hi_[i]);
+          }
+          const int i = sub_idx_[block];
+          const bool low = x_[block] < lo_[i];
+          u_[i] = low ? lo_[i] : hi_[i];
+          status_[i] = low ? kLower : kUpper;
+          continue;
+        }
+        for (int a = 0; a < f; ++a) u_[sub_idx_[a]] = x_[a];
+      }
+      // at the subspace minimum: the multipliers of the bounds held, g = Aᵀ(A u − b)
+      r_.noalias() = A_ * u_;
+      r_ -= b_;
+      int worst = -1;
+      double worst_v = gtol;
+      for (int i = 0; i < n_; ++i) {
+        if (status_[i] != kLower && status_[i] != kUpper) continue;
+        const double g = A_.col(i).dot(r_);
+        const double v = status_[i] == kLower ? -g : g;  // > 0: moving inward lowers the cost
+        if (v > worst_v) worst_v = v, worst = i;
+      }
+      if (worst < 0) {
+        converged = true;
+        break;
+      }
+      status_[worst] = kFree;
+    }
+    have_warm_ = true;
+    finish(it, converged);
+    return rep_;
+  }
+
+ private:
+  static constexpr std::int8_t kFree = 0, kLower = -1, kUpper = 1, kFixed = 2;
+
+  void build_rhs(const Vector6& h0) noexcept {
+    for (int k = 0; k < 6; ++k) b_[k] = cfg_.dof_weights[k] * h0[k];
+    for (int i = 0; i < n_; ++i) b_[6 + i] = sqrt_eps_ * cfg_.thrust_weights[i] * up_[i];
+  }
+
+  void finish(int iterations, bool converged) noexcept {
+    rep_.thrust = u_;
+    rep_.achieved.noalias() = B_ * u_;
+    rep_.unallocated = rep_.demand - rep_.achieved;
+    rep_.thrusters_limited = 0;
+    for (int i = 0; i < n_; ++i)
+      if (status_[i] == kLower || status_[i] == kUpper) rep_.thrusters_limited |= 1u << i;
+    rep_.dofs_limited = 0;
+    for (int k = 0; k < 6; ++k)
+      if (std::abs(rep_.unallocated[k]) > cfg_.limit_tolerance * (1.0 + std::abs(rep_.demand[k])))
+        rep_.dofs_limited |= static_cast<std::uint8_t>(1u << k);
+    rep_.iterations = iterations;
+    rep_.converged = converged;
+    prev_u_ = u_;
+  }
+
+  /// The stacked matrix, and the pseudo-inverse of the free thrusters: u_F = K h₀ + c.
+  void rebuild() {
+    m_ = 6 + n_;
+    sqrt_eps_ = std::sqrt(cfg_.regularization);
+    up_ = cfg_.preferred_thrust;
+    A_.setZero(m_, n_);
+    for (int k = 0; k < 6; ++k) A_.row(k) = cfg_.dof_weights[k] * B_.row(k);
+    for (int i = 0; i < n_; ++i) A_(6 + i, i) = sqrt_eps_ * cfg_.thrust_weights[i];
+    a_scale_ = A_.cwiseAbs().maxCoeff();
+    u_scale_ = std::max(hi_.cwiseAbs().maxCoeff(), lo_.cwiseAbs().maxCoeff());
+    fixed_u_.setZero(n_);
+    n_free_ = 0;
+    for (int i = 0; i < n_; ++i) {
+      fixed_[i] = lo_[i] == hi_[i];
+      if (fixed_[i])
+        fixed_u_[i] = lo_[i];
+      else
+        free_idx_[n_free_++] = i;
+    }
+    // columns of the pseudo-inverse: the free least squares for b = W_v e_k, and for the
+    // constant part (u_p rows, the fixed thrusters' wrench)
+    K_.setZero(n_free_, 6);
+    c_free_.setZero(n_free_);
+    if (n_free_ > 0) {
+      for (int col = 0; col <= 6; ++col) {
+        Af_.resize(m_, n_free_);
+        for (int a = 0; a < n_free_; ++a) Af_.col(a) = A_.col(free_idx_[a]);
+        rhs_.setZero(m_);
+        if (col < 6) {
+          rhs_[col] = cfg_.dof_weights[col];
+        } else {
+          for (int i = 0; i < n_; ++i) rhs_[6 + i] = sqrt_eps_ * cfg_.thrust_weights[i] * up_[i];
+          for (int i = 0; i < n_; ++i)
+            if (fixed_[i]) rhs_ -= A_.col(i) * fixed_u_[i];
+        }
+        detail::householder_least_squares(Af_, rhs_, x_);
+        if (col < 6)
+          K_.col(col) = x_;
+        else
+          c_free_ = x_;
+      }
+    }
+    status_.fill(0);
+    prev_u_ = fixed_u_;
+    have_warm_ = false;
+    r_.setZero(m_);
+    b_.setZero(m_);
+    u_ = fixed_u_;
+    rep_ = AllocationReport{};
+    rep_.thrust = u_;
+  }
+
+  ThrusterLayout layout_;
+  AllocatorConfig cfg_;
+  ThrusterHealthMask health_;
+  int n_ = 0, m_ = 6, max_iter_ = 0, n_free_ = 0;
+  double sqrt_eps_ = 0.0, a_scale_ = 1.0, u_scale_ = 1.0;
+  Matrix6T B_;
+  VectorT lo_, hi_, up_, fixed_u_, u_, prev_u_, x_, c_free_;
+  detail::MatrixA A_, Af_;
+  Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxThrusters, 6> K_;
+  detail::VectorA b_, rhs_, r_;
+  std::array<std::int8_t, kMaxThrusters> status_{};
+  std::array<bool, kMaxThrusters> fixed_{};
+  std::array<int, kMaxThrusters> free_idx_{}, sub_idx_{};
+  bool have_warm_ = false;
+  AllocationReport rep_;
+};
+
+/// Rank and capacity of a layout under a health mask (outside the hot path; allocates).
+struct LayoutAnalysis {
+  int rank = 0;                               ///< rank of the columns of the thrusters with a range
+  Vector6 singular_values = Vector6::Zero();  ///< of those columns (descending; 0 padded)
+  /// Unit wrench directions that cannot be produced (the left null space), one per column.
+  Matrix6X lost_directions;
+  /// Largest pure wrench along +e_k and −e_k (the other five components zero), within the
+  /// limits: max s with B u = ±s e_k (stuck thrusters held; 0 if none).
+  Vector6 capacity_positive = Vector6::Zero();
+  Vector6 capacity_negative = Vector6::Zero();
+  std::uint8_t dofs_unproducible = 0;  ///< bit k: capacity 0 both ways
+  std::string message;                 ///< empty at full rank; else names the lost directions
+};
+
+/// Rank (singular values of B's columns with a nonzero range, tolerance 1e-9 σ_max), the lost
+/// wrench directions named by their dominant degrees of freedom, and the capacity per degree
+/// of freedom, by bisection on s with the allocator (a pure wrench s e_k is feasible iff the
+/// box-constrained least squares reaches it, residual ≤ 1e-7 s). Validates.
+[[nodiscard]] inline LayoutAnalysis analyse_layout(const ThrusterLayout& layout,
+                                                   const ThrusterHealthMask& health) {
+  if (layout.ideal()) detail::fail("layout", "has no thrusters to analyse", "'ideal'");
+  Matrix6T B;
+  VectorT lo, hi;
+  apply_health(layout, health, B, lo, hi);
+  const int n = layout.size();
+  LayoutAnalysis out;
+  Matrix6X Bf(6, n);
+  int f = 0;
+  for (int i = 0; i < n; ++i)
+    if (lo[i] < hi[i]) Bf.col(f++) = B.col(i);
+  Bf.conservativeResize(6, f);
+  Eigen::MatrixXd full = Eigen::MatrixXd::Zero(6, std::max(f, 6));
+  full.leftCols(f) = Bf;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(full, Eigen::ComputeFullU);
+  out.singular_values = svd.singularValues().head<6>();
+  const double smax = out.singular_values[0];
+  const double tol = 1e-9 * std::max(smax, 1.0);
+  for (int k = 0; k < 6; ++k)
+    if (out.singular_values[k] > tol) ++out.rank;
+  out.lost_directions = svd.matrixU().rightCols(6 - out.rank);
+  for (int j = 0; j < out.lost_directions.cols(); ++j) {
+    auto v = out.lost_directions.col(j);
+    Eigen::Index kmax = 0;
+    v.cwiseAbs().maxCoeff(&kmax);
+    if (v[kmax] < 0.0) v = -v;
+    std::string names;
+    for (int k = 0; k < 6; ++k)
+      if (std::abs(v[k]) > 0.1) names += (names.empty() ? "" : " + ") + std::string(dof_name(k));
+    out.message += (out.message.empty() ? "" : "; ") + std::string("cannot produce ") + names +
+                   " along " + detail::format_value(v.transpose());
+  }
+  if (out.rank < 6) out.message = "rank " + std::to_string(out.rank) + " < 6: " + out.message;
+  // capacity by bisection: a tiny regularisation, the pure wrench weighted equally
+  if (n > 0) {
+    AllocatorConfig cfg;
+    cfg.dof_weights.setOnes();
+    cfg.regularization = 1e-14;
+    cfg.warm_start = false;
+    cfg.max_iterations = 20 * n + 20;
+    Allocator alloc(layout, cfg);
+    alloc.set_health(health);
+    const double umax = std::max(hi.cwiseAbs().maxCoeff(), lo.cwiseAbs().maxCoeff());
+    const double smax_cap = 2.0 * umax * B.cwiseAbs().sum() + 1.0;
+    for (int k = 0; k < 6; ++k) {
+      for (int sign : {1, -1}) {
+        auto feasible = [&](double s) {
+          const AllocationReport& r = alloc.allocate(Vector6::Unit(k) * (sign * s));
+          return r.unallocated.norm() <= 1e-7 * std::max(s, 1e-3);
+        };
+        double a = 0.0, b = smax_cap;
+        if (!feasible(1e-9)) {
+          b = 0.0;
+        } else {
+          for (int it = 0; it < 80 && b - a > 1e-12 * b; ++it) {
+            const double mid = 0.5 * (a + b);
+            (feasible(mid) ? a : b) = mid;
+          }
+        }
+        (sign > 0 ? out.capacity_positive : out.capacity_negative)[k] = b == 0.0 ? 0.0 : a;
+      }
+      if (out.capacity_positive[k] == 0.0 && out.capacity_negative[k] == 0.0)
+        out.dofs_unproducible |= static_cast<std::uint8_t>(1u << k);
+    }
+  }
+  return out;
+}
+
+}  // namespace uvms
