@@ -29,8 +29,14 @@ target_compile_definitions(_core PRIVATE UVMS_VERSION="${PROJECT_VERSION}")  # _
 # Unity build, as for the C++ tests (tests/cpp/CMakeLists.txt): the binding files share the
 # engine's inline code and pybind11's templates; two translation units, files dealt alternately.
 option(UVMS_BINDINGS_UNITY "Compile the bindings as two unity translation units" ON)
+# bind_thrusters.cpp includes pybind11/stl.h (list <-> std::vector): compiled on its own so that
+# its casters stay out of the other files' translation units.
 if(UVMS_BINDINGS_UNITY)
-  uvms_unity_groups(_core uvms_core ${UVMS_BINDING_SOURCES})
+  set(_uvms_unity_sources ${UVMS_BINDING_SOURCES})
+  list(FILTER _uvms_unity_sources EXCLUDE REGEX "bind_thrusters\\.cpp$")
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/bindings/bind_thrusters.cpp"
+    TARGET_DIRECTORY _core PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  uvms_unity_groups(_core uvms_core ${_uvms_unity_sources})
 endif()
 
 # Optional YAML scenario loading. yaml-cpp is a shared library in cmeel-yaml-cpp, installed at

@@ -34,6 +34,8 @@ void bind_control(py::module_& m);
 void bind_sim(py::module_& m);
 /// Scenario files: load_scenario, dump_scenario (bind_io.cpp).
 void bind_io(py::module_& m);
+/// Thruster layouts, health, the plant's thrusters and the allocator (bind_thrusters.cpp).
+void bind_thrusters(py::module_& m);
 
 namespace uvms {
 class DivergenceError;

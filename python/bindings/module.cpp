@@ -28,4 +28,5 @@ PYBIND11_MODULE(_core, m) {
   bind_sim(m);
   bind_control(m);  // the controller and closed loop use every engine type above
   bind_io(m);       // scenario files: CaseStudy, from bind_control
+  bind_thrusters(m);
 }

@@ -232,6 +232,10 @@ class AdaptiveController {
     for (int i = 0; i < model_.n_bodies(); ++i) bodies_[i].update(data_.T_W[i].R, s_[i], dt);
   }
 
+  /// Count the last compute() as saturated (for the next adapt()): an actuator downstream,
+  /// e.g. the thruster allocation, could not produce the output.
+  void mark_saturated() noexcept { saturated_ = true; }
+
   /// Replace the output limits |h₀| ≤ h0_max and |τ| ≤ tau_max (validated as in
   /// ControllerConfig::validate; outside the control step: allocates).
   void set_output_limits(const Vector6& h0_max, const VectorX& tau_max) {

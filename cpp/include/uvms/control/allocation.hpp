@@ -49,7 +49,7 @@ struct AllocatorConfig {
   /// W_v: the weight of each degree of freedom of h₀ ([force; moment]); by default attitude
   /// (moments) before translation (forces).
   Vector6 dof_weights = (Vector6() << 1.0, 1.0, 1.0, 10.0, 10.0, 10.0).finished();
-  double regularization = 1e-8;  ///< ε > 0
+  double regularization = 1e-6;  ///< ε > 0
   VectorX thrust_weights;        ///< W_u diagonal (N entries > 0; empty = ones)
   VectorX preferred_thrust;      ///< u_p (N entries; empty = zeros) [N]
   int max_iterations = 0;        ///< active-set iteration cap (≤ 0: 3 N + 6)

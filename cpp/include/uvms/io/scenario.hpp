@@ -33,6 +33,8 @@
 ///             payload_volume?, payload_time?, current_step_W[3]?, current_step_time?,
 ///             buoyancy_error?, buoyancy_error_time?}   (FaultConfig of sim/faults.hpp: every
 ///             key optional, times .inf = never; written only when a fault is set)
+///   thrusters?: {layout, allocator?, adaptation_follows_allocation?, faults?}
+///             (io/scenario_thrusters.hpp; absent = the ideal 6-DOF actuator)
 ///   CHAIN = {name, environment: {rho, g, current_W[3]}, vehicle: BODY, mount: {R 3×3, r[3]},
 ///            tool: {R, r}?, joints: [n × {type: revolute|prismatic, a, alpha, d, theta,
 ///            friction}], links: [n × BODY]}
@@ -58,6 +60,7 @@
 
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/inverse_kinematics.hpp"
+#include "uvms/io/scenario_thrusters.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/sim/case_study.hpp"
 #include "uvms/sim/faults.hpp"
@@ -567,7 +570,8 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
          same(x.qdot, y.qdot) && same(a.line_displacement, b.line_displacement) &&
          a.n_travels == b.n_travels && a.travel_time == b.travel_time && a.dt == b.dt &&
          a.plant_substeps == b.plant_substeps && a.duration == b.duration &&
-         detail::same_faults(a.faults, b.faults);
+         detail::same_faults(a.faults, b.faults) &&
+         detail::same_thrusters(a.thrusters, b.thrusters);
 }
 
 /// Parse a scenario from YAML text; `source` names it in error messages (a file name).
@@ -585,7 +589,7 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
   rd.check_map(
       root, "",
       {"uvms_scenario", "name", "plant", "nominal", "controller", "ik", "task", "initial", "run"},
-      {"faults"});
+      {"faults", "thrusters"});
   rd.integer(root["uvms_scenario"], "uvms_scenario", 1, 1);
   Scenario sc;
   sc.name = rd.string(root["name"], "name");
@@ -746,6 +750,7 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
   }
 
   if (root["faults"]) cs.faults = detail::read_faults(rd, root["faults"], n);
+  if (root["thrusters"]) cs.thrusters = detail::read_thrusters(rd, root["thrusters"]);
 
   // the models' own checks on the whole thing (messages prefixed with file and section)
   rd.prefixed("plant.", [&] { const ChainModel m(cs.plant); });
@@ -1026,6 +1031,7 @@ class ScenarioWriter {
     if (f.buoyancy_error_time != none.buoyancy_error_time)
       w.num(2, "buoyancy_error_time", f.buoyancy_error_time, "[s]");
   }
+  detail::write_thrusters(w, cs.thrusters);
   return w.str();
 }
 

@@ -48,8 +48,9 @@ struct CaseStudy {
   double travel_time = 4.0;
   double dt = 1e-3;  ///< control period [s]
   int plant_substeps = 1;
-  double duration = 60.0;  ///< [s]
-  FaultConfig faults;      ///< faults injected into the loop (none by default; sim/faults.hpp)
+  double duration = 60.0;    ///< [s]
+  FaultConfig faults;        ///< faults injected into the loop (none by default; sim/faults.hpp)
+  ThrusterConfig thrusters;  ///< the vehicle's thrusters (ideal by default; sim/thruster_loop.hpp)
 };
 
 /// The true θ of Eq. (14) for every body of a model, with no current (case_study_data.md §3).
@@ -131,7 +132,8 @@ enum class KThetaReading {
   const ChainModel nominal(cs.nominal);
   const AdaptiveController ctrl(nominal, cs.controller);
   const InverseKinematics ik(nominal, cs.ik);
-  ClosedLoop loop(plant, ctrl, ik, case_study_trajectory(cs), cs.dt, cs.plant_substeps, cs.faults);
+  ClosedLoop loop(plant, ctrl, ik, case_study_trajectory(cs), cs.dt, cs.plant_substeps, cs.faults,
+                  cs.thrusters);
   loop.reset(cs.initial);
   return loop;
 }

@@ -6,6 +6,8 @@
 /// faults of sim/faults.hpp injected between the halves (sensors, actuators, plant).
 /// A non-finite command or plant state stops a period (step() returns its StepStatus, the plant
 /// keeps its last finite state) and run() with a DivergenceError, the log kept up to it.
+/// With a thruster layout (sim/thruster_loop.hpp) h₀ is allocated to the thrusters and the
+/// plant is pushed by the thruster model's wrench; the layout `ideal` changes nothing.
 
 #include <cmath>
 #include <string>
@@ -18,6 +20,7 @@
 #include "uvms/model/chain.hpp"
 #include "uvms/sim/faults.hpp"
 #include "uvms/sim/simulator.hpp"
+#include "uvms/sim/thruster_loop.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/types.hpp"
 
@@ -39,9 +42,14 @@ struct ClosedLoopLog {
   MatrixXr h0;           ///< vehicle generalized force applied, Eq. (18) and faults (N × 6)
   MatrixXr tau;          ///< joint torques applied, Eq. (17) and faults (N × n)
   MatrixXr theta_hat;    ///< θ̂ of every body, body-major (N × 9(n+1))
+  // with thrusters (0 columns / empty for the ideal layout):
+  MatrixXr thrust;           ///< thrust commands of the allocator (N × thrusters) [N]
+  MatrixXr h0_achieved;      ///< B u, the allocated part of h₀ (N × 6)
+  VectorX dofs_limited;      ///< the allocator's limited DOFs, bit k = DOF k (N)
+  VectorX alloc_iterations;  ///< its active-set iterations (N)
   Eigen::Index rows = 0;
 
-  void resize(Eigen::Index N, int n) {
+  void resize(Eigen::Index N, int n, int thrusters = 0) {
     rows = N;
     t.resize(N);
     for (MatrixXr* m : {&p0_W, &p_e, &p_e_d, &e_p, &e_o}) m->resize(N, 3);
@@ -49,6 +57,11 @@ struct ClosedLoopLog {
     for (MatrixXr* m : {&nu0, &h0}) m->resize(N, 6);
     for (MatrixXr* m : {&q, &qdot, &q_d, &qdot_d, &tau}) m->resize(N, n);
     theta_hat.resize(N, kParamsPerBody * (n + 1));
+    const Eigen::Index Nt = thrusters > 0 ? N : 0;
+    thrust.resize(Nt, thrusters);
+    h0_achieved.resize(Nt, 6);
+    dofs_limited.resize(Nt);
+    alloc_iterations.resize(Nt);
   }
   /// Keep the first `r` rows (after a divergence). Allocates.
   void truncate(Eigen::Index r) {
@@ -57,6 +70,12 @@ struct ClosedLoopLog {
     for (MatrixXr* m : {&p0_W, &Q0, &nu0, &q, &qdot, &q_d, &qdot_d, &p_e, &p_e_d, &Q_e, &Q_e_d,
                         &e_p, &e_o, &h0, &tau, &theta_hat})
       m->conservativeResize(r, m->cols());
+    if (thrust.rows() > 0) {
+      thrust.conservativeResize(r, thrust.cols());
+      h0_achieved.conservativeResize(r, 6);
+      dofs_limited.conservativeResize(r);
+      alloc_iterations.conservativeResize(r);
+    }
   }
 };
 
@@ -67,9 +86,12 @@ class ClosedLoop {
   /// @param plant_substeps plant steps per control period (plant step = dt_control / substeps)
   /// @param faults         faults injected into the loop (none by default); actuator limits
   ///                       are installed in the controller (the tighter of its own and these)
+  /// @param thrusters      the vehicle's thrusters and their faults (ideal 6-DOF actuator by
+  ///                       default)
   ClosedLoop(const ChainModel& plant, const AdaptiveController& controller,
              const InverseKinematics& ik, const WaypointTrajectory& trajectory, double dt_control,
-             int plant_substeps = 1, const FaultConfig& faults = FaultConfig())
+             int plant_substeps = 1, const FaultConfig& faults = FaultConfig(),
+             const ThrusterConfig& thrusters = ThrusterConfig())
       : sim_(plant, check_dt(dt_control) / check_substeps(plant_substeps)),
         ctrl_(controller),
         ik_(ik),
@@ -78,7 +100,8 @@ class ClosedLoop {
         substeps_(plant_substeps),
         theta_(VectorX::Zero(kParamsPerBody * plant.n_bodies())),
         tau_cmd_(VectorX::Zero(plant.n_links())),
-        faults_(faults, plant) {
+        faults_(faults, plant),
+        thr_(thrusters) {
     if (controller.model().n_links() != plant.n_links() || ik.desired().q.size() != plant.n_links())
       detail::fail("controller", "must be built for the plant's number of links",
                    std::to_string(controller.model().n_links()));
@@ -96,6 +119,7 @@ class ClosedLoop {
     sim_.set_state(x);
     sim_.set_time(0.0);
     faults_.reset(sim_);
+    thr_.reset();
     ik_.reset(x.p0_W, x.Q0, x.q);
   }
 
@@ -114,13 +138,24 @@ class ClosedLoop {
   /// simulator), the reference at t, the IK step and the control law (with the update of θ̂)
   /// at the measured state (x through the sensor faults); then the command the actuators apply
   /// (the controller's through the actuator faults): read h0_command() and tau_command().
+  /// With thrusters, the command is allocated (the thruster faults due at t first), and when
+  /// the allocation leaves a degree of freedom short the update law (16) counts as saturated.
   void control(const State& x, double t) noexcept {
     faults_.plant_events(t, sim_);
     const State& x_meas = faults_.measure(x);
     ref_ = traj_.evaluate(t);
     const Desired& d = ik_.step(ref_, dt_);
-    ctrl_.step(x_meas, d, dt_);
+    if (!thr_.active()) {
+      ctrl_.step(x_meas, d, dt_);
+      faults_.command(t, ctrl_.h0(), ctrl_.tau(), h0_cmd_, tau_cmd_);
+      return;
+    }
+    thr_.events(t);
+    ctrl_.compute(x_meas, d);
     faults_.command(t, ctrl_.h0(), ctrl_.tau(), h0_cmd_, tau_cmd_);
+    const AllocationReport& r = thr_.allocate(h0_cmd_);
+    if (thr_.config().adaptation_follows_allocation && r.limited()) ctrl_.mark_saturated();
+    ctrl_.adapt(dt_);
   }
 
   /// The command of the last control(): the controller's output after the actuator faults.
@@ -128,10 +163,20 @@ class ClosedLoop {
   [[nodiscard]] const VectorX& tau_command() const noexcept { return tau_cmd_; }
   /// The fault machinery (configuration, plant events applied).
   [[nodiscard]] const FaultInjector& faults() const noexcept { return faults_; }
+  /// The thrusters: allocator, its last report, the plant's thruster model.
+  [[nodiscard]] const ThrusterLoop& thrusters() const noexcept { return thr_; }
 
   /// The plant half of step(): plant_substeps simulator steps with h₀ and τ held, up to the
-  /// first one that is not ok() (its status is returned).
+  /// first one that is not ok() (its status is returned). With thrusters the vehicle gets the
+  /// thruster model's wrench from the thrusts allocated in control() instead of h₀.
   StepStatus actuate(const Vector6& h0, const Eigen::Ref<const VectorX>& tau) noexcept {
+    if (thr_.active()) {
+      for (int k = 0; k < substeps_; ++k) {
+        const StepStatus s = sim_.step(thr_.plant_step(sim_.dt()), tau);
+        if (!s.ok()) return s;
+      }
+      return StepStatus{};
+    }
     for (int k = 0; k < substeps_; ++k) {
       const StepStatus s = sim_.step(h0, tau);
       if (!s.ok()) return s;
@@ -148,7 +193,7 @@ class ClosedLoop {
     if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
     if (log_every < 1) detail::fail("log_every", "must be >= 1", std::to_string(log_every));
     const Eigen::Index rows = n_steps / log_every;
-    log.resize(rows, sim_.model().n_links());
+    log.resize(rows, sim_.model().n_links(), thr_.active() ? thr_.size() : 0);
     Eigen::Index r = 0;
     for (Eigen::Index k = 0; k < n_steps; ++k) {
       const StepStatus s = step();
@@ -214,6 +259,13 @@ class ClosedLoop {
     log.tau.row(r) = tau_cmd_.transpose();
     ctrl_.theta_hat_into(theta_);
     log.theta_hat.row(r) = theta_.transpose();
+    if (thr_.active()) {
+      const AllocationReport& a = thr_.report();
+      log.thrust.row(r) = a.thrust.transpose();
+      log.h0_achieved.row(r) = a.achieved.transpose();
+      log.dofs_limited[r] = a.dofs_limited;
+      log.alloc_iterations[r] = a.iterations;
+    }
   }
 
   Simulator sim_;
@@ -227,6 +279,7 @@ class ClosedLoop {
   Vector6 h0_cmd_ = Vector6::Zero();
   VectorX tau_cmd_;
   FaultInjector faults_;
+  ThrusterLoop thr_;
 };
 
 }  // namespace uvms

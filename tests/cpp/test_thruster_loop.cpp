@@ -1,0 +1,184 @@
+// Thrusters in the closed loop (sim/thruster_loop.hpp, sim/closed_loop.hpp) on the paper's case
+// study with a TEST layout (the published NPS AUV II has no thrusters: eight vectored
+// thrusters placed like the BlueROV2 Heavy's, scaled to the 5.3 m hull; not a real vehicle):
+// with ample limits and no lag the run tracks like the ideal actuator; the thrusts stay within
+// the limits and the log holds the allocator's report; a saturated run freezes Eq. (16) while
+// a DOF is limited; a failed thruster, told or not told to the allocator, gives a finite run;
+// the thrusters: section of a scenario file reads back what was written; bad input is named.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "uvms/model/thrusters.hpp"
+#include "uvms/sim/case_study.hpp"
+#include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/thruster_loop.hpp"
+#ifdef UVMS_HAVE_YAML
+#include "uvms/io/scenario.hpp"
+#endif
+
+namespace uvms::thruster_loop_test {
+namespace {
+
+/// The test layout: BlueROV2 Heavy geometry ×(10, 4, 3), limits `lim` [N] (reverse 0.8 lim).
+ThrusterLayout paper_test_layout(double lim, double tau) {
+  ThrusterLayout L = bluerov2_heavy_thrusters();
+  L.name = "paper_test";
+  for (Thruster& t : L.thrusters) {
+    t.position = t.position.cwiseProduct(Vector3(10.0, 4.0, 3.0));
+    t.max_forward = lim;
+    t.max_reverse = 0.8 * lim;
+    t.time_constant = tau;
+  }
+  return L;
+}
+
+CaseStudy with_thrusters(double lim, double tau) {
+  CaseStudy cs = paper_case_study();
+  cs.thrusters.layout = paper_test_layout(lim, tau);
+  return cs;
+}
+
+constexpr int kSteps = 3000;  // 3 s
+
+TEST(ThrusterLoop, AmpleLimitsTrackLikeTheIdealActuator) {
+  ClosedLoop ideal = make_closed_loop(paper_case_study());
+  ClosedLoop thr = make_closed_loop(with_thrusters(1e5, 0.0));
+  ClosedLoopLog a, b;
+  ideal.run(kSteps, a, 100);
+  thr.run(kSteps, b, 100);
+  ASSERT_EQ(b.thrust.cols(), 8);
+  ASSERT_EQ(b.thrust.rows(), a.rows);
+  EXPECT_EQ(a.thrust.rows(), 0);  // the ideal log has no thruster columns
+  // B u = h₀ up to the ε-regularisation: the end-effector error stays the ideal one
+  EXPECT_LT((a.e_p - b.e_p).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT((b.h0 - b.h0_achieved).cwiseAbs().maxCoeff(), 1e-2 * b.h0.cwiseAbs().maxCoeff());
+  EXPECT_EQ(b.dofs_limited.cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(ThrusterLoop, SaturatedRunFreezesTheAdaptationWhileLimited) {
+  CaseStudy cs = with_thrusters(120.0, 0.05);
+  cs.controller.freeze_adaptation_when_saturated = true;
+  ClosedLoop loop = make_closed_loop(cs);
+  const Allocator& al = loop.thrusters().allocator();
+  int limited = 0, free_steps = 0;
+  VectorX th_prev(kParamsPerBody * 7), th(kParamsPerBody * 7);
+  loop.controller().theta_hat_into(th_prev);
+  for (int k = 0; k < kSteps; ++k) {
+    ASSERT_TRUE(loop.step().ok()) << k;
+    const AllocationReport& r = loop.thrusters().report();
+    for (int i = 0; i < 8; ++i) {
+      ASSERT_GE(r.thrust[i], al.lower()[i]);
+      ASSERT_LE(r.thrust[i], al.upper()[i]);
+      ASSERT_LE(std::abs(loop.thrusters().plant().thrust()[i]), 120.0);
+    }
+    loop.controller().theta_hat_into(th);
+    if (r.limited()) {
+      ++limited;
+      EXPECT_EQ(th, th_prev) << k;  // Eq. (16) frozen
+    } else if (th != th_prev) {
+      ++free_steps;
+    }
+    th_prev = th;
+  }
+  EXPECT_GT(limited, 100);
+  EXPECT_GT(free_steps, 0);  // and it adapts when not limited
+  // the same run without the link to the allocator adapts through the limited periods
+  cs.thrusters.adaptation_follows_allocation = false;
+  ClosedLoop loose = make_closed_loop(cs);
+  int moved = 0;
+  loose.controller().theta_hat_into(th_prev);
+  for (int k = 0; k < 500; ++k) {
+    ASSERT_TRUE(loose.step().ok());
+    loose.controller().theta_hat_into(th);
+    if (loose.thrusters().report().limited() && th != th_prev) ++moved;
+    th_prev = th;
+  }
+  EXPECT_GT(moved, 0);
+}
+
+TEST(ThrusterLoop, FailedThrusterReconfiguredOrUnknown) {
+  for (bool informed : {true, false}) {
+    CaseStudy cs = with_thrusters(2000.0, 0.05);
+    ThrusterFault f;
+    f.thruster = 4;
+    f.time = 1.0;
+    f.health = ThrusterHealth::failed();
+    f.allocator_informed = informed;
+    cs.thrusters.faults.push_back(f);
+    ClosedLoop loop = make_closed_loop(cs);
+    ClosedLoopLog log;
+    loop.run(kSteps, log, 10);
+    EXPECT_TRUE(log.e_p.allFinite());
+    EXPECT_EQ(loop.thrusters().plant().thrust()[4], 0.0);
+    // the allocator commands the failed thruster iff it was not told
+    EXPECT_EQ(loop.thrusters().report().thrust[4] == 0.0, informed) << informed;
+    EXPECT_EQ(loop.thrusters().analysis().rank, 6);
+    EXPECT_LT(log.e_p.bottomRows(1).norm(), 0.2) << informed;
+  }
+}
+
+TEST(ThrusterLoop, ConfigValidationNamesTheField) {
+  ThrusterConfig c;
+  c.layout = paper_test_layout(100.0, 0.0);
+  ThrusterFault f;
+  f.thruster = 9;
+  c.faults.push_back(f);
+  try {
+    c.validate();
+    ADD_FAILURE() << "accepted a bad thruster index";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("thrusters.faults[0].thruster:"), std::string::npos)
+        << e.what();
+  }
+  c.faults[0].thruster = 2;
+  c.faults[0].health = ThrusterHealth::stuck(1e4);
+  try {
+    c.validate();
+    ADD_FAILURE() << "accepted a bad stuck thrust";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("thrusters.faults[0].health.stuck_thrust:"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+#ifdef UVMS_HAVE_YAML
+TEST(ThrusterLoop, ScenarioSectionRoundTrips) {
+  CaseStudy cs = with_thrusters(300.0, 0.02);
+  cs.thrusters.allocator.dof_weights << 1, 2, 3, 4, 5, 6;
+  ThrusterFault f;
+  f.thruster = 3;
+  f.time = 2.5;
+  f.health = ThrusterHealth::stuck(-12.0);
+  f.allocator_informed = false;
+  cs.thrusters.faults.push_back(f);
+  const std::string text = scenario_to_yaml(cs, "thr");
+  const Scenario back = load_scenario_string(text);
+  EXPECT_TRUE(detail::same_thrusters(back.cs.thrusters, cs.thrusters)) << text;
+  // the named layout is written by name
+  CaseStudy named = paper_case_study();
+  named.thrusters.layout = bluerov2_heavy_thrusters();
+  const std::string t2 = scenario_to_yaml(named, "named");
+  EXPECT_NE(t2.find("layout: bluerov2_heavy"), std::string::npos);
+  // and the ideal one not at all
+  EXPECT_EQ(scenario_to_yaml(paper_case_study(), "p").find("thrusters:"), std::string::npos);
+  // a bad value names its path
+  std::string bad = text;
+  bad.replace(bad.find("state: stuck"), 12, "state: melted");
+  try {
+    (void)load_scenario_string(bad, "bad.yaml");
+    ADD_FAILURE() << "accepted a bad state";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("thrusters.faults[0].state"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("melted"), std::string::npos) << e.what();
+  }
+}
+#endif
+
+}  // namespace
+}  // namespace uvms::thruster_loop_test
