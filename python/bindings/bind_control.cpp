@@ -90,6 +90,12 @@ py::typing::Dict<py::str, py::array> log_to_dict(ClosedLoopLog&& log) {
   out["h0"] = py::cast(std::move(log.h0));
   out["tau"] = py::cast(std::move(log.tau));
   out["theta_hat"] = py::cast(std::move(log.theta_hat));
+  if (log.thrust.cols() > 0) {  // with thrusters (sim/thruster_loop.hpp)
+    out["thrust"] = py::cast(std::move(log.thrust));
+    out["h0_achieved"] = py::cast(std::move(log.h0_achieved));
+    out["dofs_limited"] = py::cast(std::move(log.dofs_limited));
+    out["alloc_iterations"] = py::cast(std::move(log.alloc_iterations));
+  }
   return out;
 }
 
