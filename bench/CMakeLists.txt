@@ -23,9 +23,11 @@ endif()
 # uvms_bench_dynamics: the dynamics kernels (FD, ID, CRBA, RK4) with Pinocchio and MuJoCo.
 # uvms_bench_controller: the control step (Eqs. (10)-(18)), the IK, the closed loop, Pinocchio's
 # RNEA and the joint-space law on CRBA + RNEA, the FMA-peak probe (Pinocchio only).
-set(_uvms_bench_targets uvms_bench_dynamics uvms_bench_controller)
+# uvms_bench_allocation: the thruster allocator (8 thrusters) against the control step.
+set(_uvms_bench_targets uvms_bench_dynamics uvms_bench_controller uvms_bench_allocation)
 add_executable(uvms_bench_dynamics bench_dynamics.cpp)
 add_executable(uvms_bench_controller bench_controller.cpp)
+add_executable(uvms_bench_allocation bench_allocation.cpp)
 foreach(_uvms_target IN LISTS _uvms_bench_targets)
   target_link_libraries(${_uvms_target} PRIVATE uvms::uvms uvms_warnings)
   target_compile_definitions(${_uvms_target} PRIVATE

@@ -1166,6 +1166,69 @@ def run_campaign_section(ctx: Context) -> Result:
 
 
 # --------------------------------------------------------------------------------------------
+# Section "allocation": bench_allocation.cpp (the thruster allocator on the BlueROV2 Heavy's 8
+# thrusters against the controller's control step, timed in the same process)
+
+ALLOCATION_EXE = BUILD_DIR / "bench" / "uvms_bench_allocation"
+ALLOCATION_CASES = ["unsaturated_warm", "unsaturated_cold", "saturated_warm", "saturated_cold"]
+OTHER_SECTION_RATIOS.update(f"allocation_{c}_p99_over_control_step" for c in ALLOCATION_CASES)
+
+
+def render_allocation(result: Result) -> list[str]:
+    sec = result.get("sections", {}).get("allocation")
+    if not sec:
+        return []
+    step = sec["control_step_ns"]
+    lines = [
+        "### Thruster allocation (8 thrusters, BlueROV2 Heavy)",
+        "",
+        f"Every call timed alone (steady_clock overhead included); control step (Eqs. (10)-(18), "
+        f"paper case study) {step:.0f} ns median in the same run.",
+        "",
+    ]
+    rows = []
+    for name in ALLOCATION_CASES:
+        c = sec[name]
+        rows.append(
+            [
+                name.replace("_", " "),
+                f"{c['saturated']}/{c['calls']}",
+                f"{c['p50_ns']:.0f}",
+                f"{c['p99_ns']:.0f}",
+                f"{c['mean_iterations']:.2f} / {c['max_iterations']}",
+                f"{c['cap_bound_ns']:.0f}" if c["cap_bound_ns"] else "-",
+                f"{c['p99_ns'] / step:.2f}",
+            ]
+        )
+    head = ["case", "saturated", "p50 [ns]", "p99 [ns]", "iterations mean / max"]
+    head += ["cap bound [ns]", "p99 / control step"]
+    return lines + table(head, rows) + [""]
+
+
+@section("allocation", render_allocation)
+def run_allocation(ctx: Context) -> Result:
+    cmake_build("uvms_bench_allocation", both=False)
+    print(f"+ {ALLOCATION_EXE}", file=sys.stderr)
+    out = subprocess.run([str(ALLOCATION_EXE)], check=True, capture_output=True, text=True)
+    raw = json.loads(out.stdout)
+    step = raw["control_step_ns"]
+    ratios = {}
+    for name in ALLOCATION_CASES:
+        r = raw[name]["p99_ns"] / step
+        ratios[f"allocation_{name}_p99_over_control_step"] = {
+            "median": r,
+            "min": r,
+            "max": r,
+            "numerator": f"allocation {name} p99",
+            "denominator": "control step median",
+        }
+    return {
+        "ratios": ratios,
+        "sections": {"allocation": {"executable": "bench/bench_allocation.cpp", **raw}},
+    }
+
+
+# --------------------------------------------------------------------------------------------
 
 
 # --------------------------------------------------------------------------------------------
