@@ -16,6 +16,9 @@ import numpy.typing
 __all__: list[str] = [
     "HAVE_YAML",
     "AdaptiveController",
+    "AllocationReport",
+    "Allocator",
+    "AllocatorConfig",
     "ArrayList",
     "BodyGains",
     "BodyGainsList",
@@ -40,14 +43,22 @@ __all__: list[str] = [
     "JointParametersList",
     "JointType",
     "KThetaReading",
+    "LayoutAnalysis",
     "Pose",
     "PoseReference",
     "QuinticLaw",
     "Scenario",
     "Simulator",
     "State",
+    "Thruster",
+    "ThrusterBank",
+    "ThrusterHealth",
+    "ThrusterLayout",
     "Transform",
     "WaypointTrajectory",
+    "allocation_matrix",
+    "analyse_layout",
+    "bluerov2_heavy_thrusters",
     "body_bias",
     "body_twists",
     "case_study_trajectory",
@@ -96,6 +107,7 @@ __all__: list[str] = [
     "shift_inertia",
     "skew",
     "smart3s_link_body",
+    "thruster_layout",
     "transport_inertia",
     "transport_twist",
     "transport_wrench",
@@ -1962,6 +1974,266 @@ class Scenario:
         The scenario's name.
         """
 
+class AllocationReport:
+    """
+    What one Allocator.allocate() did.
+    """
+
+    @property
+    def thrust(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def demand(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def achieved(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def unallocated(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def thrusters_limited(self) -> list[bool]: ...
+    @property
+    def dofs_limited(self) -> list[bool]: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def converged(self) -> bool: ...
+    @property
+    def limited(self) -> bool: ...
+
+class Allocator:
+    """
+    Box-constrained weighted least-squares allocation by a warm-started active-set method (control/allocation.hpp).
+    """
+
+    def __init__(self, layout: ThrusterLayout, config: AllocatorConfig = ...) -> None: ...
+    def allocate(
+        self, h0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
+    ) -> AllocationReport:
+        """
+        Allocate h0 (6,) [N, N m]; returns a copy of the report.
+        """
+    def set_health(self, health: collections.abc.Sequence[ThrusterHealth]) -> None: ...
+    def reset(self) -> None:
+        """
+        Forget the warm start.
+        """
+    @property
+    def health(self) -> list[ThrusterHealth]: ...
+    @property
+    def allocation_matrix(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        B with the allocator's health (6, N).
+        """
+    @property
+    def lower(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def upper(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def max_iterations(self) -> int: ...
+    @property
+    def config(self) -> AllocatorConfig: ...
+    @property
+    def layout(self) -> ThrusterLayout: ...
+
+class AllocatorConfig:
+    """
+    Options of the allocator: min ||W_v (B u - h0)||^2 + eps ||W_u (u - u_p)||^2 s.t. u_min <= u <= u_max.
+    """
+
+    def __init__(self) -> None: ...
+    @property
+    def dof_weights(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        W_v diagonal (6,): [force; moment] (default 1, 1, 1, 10, 10, 10).
+        """
+    @dof_weights.setter
+    def dof_weights(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
+    ) -> None: ...
+    @property
+    def regularization(self) -> float:
+        """
+        eps > 0.
+        """
+    @regularization.setter
+    def regularization(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def thrust_weights(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        W_u diagonal (N,) or empty (ones).
+        """
+    @thrust_weights.setter
+    def thrust_weights(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
+    ) -> None: ...
+    @property
+    def preferred_thrust(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        u_p (N,) or empty (zeros) [N].
+        """
+    @preferred_thrust.setter
+    def preferred_thrust(
+        self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]
+    ) -> None: ...
+    @property
+    def max_iterations(self) -> int:
+        """
+        Iteration cap (<= 0: 3 N + 6).
+        """
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    @property
+    def warm_start(self) -> bool: ...
+    @warm_start.setter
+    def warm_start(self, arg0: bool) -> None: ...
+    @property
+    def limit_tolerance(self) -> float: ...
+    @limit_tolerance.setter
+    def limit_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+
+class LayoutAnalysis:
+    """
+    Rank and capacity of a layout.
+    """
+
+    @property
+    def rank(self) -> int: ...
+    @property
+    def singular_values(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def lost_directions(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def capacity_positive(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def capacity_negative(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def dofs_unproducible(self) -> list[bool]: ...
+    @property
+    def message(self) -> str: ...
+
+class Thruster:
+    """
+    One thruster: position and axis in the body frame (x forward, z down), asymmetric limits [N], dead band [N], rotor time constant [s].
+    """
+
+    def __init__(
+        self,
+        name: str,
+        position: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        axis: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        max_forward: typing.SupportsFloat | typing.SupportsIndex = 50.0,
+        max_reverse: typing.SupportsFloat | typing.SupportsIndex = 40.0,
+        dead_band: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        time_constant: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+    ) -> None: ...
+    @property
+    def name(self) -> str: ...
+    @name.setter
+    def name(self, arg0: str) -> None: ...
+    @property
+    def position(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        r_i, body frame (3,) [m] (a copy).
+        """
+    @position.setter
+    def position(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
+    @property
+    def axis(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        d_i, body frame (3,), normalised when B is built (a copy).
+        """
+    @axis.setter
+    def axis(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
+    @property
+    def max_forward(self) -> float: ...
+    @max_forward.setter
+    def max_forward(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def max_reverse(self) -> float: ...
+    @max_reverse.setter
+    def max_reverse(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def dead_band(self) -> float: ...
+    @dead_band.setter
+    def dead_band(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def time_constant(self) -> float: ...
+    @time_constant.setter
+    def time_constant(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+
+class ThrusterBank:
+    """
+    The plant's thrusters: clamp, dead band, rotor-speed setpoint, exact first-order lag, asymmetric thrust map, wrench B T.
+    """
+
+    def __init__(self, layout: ThrusterLayout) -> None: ...
+    def step(
+        self,
+        u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        dt: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        One step with thrust commands u (N,); returns B T (6,).
+        """
+    def set_health(self, health: collections.abc.Sequence[ThrusterHealth]) -> None: ...
+    def reset(self) -> None: ...
+    @property
+    def rotor_speed(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def thrust(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    @property
+    def wrench(self) -> numpy.typing.NDArray[numpy.float64]: ...
+
+class ThrusterHealth:
+    """
+    Health of one thruster: healthy, failed (bounds [0, 0]), stuck (at stuck_thrust) or degraded (efficiency scales its column).
+    """
+
+    def __init__(
+        self,
+        state: str = "healthy",
+        stuck_thrust: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        efficiency: typing.SupportsFloat | typing.SupportsIndex = 1.0,
+    ) -> None: ...
+    @staticmethod
+    def failed() -> ThrusterHealth: ...
+    @staticmethod
+    def stuck(thrust: typing.SupportsFloat | typing.SupportsIndex) -> ThrusterHealth: ...
+    @staticmethod
+    def degraded(efficiency: typing.SupportsFloat | typing.SupportsIndex) -> ThrusterHealth: ...
+    def __eq__(self, arg0: object) -> bool: ...
+    @property
+    def state(self) -> str: ...
+    @property
+    def stuck_thrust(self) -> float: ...
+    @property
+    def efficiency(self) -> float: ...
+
+class ThrusterLayout:
+    """
+    A vehicle's thrusters; none = the ideal 6-DOF actuator ('ideal', the paper's case study).
+    """
+
+    def __init__(
+        self, name: str = "ideal", thrusters: collections.abc.Sequence[Thruster] = ...
+    ) -> None: ...
+    def __len__(self) -> int: ...
+    def validate(self) -> None:
+        """
+        ValueError naming thrusters[i].<field>.
+        """
+    @property
+    def name(self) -> str: ...
+    @name.setter
+    def name(self, arg0: str) -> None: ...
+    @property
+    def thrusters(self) -> list[Thruster]:
+        """
+        The thrusters (a copy: assign the whole list).
+        """
+    @thrusters.setter
+    def thrusters(self, arg1: collections.abc.Sequence[Thruster]) -> None: ...
+    @property
+    def ideal(self) -> bool: ...
+
 def body_bias(
     model: ChainModel, state: State
 ) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]"]:
@@ -2376,3 +2648,25 @@ def wrench_transport(
 
 HAVE_YAML: bool = True
 __version__: str  # pyproject.toml's [project] version, through CMake
+
+def allocation_matrix(layout: ThrusterLayout) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    B = [d; r x d] (6, N) of a layout, built from its geometry.
+    """
+
+def analyse_layout(
+    layout: ThrusterLayout, health: collections.abc.Sequence[ThrusterHealth] | None = None
+) -> LayoutAnalysis:
+    """
+    Rank, lost directions and capacity per DOF under a health mask (default healthy).
+    """
+
+def bluerov2_heavy_thrusters() -> ThrusterLayout:
+    """
+    The BlueROV2 Heavy's 8 T200 (ArduSub numbering and signs; sources in the C++ header).
+    """
+
+def thruster_layout(name: str) -> ThrusterLayout:
+    """
+    'ideal' or 'bluerov2_heavy'.
+    """

@@ -93,6 +93,10 @@ def _saturation_slow(f: Any, cs: Any) -> None:
     cs.controller.adaptation_scale_when_saturated = 0.1
 
 
+def _saturation_freeze_only(f: Any, cs: Any) -> None:
+    cs.controller.freeze_adaptation_when_saturated = True
+
+
 def _lost_surge(f: Any, cs: Any) -> None:
     f.lost_vehicle_direction = 0
     f.lost_vehicle_direction_time = FAULT_TIME
@@ -129,6 +133,54 @@ def _buoyancy(f: Any, cs: Any) -> None:
     f.buoyancy_error_time = 0.0
 
 
+def _no_change(f: Any, cs: Any) -> None:
+    """The thruster rows change the case study through its ``thrusters:`` section only."""
+
+
+#: The thrusters of the thruster rows. ASSUMPTION: the published NPS AUV II has no thrusters
+#: (the paper applies h0 directly); this TEST layout places eight thrusters like the BlueROV2
+#: Heavy's vectored frame (model/thrusters.hpp), its positions scaled by (10, 4, 3) to the
+#: 5.3 m hull: four horizontal ones at 45° at (±1.56, ±0.44, 0.26) m, four vertical ones at
+#: (±1.2, ±0.87, 0) m; reverse limit 0.8 × forward; rotor time constant 0.05 s.
+THRUSTER_LIMIT = 1500.0  #: forward limit of the ample layout [N]
+THRUSTER_LIMIT_TIGHT = 350.0  #: forward limit of the saturated row [N]
+THRUSTER_FAILED = 4  #: the front-right vertical thruster (index 0..7) of the failure rows
+
+
+def paper_test_thrusters(limit: float, faults: str = "") -> str:
+    """The ``thrusters:`` section of the test layout (see THRUSTER_LIMIT)."""
+    c = math.sqrt(0.5)
+    rows = [
+        ("front_right_horizontal", (1.56, 0.444, 0.255), (-c, c, 0.0)),
+        ("front_left_horizontal", (1.56, -0.444, 0.255), (-c, -c, 0.0)),
+        ("rear_right_horizontal", (-1.56, 0.444, 0.255), (c, c, 0.0)),
+        ("rear_left_horizontal", (-1.56, -0.444, 0.255), (c, -c, 0.0)),
+        ("front_right_vertical", (1.2, 0.872, 0.0), (0.0, 0.0, 1.0)),
+        ("front_left_vertical", (1.2, -0.872, 0.0), (0.0, 0.0, 1.0)),
+        ("rear_right_vertical", (-1.2, 0.872, 0.0), (0.0, 0.0, 1.0)),
+        ("rear_left_vertical", (-1.2, -0.872, 0.0), (0.0, 0.0, 1.0)),
+    ]
+    lines = ["thrusters:", "  layout:", "    name: paper_test", "    thrusters:"]
+    for name, r, d in rows:
+        lines += [
+            f"      - name: {name}",
+            f"        position: [{r[0]!r}, {r[1]!r}, {r[2]!r}]",
+            f"        axis: [{d[0]!r}, {d[1]!r}, {d[2]!r}]",
+            f"        max_forward: {limit!r}",
+            f"        max_reverse: {0.8 * limit!r}",
+            "        time_constant: 0.05",
+        ]
+    return "\n".join(lines) + "\n" + faults
+
+
+def _failure(informed: bool) -> str:
+    return (
+        "  faults:\n"
+        f"    - {{thruster: {THRUSTER_FAILED}, time: {FAULT_TIME!r}, state: failed, "
+        f"allocator_informed: {'true' if informed else 'false'}}}\n"
+    )
+
+
 @dataclass(frozen=True)
 class Fault:
     """One row of the fault table: its name, what it does, and whether it allows recovery."""
@@ -137,6 +189,7 @@ class Fault:
     description: str
     apply: Callable[[Any, Any], None]
     recovers: bool
+    thrusters: str = ""  #: a ``thrusters:`` section (sim/thruster_loop.hpp), "" = ideal actuator
 
 
 #: The faults of the table, in its order (``none`` is the fault-free run with projection).
@@ -187,6 +240,36 @@ FAULTS: tuple[Fault, ...] = (
         True,
     ),
     Fault("buoyancy_error", "vehicle volume +2 % (plant vs nominal) from t = 0", _buoyancy, True),
+    Fault(
+        "thrusters",
+        f"8 thrusters (test layout), limits +{THRUSTER_LIMIT:g} / -{0.8 * THRUSTER_LIMIT:g} N, "
+        "tau 0.05 s, allocated",
+        _no_change,
+        False,
+        paper_test_thrusters(THRUSTER_LIMIT),
+    ),
+    Fault(
+        "thrusters_saturated",
+        f"the same thrusters at +{THRUSTER_LIMIT_TIGHT:g} / -{0.8 * THRUSTER_LIMIT_TIGHT:g} N, "
+        "adaptation frozen on limited DOFs",
+        _saturation_freeze_only,
+        False,
+        paper_test_thrusters(THRUSTER_LIMIT_TIGHT),
+    ),
+    Fault(
+        "thruster_failed_reconfigured",
+        f"thruster {THRUSTER_FAILED} fails at {FAULT_TIME:g} s, the allocator is told",
+        _no_change,
+        False,
+        paper_test_thrusters(THRUSTER_LIMIT, _failure(True)),
+    ),
+    Fault(
+        "thruster_failed_unknown",
+        f"thruster {THRUSTER_FAILED} fails at {FAULT_TIME:g} s, the allocator is not told",
+        _no_change,
+        False,
+        paper_test_thrusters(THRUSTER_LIMIT, _failure(False)),
+    ),
 )
 
 FAULT_NAMES = tuple(f.name for f in FAULTS)
@@ -204,10 +287,14 @@ def fault_case(name: str, duration: float | None = None) -> Any:
     """The paper's case study with projection bounds and the named fault."""
     cs = with_projection(_core.paper_case_study())
     f = _core.FaultConfig()
-    fault(name).apply(f, cs)
+    spec = fault(name)
+    spec.apply(f, cs)
     cs.faults = f
     if duration is not None:
         cs.duration = float(duration)
+    if spec.thrusters:  # through the scenario file's thrusters: section (io/scenario_thrusters.hpp)
+        text = _core.scenario_to_yaml(cs, f"paper_{name}") + spec.thrusters
+        cs = _core.load_scenario_string(text, f"fault {name}").cs
     return cs
 
 
@@ -308,6 +395,8 @@ def fault_time(cs: Any) -> float:
         f.buoyancy_error_time,
     ]
     finite = [t for t in times if math.isfinite(t)]
+    if "allocator_informed" in _core.scenario_to_yaml(cs):  # a thruster fault
+        finite.append(FAULT_TIME)
     return min(finite) if finite else 0.0
 
 
