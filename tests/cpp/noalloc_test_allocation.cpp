@@ -1,7 +1,8 @@
 // No heap allocation in the allocator's step and the plant's thruster step (STYLE.md section 8,
 // item 6): Allocator::allocate on the BlueROV2 Heavy layout, warm and cold, unsaturated and
 // saturated, healthy and with a failed, a stuck and a degraded thruster, at the iteration cap;
-// ThrusterBank::step. The guards are defined in noalloc_test_simulator.cpp.
+// ThrusterBank::step; ClosedLoop::step with thrusters and thruster faults told and not told to
+// the allocator. The guards are defined in noalloc_test_simulator.cpp.
 
 // clang-format off
 #include "support/alloc_counter.hpp"
@@ -15,6 +16,9 @@
 
 #include "uvms/control/allocation.hpp"
 #include "uvms/model/thrusters.hpp"
+#include "uvms/sim/case_study.hpp"
+#include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/thruster_loop.hpp"
 
 namespace uvms {
 namespace {
@@ -74,6 +78,36 @@ TEST(NoAllocation, ThrusterBankStep) {
     for (int k = 0; k < 100; ++k) fz += bank.step(u, 1e-3)[2];
   });
   EXPECT_NE(fz, 0.0);
+}
+
+TEST(NoAllocation, ClosedLoopStepWithThrusters) {
+  CaseStudy cs = paper_case_study();
+  ThrusterLayout L = bluerov2_heavy_thrusters();
+  for (Thruster& t : L.thrusters) {
+    t.position *= 8.0;
+    t.max_forward = t.max_reverse = 400.0;  // saturates in the first periods
+    t.time_constant = 0.05;
+  }
+  cs.thrusters.layout = L;
+  cs.controller.freeze_adaptation_when_saturated = true;
+  ThrusterFault told, untold;
+  told.thruster = 2;
+  told.time = 0.01;
+  untold.thruster = 6;
+  untold.time = 0.02;
+  untold.health = ThrusterHealth::stuck(30.0);
+  untold.allocator_informed = false;
+  cs.thrusters.faults = {told, untold};
+  ClosedLoop loop = make_closed_loop(cs);
+  int limited = 0;
+  expect_no_allocation("ClosedLoop::step (thrusters)", [&] {
+    for (int k = 0; k < 50; ++k) {
+      (void)loop.step();
+      limited += loop.thrusters().report().limited();
+    }
+  });
+  EXPECT_GT(limited, 0);
+  EXPECT_EQ(loop.thrusters().plant().thrust()[6], 30.0);
 }
 
 }  // namespace
