@@ -224,7 +224,8 @@ TEST(Allocation, UnsaturatedIsTheWeightedPseudoInverse) {
                       c.dof_weights.cwiseProduct(h0);
     EXPECT_LT((r.thrust - u).cwiseAbs().maxCoeff(), 1e-10 * (1.0 + u.cwiseAbs().maxCoeff()));
     // attainable: B u = h₀ up to the ε-regularisation
-    EXPECT_LT(r.unallocated.cwiseAbs().maxCoeff(), 1e-5);
+    EXPECT_LT(r.unallocated.cwiseAbs().maxCoeff(),
+              5.0 * c.regularization * (1.0 + h0.cwiseAbs().maxCoeff()));
     EXPECT_EQ(r.dofs_limited, 0);
   }
 }

@@ -49,14 +49,17 @@ struct AllocatorConfig {
   /// W_v: the weight of each degree of freedom of h₀ ([force; moment]); by default attitude
   /// (moments) before translation (forces).
   Vector6 dof_weights = (Vector6() << 1.0, 1.0, 1.0, 10.0, 10.0, 10.0).finished();
-  double regularization = 1e-6;  ///< ε > 0
-  VectorX thrust_weights;        ///< W_u diagonal (N entries > 0; empty = ones)
-  VectorX preferred_thrust;      ///< u_p (N entries; empty = zeros) [N]
-  int max_iterations = 0;        ///< active-set iteration cap (≤ 0: 3 N + 6)
-  bool warm_start = true;        ///< start from the previous period's working set
-  /// A degree of freedom k is reported limited when |h₀ − B u|_k > limit_tolerance (1 + |h₀_k|)
-  /// [relative]; above the ε-regularisation's own residual.
-  double limit_tolerance = 1e-5;
+  /// ε > 0. Its cost: an unsaturated h₀ is met to about 3 ε relative (the Tikhonov bias);
+  /// its benefit: the thrusts are determined to about κ(A)² 1e-16 ‖h₀ − B u‖ / ε.
+  double regularization = 1e-5;
+  VectorX thrust_weights;    ///< W_u diagonal (N entries > 0; empty = ones)
+  VectorX preferred_thrust;  ///< u_p (N entries; empty = zeros) [N]
+  int max_iterations = 0;    ///< active-set iteration cap (≤ 0: 3 N + 6)
+  bool warm_start = true;    ///< start from the previous period's working set
+  /// A degree of freedom k is reported limited when the limits cost it more than
+  /// limit_tolerance (1 + |h₀_k|): |(h₀ − B u)_k − (h₀ − B u_pinv)_k|, u_pinv the unconstrained
+  /// optimum (so the ε-regularisation's own residual never counts).
+  double limit_tolerance = 1e-6;
 
   void validate(int n) const {
     using detail::fail;
@@ -90,7 +93,7 @@ struct AllocationReport {
   Vector6 achieved = Vector6::Zero();     ///< B u (with the allocator's health)
   Vector6 unallocated = Vector6::Zero();  ///< h₀ − B u
   std::uint32_t thrusters_limited = 0;    ///< bit i: thruster i at a limit (not by health)
-  std::uint8_t dofs_limited = 0;          ///< bit k: DOF k not achieved (limit_tolerance)
+  std::uint8_t dofs_limited = 0;          ///< bit k: DOF k short by the limits
   int iterations = 0;                     ///< active-set iterations (0: the pseudo-inverse)
   bool converged = true;                  ///< false: stopped at the iteration cap
   [[nodiscard]] bool limited() const noexcept { return dofs_limited != 0; }
@@ -203,9 +206,11 @@ class Allocator {
     if (inside) {
       for (int i = 0; i < n_; ++i) status_[i] = fixed_[i] ? kFixed : kFree;
       have_warm_ = true;
-      finish(0, true);
+      finish(0, true, false);
       return rep_;
     }
+    r_pinv_.noalias() = B_ * u_;
+    r_pinv_ = h0 - r_pinv_;
     // starting point: the previous working set (warm) or the clipped pseudo-inverse (cold)
     if (!(cfg_.warm_start && have_warm_)) {
       for (int i = 0; i < n_; ++i) {
@@ -289,7 +294,7 @@ class Allocator {
       status_[worst] = kFree;
     }
     have_warm_ = true;
-    finish(it, converged);
+    finish(it, converged, true);
     return rep_;
   }
 
@@ -301,7 +306,7 @@ class Allocator {
     for (int i = 0; i < n_; ++i) b_[6 + i] = sqrt_eps_ * cfg_.thrust_weights[i] * up_[i];
   }
 
-  void finish(int iterations, bool converged) noexcept {
+  void finish(int iterations, bool converged, bool clipped) noexcept {
     rep_.thrust = u_;
     rep_.achieved.noalias() = B_ * u_;
     rep_.unallocated = rep_.demand - rep_.achieved;
@@ -309,8 +314,9 @@ class Allocator {
     for (int i = 0; i < n_; ++i)
       if (status_[i] == kLower || status_[i] == kUpper) rep_.thrusters_limited |= 1u << i;
     rep_.dofs_limited = 0;
-    for (int k = 0; k < 6; ++k)
-      if (std::abs(rep_.unallocated[k]) > cfg_.limit_tolerance * (1.0 + std::abs(rep_.demand[k])))
+    for (int k = 0; clipped && k < 6; ++k)
+      if (std::abs(rep_.unallocated[k] - r_pinv_[k]) >
+          cfg_.limit_tolerance * (1.0 + std::abs(rep_.demand[k])))
         rep_.dofs_limited |= static_cast<std::uint8_t>(1u << k);
     rep_.iterations = iterations;
     rep_.converged = converged;
@@ -375,6 +381,7 @@ class Allocator {
   int n_ = 0, m_ = 6, max_iter_ = 0, n_free_ = 0;
   double sqrt_eps_ = 0.0, a_scale_ = 1.0, u_scale_ = 1.0;
   Matrix6T B_;
+  Vector6 r_pinv_ = Vector6::Zero();  // h₀ − B u_pinv of the last clipped call
   VectorT lo_, hi_, up_, fixed_u_, u_, prev_u_, x_, c_free_;
   detail::MatrixA A_, Af_;
   Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxThrusters, 6> K_;
