@@ -1172,6 +1172,7 @@ def run_campaign_section(ctx: Context) -> Result:
 ALLOCATION_EXE = BUILD_DIR / "bench" / "uvms_bench_allocation"
 ALLOCATION_CASES = ["unsaturated_warm", "unsaturated_cold", "saturated_warm", "saturated_cold"]
 OTHER_SECTION_RATIOS.update(f"allocation_{c}_p99_over_control_step" for c in ALLOCATION_CASES)
+OTHER_SECTION_RATIOS.add("allocation_cap_bound_over_control_step")
 
 
 def render_allocation(result: Result) -> list[str]:
@@ -1222,6 +1223,14 @@ def run_allocation(ctx: Context) -> Result:
             "numerator": f"allocation {name} p99",
             "denominator": "control step median",
         }
+    bound = max(raw[c]["cap_bound_ns"] for c in ALLOCATION_CASES) / step
+    ratios["allocation_cap_bound_over_control_step"] = {
+        "median": bound,
+        "min": bound,
+        "max": bound,
+        "numerator": "iteration cap x p99 time per iteration (worst case)",
+        "denominator": "control step median",
+    }
     return {
         "ratios": ratios,
         "sections": {"allocation": {"executable": "bench/bench_allocation.cpp", **raw}},
@@ -1259,6 +1268,18 @@ TARGETS = [
     Target("rt_10khz_controller_p99_ns_warm", "<=", 5000.0, "uvms-rt 10 kHz controller p99 [ns]"),
     Target("campaign_scaling_2w_over_1w", ">=", 1.8, "campaign throughput, 2 ÷ 1 worker"),
     Target("campaign_overhead_over_direct", "<=", 1.05, "campaign on 1 worker ÷ direct loop"),
+    Target(
+        "allocation_unsaturated_warm_p99_over_control_step",
+        "<=",
+        0.1,
+        "allocation, 8 thrusters unsaturated, p99 ÷ control step",
+    ),
+    Target(
+        "allocation_cap_bound_over_control_step",
+        "<=",
+        1.0,
+        "allocation at the iteration cap ÷ control step",
+    ),
 ]
 
 

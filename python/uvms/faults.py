@@ -143,7 +143,9 @@ def _no_change(f: Any, cs: Any) -> None:
 #: 5.3 m hull: four horizontal ones at 45° at (±1.56, ±0.44, 0.26) m, four vertical ones at
 #: (±1.2, ±0.87, 0) m; reverse limit 0.8 × forward; rotor time constant 0.05 s.
 THRUSTER_LIMIT = 1500.0  #: forward limit of the ample layout [N]
-THRUSTER_LIMIT_TIGHT = 350.0  #: forward limit of the saturated row [N]
+#: Forward limit of the saturated row [N]: 6 % below the ample run's peak thrust (435 N), which
+#: holding the final pose needs too, so a DOF stays short the whole run.
+THRUSTER_LIMIT_TIGHT = 410.0
 THRUSTER_FAILED = 4  #: the front-right vertical thruster (index 0..7) of the failure rows
 
 

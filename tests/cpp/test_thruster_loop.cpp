@@ -60,7 +60,8 @@ TEST(ThrusterLoop, AmpleLimitsTrackLikeTheIdealActuator) {
 }
 
 TEST(ThrusterLoop, SaturatedRunFreezesTheAdaptationWhileLimited) {
-  CaseStudy cs = with_thrusters(120.0, 0.05);
+  // 450 N: short in the first second (from the 30 % initial estimation error), then enough
+  CaseStudy cs = with_thrusters(450.0, 0.05);
   cs.controller.freeze_adaptation_when_saturated = true;
   ClosedLoop loop = make_closed_loop(cs);
   const Allocator& al = loop.thrusters().allocator();
@@ -73,7 +74,7 @@ TEST(ThrusterLoop, SaturatedRunFreezesTheAdaptationWhileLimited) {
     for (int i = 0; i < 8; ++i) {
       ASSERT_GE(r.thrust[i], al.lower()[i]);
       ASSERT_LE(r.thrust[i], al.upper()[i]);
-      ASSERT_LE(std::abs(loop.thrusters().plant().thrust()[i]), 120.0);
+      ASSERT_LE(std::abs(loop.thrusters().plant().thrust()[i]), 450.0);
     }
     loop.controller().theta_hat_into(th);
     if (r.limited()) {
