@@ -652,6 +652,11 @@ int main(int argc, char** argv) {
       cs = std::move(sc.cs);
       name = sc.name;
       mode = sc.mode;
+      // its plant interface carries h0, not thrusts: refuse rather than bypass the thrusters
+      if (cs.thrusters.active())
+        throw std::invalid_argument(args.scenario +
+                                    ": thrusters: not supported by uvms-rt yet (layout '" +
+                                    cs.thrusters.layout.name + "'); run it with `uvms run`");
 #else
       throw std::invalid_argument("--scenario: this uvms-rt was built without yaml-cpp");
 #endif
