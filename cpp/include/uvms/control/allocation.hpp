@@ -410,7 +410,8 @@ struct LayoutAnalysis {
 /// Rank (singular values of B's columns with a nonzero range, tolerance 1e-9 σ_max), the lost
 /// wrench directions named by their dominant degrees of freedom, and the capacity per degree
 /// of freedom, by bisection on s with the allocator (a pure wrench s e_k is feasible iff the
-/// box-constrained least squares reaches it, residual ≤ 1e-7 s). Validates.
+/// box-constrained least squares reaches it, residual ≤ 1e-7 s; a capacity below 1e-9 of the
+/// search range counts as 0). Validates.
 [[nodiscard]] inline LayoutAnalysis analyse_layout(const ThrusterLayout& layout,
                                                    const ThrusterHealthMask& health) {
   if (layout.ideal()) detail::fail("layout", "has no thrusters to analyse", "'ideal'");
@@ -471,7 +472,9 @@ struct LayoutAnalysis {
             (feasible(mid) ? a : b) = mid;
           }
         }
-        (sign > 0 ? out.capacity_positive : out.capacity_negative)[k] = b == 0.0 ? 0.0 : a;
+        // below 1e-9 of the search range it is the feasibility test's own tolerance: none
+        (sign > 0 ? out.capacity_positive : out.capacity_negative)[k] =
+            (b == 0.0 || a < 1e-9 * smax_cap) ? 0.0 : a;
       }
       if (out.capacity_positive[k] == 0.0 && out.capacity_negative[k] == 0.0)
         out.dofs_unproducible |= static_cast<std::uint8_t>(1u << k);
