@@ -38,6 +38,8 @@ namespace uvms {
 struct ChainParameters;
 struct ControllerConfig;
 struct Scenario;
+struct ThrusterLayout;
+struct ThrusterConfig;
 }  // namespace uvms
 
 namespace uvms::bind {
@@ -103,6 +105,8 @@ void retire_members(M&) {}
 void retire_members(ChainParameters& p);
 void retire_members(ControllerConfig& c);
 void retire_members(Scenario& sc);
+void retire_members(ThrusterLayout& l);  // bind_thrusters.cpp
+void retire_members(ThrusterConfig& c);  // bind_thrusters.cpp
 
 /// A live view of a std::vector member of a Python-owned object (see the file comment).
 template <class E>

@@ -26,6 +26,7 @@ PYBIND11_MODULE(_core, m) {
   bind_model(m);
   bind_dynamics(m);
   bind_sim(m);
-  bind_control(m);  // the controller and closed loop use every engine type above
-  bind_io(m);       // scenario files: Scenario, from bind_control
+  bind_thrusters(m);  // layouts, allocator, ThrusterConfig: before Scenario (bind_control)
+  bind_control(m);    // the controller and closed loop use every engine type above
+  bind_io(m);         // scenario files: Scenario, from bind_control
 }

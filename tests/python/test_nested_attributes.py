@@ -35,6 +35,10 @@ ENGINE = {
     "InverseKinematics",
     "Simulator",
     "WaypointTrajectory",
+    "Allocator",
+    "AllocationReport",
+    "LayoutAnalysis",
+    "ThrusterBank",
 }
 
 
@@ -72,6 +76,17 @@ def default_instance(cls: type) -> Any | None:
         return None
 
 
+def with_thrusters() -> Any:
+    """The paper's scenario with the BlueROV2 Heavy's thrusters and a stuck thruster."""
+    cs = uvms.paper_case_study()
+    cs.thrusters.layout = uvms.bluerov2_heavy_thrusters()
+    fault = uvms.ThrusterFault()
+    fault.health = uvms.ThrusterHealth.stuck(5.0)
+    cs.thrusters.faults = [fault]
+    cs.thrusters.allocator.thrust_weights = np.ones(8)
+    return cs
+
+
 def roots() -> list[tuple[str, Any]]:
     """Objects to walk from: the realistic nested ones and a default instance of every class."""
     cs = uvms.paper_case_study()
@@ -80,6 +95,7 @@ def roots() -> list[tuple[str, Any]]:
         ("paper_case_study()", cs),
         ("paper_parameters()", uvms.paper_parameters()),
         ("load_scenario_string()", uvms.load_scenario_string(uvms.scenario_to_yaml(cs))),
+        ("with thrusters", with_thrusters()),
     ]
     out += [("Desired(3)", uvms.Desired(3)), ("State(2)", uvms.State(2))]
     for name, cls in sorted(bound_classes().items()):
@@ -212,6 +228,7 @@ def test_the_walk_reaches_every_class_and_every_attribute() -> None:
     # engine objects and results: read-only attributes (a snapshot cannot be written by mistake)
     model = uvms.model("paper")
     cs = uvms.paper_case_study()
+    heavy = uvms.bluerov2_heavy_thrusters()
     engine = {
         "ChainModel": model,
         "BodyModel": model.body(0),
@@ -221,6 +238,10 @@ def test_the_walk_reaches_every_class_and_every_attribute() -> None:
         "InverseKinematics": uvms.InverseKinematics(model, cs.ik),
         "WaypointTrajectory": uvms.case_study_trajectory(cs),
         "QuinticLaw": uvms.quintic(0.5, 1.0),
+        "Allocator": uvms.Allocator(heavy),
+        "AllocationReport": uvms.Allocator(heavy).allocate([10.0, 0, 0, 0, 0, 0]),
+        "LayoutAnalysis": uvms.analyse_layout(heavy),
+        "ThrusterBank": uvms.ThrusterBank(heavy),
     }
     assert set(engine) == ENGINE | {"QuinticLaw"}
     for name, obj in engine.items():

@@ -540,6 +540,13 @@ _TMP = Path(os.environ.get("TMPDIR", "/tmp")) / f"uvms_properties_{os.getpid()}"
 _TMP.mkdir(parents=True, exist_ok=True)
 atexit.register(shutil.rmtree, _TMP, ignore_errors=True)
 
+HEAVY = uvms.bluerov2_heavy_thrusters()
+UNIT3 = st.sampled_from([[1.0, 0.0, 0.0], [0.0, 0.7071, 0.7071], [0.0, 0.0, -1.0]])
+HEALTH = Arg(
+    st.just([uvms.ThrusterHealth()] * 8),
+    st.one_of(st.just([uvms.ThrusterHealth.stuck(1e9)] * 8), st.just([]), BAD_OBJ),
+)
+
 CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     # spatial
     "skew": simple(uvms.skew, V(3)),
@@ -625,6 +632,12 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
             "IkConfig",
             "Scenario",
             "FaultConfig",
+            "Thruster",
+            "ThrusterLayout",
+            "ThrusterHealth",
+            "AllocatorConfig",
+            "ThrusterFault",
+            "ThrusterConfig",
         )
     },
     # live views of the lists inside a plain-data object (made by its attributes only)
@@ -776,6 +789,54 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
         Arg(st.just(str(_TMP / "dump.yaml")), BAD_PATH),
     ),
     "same_case_study": simple(uvms.same_case_study, CS, CS),
+    # thrusters and allocation
+    "Thruster": lambda draw: Call(
+        uvms.Thruster,
+        ["t", draw(st.one_of(vec(3), bad_array((3,)))), draw(st.one_of(UNIT3, bad_array((3,))))],
+        {"max_forward": draw(st.one_of(POS.sane, POS.bad))},
+        False,
+    ),
+    "ThrusterLayout": lambda draw: Call(
+        uvms.ThrusterLayout,
+        [draw(st.one_of(st.just("x"), BAD_STR))],
+        {"thrusters": draw(st.one_of(st.just(HEAVY.thrusters.copy()), BAD_OBJ))},
+        False,
+    ),
+    "ThrusterLayout.validate": on(st.builds(uvms.bluerov2_heavy_thrusters), "validate"),
+    "ThrusterList": no_constructor(_core.ThrusterList),
+    "ThrusterList.copy": on(st.builds(lambda: uvms.bluerov2_heavy_thrusters().thrusters), "copy"),
+    "ThrusterState": simple(uvms.ThrusterState, I(0, 3)),
+    "ThrusterHealth": simple(uvms.ThrusterHealth, S(["healthy", "failed", "stuck", "degraded"])),
+    "ThrusterHealth.failed": simple(uvms.ThrusterHealth.failed),
+    "ThrusterHealth.stuck": simple(uvms.ThrusterHealth.stuck, F),
+    "ThrusterHealth.degraded": simple(uvms.ThrusterHealth.degraded, F),
+    "AllocatorConfig": simple(uvms.AllocatorConfig),
+    "AllocatorConfig.validate": on(st.builds(uvms.AllocatorConfig), "validate", I(0, 32)),
+    "ThrusterFault": simple(uvms.ThrusterFault),
+    "ThrusterFaultList": no_constructor(_core.ThrusterFaultList),
+    "ThrusterFaultList.copy": on(st.builds(lambda: uvms.ThrusterConfig().faults), "copy"),
+    "ThrusterConfig": simple(uvms.ThrusterConfig),
+    "ThrusterConfig.validate": on(st.builds(uvms.ThrusterConfig), "validate"),
+    "allocation_matrix": simple(uvms.allocation_matrix, obj(st.just(HEAVY))),
+    "bluerov2_heavy_thrusters": simple(uvms.bluerov2_heavy_thrusters),
+    "thruster_layout": simple(uvms.thruster_layout, S(["ideal", "bluerov2_heavy"])),
+    "analyse_layout": simple(uvms.analyse_layout, obj(st.just(HEAVY)), HEALTH),
+    "LayoutAnalysis": no_constructor(uvms.LayoutAnalysis),
+    "AllocationReport": no_constructor(uvms.AllocationReport),
+    "Allocator": simple(
+        uvms.Allocator,
+        obj(st.just(HEAVY)),
+        Arg(st.builds(uvms.AllocatorConfig), BAD_OBJ),
+    ),
+    "Allocator.allocate": on(st.builds(lambda: uvms.Allocator(HEAVY)), "allocate", V(6)),
+    "Allocator.set_health": on(st.builds(lambda: uvms.Allocator(HEAVY)), "set_health", HEALTH),
+    "Allocator.reset": on(st.builds(lambda: uvms.Allocator(HEAVY)), "reset"),
+    "ThrusterBank": simple(uvms.ThrusterBank, obj(st.just(HEAVY))),
+    "ThrusterBank.step": on(st.builds(lambda: uvms.ThrusterBank(HEAVY)), "step", V(8), DT),
+    "ThrusterBank.set_health": on(
+        st.builds(lambda: uvms.ThrusterBank(HEAVY)), "set_health", HEALTH
+    ),
+    "ThrusterBank.reset": on(st.builds(lambda: uvms.ThrusterBank(HEAVY)), "reset"),
     # Python functions of uvms
     "model": simple(uvms.model, S(["paper", "paper_dry", "paper_chain_2"])),
     "RtLog": lambda draw: Call(uvms.RtLog, [draw(st.one_of(st.just({}), BAD_OBJ))], {}, False),

@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "uvms/fields.hpp"
+#include "uvms/io/scenario_thrusters.hpp"
 #include "uvms/io/yaml_number.hpp"
 #include "uvms/sim/scenario.hpp"
 #include "uvms/types.hpp"
@@ -566,7 +567,7 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
   rd.check_map(
       root, "",
       {"uvms_scenario", "name", "plant", "nominal", "controller", "ik", "task", "initial", "run"},
-      {"faults"});
+      {"faults", "thrusters"});
   rd.integer(root["uvms_scenario"], "uvms_scenario", 1, 1);
   root.remove("uvms_scenario");
   {
@@ -620,6 +621,7 @@ inline bool same_chain_structure(const ChainParameters& a, const ChainParameters
   if (sc.mode != "realtime" && sc.mode != "lockstep")
     rd.fail("run.mode", "must be 'realtime' or 'lockstep'", "'" + sc.mode + "'");
   rd.prefixed("", [&] { sc.faults.validate(n); });
+  if (const YAML::Node th = root["thrusters"]) sc.thrusters = detail::read_thrusters(rd, th);
 
   rd.prefixed("plant.", [&] { const ChainModel m(sc.plant); });
   rd.prefixed("nominal.", [&] { const ChainModel m(sc.nominal); });

@@ -272,6 +272,13 @@ inline YAML::Node scenario_delta(const YAML::Node& a, const YAML::Node& b,
       return;
     }
     section = nullptr;
+    if (f.rule.custom && std::string(f.name) == "thrusters") {  // a named layout, flat faults
+      s += "\n" + detail::rule_comment("thrusters (sim/thruster_loop.hpp): body frame, [m, N, s]");
+      s += emit_top(f.name, [&](ScenarioWriter& w, YAML::Emitter& e) {
+        detail::write_thrusters(w, e, sc.thrusters);
+      });
+      return;
+    }
     if (f.rule.custom) {  // nominal: the plant's parameters in another water, or a chain
       s += "\n" + detail::rule_comment(f.doc);
       s += emit_top(f.name, [&](ScenarioWriter& w, YAML::Emitter& e) {

@@ -2,8 +2,9 @@
 /// @file
 /// A Scenario: one closed-loop study as plain data — the plant, the controller's model and
 /// gains, the inverse kinematics, the task, the initial state, the faults and the rate — and the
-/// closed loop built from it. The paper's case study is one Scenario (sim/paper.hpp); scenario
-/// files hold one each (io/scenario_reader.hpp, io/scenario_writer.hpp).
+/// closed loop built from it, with the vehicle's thrusters when it has some. The paper's case study
+/// is one Scenario (sim/paper.hpp); scenario files hold one each (io/scenario_reader.hpp,
+/// io/scenario_writer.hpp).
 
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "uvms/model/chain.hpp"
 #include "uvms/sim/closed_loop.hpp"
 #include "uvms/sim/faults.hpp"
+#include "uvms/sim/thruster_loop.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -34,6 +36,7 @@ struct Scenario {
   double duration = 60.0;                               ///< [s]
   std::string mode = "realtime";  ///< default mode of uvms-rt: realtime or lockstep (a label)
   FaultConfig faults;             ///< faults injected into the loop (none by default)
+  ThrusterConfig thrusters;  ///< the vehicle's thrusters (ideal by default; sim/thruster_loop.hpp)
 };
 
 /// Accepted ranges of the run options [s] (checked by the scenario reader).
@@ -68,7 +71,12 @@ constexpr auto fields(Tag<Scenario>) {
       field("mode", &S::mode, "uvms-rt default: realtime or lockstep").label().in_section("run"),
       field("faults", &S::faults,
             "faults injected into the loop (sim/faults.hpp); times: .inf = never")
-          .optional());
+          .optional(),
+      field("thrusters", &S::thrusters,
+            "the vehicle's thrusters (sim/thruster_loop.hpp): body frame x forward, z down "
+            "[m, N, s]; absent = the ideal 6-DOF actuator")
+          .optional()
+          .custom());
 }
 
 /// Exact equality of two scenarios: every field but the labels (name, mode), every number
@@ -100,7 +108,8 @@ constexpr auto fields(Tag<Scenario>) {
   const ChainModel nominal(sc.nominal);
   const AdaptiveController ctrl(nominal, sc.controller);
   const InverseKinematics ik(nominal, sc.ik);
-  ClosedLoop loop(plant, ctrl, ik, scenario_trajectory(sc), sc.dt, sc.plant_substeps, sc.faults);
+  ClosedLoop loop(plant, ctrl, ik, scenario_trajectory(sc), sc.dt, sc.plant_substeps, sc.faults,
+                  sc.thrusters);
   loop.reset(sc.initial);
   return loop;
 }
