@@ -9,7 +9,9 @@
 /// initial: State, faults: FaultConfig), a key is a field, and the reader below walks the
 /// tables. Besides them the file has: `uvms_scenario: 1` (the format version, required),
 /// `base: FILE` (optional, below), `task: {type: line, ...}` and the shortcut
-/// `nominal: {from_plant: true, environment: ENV}` (the plant's parameters in another water).
+/// `nominal: {from_plant: true, environment: ENV}` (the plant's parameters in another water)
+/// and the optional `thrusters:` section (ThrusterConfig; io/scenario_thrusters.hpp: a layout
+/// by name, fault entries that hold their health's fields).
 /// scenarios/paper.yaml, written by scenario_to_yaml() (io/scenario_writer.hpp), shows every key
 /// with its unit. A matrix is a list of rows or {diagonal: [...]}.
 ///
