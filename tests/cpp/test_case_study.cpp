@@ -1,4 +1,4 @@
-// Tests of model/case_study.hpp: the paper's Sec. 4 model (NPS AUV II + six-joint Smart-3S-like
+// Tests of model/paper.hpp: the paper's Sec. 4 model (NPS AUV II + six-joint Smart-3S-like
 // arm) against shared/reference/case_study_data.md, its dry variant and the models by name.
 
 #include <gtest/gtest.h>

@@ -70,7 +70,7 @@ TEST(Simulator, StableSpeedLimitsFollowFromMassDampingAndStep) {
   const MatrixX lim = stable_speed_limits(model, dt, Integrator::RK4);
   ASSERT_EQ(lim.rows(), model.n_bodies());
   ASSERT_EQ(lim.cols(), 6);
-  // the vehicle's surge by hand from NPS AUV II (model/case_study.hpp): m = 5454.54 kg,
+  // the vehicle's surge by hand from NPS AUV II (model/paper.hpp): m = 5454.54 kg,
   // X_u̇ = 565.7 kg, d = 100 N s/m, q = 54.1 N s²/m²
   const double c = stability_bound(Integrator::RK4);
   EXPECT_NEAR(lim(0, 0), (c * (5454.54 + 565.7) / dt - 100.0) / (2.0 * 54.1), 1e-6 * lim(0, 0));
