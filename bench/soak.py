@@ -20,7 +20,7 @@ rt    uvms-rt in real time at 1 kHz for --rt-seconds with the per-cycle log: eve
       log's measured periods, and the wall time is (cycles - 1 + overruns) periods), RSS of the
       process constant while it runs (sampled from /proc/PID/status).
 det   Determinism: uvms-rt --mode lockstep --log twice on the same scenario, and the Python run
-      (uvms.run_closed_loop, then write_rt_log) twice in two fresh interpreters: the logs are
+      (uvms.run_closed_loop, then write_log) twice in two fresh interpreters: the logs are
       compared byte for byte. The uvms-rt logs hold two measured wall-clock columns
       (controller_ns, plant_ns) which are compared as zero; every other byte must match.
 
@@ -261,7 +261,7 @@ def soak_sim(sim_seconds: float, chunk_seconds: float) -> dict[str, Any]:
 
 # --- (b) uvms-rt for minutes of wall time -----------------------------------------------------
 def soak_rt(exe: str, seconds: float, rate_hz: float, workdir: Path) -> dict[str, Any]:
-    log_path = workdir / "soak_rt.uvmslog"
+    log_path = workdir / "soak_rt.npz"
     cmd = [exe, "--scenario", str(PAPER), "--duration", str(seconds), "--rate-hz", str(rate_hz)]
     cmd += ["--mode", "realtime", "--rt", "try", "--json", "--log", str(log_path)]
     t0 = time.perf_counter()
@@ -293,7 +293,7 @@ def soak_rt(exe: str, seconds: float, rate_hz: float, workdir: Path) -> dict[str
     # first and the last wake that no cycle used was skipped (an overrun)
     import uvms
 
-    log = uvms.read_rt_log(log_path)
+    log = uvms.read_log(log_path)
     per_ns = np.asarray(log["period_ns"][1:], dtype=np.int64)
     lat_ns = np.asarray(log["wakeup_latency_ns"], dtype=np.int64)
     p_ns = round(period_s * 1e9)
@@ -370,7 +370,7 @@ import sys, uvms
 cs = uvms.load_scenario(sys.argv[1])
 cs.duration = float(sys.argv[2])
 log, _ = uvms.run_closed_loop(cs, "paper")
-uvms.write_rt_log(sys.argv[3], log)
+uvms.write_log(sys.argv[3], log)
 """
 
 
@@ -378,7 +378,7 @@ def determinism(exe: str | None, seconds: float, workdir: Path) -> dict[str, Any
     res: dict[str, Any] = {"seconds": seconds}
     checks: dict[str, bool] = {}
     if exe is not None:
-        paths = [workdir / f"det_rt{k}.uvmslog" for k in (1, 2)]
+        paths = [workdir / f"det_rt{k}.npz" for k in (1, 2)]
         for p in paths:
             cmd = [exe, "--scenario", str(PAPER), "--mode", "lockstep"]
             cmd += ["--duration", str(seconds), "--log", str(p)]
@@ -390,7 +390,7 @@ def determinism(exe: str | None, seconds: float, workdir: Path) -> dict[str, Any
         checks["rt_logs_identical_outside_measured_columns"] = a == b
         for p in paths:
             p.unlink()
-    paths = [workdir / f"det_py{k}.uvmslog" for k in (1, 2)]
+    paths = [workdir / f"det_py{k}.npz" for k in (1, 2)]
     for p in paths:
         subprocess.run(
             [sys.executable, "-c", PY_RUN, str(PAPER), str(seconds), str(p)],

@@ -43,10 +43,11 @@
 #include <vector>
 
 #include "uvms/dynamics/kinematics.hpp"
+#include "uvms/io/cycle_log_npz.hpp"
 #include "uvms/rt/fixed_rate_loop.hpp"
 #include "uvms/rt/plant_interface.hpp"
 #include "uvms/rt/realtime_setup.hpp"
-#include "uvms/rt/ring_log.hpp"
+#include "uvms/rt/cycle.hpp"
 #include "uvms/sim/case_study.hpp"
 #include "uvms/sim/closed_loop.hpp"
 #include "uvms/spatial/quaternion.hpp"
@@ -77,7 +78,7 @@ constexpr const char* kUsage =
     "  --rate-hz R         control rate [Hz], 1..100000 (default: 1/dt of the scenario)\n"
     "  --mode M            realtime (default) or lockstep (as fast as possible)\n"
     "  --plant P           sim (default, in-process) or udp://127.0.0.1:PORT\n"
-    "  --log FILE          write the per-cycle log (binary, see uvms.read_rt_log)\n"
+    "  --log FILE          write the per-cycle log (NPZ: numpy.load, uvms.read_log)\n"
     "  --rt P              off (default), try or require: mlockall, SCHED_FIFO, CPU affinity\n"
     "  --priority P        SCHED_FIFO priority (default 80)\n"
     "  --cpu N             CPU to pin to (default: the last one)\n"
@@ -262,24 +263,8 @@ std::string json_percentiles(const Percentiles& p) {
          ", \"mean\": " + json_number(p.mean) + "}";
 }
 
-/// Name of the first non-finite field of a state, or "".
-std::string non_finite_field(const State& x) {
-  auto check = [](const auto& v, const char* name, std::string& out) {
-    for (Eigen::Index k = 0; k < v.size() && out.empty(); ++k)
-      if (!std::isfinite(v(k)))
-        out = std::string(name) + "[" + std::to_string(k) +
-              "] = " + (std::isnan(v(k)) ? "nan" : (v(k) > 0 ? "inf" : "-inf"));
-  };
-  std::string out;
-  check(x.p0_W, "p0_W", out);
-  check(x.Q0, "Q0", out);
-  check(x.nu0, "nu0", out);
-  check(x.q, "q", out);
-  check(x.qdot, "qdot", out);
-  return out;
-}
-
-/// The whole run: built before the loop (the only place that allocates).
+/// The whole run: built before the loop (the only place that allocates); the cycle itself is
+/// rt::RtCycle (rt/cycle.hpp).
 class Runner {
  public:
   Runner(const Args& a, CaseStudy cs, std::string scenario_name)
@@ -289,30 +274,27 @@ class Runner {
         loop_(make_closed_loop(cs_)),
         plant_model_(cs_.plant),
         plant_data_(plant_model_),
-        n_(plant_model_.n_links()),
-        x_(n_),
-        tau_cmd_(VectorX::Zero(n_)),
-        tau_zero_(VectorX::Zero(n_)),
-        h0_max_(cs_.controller.h0_max),
-        tau_max_(cs_.controller.tau_max.size() == n_
-                     ? cs_.controller.tau_max
-                     : VectorX::Constant(n_, std::numeric_limits<double>::infinity())) {
+        n_(plant_model_.n_links()) {
     period_ns_ = static_cast<std::int64_t>(std::llround(cs_.dt * 1e9));
     spin_ns_ = static_cast<std::int64_t>(std::llround(args_.spin_us * 1e3));
-    inject_nan_state_ = args_.fault == "nan-state";
-    inject_nan_command_ = args_.fault == "nan-command";
     n_cycles_ = static_cast<std::int64_t>(std::llround(cs_.duration / cs_.dt));
-    const std::int64_t cap =
-        args_.log_capacity > 0 ? args_.log_capacity : std::min<std::int64_t>(n_cycles_, 1 << 21);
-    log_ = std::make_unique<rt::RingLog>(n_, std::max<std::int64_t>(cap, 1));
-    sleep_latency_.assign(static_cast<std::size_t>(std::max<std::int64_t>(cap, 1)), 0);
+    const std::int64_t cap = std::max<std::int64_t>(
+        args_.log_capacity > 0 ? args_.log_capacity : std::min<std::int64_t>(n_cycles_, 1 << 21),
+        1);
+    log_ = std::make_unique<CycleLog>(n_, cap);
+    sleep_latency_.assign(static_cast<std::size_t>(cap), 0);
     if (args_.warm) {
       warm_ik_ = std::make_unique<InverseKinematics>(loop_.inverse_kinematics());
       warm_ctrl_ = std::make_unique<AdaptiveController>(loop_.controller());
     }
+    rt::CycleOptions o;
+    o.h0_max = cs_.controller.h0_max;
+    o.tau_max = cs_.controller.tau_max;
     const double wd_cycles = args_.watchdog_ms * 1e-3 / cs_.dt;
-    watchdog_cycles_ =
+    o.watchdog_cycles =
         std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(wd_cycles - 1e-9)));
+    if (args_.fault == "nan-state") o.inject_nan_state_at = args_.fault_cycle;
+    if (args_.fault == "nan-command") o.inject_nan_command_at = args_.fault_cycle;
     if (args_.plant == "sim") {
       plant_ = std::make_unique<rt::SimulatorPlant>(loop_.simulator(), cs_.plant_substeps);
     } else {
@@ -323,7 +305,9 @@ class Runner {
           std::make_unique<rt::UdpPlant>(port, n_, static_cast<std::int64_t>(timeout_ms * 1e6));
       udp_ = udp.get();
       plant_ = std::move(udp);
+      o.external_plant = true;
     }
+    cycle_ = std::make_unique<rt::RtCycle<rt::MonotonicClock>>(loop_, *plant_, *log_, o, real_);
   }
 
   int run() {
@@ -359,7 +343,11 @@ class Runner {
 
     const std::int64_t wall0 = real_.now();
     rt::LoopStats stats;
-    auto body = [this](const CycleInfo& c) { return cycle(c); };
+    auto body = [this](const CycleInfo& c) {
+      sleep_latency_[static_cast<std::size_t>(log_->recorded() % log_->capacity())] =
+          c.sleep_latency;
+      return (*cycle_)(c);
+    };
     if (lockstep) {
       spin_ns_ = 0;  // virtual time: nothing to wait for, no spin and no warm-up
       warm_ik_.reset();
@@ -377,37 +365,40 @@ class Runner {
     }
     const double wall_s = static_cast<double>(real_.now() - wall0) * 1e-9;
 
-    // the final state (after the last command) for the tracking errors
-    double t_final = t_;
-    if (status_ == Status::Running || status_ == Status::Signal) {
-      if (plant_->read_state(stats.cycles, x_, t_final)) t_ = t_final;
-    }
+    cycle_->read_final_state(stats.cycles);  // after the last command, for the tracking errors
     if (udp_ != nullptr) udp_->bye(stats.cycles);
-    if (status_ == Status::Running && stats.stopped_by_flag) status_ = Status::Signal;
-    if (status_ == Status::Running) status_ = Status::Completed;
+    if (cycle_->status() == rt::RunStatus::Running)
+      cycle_->set_status(stats.stopped_by_flag ? rt::RunStatus::Signal : rt::RunStatus::Completed);
 
+    const State& x = cycle_->state();
     double ep = std::numeric_limits<double>::quiet_NaN(), eo = ep;
-    if (x_.p0_W.allFinite() && x_.Q0.allFinite() && x_.q.allFinite()) {
-      forward_kinematics(plant_model_, plant_data_, x_.p0_W, x_.Q0, x_.q);
+    if (x.p0_W.allFinite() && x.Q0.allFinite() && x.q.allFinite()) {
+      forward_kinematics(plant_model_, plant_data_, x.p0_W, x.Q0, x.q);
       const Transform& T = plant_data_.T_W[n_ + 1];
-      const PoseReference ref = loop_.trajectory().evaluate(t_);
+      const PoseReference ref = loop_.trajectory().evaluate(cycle_->time());
       ep = (ref.p - T.r).norm();
       eo = quat_error(rotation_to_quat(T.R), ref.Q).tail<3>().norm();
     }
 
+    const std::string fault = cycle_->fault_message();
+    if (!fault.empty()) std::cerr << "uvms-rt: fault: " << fault << "\n";
+    const std::string json = summary_json(stats, wall_s, ep, eo, fault);
     if (!args_.log.empty()) {
       try {
-        log_->write(args_.log, meta_json(stats));
+        io::write_cycle_log(*log_, args_.log, meta_json(stats, json));
       } catch (const std::exception& e) {
         std::cerr << "uvms-rt: error: " << e.what() << "\n";
         return 2;
       }
     }
-    summary(stats, wall_s, ep, eo);
-    switch (status_) {
-      case Status::Fault:
+    if (args_.json)
+      std::cout << json << std::endl;
+    else
+      summary_text(stats, wall_s, ep, eo);
+    switch (cycle_->status()) {
+      case rt::RunStatus::Fault:
         return 3;
-      case Status::Watchdog:
+      case rt::RunStatus::Watchdog:
         return 4;
       default:
         return 0;
@@ -415,8 +406,6 @@ class Runner {
   }
 
  private:
-  enum class Status { Running, Completed, Signal, Fault, Watchdog };
-
   std::string mode() const { return args_.mode.empty() ? default_mode : args_.mode; }
 
   /// --warm, in the spin window before the deadline: the next control computation, dry, on
@@ -427,80 +416,25 @@ class Runner {
   void warm() noexcept {
     *warm_ik_ = loop_.inverse_kinematics();
     *warm_ctrl_ = loop_.controller();
-    const PoseReference ref = loop_.trajectory().evaluate(t_ + cs_.dt);
-    warm_ctrl_->compute(x_, warm_ik_->step(ref, cs_.dt));
+    const PoseReference ref = loop_.trajectory().evaluate(cycle_->time() + cs_.dt);
+    warm_ctrl_->compute(cycle_->state(), warm_ik_->step(ref, cs_.dt));
   }
 
-  /// One cycle: read → (checks) → control → saturate → (checks) → write → log. No allocation.
-  bool cycle(const CycleInfo& c) noexcept {
-    sleep_latency_[static_cast<std::size_t>(log_->recorded() % log_->capacity())] = c.sleep_latency;
-    rt::CycleTiming tm;
-    tm.wakeup_latency_ns = c.latency;
-    tm.period_ns = c.period;
-    const bool fresh = plant_->read_state(c.cycle, x_, t_);
-    if (inject_nan_state_ && c.cycle == args_.fault_cycle)
-      x_.q[0] = std::numeric_limits<double>::quiet_NaN();
-    bool go_on = true;
-    bool safe = false;
-    if (!fresh) {
-      tm.flags |= rt::kFlagStateMissing;
-      safe = true;
-      if (++missing_in_row_ >= watchdog_cycles_ && status_ == Status::Running) {
-        status_ = Status::Watchdog;
-        fault_cycle_ = c.cycle;
-        fault_what_ = "watchdog";  // no allocation here: the message is built after the loop
-        go_on = false;
-      }
-    } else {
-      missing_in_row_ = 0;
-      if (!loop_.simulator().last_status().ok()) {  // the in-process plant diverged
-        safe = true;
-        go_on = false;
-        status_ = Status::Fault;
-        fault_cycle_ = c.cycle;
-        fault_what_ = "plant diverged";  // the value is named after the loop
-      } else if (!(x_.p0_W.allFinite() && x_.Q0.allFinite() && x_.nu0.allFinite() &&
-                   x_.q.allFinite() && x_.qdot.allFinite())) {
-        safe = true;
-        go_on = false;
-        status_ = Status::Fault;
-        fault_cycle_ = c.cycle;
-        fault_what_ = "non-finite state";  // the field is named after the loop
-      }
+  std::string stopped() const {
+    switch (cycle_->status()) {
+      case rt::RunStatus::Completed:
+        return "completed";
+      case rt::RunStatus::Signal:
+        return "signal";
+      case rt::RunStatus::Fault:
+        return "fault";
+      default:
+        return "watchdog";
     }
-    if (!safe) {
-      const std::int64_t t0 = real_.now();
-      loop_.control(x_, t_);
-      // the controller's command through the scenario's actuator faults (sim/faults.hpp)
-      h0_cmd_ = loop_.h0_command().cwiseMax(-h0_max_).cwiseMin(h0_max_);
-      tau_cmd_ = loop_.tau_command().cwiseMax(-tau_max_).cwiseMin(tau_max_);
-      tm.controller_ns = real_.now() - t0;
-      if (inject_nan_command_ && c.cycle == args_.fault_cycle)
-        h0_cmd_[0] = std::numeric_limits<double>::quiet_NaN();
-      if (!(h0_cmd_.allFinite() && tau_cmd_.allFinite())) {
-        safe = true;
-        go_on = false;
-        status_ = Status::Fault;
-        fault_cycle_ = c.cycle;
-        fault_what_ = "non-finite command";
-      }
-    }
-    if (safe) {
-      h0_cmd_.setZero();
-      tau_cmd_.setZero();
-      tm.flags |= rt::kFlagSafeCommand;
-      ++safe_commands_;
-    }
-    // after a fault the in-process plant is not stepped again: the safe command is what a
-    // real plant would hold; the external plant receives it
-    if (go_on || udp_ != nullptr) plant_->write_command(c.cycle, h0_cmd_, tau_cmd_, safe);
-    tm.plant_ns = plant_->plant_ns();
-    log_->record(t_, x_, loop_.reference(), loop_.inverse_kinematics().desired(), h0_cmd_, tau_cmd_,
-                 loop_.controller(), tm);
-    return go_on;
   }
 
-  std::string meta_json(const rt::LoopStats& s) const {
+  /// The log's writer meta: the run's figures, the version and the summary.
+  std::string meta_json(const rt::LoopStats& s, const std::string& summary) const {
     return "{\"scenario\": " + json_string(name_) + ", \"mode\": " + json_string(mode()) +
            ", \"plant\": " + json_string(args_.plant) + ", \"dt\": " + json_number(cs_.dt) +
            ", \"rate_hz\": " + json_number(1.0 / cs_.dt) +
@@ -508,95 +442,84 @@ class Runner {
            ", \"cycles\": " + std::to_string(s.cycles) +
            ", \"overruns\": " + std::to_string(s.overruns) +
            ", \"rows_dropped\": " + std::to_string(log_->recorded() - log_->size()) +
-           ", \"writer\": \"uvms-rt\"}";
+           ", \"writer\": \"uvms-rt\", \"uvms_version\": " + json_string(UVMS_VERSION) +
+           ", \"summary\": " + summary + "}";
   }
 
-  void summary(const rt::LoopStats& s, double wall_s, double ep, double eo) {
-    const Percentiles ctrl = percentiles(log_->int_column(0));
-    const Percentiles plant = percentiles(log_->int_column(1));
-    const Percentiles lat = percentiles(log_->int_column(2));
+  /// Percentiles of the retained rows of an integer column, without its first row when the
+  /// whole run is retained and `skip_first` (cycle 0 has no period, no sleep).
+  Percentiles column_percentiles(const char* name, bool skip_first) const {
+    std::vector<std::int64_t> v =
+        log_->column<std::int64_t>(static_cast<std::size_t>(cycle_column_index(name)));
+    if (skip_first && !v.empty() && log_->recorded() == log_->size()) v.erase(v.begin());
+    return percentiles(std::move(v));
+  }
+  Percentiles sleep_percentiles() const {
     std::vector<std::int64_t> sl(
         sleep_latency_.begin(), sleep_latency_.begin() + static_cast<std::ptrdiff_t>(log_->size()));
     if (!sl.empty() && log_->recorded() == log_->size()) sl.erase(sl.begin());  // no sleep
-    const Percentiles sleep_lat = percentiles(sl);
-    std::vector<std::int64_t> per = log_->int_column(3);
-    if (!per.empty() && log_->recorded() == log_->size()) per.erase(per.begin());  // cycle 0
-    const Percentiles period = percentiles(per);
-    std::string stopped = status_ == Status::Completed ? "completed"
-                          : status_ == Status::Signal  ? "signal"
-                          : status_ == Status::Fault   ? "fault"
-                                                       : "watchdog";
-    std::string fault;
-    if (status_ == Status::Fault || status_ == Status::Watchdog) {
-      std::string what = fault_what_;
-      if (what == "non-finite state") what += " (" + non_finite_field(x_) + ")";
-      if (what == "plant diverged")
-        what += " (" + loop_.simulator().last_status().describe() +
-                "; the simulator kept its last finite state)";
-      if (what == "watchdog")
-        what =
-            "watchdog: no state from the plant for " + std::to_string(missing_in_row_) + " cycles";
-      std::ostringstream os;
-      os << what << " at cycle " << fault_cycle_ << " (t = " << t_
-         << " s); safe command sent, loop stopped";
-      fault = os.str();
-      std::cerr << "uvms-rt: fault: " << fault << "\n";
-    }
+    return percentiles(std::move(sl));
+  }
+
+  std::string summary_json(const rt::LoopStats& s, double wall_s, double ep, double eo,
+                           const std::string& fault) const {
     const rt::UdpStats us = udp_ != nullptr ? udp_->stats() : rt::UdpStats{};
-    if (args_.json) {
-      std::ostringstream j;
-      j << "{\"cycles\": " << s.cycles << ", \"overruns\": " << s.overruns
-        << ", \"mode\": " << json_string(mode()) << ", \"plant\": " << json_string(args_.plant)
-        << ", \"scenario\": " << json_string(name_)
-        << ", \"rate_hz\": " << json_number(1.0 / cs_.dt)
-        << ", \"period_target_ns\": " << period_ns_ << ", \"cycles_planned\": " << n_cycles_
-        << ", \"controller_compute_ns\": " << json_percentiles(ctrl)
-        << ", \"plant_compute_ns\": " << json_percentiles(plant)
-        << ", \"wakeup_latency_ns\": " << json_percentiles(lat)
-        << ", \"sleep_latency_ns\": " << json_percentiles(sleep_lat)
-        << ", \"spin_us\": " << json_number(static_cast<double>(spin_ns_) / 1e3)
-        << ", \"warm\": " << (warm_ctrl_ != nullptr ? "true" : "false")
-        << ", \"period_ns\": " << json_percentiles(period)
-        << ", \"ee_position_error_final_m\": " << json_number(ep)
-        << ", \"ee_orientation_error_final\": " << json_number(eo)
-        << ", \"final_time_s\": " << json_number(t_) << ", \"safe_commands\": " << safe_commands_
-        << ", \"states_missing\": " << us.states_missing << ", \"states_late\": " << us.states_late
-        << ", \"bad_packets\": " << us.bad_packets << ", \"stopped\": " << json_string(stopped)
-        << ", \"fault\": " << (fault.empty() ? "null" : json_string(fault))
-        << ", \"wall_time_s\": " << json_number(wall_s)
-        << ", \"rt\": {\"policy\": " << json_string(args_.rt)
-        << ", \"memory_locked\": " << (rt_.memory_locked ? "true" : "false")
-        << ", \"sched_fifo\": " << (rt_.fifo ? "true" : "false") << ", \"cpu\": " << rt_.cpu
-        << "}, \"log\": " << (args_.log.empty() ? "null" : json_string(args_.log))
-        << ", \"log_rows\": " << log_->size() << "}";
-      std::cout << j.str() << std::endl;
-    } else {
-      auto us_ = [](double ns) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.1f", ns / 1000.0);
-        return std::string(buf);
-      };
-      auto line = [&](const char* name, const Percentiles& p) {
-        std::cout << "  " << name << " [us]: p50 " << us_(p.p50) << ", p99 " << us_(p.p99)
-                  << ", p99.9 " << us_(p.p999) << ", max " << us_(p.max) << "\n";
-      };
-      std::cout << "uvms-rt: " << name_ << ", " << mode() << ", plant " << args_.plant << ", "
-                << json_number(1.0 / cs_.dt) << " Hz: " << s.cycles << " cycles of " << n_cycles_
-                << " (" << stopped << "), " << s.overruns << " overruns, wall " << wall_s << " s";
-      if (spin_ns_ > 0) std::cout << ", spin " << us_(static_cast<double>(spin_ns_)) << " us";
-      if (warm_ctrl_ != nullptr) std::cout << ", warm";
-      std::cout << "\n";
-      line("controller compute", ctrl);
-      line("plant compute     ", plant);
-      line("wake-up latency   ", lat);
-      if (spin_ns_ > 0) line("sleep latency     ", sleep_lat);
-      line("period            ", period);
-      std::cout << "  safe commands " << safe_commands_ << ", states missing " << us.states_missing
-                << ", late " << us.states_late << "\n";
-      std::cout << "  final end-effector error: position " << ep << " m, orientation " << eo
-                << "\n";
-      if (!args_.log.empty()) std::cout << "  log: " << args_.log << "\n";
-    }
+    std::ostringstream j;
+    j << "{\"cycles\": " << s.cycles << ", \"overruns\": " << s.overruns
+      << ", \"mode\": " << json_string(mode()) << ", \"plant\": " << json_string(args_.plant)
+      << ", \"scenario\": " << json_string(name_) << ", \"rate_hz\": " << json_number(1.0 / cs_.dt)
+      << ", \"period_target_ns\": " << period_ns_ << ", \"cycles_planned\": " << n_cycles_
+      << ", \"controller_compute_ns\": "
+      << json_percentiles(column_percentiles("controller_ns", false))
+      << ", \"plant_compute_ns\": " << json_percentiles(column_percentiles("plant_ns", false))
+      << ", \"wakeup_latency_ns\": "
+      << json_percentiles(column_percentiles("wakeup_latency_ns", false))
+      << ", \"sleep_latency_ns\": " << json_percentiles(sleep_percentiles())
+      << ", \"spin_us\": " << json_number(static_cast<double>(spin_ns_) / 1e3)
+      << ", \"warm\": " << (warm_ctrl_ != nullptr ? "true" : "false")
+      << ", \"period_ns\": " << json_percentiles(column_percentiles("period_ns", true))
+      << ", \"ee_position_error_final_m\": " << json_number(ep)
+      << ", \"ee_orientation_error_final\": " << json_number(eo)
+      << ", \"final_time_s\": " << json_number(cycle_->time())
+      << ", \"safe_commands\": " << cycle_->safe_commands()
+      << ", \"states_missing\": " << us.states_missing << ", \"states_late\": " << us.states_late
+      << ", \"bad_packets\": " << us.bad_packets << ", \"stopped\": " << json_string(stopped())
+      << ", \"fault\": " << (fault.empty() ? "null" : json_string(fault))
+      << ", \"wall_time_s\": " << json_number(wall_s)
+      << ", \"rt\": {\"policy\": " << json_string(args_.rt)
+      << ", \"memory_locked\": " << (rt_.memory_locked ? "true" : "false")
+      << ", \"sched_fifo\": " << (rt_.fifo ? "true" : "false") << ", \"cpu\": " << rt_.cpu
+      << "}, \"log\": " << (args_.log.empty() ? "null" : json_string(args_.log))
+      << ", \"log_rows\": " << log_->size() << "}";
+    return j.str();
+  }
+
+  void summary_text(const rt::LoopStats& s, double wall_s, double ep, double eo) const {
+    const rt::UdpStats us = udp_ != nullptr ? udp_->stats() : rt::UdpStats{};
+    auto us_ = [](double ns) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.1f", ns / 1000.0);
+      return std::string(buf);
+    };
+    auto line = [&](const char* name, const Percentiles& p) {
+      std::cout << "  " << name << " [us]: p50 " << us_(p.p50) << ", p99 " << us_(p.p99)
+                << ", p99.9 " << us_(p.p999) << ", max " << us_(p.max) << "\n";
+    };
+    std::cout << "uvms-rt: " << name_ << ", " << mode() << ", plant " << args_.plant << ", "
+              << json_number(1.0 / cs_.dt) << " Hz: " << s.cycles << " cycles of " << n_cycles_
+              << " (" << stopped() << "), " << s.overruns << " overruns, wall " << wall_s << " s";
+    if (spin_ns_ > 0) std::cout << ", spin " << us_(static_cast<double>(spin_ns_)) << " us";
+    if (warm_ctrl_ != nullptr) std::cout << ", warm";
+    std::cout << "\n";
+    line("controller compute", column_percentiles("controller_ns", false));
+    line("plant compute     ", column_percentiles("plant_ns", false));
+    line("wake-up latency   ", column_percentiles("wakeup_latency_ns", false));
+    if (spin_ns_ > 0) line("sleep latency     ", sleep_percentiles());
+    line("period            ", column_percentiles("period_ns", true));
+    std::cout << "  safe commands " << cycle_->safe_commands() << ", states missing "
+              << us.states_missing << ", late " << us.states_late << "\n";
+    std::cout << "  final end-effector error: position " << ep << " m, orientation " << eo << "\n";
+    if (!args_.log.empty()) std::cout << "  log: " << args_.log << "\n";
   }
 
  public:
@@ -610,23 +533,10 @@ class Runner {
   ChainModel plant_model_;
   ChainData plant_data_;
   int n_;
-  State x_;
-  double t_ = 0.0;
-  Vector6 h0_cmd_ = Vector6::Zero();
-  VectorX tau_cmd_, tau_zero_;
-  Vector6 h0_max_;
-  VectorX tau_max_;
   std::int64_t period_ns_ = 1000000;
   std::int64_t spin_ns_ = 0;
   std::int64_t n_cycles_ = 0;
-  std::int64_t watchdog_cycles_ = 1;
-  std::int64_t missing_in_row_ = 0;
-  std::int64_t safe_commands_ = 0;
-  std::int64_t fault_cycle_ = -1;
-  const char* fault_what_ = "";
-  bool inject_nan_state_ = false, inject_nan_command_ = false;
-  Status status_ = Status::Running;
-  std::unique_ptr<rt::RingLog> log_;
+  std::unique_ptr<CycleLog> log_;
   std::vector<std::int64_t> sleep_latency_;     // CycleInfo::sleep_latency, indexed like the log
   std::unique_ptr<InverseKinematics> warm_ik_;  // --warm: the scratch copies
   std::unique_ptr<AdaptiveController> warm_ctrl_;
@@ -634,8 +544,8 @@ class Runner {
   rt::UdpPlant* udp_ = nullptr;
   rt::RtSetupResult rt_;
   rt::MonotonicClock real_;
+  std::unique_ptr<rt::RtCycle<rt::MonotonicClock>> cycle_;
 };
-
 }  // namespace
 
 int main(int argc, char** argv) {

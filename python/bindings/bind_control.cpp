@@ -19,6 +19,7 @@
 #include "uvms/control/trajectory.hpp"
 #include "uvms/sim/case_study.hpp"
 #include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/cycle_log.hpp"
 
 using namespace uvms;
 using uvms::bind::ArrayD;
@@ -93,9 +94,36 @@ py::typing::Dict<py::str, py::array> log_to_dict(ClosedLoopLog&& log) {
   return out;
 }
 
+/// The per-cycle log (sim/cycle_log.hpp) as a dict of arrays, one per column of kCycleColumns:
+/// (N,) for a scalar column, (N, width) otherwise, float64 or int64.
+py::typing::Dict<py::str, py::array> cycle_log_to_dict(const CycleLog& log) {
+  py::typing::Dict<py::str, py::array> out;
+  const auto N = static_cast<py::ssize_t>(log.size());
+  for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
+    const LogColumn& col = kCycleColumns[c];
+    std::vector<py::ssize_t> shape{N};
+    if (!col.scalar) shape.push_back(log.width(c));
+    if (col.type == LogColumn::kFloat64) {
+      py::array_t<double> a(shape);
+      log.copy_column(c, a.mutable_data());
+      out[col.name] = std::move(a);
+    } else {
+      py::array_t<std::int64_t> a(shape);
+      log.copy_column(c, a.mutable_data());
+      out[col.name] = std::move(a);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_control(py::module_& m) {
+  m.def(
+      "cycle_log_schema", [](int n_links) { return cycle_log_schema_json(n_links); },
+      py::arg("n_links"),
+      "The columns of the per-cycle log (sim/cycle_log.hpp) for a chain of n_links, as JSON: "
+      "[{name, shape ([] or [width]), unit, dtype, timing, doc}, ...] in file order.");
   // regressor, Eq. (14)
   m.def(
       "regressor", [](const ArrayD& R_W) { return regressor(to_matrix<3, 3>(R_W, "R_W")); },
@@ -440,6 +468,38 @@ void bind_control(py::module_& m) {
           "DivergenceError at the first period with a non-finite command or plant state (its "
           "step is that period, counted from 1): its rows are the rows logged before it, all "
           "finite, and the plant keeps its last finite state.")
+      .def(
+          "run_cycles",
+          [](ClosedLoop& loop, Eigen::Index n_steps) {
+            if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
+            const int n = loop.simulator().model().n_links();
+            long long width = 0;
+            for (const LogColumn& c : kCycleColumns) width += c.width(n);
+            uvms::bind::check_log_size("n_steps", n_steps, 2 * width);
+            CycleLog log;
+            try {
+              py::gil_scoped_release release;
+              loop.run_cycles(n_steps, log);
+            } catch (const DivergenceError& e) {
+              uvms::bind::raise_divergence(e, cycle_log_to_dict(log));
+            }
+            return cycle_log_to_dict(log);
+          },
+          py::arg("n_steps"),
+          "Run n_steps control periods in C++ without the GIL; returns the per-cycle log (the "
+          "schema of uvms-rt's log, uvms.cycle_log_schema): row k is period k's state read, "
+          "reference, IK output, command and theta_hat after the update; timing columns zero. "
+          "Equals uvms-rt --mode lockstep bit for bit. Raises DivergenceError as run() does, its "
+          "rows the rows of the periods before it.")
+      .def(
+          "end_effector_error",
+          [](ClosedLoop& l) {
+            Vector3 e_p, e_o;
+            l.end_effector_error(e_p, e_o);
+            return py::make_tuple(e_p, e_o);
+          },
+          "(e_p, e_o) of the plant's current state against the reference at the current time, "
+          "as run() logs them: e_p = p_d,e - p_e (3,), e_o = eps of Q_e^-1 * Q_d,e (3,).")
       .def_property_readonly(
           "state", [](ClosedLoop& l) { return State(l.simulator().state()); }, "Plant state.")
       .def_property_readonly("time", &ClosedLoop::time, "[s]")

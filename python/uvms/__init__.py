@@ -96,7 +96,7 @@ from ._core import (
     wrench_transport,
 )
 from .case_study import run_paper
-from .rt_log import RtLog, read_rt_log, run_closed_loop, write_rt_log
+from .cycle_log import CycleLog, read_log, run_closed_loop, write_log
 
 try:  # the version is pyproject.toml's [project] version, also compiled into _core by CMake
     __version__: str = _metadata.version("uvms")
@@ -137,7 +137,7 @@ __all__ = [
     "Pose",
     "PoseReference",
     "QuinticLaw",
-    "RtLog",
+    "CycleLog",
     "Scenario",
     "Simulator",
     "State",
@@ -181,7 +181,7 @@ __all__ = [
     "quat_multiply",
     "quat_to_rotation",
     "quintic",
-    "read_rt_log",
+    "read_log",
     "regressor",
     "regressor_times",
     "regressor_transpose_times",
@@ -204,5 +204,5 @@ __all__ = [
     "unskew",
     "validate_state",
     "wrench_transport",
-    "write_rt_log",
+    "write_log",
 ]

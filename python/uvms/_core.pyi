@@ -52,6 +52,7 @@ __all__: list[str] = [
     "body_twists",
     "case_study_trajectory",
     "coriolis_matrix",
+    "cycle_log_schema",
     "damping_wrench",
     "dh_transform",
     "dump_scenario",
@@ -1871,6 +1872,12 @@ class ClosedLoop:
         """
         The closed loop of a case study, set to its initial state.
         """
+    def end_effector_error(
+        self,
+    ) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        """
+        (e_p, e_o) of the plant's current state against the reference at the current time, as run() logs them: e_p = p_d,e - p_e (3,), e_o = eps of Q_e^-1 * Q_d,e (3,).
+        """
     def end_effector_pose(self) -> Pose:
         """
         Plant end-effector pose.
@@ -1886,6 +1893,12 @@ class ClosedLoop:
     ) -> dict[str, numpy.ndarray]:
         """
         Run n_steps control periods in C++ without the GIL; returns a dict of arrays. Raises DivergenceError at the first period with a non-finite command or plant state (its step is that period, counted from 1): its rows are the rows logged before it, all finite, and the plant keeps its last finite state.
+        """
+    def run_cycles(
+        self, n_steps: typing.SupportsInt | typing.SupportsIndex
+    ) -> dict[str, numpy.ndarray]:
+        """
+        Run n_steps control periods in C++ without the GIL; returns the per-cycle log (the schema of uvms-rt's log, uvms.cycle_log_schema): row k is period k's state read, reference, IK output, command and theta_hat after the update; timing columns zero. Equals uvms-rt --mode lockstep bit for bit. Raises DivergenceError as run() does, its rows the rows of the periods before it.
         """
     def step(self) -> None:
         """
@@ -1974,6 +1987,11 @@ def body_twists(
 ) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]"]:
     """
     Body twists nu_i^i = [v; w] (each in its own frame) of bodies 0..n by the recursion of Eq. (2), shape (n+1, 6) [m/s, rad/s].
+    """
+
+def cycle_log_schema(n_links: typing.SupportsInt | typing.SupportsIndex) -> str:
+    """
+    The columns of the per-cycle log (sim/cycle_log.hpp) for a chain of n_links, as JSON: [{name, shape ([] or [width]), unit, dtype, timing, doc}, ...] in file order.
     """
 
 def case_study_trajectory(cs: CaseStudy) -> WaypointTrajectory:

@@ -70,7 +70,7 @@ class ProgressLine:
         self.open = False  # a terminal line without its newline yet
 
     def __call__(self, p: Any) -> None:
-        """Report a :class:`uvms.rt_log.Progress`."""
+        """Report a :class:`uvms.cycle_log.Progress`."""
         final = p.done >= p.total
         if (p.wall_time_s - self.last < self.every and not final) or (final and not self.open):
             return  # off a terminal, the summary follows the last chunk
@@ -164,7 +164,7 @@ def _load(name: str, rate_hz: float | None, duration: float | None) -> tuple[Any
 
 def _run(args: argparse.Namespace) -> int:
     from ._core import DivergenceError
-    from .rt_log import RunInterrupted, run_closed_loop, write_rt_log
+    from .cycle_log import RunInterrupted, run_closed_loop, write_log
 
     cs, name = _load(args.scenario, args.rate_hz, args.duration)
     out = _out_dir(args.out)
@@ -181,7 +181,7 @@ def _run(args: argparse.Namespace) -> int:
         if progress is not None:
             progress.close()
     log.meta["scenario_file"] = str(scenario_path(args.scenario).resolve())
-    write_rt_log(out / "log.uvmslog", log)
+    write_log(out / "log.npz", log)
     summary = {
         "scenario": name,
         "status": "diverged" if diverged else "interrupted" if interrupted else "completed",
@@ -192,7 +192,7 @@ def _run(args: argparse.Namespace) -> int:
         "ee_position_error_final_m": log.meta["ee_position_error_final_m"],
         "ee_orientation_error_final": log.meta["ee_orientation_error_final"],
         "interrupted": interrupted,
-        "log": str(out / "log.uvmslog"),
+        "log": str(out / "log.npz"),
     }
     if diverged is not None:
         summary["diverged"] = log.meta["diverged"]
@@ -208,7 +208,7 @@ def _run(args: argparse.Namespace) -> int:
             f"uvms run: diverged at t = {diverged.time:g} s ({diverged.quantity} = "
             f"{diverged.value}, control period {diverged.step}); the {log.rows} "
             f"{'cycle before it is' if log.rows == 1 else 'cycles before it are'} in "
-            f"{out / 'log.uvmslog'}",
+            f"{out / 'log.npz'}",
             file=sys.stderr,
         )
         return EXIT_DIVERGED
@@ -441,7 +441,7 @@ def _campaign_replay(args: argparse.Namespace) -> int:
     else:
         for k, v in row.items():
             print(f"{k:28s} {v}")
-        print(f"wrote {args.out}/scenario.yaml, row.json, log.uvmslog, fig1.png ... fig8.png")
+        print(f"wrote {args.out}/scenario.yaml, row.json, log.npz, fig1.png ... fig8.png")
     return 0
 
 
@@ -566,7 +566,7 @@ def build_parser() -> argparse.ArgumentParser:
     a = sub.add_parser(
         "animate", help="animate a run's log: FILE.gif, FILE.mp4 or a self-contained FILE.html"
     )
-    a.add_argument("log", help="a log of uvms run, uvms-rt --log or a replay (.uvmslog)")
+    a.add_argument("log", help="a log of uvms run, uvms-rt --log or a replay (.npz)")
     a.add_argument("--out", required=True, help="output file; its suffix: .gif, .mp4 or .html")
     a.add_argument("--scenario", default=None, help="the run's scenario (default: from the log)")
     a.add_argument("--fps", type=_positive_float, default=25.0, help="frames per second (25)")

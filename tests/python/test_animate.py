@@ -34,7 +34,7 @@ def model() -> uvms.ChainModel:
     return uvms.ChainModel(uvms.paper_case_study().plant)
 
 
-def paper_log(duration: float) -> uvms.RtLog:
+def paper_log(duration: float) -> uvms.CycleLog:
     cs = uvms.paper_case_study()
     cs.duration = duration
     log, _ = uvms.run_closed_loop(cs, "paper")
@@ -42,14 +42,14 @@ def paper_log(duration: float) -> uvms.RtLog:
 
 
 @pytest.fixture(scope="module")
-def log_2s() -> uvms.RtLog:
+def log_2s() -> uvms.CycleLog:
     return paper_log(2.0)
 
 
 @pytest.fixture(scope="module")
-def log_file(tmp_path_factory: pytest.TempPathFactory, log_2s: uvms.RtLog) -> Path:
-    p = tmp_path_factory.mktemp("animate") / "log.uvmslog"
-    uvms.write_rt_log(p, log_2s)
+def log_file(tmp_path_factory: pytest.TempPathFactory, log_2s: uvms.CycleLog) -> Path:
+    p = tmp_path_factory.mktemp("animate") / "log.npz"
+    uvms.write_log(p, log_2s)
     return p
 
 
@@ -97,9 +97,9 @@ def legend_box(r: raster.Renderer) -> tuple[int, int, int, int]:
 
 
 def test_poses_at_logged_times_are_the_forward_kinematics_of_the_logged_state(
-    model: uvms.ChainModel, log_2s: uvms.RtLog
+    model: uvms.ChainModel, log_2s: uvms.CycleLog
 ) -> None:
-    motion = ua.motion_from_rt_log(log_2s)
+    motion = ua.motion_from_log(log_2s)
     scene = Scene(model, motion, fps=25.0)
     t = motion.t
     assert t[-1] == pytest.approx(1.999)
@@ -131,9 +131,9 @@ def test_end_effector_error_from_the_poses_equals_the_controllers_logged_error(
 
 
 def test_scene_length_counts_frames_of_the_log_span(
-    model: uvms.ChainModel, log_2s: uvms.RtLog
+    model: uvms.ChainModel, log_2s: uvms.CycleLog
 ) -> None:
-    motion = ua.motion_from_rt_log(log_2s)
+    motion = ua.motion_from_log(log_2s)
     # log 0 .. 1.999 s: 25 fps gives frames at 0, 0.04, ..., 1.96 (50 frames)
     assert len(Scene(model, motion, fps=25.0)) == 50
     # speed 2: 0.08 s of log per frame: 0 .. 1.92 (25 frames), playback 1 s
@@ -355,9 +355,9 @@ def test_mp4_without_ffmpeg_says_what_to_install(
 
 
 def test_html_is_self_contained_with_one_frame_per_scene_frame(
-    tmp_path: Path, model: uvms.ChainModel, log_2s: uvms.RtLog
+    tmp_path: Path, model: uvms.ChainModel, log_2s: uvms.CycleLog
 ) -> None:
-    scene = Scene(model, ua.motion_from_rt_log(log_2s), fps=5.0)
+    scene = Scene(model, ua.motion_from_log(log_2s), fps=5.0)
     out = tmp_path / "a.html"
     uhtml.write_html(scene, out)
     text = out.read_text()
@@ -435,7 +435,7 @@ def test_html_in_a_headless_browser(tmp_path: Path, model: uvms.ChainModel) -> N
     """The page loads without console errors, WebGL draws the scene (not blank), the slider at the
     last frame changes the picture and moves the time plots' cursors, Play advances the slider."""
     log = paper_log(4.0)  # the end effector travels 35 cm out in the first 4 s
-    scene = Scene(model, ua.motion_from_rt_log(log), fps=4.0, title="paper")
+    scene = Scene(model, ua.motion_from_log(log), fps=4.0, title="paper")
     page = tmp_path / "paper.html"
     uhtml.write_html(scene, page)
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
@@ -532,22 +532,22 @@ def test_animate_a_log_file_finds_and_checks_its_model(tmp_path: Path, log_file:
     info = ua.animate(log_file, tmp_path / "a.html", fps=5.0)
     assert info["scenario"] == "paper"
     assert info["frames"] == 10
-    meta = uvms.read_rt_log(log_file).meta["model"]
+    meta = uvms.read_log(log_file).meta["model"]
     assert meta["n_links"] == 6
-    assert meta["fingerprint"] == uvms.rt_log.model_fingerprint(uvms.paper_case_study().plant)
+    assert meta["fingerprint"] == uvms.cycle_log.model_fingerprint(uvms.paper_case_study().plant)
 
 
 def test_animate_a_uvms_rt_log(tmp_path: Path) -> None:
     """A log of the real-time executable (no fingerprint: matched by scenario name)."""
     exe = Path(sysconfig.get_paths()["scripts"]) / "uvms-rt"
     assert exe.is_file(), f"{exe} missing: `pip install .` installs uvms-rt"
-    log = tmp_path / "rt.uvmslog"
+    log = tmp_path / "rt.npz"
     subprocess.run(
         [str(exe), "--mode", "lockstep", "--duration", "0.5", "--log", str(log)],
         check=True,
         capture_output=True,
     )
-    assert uvms.read_rt_log(log).meta["writer"] == "uvms-rt"
+    assert uvms.read_log(log).meta["writer"] == "uvms-rt"
     info = ua.animate(log, tmp_path / "rt.html", fps=10.0)
     assert info["scenario"] == "paper"
     assert info["frames"] == 5
@@ -558,8 +558,8 @@ def test_cli_animate_run_paper_and_faults(
 ) -> None:
     run = tmp_path / "run"
     assert main(["run", "paper", "--duration", "1", "--out", str(run)]) == 0
-    log = run / "log.uvmslog"
-    assert uvms.read_rt_log(log).meta["scenario_file"].endswith("paper.yaml")
+    log = run / "log.npz"
+    assert uvms.read_log(log).meta["scenario_file"].endswith("paper.yaml")
     out = tmp_path / "run.gif"
     assert (
         main(
@@ -653,8 +653,8 @@ def test_a_log_of_another_model_is_refused(tmp_path: Path) -> None:
     p.joints = joints
     cs.plant = p
     log, _ = uvms.run_closed_loop(cs, "paper")
-    path = tmp_path / "other.uvmslog"
-    uvms.write_rt_log(path, log)
+    path = tmp_path / "other.npz"
+    uvms.write_log(path, log)
     with pytest.raises(
         ValueError,
         match=r"logged with model 'paper' \(fingerprint [0-9a-f]{16}\), "
@@ -672,8 +672,8 @@ def test_a_log_with_another_joint_count_is_refused(tmp_path: Path) -> None:
         "Q0": np.tile([1.0, 0.0, 0.0, 0.0], (n, 1)),
         "q": np.zeros((n, 4)),
     }
-    path = tmp_path / "four.uvmslog"
-    uvms.write_rt_log(path, uvms.RtLog(cols, {"scenario": "paper", "writer": "uvms-rt"}, 4))
+    path = tmp_path / "four.npz"
+    uvms.write_log(path, uvms.CycleLog(cols, {"scenario": "paper", "writer": "uvms-rt"}, 4))
     with pytest.raises(
         ValueError,
         match=r"logged with a model of 4 joints \(column 'q' has width "
@@ -684,11 +684,11 @@ def test_a_log_with_another_joint_count_is_refused(tmp_path: Path) -> None:
 
 
 def test_a_log_without_a_fingerprint_is_checked_by_its_scenario_name(
-    tmp_path: Path, log_2s: uvms.RtLog
+    tmp_path: Path, log_2s: uvms.CycleLog
 ) -> None:
     meta = {k: v for k, v in log_2s.meta.items() if k != "model"}  # as uvms-rt writes it
-    path = tmp_path / "rt.uvmslog"
-    uvms.write_rt_log(path, uvms.RtLog(log_2s.columns, meta, 6))
+    path = tmp_path / "rt.npz"
+    uvms.write_log(path, uvms.CycleLog(log_2s.columns, meta, 6))
     assert ua.animate(path, tmp_path / "a.html", fps=2.0)["scenario"] == "paper"
     payload = Path(__file__).resolve().parents[2] / "scenarios" / "faults" / "payload.yaml"
     with pytest.raises(
@@ -698,7 +698,7 @@ def test_a_log_without_a_fingerprint_is_checked_by_its_scenario_name(
     ):
         ua.animate(path, tmp_path / "a.html", scenario=payload)
     meta["scenario"] = "my_tank_test"
-    uvms.write_rt_log(path, uvms.RtLog(log_2s.columns, meta, 6))
+    uvms.write_log(path, uvms.CycleLog(log_2s.columns, meta, 6))
     with pytest.raises(
         ValueError,
         match=r"the log's scenario 'my_tank_test' is not a shipped "
@@ -709,12 +709,11 @@ def test_a_log_without_a_fingerprint_is_checked_by_its_scenario_name(
 
 def test_a_truncated_log_is_refused(tmp_path: Path, log_file: Path) -> None:
     data = log_file.read_bytes()
-    path = tmp_path / "cut.uvmslog"
+    path = tmp_path / "cut.npz"
     path.write_bytes(data[: len(data) // 2])
     with pytest.raises(
         ValueError,
-        match=r"cut\.uvmslog: not a readable uvms-rt log .*truncated: "
-        r"the header announces 2000 rows",
+        match=r"cut\.npz: not a readable uvms log \(BadZipFile",
     ):
         ua.animate(path, tmp_path / "a.gif")
     assert main(["animate", str(path), "--out", str(tmp_path / "a.gif")]) == 2
@@ -729,11 +728,11 @@ def test_a_truncated_log_is_refused(tmp_path: Path, log_file: Path) -> None:
         (lambda c: c.pop("p0_W"), r"no column 'p0_W'"),
     ],
 )
-def test_a_malformed_log_is_refused(tmp_path: Path, log_2s: uvms.RtLog, change, message) -> None:
+def test_a_malformed_log_is_refused(tmp_path: Path, log_2s: uvms.CycleLog, change, message) -> None:
     cols = {k: v.copy() for k, v in log_2s.columns.items()}
     change(cols)
-    path = tmp_path / "bad.uvmslog"
-    uvms.write_rt_log(path, uvms.RtLog(cols, dict(log_2s.meta), 6))
+    path = tmp_path / "bad.npz"
+    uvms.write_log(path, uvms.CycleLog(cols, dict(log_2s.meta), 6))
     with pytest.raises(ValueError, match=message):
         ua.animate(path, tmp_path / "a.html")
 
@@ -753,7 +752,7 @@ def test_bad_arguments_are_refused(tmp_path: Path, model: uvms.ChainModel, log_f
     with pytest.raises(ValueError, match=r"size: MP4 \(yuv420p\) needs even W and H"):
         ua.render(Scene(model, motion, fps=2.0), tmp_path / "a.mp4", (161, 120))
     with pytest.raises(ValueError, match=r"LOG: no such file"):
-        ua.animate(tmp_path / "missing.uvmslog", tmp_path / "a.gif")
+        ua.animate(tmp_path / "missing.npz", tmp_path / "a.gif")
     with pytest.raises(ValueError, match=r"--scenario: no such file or shipped scenario"):
         ua.animate(log_file, tmp_path / "a.gif", scenario="nowhere.yaml")
 

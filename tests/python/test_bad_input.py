@@ -5,6 +5,8 @@ work. Before the fix these were NaN results, out-of-bounds reads, hangs or empty
 
 from __future__ import annotations
 
+import io
+
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -121,19 +123,42 @@ def test_value_errors_name_the_argument(call: Callable[[], object], message: str
 
 
 # --- the Python functions ---------------------------------------------------------------------
-def test_write_rt_log_wants_an_rt_log(tmp_path: Path) -> None:
-    with pytest.raises(TypeError, match=r"log: must be an RtLog \(got NoneType\)"):
-        uvms.write_rt_log(tmp_path / "x", None)
+def test_write_log_wants_a_cycle_log(tmp_path: Path) -> None:
+    with pytest.raises(TypeError, match=r"log: must be a CycleLog \(got NoneType\)"):
+        uvms.write_log(tmp_path / "x", None)
+
+
+def _npz(**arrays: np.ndarray) -> bytes:
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)
+    return buf.getvalue()
 
 
 @pytest.mark.parametrize(
-    "blob", [b"UVMSRTLG", b"UVMSRTLG\x04\x00\x00\x00null", b"UVMSRTLG\x02\x00\x00\x00{}"]
+    ("blob", "why"),
+    [
+        (b"UVMSRTLG\x02\x00\x00\x00{}", r"UnpicklingError|ValueError"),  # not an NPZ
+        (b"PK\x03\x04\x14\x00", r"BadZipFile"),  # a cut zip
+        (_npz(t=np.zeros(3)), r"no 'meta' member"),
+        (_npz(t=np.zeros(3), meta=np.array("null")), r"meta is not a JSON object"),
+        (_npz(meta=np.array('{"format": "uvms-rt-log", "version": 1}')), r"unsupported log"),
+        (
+            _npz(
+                t=np.zeros(3),
+                meta=np.array(
+                    '{"format": "uvms-cycle-log", "version": 2, "n_links": 0, "rows": 5, '
+                    '"columns": [{"name": "t", "shape": [], "dtype": "<f8"}], "meta": {}}'
+                ),
+            ),
+            r"column 't': <f8 \(3,\), the header announces <f8 \(5,\) \(truncated\?\)",
+        ),
+    ],
 )
-def test_read_rt_log_rejects_a_truncated_header(tmp_path: Path, blob: bytes) -> None:
-    p = tmp_path / "bad.uvmslog"
+def test_read_log_rejects_what_is_not_a_log(tmp_path: Path, blob: bytes, why: str) -> None:
+    p = tmp_path / "bad.npz"
     p.write_bytes(blob)
-    with pytest.raises(ValueError, match=r"bad\.uvmslog: "):
-        uvms.read_rt_log(p)
+    with pytest.raises(ValueError, match=r"bad\.npz: not a readable uvms log \(.*(" + why + ")"):
+        uvms.read_log(p)
 
 
 def test_run_closed_loop_wants_a_case_study() -> None:

@@ -464,7 +464,7 @@ def test_cli_run_report_replay_on_a_scheduler(
     replayed = uvms.load_scenario_file(str(case_dir / "scenario.yaml")).cs
     s = uc.load_campaign(small)
     assert uvms.same_case_study(replayed, uc.build_case(s.applier, s.find(cid)))
-    assert uvms.read_rt_log(case_dir / "log.uvmslog").rows == 500
+    assert uvms.read_log(case_dir / "log.npz").rows == 500
     assert (case_dir / "fig1.png").exists()
     assert main(["campaign", "replay", str(small), "0000000000000000", "--out", str(tmp_path)]) == 2
     assert "no case with case_id '0000000000000000'" in capsys.readouterr().err

@@ -31,11 +31,11 @@ import uvms.case_study
 import uvms.cli
 import uvms.faults
 import uvms.plant_server
-import uvms.rt_log
+import uvms.cycle_log
 import uvms.singularity
 from uvms import _core
 from uvms.cli import ProgressLine, main
-from uvms.rt_log import Progress, RunInterrupted, run_closed_loop
+from uvms.cycle_log import Progress, RunInterrupted, run_closed_loop
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "scenarios" / "paper.yaml"
@@ -264,7 +264,7 @@ def test_ctrl_c_ends_a_long_run_cleanly_and_writes_what_was_run(tmp_path: Path) 
     assert rows % 1000 == 0  # whole chunks
     t = summary["duration_s"]
     assert f"uvms run: interrupted at t = {t:.3f} s" in err.splitlines()[-1]
-    log = uvms.read_rt_log(tmp_path / "log.uvmslog")
+    log = uvms.read_log(tmp_path / "log.npz")
     assert log.rows == rows
     assert json.loads((tmp_path / "summary.json").read_text()) == summary
     cs = uvms.paper_case_study()
@@ -388,10 +388,10 @@ def test_an_out_that_is_a_file_is_one_line_naming_it(
 def test_a_log_that_cannot_be_written_is_one_line_naming_it(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    (tmp_path / "log.uvmslog").mkdir()  # the directory is writable, the file is not
+    (tmp_path / "log.npz").mkdir()  # the directory is writable, the file is not
     assert main(["run", "paper", "--duration", "0.01", "--out", str(tmp_path)]) == 1
     assert one_error_line(capsys.readouterr().err) == (
-        f"uvms: error: {tmp_path / 'log.uvmslog'}: Is a directory"
+        f"uvms: error: {tmp_path / 'log.npz'}: Is a directory"
     )
 
 
@@ -427,7 +427,7 @@ def test_unexpected_errors_keep_their_traceback(
     def broken(*_args: object, **_kw: object) -> None:
         raise TypeError("a bug")
 
-    monkeypatch.setattr(uvms.rt_log, "run_closed_loop", broken)
+    monkeypatch.setattr(uvms.cycle_log, "run_closed_loop", broken)
     with pytest.raises(TypeError, match="a bug"):
         main(["run", "paper", "--duration", "0.01", "--out", str(tmp_path)])
 
@@ -468,10 +468,10 @@ def case_dump_scenario(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     assert uvms.same_case_study(uvms.load_scenario(tmp / "s.yaml"), cs)
 
 
-def case_rt_log(tmp: Path, wrap: Callable[[Path], Any]) -> None:
-    log = uvms.RtLog({"t": np.arange(3.0)}, {"x": 1}, 0)
-    uvms.write_rt_log(wrap(tmp / "l.uvmslog"), log)
-    back = uvms.read_rt_log(wrap(tmp / "l.uvmslog"))
+def case_cycle_log(tmp: Path, wrap: Callable[[Path], Any]) -> None:
+    log = uvms.CycleLog({"t": np.arange(3.0)}, {"x": 1}, 0)
+    uvms.write_log(wrap(tmp / "l.npz"), log)
+    back = uvms.read_log(wrap(tmp / "l.npz"))
     assert np.array_equal(back["t"], log["t"])
 
 
@@ -511,11 +511,11 @@ def case_animate(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     cs = uvms.paper_case_study()
     cs.duration = 0.2
     log, _ = run_closed_loop(cs, "paper")
-    uvms.write_rt_log(tmp / "run.uvmslog", log)
+    uvms.write_log(tmp / "run.npz", log)
     assert uvms.animate.output_kind(wrap(tmp / "a.GIF")) == "gif"
     small = {"fps": 5.0, "size": (64, 64)}
     info = uvms.animate.animate(
-        wrap(tmp / "run.uvmslog"), wrap(tmp / "a.gif"), scenario=wrap(PAPER), **small
+        wrap(tmp / "run.npz"), wrap(tmp / "a.gif"), scenario=wrap(PAPER), **small
     )  # through render(scene, out)
     assert Path(info["file"]) == tmp / "a.gif"
     raw = uvms.ClosedLoop(cs).run(200)
@@ -535,8 +535,8 @@ PATH_FUNCTIONS: dict[str, Callable[[Path, Callable[[Path], Any]], None]] = {
     "uvms._core.load_scenario_file": case_load_scenario_file,
     "uvms._core.load_scenario": case_load_scenario,
     "uvms._core.dump_scenario": case_dump_scenario,
-    "uvms.rt_log.read_rt_log": case_rt_log,
-    "uvms.rt_log.write_rt_log": case_rt_log,
+    "uvms.cycle_log.read_log": case_cycle_log,
+    "uvms.cycle_log.write_log": case_cycle_log,
     "uvms.case_study.run_paper": case_run_paper,
     "uvms.case_study.write_figures": case_figures,
     "uvms.case_study.write_comparison_figure": case_figures,

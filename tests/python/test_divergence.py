@@ -266,7 +266,7 @@ def test_cli_run_reports_a_diverged_run_and_writes_the_cycles_before(tmp_path, c
     assert err[0].startswith(f"uvms run: diverged at t = {d['time_s']:g} s ({d['quantity']} = ")
     assert f"control period {d['control_period']})" in err[0]
     assert summary["ee_position_error_final_m"] is None
-    log = uvms.read_rt_log(out / "log.uvmslog")
+    log = uvms.read_log(out / "log.npz")
     assert log.rows == d["control_period"] - 1 == summary["cycles"]
     assert log.meta["status"] == "diverged"
     assert all(np.isfinite(log[c]).all() for c in ("t", "p0_W", "Q0", "nu0", "q", "qdot", "h0"))

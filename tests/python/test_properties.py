@@ -522,18 +522,18 @@ BAD_DIR = Path("/nonexistent-uvms-dir")
 
 
 def rtlog_write_case(draw: st.DrawFn) -> Call:
-    log = uvms.RtLog({"t": np.zeros(3)}, {}, 0)
-    dest = Arg(st.just(str(_TMP / "log.uvmslog")), BAD_PATH)
-    return call(draw, uvms.write_rt_log, dest, obj(st.just(log)), errors=(OSError,))
+    log = uvms.CycleLog({"t": np.zeros(3)}, {}, 0)
+    dest = Arg(st.just(str(_TMP / "log.npz")), BAD_PATH)
+    return call(draw, uvms.write_log, dest, obj(st.just(log)), errors=(OSError,))
 
 
 def rtlog_read_case(draw: st.DrawFn) -> Call:
-    good = _TMP / "good.uvmslog"
-    uvms.write_rt_log(good, uvms.RtLog({"t": np.arange(3.0)}, {}, 0))
-    junk = _TMP / "junk.uvmslog"
+    good = _TMP / "good.npz"
+    uvms.write_log(good, uvms.CycleLog({"t": np.arange(3.0)}, {}, 0))
+    junk = _TMP / "junk.npz"
     junk.write_bytes(b"UVMSRTLG" + draw(st.binary(max_size=40)))
     bad = st.one_of(st.just(str(junk)), st.just("/etc/hostname"), st.just(str(BAD_DIR)), BAD_PATH)
-    return call(draw, uvms.read_rt_log, Arg(st.just(str(good)), bad), errors=(OSError,))
+    return call(draw, uvms.read_log, Arg(st.just(str(good)), bad), errors=(OSError,))
 
 
 _TMP = Path(os.environ.get("TMPDIR", "/tmp")) / f"uvms_properties_{os.getpid()}"
@@ -778,9 +778,9 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "same_case_study": simple(uvms.same_case_study, CS, CS),
     # Python functions of uvms
     "model": simple(uvms.model, S(["paper", "paper_dry", "paper_chain_2"])),
-    "RtLog": lambda draw: Call(uvms.RtLog, [draw(st.one_of(st.just({}), BAD_OBJ))], {}, False),
-    "read_rt_log": rtlog_read_case,
-    "write_rt_log": rtlog_write_case,
+    "CycleLog": lambda draw: Call(uvms.CycleLog, [draw(st.one_of(st.just({}), BAD_OBJ))], {}, False),
+    "read_log": rtlog_read_case,
+    "write_log": rtlog_write_case,
     "run_closed_loop": simple(uvms.run_closed_loop, CS, S(["x"])),
     "run_paper": lambda draw: Call(
         uvms.run_paper,

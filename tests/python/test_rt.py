@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 import uvms
 from uvms.cli import main as uvms_main
-from uvms.rt_log import TIMING_COLUMNS
+from uvms.cycle_log import TIMING_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "scenarios" / "paper.yaml"
@@ -137,20 +137,20 @@ def assert_logs_bit_identical(a: Any, b: Any) -> None:
 @pytest.fixture(scope="module")
 def lockstep_2s(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Any], Any]:
     """The case study for 2 s at 1 kHz in lockstep: its summary and its log."""
-    log = tmp_path_factory.mktemp("lockstep") / "ls.uvmslog"
+    log = tmp_path_factory.mktemp("lockstep") / "ls.npz"
     s = rt_json(
         "--scenario", str(PAPER), "--duration", "2", "--mode", "lockstep", "--log", str(log)
     )
     assert s["cycles"] == 2000
-    return s, uvms.read_rt_log(log)
+    return s, uvms.read_log(log)
 
 
 @pytest.fixture(scope="module")
 def realtime_2s(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Any], Any]:
     """The same 2 s at 1 kHz in real time (the default options): its summary and its log."""
-    log = tmp_path_factory.mktemp("realtime") / "rt.uvmslog"
+    log = tmp_path_factory.mktemp("realtime") / "rt.npz"
     s = rt_json("--scenario", str(PAPER), "--duration", "2", "--rate-hz", "1000", "--log", str(log))
-    return s, uvms.read_rt_log(log)
+    return s, uvms.read_log(log)
 
 
 def test_json_interface_lockstep(lockstep_2s):
@@ -169,7 +169,7 @@ def test_json_interface_lockstep(lockstep_2s):
 def test_lockstep_log_equals_python_run_bit_for_bit(tmp_path, lockstep_2s):
     s, a = lockstep_2s
     assert uvms_main(["run", str(PAPER), "--out", str(tmp_path / "py"), "--duration", "2"]) == 0
-    b = uvms.read_rt_log(tmp_path / "py" / "log.uvmslog")
+    b = uvms.read_log(tmp_path / "py" / "log.npz")
     assert a.rows == b.rows == 2000
     assert_logs_bit_identical(a, b)
     # the same final error (Eigen's norm vs NumPy's: last-bit differences only)
@@ -201,12 +201,12 @@ def test_lockstep_with_faults_equals_python_run_bit_for_bit(tmp_path):
     cs.duration = 1.0
     scenario = tmp_path / "faulted.yaml"
     uvms.dump_scenario(cs, str(scenario), "faulted", "lockstep")
-    rt_log = tmp_path / "rt.uvmslog"
+    rt_log = tmp_path / "rt.npz"
     s = rt_json("--scenario", str(scenario), "--log", str(rt_log))
     assert s["cycles"] == 1000
     assert uvms_main(["run", str(scenario), "--out", str(tmp_path / "py")]) == 0
-    a = uvms.read_rt_log(rt_log)
-    b = uvms.read_rt_log(tmp_path / "py" / "log.uvmslog")
+    a = uvms.read_log(rt_log)
+    b = uvms.read_log(tmp_path / "py" / "log.npz")
     assert a.rows == b.rows == 1000
     assert_logs_bit_identical(a, b)
     assert np.all(a["tau"][400:, 5] == 0.0)
@@ -257,7 +257,7 @@ def test_spin_and_warm_keep_the_numbers_and_the_rate(tmp_path):
     # log as the lockstep run (the warm-up runs on scratch copies), the loop's accounting holds,
     # the wake-up latency is what the kernel's exceeds the window by, and the options are in the
     # summary
-    log = tmp_path / "spin.uvmslog"
+    log = tmp_path / "spin.npz"
     s = rt_json("--duration", "0.5", "--spin-us", "200", "--warm", "--log", str(log))
     check_realtime_accounting(s, 500, 1e6)
     assert s["spin_us"] == 200
@@ -267,9 +267,9 @@ def test_spin_and_warm_keep_the_numbers_and_the_rate(tmp_path):
     # more than what the kernel's lateness exceeds the window by (plus a generous 50 µs)
     lat, sleep = s["wakeup_latency_ns"]["p50"], s["sleep_latency_ns"]["p50"]
     assert 0 <= lat <= max(0.0, sleep - 200e3) + 50e3
-    ls = tmp_path / "ls.uvmslog"
+    ls = tmp_path / "ls.npz"
     rt_json("--duration", "0.5", "--mode", "lockstep", "--log", str(ls))
-    a, b = uvms.read_rt_log(log), uvms.read_rt_log(ls)
+    a, b = uvms.read_log(log), uvms.read_log(ls)
     assert a.rows == 500
     assert_logs_bit_identical(a, b)
 
@@ -325,7 +325,7 @@ def test_watchdog_stops_when_the_plant_stops_answering():
 
 
 def test_non_finite_state_triggers_the_safe_stop(tmp_path):
-    log = tmp_path / "f.uvmslog"
+    log = tmp_path / "f.npz"
     p = rt(
         "--mode",
         "lockstep",
@@ -343,7 +343,7 @@ def test_non_finite_state_triggers_the_safe_stop(tmp_path):
     s = json.loads(p.stdout)
     assert s["stopped"] == "fault"
     assert s["cycles"] == 101
-    t = uvms.read_rt_log(log)
+    t = uvms.read_log(log)
     assert t["flags"][-1] & 1  # the safe command
     assert np.all(t["h0"][-1] == 0.0)
     assert np.all(t["tau"][-1] == 0.0)
@@ -375,7 +375,7 @@ def wait_for_line(proc: subprocess.Popen[str], text: str, timeout: float) -> lis
 
 def test_sigint_stops_cleanly(tmp_path):
     assert UVMS_RT is not None
-    log = tmp_path / "s.uvmslog"
+    log = tmp_path / "s.npz"
     proc = subprocess.Popen(
         [UVMS_RT, "--duration", "60", "--log", str(log), "--json"],
         stdout=subprocess.PIPE,
@@ -396,7 +396,7 @@ def test_sigint_stops_cleanly(tmp_path):
     s = json.loads(out)
     assert s["stopped"] == "signal"
     assert 0 < s["cycles"] < 60000
-    assert uvms.read_rt_log(log).rows == s["cycles"]
+    assert uvms.read_log(log).rows == s["cycles"]
 
 
 def test_ready_line_once_before_the_summary():

@@ -117,7 +117,7 @@ def test_missing_file():
 
 def test_cli_run_writes_a_log(tmp_path, capsys):
     assert main(["run", str(PAPER), "--out", str(tmp_path), "--duration", "0.05", "--json"]) == 0
-    log = uvms.read_rt_log(tmp_path / "log.uvmslog")
+    log = uvms.read_log(tmp_path / "log.npz")
     assert log.rows == 50
     assert log["q"].shape == (50, 6)
     assert log["theta_hat"].shape == (50, 63)
@@ -167,6 +167,6 @@ def test_faults_round_trip_and_run_from_the_cli(tmp_path):
     assert "\nfaults:\n" in path.read_text()
     assert uvms.same_case_study(uvms.load_scenario(str(path)), cs)
     assert main(["run", str(path), "--out", str(tmp_path / "o")]) == 0
-    log = uvms.read_rt_log(tmp_path / "o" / "log.uvmslog")
+    log = uvms.read_log(tmp_path / "o" / "log.npz")
     assert np.all(log["tau"][11:, 2] == 0.0)
     assert np.all(log["tau"][:10, 2] != 0.0)

@@ -4,7 +4,7 @@
 Python::
 
     import uvms.animate
-    uvms.animate.animate("out/run/log.uvmslog", "out/run/run.html")
+    uvms.animate.animate("out/run/log.npz", "out/run/run.html")
 
 One scene builder (:mod:`uvms.animate.scene`) resamples the log and places every body from the
 C++ forward kinematics; :mod:`uvms.animate.raster` renders it with matplotlib (GIF through
@@ -29,7 +29,7 @@ from .scene import (
     Scene,
     check_model,
     motion_from_closed_loop,
-    motion_from_rt_log,
+    motion_from_log,
     scenario_for_log,
     slerp,
 )
@@ -97,20 +97,20 @@ def animate(
     end: float | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
-    """Animate a log (a path to a ``uvms-rt``/``uvms run`` log, or an :class:`uvms.RtLog`) into
+    """Animate a log (a path to a ``uvms-rt``/``uvms run`` log, or an :class:`uvms.CycleLog`) into
     ``out``. The model comes from ``scenario`` or from the log's metadata and is checked against
     the log (ValueError: another model, a truncated or malformed log, an unknown suffix)."""
-    from ..rt_log import RtLog, read_rt_log
+    from ..cycle_log import CycleLog, read_log
 
     output_kind(out)  # a bad suffix fails before any work
-    if isinstance(log, RtLog):
+    if isinstance(log, CycleLog):
         rt, source = log, "log"
     else:
         path = Path(log)
         if not path.is_file():
             raise ValueError(f"LOG: no such file (got {str(log)!r})")
-        rt, source = read_rt_log(path), str(path)
-    motion = motion_from_rt_log(rt, source)
+        rt, source = read_log(path), str(path)
+    motion = motion_from_log(rt, source)
     cs, name, _ = scenario_for_log(motion, scenario)
     scene = Scene(
         _core.ChainModel(cs.plant),
@@ -163,7 +163,7 @@ __all__ = [
     "animate_run",
     "current_of",
     "motion_from_closed_loop",
-    "motion_from_rt_log",
+    "motion_from_log",
     "output_kind",
     "render",
     "scenario_for_log",

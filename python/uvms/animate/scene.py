@@ -4,7 +4,7 @@ placed by the C++ forward kinematics (``uvms._core.forward_kinematics``), shared
 
 - :class:`Motion` holds what a log records of the motion: the times, the vehicle pose (p0_W, Q0
   scalar first), the joint positions q, the end-effector reference p_ref and the vehicle command
-  h0. It is read from a ``uvms-rt``/``uvms run`` log (:func:`motion_from_rt_log`) or taken from a
+  h0. It is read from a ``uvms-rt``/``uvms run`` log (:func:`motion_from_log`) or taken from a
   ``ClosedLoop.run`` dictionary (:func:`motion_from_closed_loop`);
 - :class:`Scene` resamples it (positions and joints linearly, the attitude by quaternion slerp; a
   frame time equal to a logged time within 1 ns takes the logged row itself) and evaluates the
@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from ..rt_log import model_fingerprint
+from ..cycle_log import model_fingerprint
 
 #: Frame times closer than this to a logged time [s] take the logged row itself.
 SNAP_S = 1e-9
@@ -128,13 +128,13 @@ def _col(cols: Mapping[str, np.ndarray], name: str, src: str) -> np.ndarray:
     return a.reshape(-1, 1) if a.ndim == 1 and name != "t" else a
 
 
-def motion_from_rt_log(log: Any, source: str = "log") -> Motion:
-    """The motion of an :class:`uvms.RtLog` (``uvms-rt --log``, ``uvms run``): row k is the state
+def motion_from_log(log: Any, source: str = "log") -> Motion:
+    """The motion of an :class:`uvms.CycleLog` (``uvms-rt --log``, ``uvms run``): row k is the state
     cycle k read and the reference at its time."""
-    from ..rt_log import RtLog
+    from ..cycle_log import CycleLog
 
-    if not isinstance(log, RtLog):
-        raise TypeError(f"log: must be an RtLog (got {type(log).__name__})")
+    if not isinstance(log, CycleLog):
+        raise TypeError(f"log: must be an CycleLog (got {type(log).__name__})")
     cols = log.columns
     m = Motion(
         t=_col(cols, "t", source),

@@ -297,10 +297,10 @@ def replay(
 ) -> dict[str, Any]:
     """Re-create one case exactly and write, in ``out``: ``scenario.yaml`` (``uvms run`` reads
     it back to the same case), ``row.json`` (the case's result row, as in the campaign),
-    ``log.uvmslog`` (every control period, the log of ``uvms run``) and ``fig1.png`` ...
+    ``log.npz`` (every control period, the log of ``uvms run``) and ``fig1.png`` ...
     ``fig8.png`` (the figures of ``uvms paper``)."""
     from ..case_study import Run, write_figures
-    from ..rt_log import run_closed_loop, write_rt_log
+    from ..cycle_log import run_closed_loop, write_log
     from .runner import build_case, payload_of, run_case, scenario_text
 
     if not isinstance(spec, CampaignSpec):
@@ -320,7 +320,7 @@ def replay(
         return row
     cs = build_case(spec.applier, case)
     log, _wall = run_closed_loop(cs, f"{spec.name}/{case.case_id}")
-    write_rt_log(out / "log.uvmslog", log)
+    write_log(out / "log.npz", log)
     from .. import _core
 
     raw = _core.ClosedLoop(cs).run(round(cs.duration / cs.dt), 10)

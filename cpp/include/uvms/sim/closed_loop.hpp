@@ -16,6 +16,7 @@
 #include "uvms/detail/validate.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/sim/cycle_log.hpp"
 #include "uvms/sim/faults.hpp"
 #include "uvms/sim/simulator.hpp"
 #include "uvms/spatial/quaternion.hpp"
@@ -77,6 +78,7 @@ class ClosedLoop {
         dt_(dt_control),
         substeps_(plant_substeps),
         theta_(VectorX::Zero(kParamsPerBody * plant.n_bodies())),
+        x_read_(plant.n_links()),
         tau_cmd_(VectorX::Zero(plant.n_links())),
         faults_(faults, plant) {
     if (controller.model().n_links() != plant.n_links() || ik.desired().q.size() != plant.n_links())
@@ -160,6 +162,44 @@ class ClosedLoop {
     }
   }
 
+  /// Run n_steps control periods recording each one's row of the per-cycle log
+  /// (sim/cycle_log.hpp: the state read, the reference at its time, the IK output, the command
+  /// sent, θ̂ after the update; timings zero). `log` is rebuilt first when it is too small or
+  /// for another chain (allocates then, not in the loop); its rows equal those of
+  /// `uvms-rt --mode lockstep` bit for bit (the same control() and actuate()). Throws
+  /// DivergenceError as run() does, with `log` holding the rows of the periods before it.
+  void run_cycles(Eigen::Index n_steps, CycleLog& log) {
+    if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
+    const int n = sim_.model().n_links();
+    if (log.n_links() != n || log.capacity() < n_steps) log = CycleLog(n, n_steps);
+    log.clear();
+    const CycleTiming timing;
+    for (Eigen::Index k = 0; k < n_steps; ++k) {
+      x_read_ = sim_.state();  // same sizes: no allocation
+      const double t = sim_.time();
+      control(x_read_, t);
+      log.record(CycleRecord{t, x_read_, ref_, ik_.desired(), h0_cmd_, tau_cmd_, ctrl_, timing});
+      const Vector6 h0 = h0_cmd_;
+      const StepStatus s = actuate(h0, tau_cmd_);
+      if (!s.ok()) {
+        log.drop_last();  // the period did not complete
+        throw sim_.divergence_error(s, k + 1, "closed loop", "control period");
+      }
+    }
+  }
+
+  /// End-effector tracking error of the plant's current state against the reference at the
+  /// current time: e_p = p_d,e − p_e (inertial) and e_o = ε of Q_e⁻¹ ⊗ Q_d,e, as run() logs them.
+  void end_effector_error(Vector3& e_p, Vector3& e_o) {
+    const State& x = sim_.state();
+    ChainData& data = sim_.data();
+    forward_kinematics(sim_.model(), data, x.p0_W, x.Q0, x.q);
+    const Transform& T = data.T_W[sim_.model().n_links() + 1];
+    const PoseReference ref = traj_.evaluate(sim_.time());
+    e_p = ref.p - T.r;
+    e_o = quat_error(rotation_to_quat(T.R), ref.Q).tail<3>();
+  }
+
   /// End-effector pose of the plant's current state.
   [[nodiscard]] Pose end_effector_pose() {
     ChainData& data = sim_.data();
@@ -224,6 +264,7 @@ class ClosedLoop {
   double dt_;
   int substeps_;
   VectorX theta_;
+  State x_read_;  // run_cycles(): the state read at the start of a period
   Vector6 h0_cmd_ = Vector6::Zero();
   VectorX tau_cmd_;
   FaultInjector faults_;

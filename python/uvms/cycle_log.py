@@ -1,24 +1,28 @@
-"""The per-cycle log of ``uvms-rt`` (binary, little-endian) and the same log from Python.
+"""The per-cycle log of ``uvms-rt``, ``uvms run`` and ``ClosedLoop.run_cycles``: one schema, one
+file format (NPZ, what :func:`numpy.load` reads).
 
-File format, version 1 (written by ``cpp/include/uvms/rt/ring_log.hpp`` and by
-:func:`write_rt_log`):
+The columns are declared once, in C++ (``cpp/include/uvms/sim/cycle_log.hpp``, the table
+``kCycleColumns``; :func:`uvms.cycle_log_schema` gives it as JSON): row k is cycle k, what the
+controller saw and did: ``t`` and the state read (``p0_W``, ``Q0``, ``nu0``, ``q``, ``qdot``), the
+end-effector reference at t (``p_ref``, ``Q_ref``), the inverse kinematics' output (``q_d``,
+``qdot_d``), the command sent (``h0``, ``tau``), ``theta_hat`` after the update (body-major,
+9 (n+1)), and the timings ``controller_ns``, ``plant_ns``, ``wakeup_latency_ns``, ``period_ns``
+and ``flags`` (bit 0 safe command, 1 state missing, 2 stale state), int64.
 
-- bytes 0-7: magic ``b"UVMSRTLG"``;
-- bytes 8-11: uint32 ``H``, the length of the header;
-- next ``H`` bytes: UTF-8 JSON ``{"format": "uvms-rt-log", "version": 1, "rows": N,
-  "n_links": n, "columns": [{"name", "dtype": "<f8" | "<i8", "width"}, ...], "meta": {...}}``;
-- then, for each column in header order, ``N x width`` values of its dtype (row-major).
+The file (written by ``uvms-rt --log`` from its preallocated buffers after the loop,
+``cpp/include/uvms/io/cycle_log_npz.hpp``, and by :func:`write_log`) is a zip of ``.npy`` arrays,
+every member stored uncompressed: one array per column, (N,) for ``t`` and the int64 columns,
+(N, width) for the others, and ``meta``, a 0-d string holding JSON::
 
-Row k is cycle k, what the controller saw and did: ``t`` and the state read (``p0_W``, ``Q0``,
-``nu0``, ``q``, ``qdot``), the end-effector reference at t (``p_ref``, ``Q_ref``), the inverse
-kinematics' output (``q_d``, ``qdot_d``), the command sent (``h0``, ``tau``), ``theta_hat`` after
-the update (body-major, 9 (n+1)), and the timings ``controller_ns``, ``plant_ns``,
-``wakeup_latency_ns``, ``period_ns`` and ``flags`` (bit 0 safe command, 1 state missing).
+    {"format": "uvms-cycle-log", "version": 2, "n_links": n, "rows": N,
+     "columns": [{"name", "shape", "unit", "dtype", "timing", "doc"}, ...], "meta": {...}}
 
-``meta`` holds the writer's figures (``scenario`` name, ``dt``, ``rate_hz``, ...); the Python
-writer adds ``model`` (:func:`model_meta`: name, joint count, fingerprint of the plant) and
-``uvms run`` the ``scenario_file`` it ran, so that a reader (``uvms animate``) can find the model
-and refuse a log from another one.
+``meta`` holds the writer's figures (``scenario`` name, ``dt``, ``rate_hz``, ``writer``,
+``uvms_version``; ``uvms-rt`` adds its JSON ``summary``); the Python writer adds ``model``
+(:func:`model_meta`: name, joint count, fingerprint of the plant) and ``uvms run`` the
+``scenario_file`` it ran, so that a reader (``uvms animate``) can find the model and refuse a log
+from another one. ``numpy.load(path)`` reads every file; :func:`read_log` gives a
+:class:`CycleLog`.
 """
 
 from __future__ import annotations
@@ -27,8 +31,8 @@ import hashlib
 import json
 import math
 import os
-import struct
 import time
+import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -38,14 +42,22 @@ import numpy as np
 
 from . import _core
 
-MAGIC = b"UVMSRTLG"
+FORMAT = "uvms-cycle-log"
+VERSION = 2
 
-#: Columns that depend on the run's timing, not on its numbers.
-TIMING_COLUMNS = ("controller_ns", "plant_ns", "wakeup_latency_ns", "period_ns", "flags")
+
+def schema(n_links: int) -> list[dict[str, Any]]:
+    """The columns of the per-cycle log for a chain of n_links (the C++ table, in file order)."""
+    return list(json.loads(_core.cycle_log_schema(n_links)))
+
+
+#: Columns that depend on the run's timing, not on its numbers (excluded when two runs are
+#: compared bit for bit).
+TIMING_COLUMNS = tuple(c["name"] for c in schema(0) if c["timing"])
 
 
 @dataclass
-class RtLog:
+class CycleLog:
     """A read log: ``columns[name]`` is an (N,) or (N, width) array; ``meta`` the writer's."""
 
     columns: dict[str, np.ndarray]
@@ -63,70 +75,69 @@ class RtLog:
         return name in self.columns
 
 
-def read_rt_log(path: str | os.PathLike[str]) -> RtLog:
-    """Read a log written by ``uvms-rt --log`` or :func:`write_rt_log`."""
-    data = Path(path).read_bytes()
-    if data[:8] != MAGIC:
-        raise ValueError(f"{path}: not a uvms-rt log (magic {data[:8]!r})")
+def read_log(path: str | os.PathLike[str]) -> CycleLog:
+    """Read a log written by ``uvms-rt --log``, ``uvms run`` or :func:`write_log`."""
     try:
-        (hlen,) = struct.unpack_from("<I", data, 8)
-        header = json.loads(data[12 : 12 + hlen].decode("utf-8"))
-        if not isinstance(header, dict):
-            raise TypeError("the header is not a JSON object")
-        if header.get("format") != "uvms-rt-log" or header.get("version") != 1:
-            raise ValueError(
-                f"unsupported log format {header.get('format')!r} version {header.get('version')!r}"
-            )
-        rows = int(header["rows"])
-        n_links = int(header["n_links"])
-        offset = 12 + hlen
-        cols: dict[str, np.ndarray] = {}
-        for c in header["columns"]:
-            dtype = np.dtype(c["dtype"])
-            width = int(c["width"])
-            if rows < 0 or width < 1:
-                raise ValueError(f"column {c['name']!r}: rows {rows}, width {width}")
-            count = rows * width
-            if offset + count * dtype.itemsize > len(data):
+        with np.load(path, allow_pickle=False) as z:
+            if "meta" not in z.files:
+                raise ValueError("no 'meta' member")
+            header = json.loads(str(z["meta"][()]))
+            if not isinstance(header, dict):
+                raise TypeError("meta is not a JSON object")
+            if header.get("format") != FORMAT or header.get("version") != VERSION:
                 raise ValueError(
-                    f"truncated: the header announces {rows} rows, column {c['name']!r} needs "
-                    f"bytes {offset}..{offset + count * dtype.itemsize} but the file has "
-                    f"{len(data)}"
+                    f"unsupported log format {header.get('format')!r} "
+                    f"version {header.get('version')!r}"
                 )
-            a = np.frombuffer(data, dtype=dtype, count=count, offset=offset).copy()
-            offset += count * dtype.itemsize
-            cols[c["name"]] = (
-                a if width == 1 and c["name"] in (*TIMING_COLUMNS, "t") else a.reshape(rows, width)
-            )
-    except (struct.error, KeyError, TypeError, ValueError, AttributeError) as e:
-        raise ValueError(f"{path}: not a readable uvms-rt log ({type(e).__name__}: {e})") from e
-    if offset != len(data):
-        raise ValueError(f"{path}: {len(data) - offset} trailing bytes (truncated header?)")
-    return RtLog(cols, dict(header.get("meta", {})), n_links)
+            rows = int(header["rows"])
+            cols: dict[str, np.ndarray] = {}
+            for c in header["columns"]:
+                a = z[c["name"]]
+                want = (rows, *c["shape"])
+                if a.shape != want or a.dtype != np.dtype(c["dtype"]):
+                    raise ValueError(
+                        f"column {c['name']!r}: {a.dtype.str} {a.shape}, the header announces "
+                        f"{c['dtype']} {want} (truncated?)"
+                    )
+                cols[c["name"]] = a
+    except OSError as e:
+        if e.errno is not None:  # the system's (no such file, a directory, no permission)
+            raise
+        raise ValueError(f"{path}: not a readable uvms log ({type(e).__name__}: {e})") from e
+    except (EOFError, KeyError, TypeError, ValueError, zipfile.BadZipFile) as e:
+        raise ValueError(f"{path}: not a readable uvms log ({type(e).__name__}: {e})") from e
+    return CycleLog(cols, dict(header.get("meta", {})), int(header["n_links"]))
 
 
-def write_rt_log(path: str | os.PathLike[str], log: RtLog) -> None:
-    """Write a log in the format above (columns in the order of the RT executable)."""
-    if not isinstance(log, RtLog):
-        raise TypeError(f"log: must be an RtLog (got {type(log).__name__})")
+def write_log(path: str | os.PathLike[str], log: CycleLog) -> None:
+    """Write a log in the format above (columns in the log's order; a column of the schema gets
+    its dtype, another one float64). The file is the same for the same log (no time stamps)."""
+    if not isinstance(log, CycleLog):
+        raise TypeError(f"log: must be a CycleLog (got {type(log).__name__})")
+    known = {c["name"]: c for c in schema(log.n_links)}
     cols = []
-    blobs = []
+    arrays = {}
     for name, a in log.columns.items():
-        dtype = "<i8" if name in TIMING_COLUMNS else "<f8"
-        arr = np.ascontiguousarray(a, dtype=dtype)
-        width = 1 if arr.ndim == 1 else int(arr.shape[1])
-        cols.append({"name": name, "dtype": dtype, "width": width})
-        blobs.append(arr.tobytes())
+        spec = known.get(name)
+        arr = np.ascontiguousarray(a, dtype=spec["dtype"] if spec else "<f8")
+        entry = dict(spec) if spec else {"name": name, "unit": "", "timing": False, "doc": ""}
+        entry.update(shape=list(arr.shape[1:]), dtype=arr.dtype.str)
+        cols.append(entry)
+        arrays[name] = arr
     header = {
-        "format": "uvms-rt-log",
-        "version": 1,
-        "rows": log.rows,
+        "format": FORMAT,
+        "version": VERSION,
         "n_links": log.n_links,
+        "rows": log.rows,
         "columns": cols,
         "meta": log.meta,
     }
-    h = json.dumps(header).encode("utf-8")
-    Path(path).write_bytes(MAGIC + struct.pack("<I", len(h)) + h + b"".join(blobs))
+    arrays["meta"] = np.array(json.dumps(header))
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_STORED) as z:
+        for name, arr in arrays.items():
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            with z.open(info, "w", force_zip64=arr.nbytes > 2**31) as f:
+                np.lib.format.write_array(f, arr, allow_pickle=False)
 
 
 # --- the model a log was written with --------------------------------------------------------
@@ -211,20 +222,20 @@ class RunInterrupted(KeyboardInterrupt):
     """Ctrl-C during :func:`run_closed_loop`: ``log`` holds the periods run before it (a valid
     log; ``log.rows`` may be 0) and ``wall_time_s`` the wall time until then."""
 
-    def __init__(self, log: RtLog, wall_time_s: float) -> None:
+    def __init__(self, log: CycleLog, wall_time_s: float) -> None:
         super().__init__(f"interrupted after {log.rows} control periods")
         self.log = log
         self.wall_time_s = wall_time_s
 
 
-#: Control periods per ``ClosedLoop.run`` call of :func:`run_closed_loop` by default: 1 s of
+#: Control periods per ``ClosedLoop.run_cycles`` call of :func:`run_closed_loop` by default: 1 s of
 #: simulated time at 1 kHz (about 10 ms of wall time), so progress and Ctrl-C are seen promptly.
 CHUNK_STEPS = 1000
 
 
 def _check_log_size(n_steps: int, width: int) -> None:
     """ValueError when the log of n_steps rows would not fit in this machine's memory (the
-    chunks are allocated one by one, so ``ClosedLoop.run`` cannot check the whole run)."""
+    chunks are allocated one by one, so ``ClosedLoop.run_cycles`` cannot check the whole run)."""
     try:
         limit = float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
     except (AttributeError, ValueError, OSError):  # not a POSIX system
@@ -243,20 +254,17 @@ def run_closed_loop(
     *,
     progress: Callable[[Progress], None] | None = None,
     chunk_steps: int = CHUNK_STEPS,
-) -> tuple[RtLog, float]:
-    """Run a case study's closed loop from Python (``ClosedLoop.run``, the same C++ code that
-    ``uvms-rt --mode lockstep`` steps) and return its log in the RT layout and the wall time.
-
-    ``ClosedLoop.run`` logs the state after each period; the RT log holds the state each cycle
-    read, so the state rows are shifted by one (row 0 is the initial state).
+) -> tuple[CycleLog, float]:
+    """Run a case study's closed loop from Python (``ClosedLoop.run_cycles``, the same C++ code
+    that ``uvms-rt --mode lockstep`` steps) and return its per-cycle log and the wall time.
 
     The loop runs ``chunk_steps`` periods per call (the rows are the same, bit for bit, as one
     call's); ``progress`` is called after each chunk. Ctrl-C raises :class:`RunInterrupted`
     (a KeyboardInterrupt) holding the log of the periods run so far.
 
-    A run that diverges (a non-finite command or plant state, see ``ClosedLoop.run``) raises
+    A run that diverges (a non-finite command or plant state, see ``ClosedLoop.run_cycles``) raises
     ``DivergenceError``: its ``step`` is the control period of the whole run (counted from 1),
-    ``rows`` the raw rows of every period before it, and two more attributes: ``log``, the RtLog
+    ``rows`` the rows of every period before it, and two more attributes: ``log``, the CycleLog
     of those periods (all finite; its meta says ``"status": "diverged"`` and where), and
     ``wall_time_s``.
     """
@@ -265,10 +273,8 @@ def run_closed_loop(
     if isinstance(chunk_steps, bool) or not isinstance(chunk_steps, int) or chunk_steps < 1:
         raise ValueError(f"chunk_steps: must be an integer >= 1 (got {chunk_steps!r})")
     loop = _core.ClosedLoop(cs)
-    x0 = loop.state
-    r0 = _core.case_study_trajectory(cs).evaluate(0.0)
     n_steps = round(cs.duration / cs.dt)
-    empty = loop.run(0)  # no period run: the columns' widths
+    empty = loop.run_cycles(0)  # no period run: the columns' widths
     _check_log_size(n_steps, sum(a.shape[1] if a.ndim == 2 else 1 for a in empty.values()))
     chunks: list[dict[str, np.ndarray]] = []
     done = 0
@@ -276,25 +282,25 @@ def run_closed_loop(
     try:
         while done < n_steps:
             k = min(chunk_steps, n_steps - done)
-            chunks.append(loop.run(k, 1))
+            chunks.append(loop.run_cycles(k))
             done += k
             if progress is not None:
                 wall = time.perf_counter() - t0
                 progress(Progress(done, n_steps, done * cs.dt, n_steps * cs.dt, wall))
     except KeyboardInterrupt:
         wall = time.perf_counter() - t0
-        raise RunInterrupted(_rt_log(cs, name, x0, r0, chunks or [empty]), wall) from None
+        raise RunInterrupted(_log(cs, name, loop, chunks or [empty]), wall) from None
     except _core.DivergenceError as e:
         wall = time.perf_counter() - t0
         chunks.append(e.rows)
         e.rows = {key: np.concatenate([c[key] for c in chunks]) for key in chunks[0]}
-        _diverged(e, done, _rt_log(cs, name, x0, r0, chunks), wall)
+        _diverged(e, done, _log(cs, name, loop, chunks), wall)
         raise
     wall = time.perf_counter() - t0
-    return _rt_log(cs, name, x0, r0, chunks or [empty]), wall
+    return _log(cs, name, loop, chunks or [empty]), wall
 
 
-def _diverged(e: Any, done: int, log: RtLog, wall: float) -> None:
+def _diverged(e: Any, done: int, log: CycleLog, wall: float) -> None:
     """A DivergenceError of the chunk after ``done`` periods, told in terms of the whole run."""
     period = done + int(e.step)
     if done:  # the message counts the periods of its chunk
@@ -318,38 +324,12 @@ def _diverged(e: Any, done: int, log: RtLog, wall: float) -> None:
     e.wall_time_s = wall
 
 
-def _rt_log(cs: Any, name: str, x0: Any, r0: Any, chunks: list[dict[str, np.ndarray]]) -> RtLog:
-    """The RT log of the rows of ``ClosedLoop.run`` calls (in order) from state x0."""
-    raw = {key: np.concatenate([c[key] for c in chunks]) for key in chunks[0]}
-    n_steps = int(raw["t"].shape[0])
-
-    def shifted(first: Any, rows: np.ndarray) -> np.ndarray:
-        if rows.shape[0] == 0:
-            return rows.copy()
-        head = np.asarray(first, dtype=float).reshape(1, -1)
-        return (
-            np.vstack([head, rows[:-1]]) if rows.ndim == 2 else np.concatenate([head[0], rows[:-1]])
-        )
-
-    n = len(x0.q)
-    zeros = np.zeros(n_steps, dtype=np.int64)
-    cols: dict[str, np.ndarray] = {
-        "t": shifted(0.0, raw["t"]),
-        "p0_W": shifted(x0.p0_W, raw["p0_W"]),
-        "Q0": shifted(x0.Q0, raw["Q0"]),
-        "nu0": shifted(x0.nu0, raw["nu0"]),
-        "q": shifted(x0.q, raw["q"]),
-        "qdot": shifted(x0.qdot, raw["qdot"]),
-        "p_ref": shifted(r0.p, raw["p_e_d"]),
-        "Q_ref": shifted(r0.Q, raw["Q_e_d"]),
-        "q_d": raw["q_d"],
-        "qdot_d": raw["qdot_d"],
-        "h0": raw["h0"],
-        "tau": raw["tau"],
-        "theta_hat": raw["theta_hat"],
-    }
-    for c in TIMING_COLUMNS:
-        cols[c] = zeros.copy()
+def _log(cs: Any, name: str, loop: Any, chunks: list[dict[str, np.ndarray]]) -> CycleLog:
+    """The log of the rows of ``ClosedLoop.run_cycles`` calls (in order); the final errors are
+    the plant's state after the last period against the reference at its time."""
+    cols = {key: np.concatenate([c[key] for c in chunks]) for key in chunks[0]}
+    n_steps = int(cols["t"].shape[0])
+    e_p, e_o = loop.end_effector_error()
     meta = {
         "scenario": name,
         "mode": "python",
@@ -358,8 +338,9 @@ def _rt_log(cs: Any, name: str, x0: Any, r0: Any, chunks: list[dict[str, np.ndar
         "plant_substeps": cs.plant_substeps,
         "cycles": n_steps,
         "writer": "uvms run",
+        "uvms_version": _core.__version__,
         "model": model_meta(cs.plant),
-        "ee_position_error_final_m": float(np.linalg.norm(raw["e_p"][-1])) if n_steps else None,
-        "ee_orientation_error_final": float(np.linalg.norm(raw["e_o"][-1])) if n_steps else None,
+        "ee_position_error_final_m": float(np.linalg.norm(e_p)) if n_steps else None,
+        "ee_orientation_error_final": float(np.linalg.norm(e_o)) if n_steps else None,
     }
-    return RtLog(cols, meta, n)
+    return CycleLog(cols, meta, len(cs.plant.joints))

@@ -1,0 +1,264 @@
+#pragma once
+/// @file
+/// The per-cycle log: one row per control cycle, what the controller saw and did in it. One
+/// schema for every writer: `ClosedLoop::run_cycles` (Python `ClosedLoop.run_cycles`, `uvms
+/// run`) and the RT cycle of `uvms-rt` (rt/cycle.hpp) fill the same columns from the same
+/// table, kCycleColumns below, which declares each column once: its name, its width per row, its
+/// unit, its dtype and how it is read from a CycleRecord. Adding a column is one entry there.
+///
+/// Storage is preallocated (STYLE.md §5): record() copies a row into fixed-capacity buffers
+/// without allocation; when a run has more cycles than the capacity, the oldest rows are
+/// overwritten (a ring) and the retained rows are read back in chronological order.
+/// The file (io/npz.hpp, written after the loop) is an NPZ that `numpy.load` reads: one array
+/// per column, (N,) or (N, width), plus `meta`, a JSON string (the schema, the writer's
+/// figures); reader `uvms.read_log(path)`.
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "uvms/control/adaptive_controller.hpp"
+#include "uvms/control/reference.hpp"
+#include "uvms/types.hpp"
+
+namespace uvms {
+
+/// Per-cycle flags of the log.
+enum CycleFlags : std::int64_t {
+  kFlagSafeCommand = 1,   ///< the safe command (zero wrench and torques) was sent
+  kFlagStateMissing = 2,  ///< no state arrived in time (lost or late packet)
+  kFlagStaleState = 4,    ///< the controller ran on the previous state
+};
+
+/// Timings of one cycle [ns] and its flags (zero where nothing is measured: lockstep, Python).
+struct CycleTiming {
+  std::int64_t controller_ns = 0;
+  std::int64_t plant_ns = 0;
+  std::int64_t wakeup_latency_ns = 0;
+  std::int64_t period_ns = 0;
+  std::int64_t flags = 0;
+};
+
+/// What one cycle saw and did: the state read at plant time t, the end-effector reference at t,
+/// the inverse kinematics' output, the command sent (after saturation and safety), the
+/// controller after its update, and the timings.
+struct CycleRecord {
+  double t;
+  const State& x;
+  const PoseReference& ref;
+  const Desired& desired;
+  const Vector6& h0;
+  const VectorX& tau;
+  const AdaptiveController& controller;
+  const CycleTiming& timing;
+};
+
+/// One column of the log. Its width per row is fixed + per_link·n + per_body·(n+1) for a chain
+/// of n links; `scalar` columns (width 1) are stored as (N,), the others as (N, width).
+struct LogColumn {
+  enum Type { kFloat64, kInt64 };
+  const char* name;
+  int fixed, per_link, per_body;
+  bool scalar;
+  Type type;
+  const char* unit;
+  /// Depends on the run's timing (wall clock, lost packets), not on its numbers: excluded when
+  /// two runs are compared bit for bit.
+  bool timing;
+  const char* doc;
+  void (*f8)(const CycleRecord&, double*);        ///< kFloat64: write the row's width values
+  void (*i8)(const CycleRecord&, std::int64_t*);  ///< kInt64: write the row's width values
+
+  [[nodiscard]] constexpr int width(int n_links) const noexcept {
+    return fixed + per_link * n_links + per_body * (n_links + 1);
+  }
+  /// NumPy's dtype string.
+  [[nodiscard]] constexpr const char* dtype() const noexcept {
+    return type == kFloat64 ? "<f8" : "<i8";
+  }
+};
+
+namespace detail {
+template <typename D>
+inline void put(double* p, const Eigen::MatrixBase<D>& v) noexcept {
+  for (Eigen::Index k = 0; k < v.size(); ++k) p[k] = v(k);
+}
+constexpr LogColumn f8_column(const char* name, int fixed, int per_link, int per_body,
+                              const char* unit, const char* doc,
+                              void (*f)(const CycleRecord&, double*)) {
+  return {name,      fixed, per_link, per_body, fixed == 1 && per_link == 0 && per_body == 0,
+          LogColumn::kFloat64, unit, false, doc,      f, nullptr};
+}
+constexpr LogColumn i8_column(const char* name, const char* unit, bool timing, const char* doc,
+                              void (*f)(const CycleRecord&, std::int64_t*)) {
+  return {name, 1, 0, 0, true, LogColumn::kInt64, unit, timing, doc, nullptr, f};
+}
+}  // namespace detail
+
+/// The columns of the per-cycle log, in file order.
+inline constexpr std::array<LogColumn, 18> kCycleColumns{{
+    detail::f8_column("t", 1, 0, 0, "s", "plant time of the state read",
+                      [](const CycleRecord& r, double* p) { *p = r.t; }),
+    detail::f8_column("p0_W", 3, 0, 0, "m", "vehicle position, inertial (state read)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.x.p0_W); }),
+    detail::f8_column("Q0", 4, 0, 0, "1", "vehicle attitude [eta, eps] (state read)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.x.Q0); }),
+    detail::f8_column("nu0", 6, 0, 0, "m/s, rad/s", "vehicle twist, body frame (state read)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.x.nu0); }),
+    detail::f8_column("q", 0, 1, 0, "rad | m", "joint positions (state read)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.x.q); }),
+    detail::f8_column("qdot", 0, 1, 0, "rad/s | m/s", "joint velocities (state read)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.x.qdot); }),
+    detail::f8_column("p_ref", 3, 0, 0, "m", "end-effector position reference at t",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.ref.p); }),
+    detail::f8_column("Q_ref", 4, 0, 0, "1", "end-effector attitude reference at t [eta, eps]",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.ref.Q); }),
+    detail::f8_column("q_d", 0, 1, 0, "rad | m", "desired joints (inverse kinematics)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.desired.q); }),
+    detail::f8_column("qdot_d", 0, 1, 0, "rad/s | m/s", "desired joint rates (inverse kinematics)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.desired.qdot); }),
+    detail::f8_column("h0", 6, 0, 0, "N, N m", "vehicle wrench sent, Eq. (18), body frame",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.h0); }),
+    detail::f8_column("tau", 0, 1, 0, "N m | N", "joint torques sent, Eq. (17)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.tau); }),
+    detail::f8_column("theta_hat", 0, 0, kParamsPerBody, "per Eq. (14)",
+                      "theta_hat of every body after the update, body-major",
+                      [](const CycleRecord& r, double* p) {
+                        for (int i = 0; i < r.controller.model().n_bodies(); ++i)
+                          detail::put(p + kParamsPerBody * i, r.controller.body(i).theta_hat());
+                      }),
+    detail::i8_column("controller_ns", "ns", true, "controller compute time",
+                      [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.controller_ns; }),
+    detail::i8_column("plant_ns", "ns", true, "plant compute time for the last command",
+                      [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.plant_ns; }),
+    detail::i8_column(
+        "wakeup_latency_ns", "ns", true, "wake-up time minus deadline",
+        [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.wakeup_latency_ns; }),
+    detail::i8_column("period_ns", "ns", true, "wake-up time minus the previous one",
+                      [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.period_ns; }),
+    detail::i8_column("flags", "bits", true,
+                      "bit 0 safe command sent, 1 state missing, 2 stale state (CycleFlags)",
+                      [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.flags; }),
+}};
+
+/// Index of the column called `name` in kCycleColumns, or -1.
+constexpr int cycle_column_index(const char* name) {
+  for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
+    const char* a = kCycleColumns[c].name;
+    const char* b = name;
+    while (*a != '\0' && *a == *b) ++a, ++b;
+    if (*a == *b) return static_cast<int>(c);
+  }
+  return -1;
+}
+
+/// The schema as JSON for chain size n: [{"name", "shape": [] or [width], "unit", "dtype",
+/// "timing", "doc"}, ...] in file order (written into every log's meta).
+inline std::string cycle_log_schema_json(int n_links) {
+  std::string s = "[";
+  for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
+    const LogColumn& col = kCycleColumns[c];
+    s += std::string(c ? ", " : "") + "{\"name\": \"" + col.name + "\", \"shape\": [" +
+         (col.scalar ? "" : std::to_string(col.width(n_links))) + "], \"unit\": \"" + col.unit +
+         "\", \"dtype\": \"" + col.dtype() + "\", \"timing\": " + (col.timing ? "true" : "false") +
+         ", \"doc\": \"" + col.doc + "\"}";
+  }
+  return s + "]";
+}
+
+/// The preallocated rows of a run (a ring of `capacity` rows), one buffer per column laid out
+/// as its file array (row-major N × width).
+class CycleLog {
+ public:
+  CycleLog() : CycleLog(0, 1) {}
+  /// @param n_links  chain size; @param capacity  rows kept (≥ 1)
+  CycleLog(int n_links, std::int64_t capacity)
+      : n_(n_links), cap_(std::max<std::int64_t>(capacity, 1)) {
+    std::size_t nf = 0, ni = 0;
+    for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
+      const LogColumn& col = kCycleColumns[c];
+      const auto w = static_cast<std::size_t>(col.width(n_));
+      width_[c] = static_cast<int>(w);
+      offset_[c] = col.type == LogColumn::kFloat64 ? nf : ni;
+      (col.type == LogColumn::kFloat64 ? nf : ni) += w * static_cast<std::size_t>(cap_);
+    }
+    f_.assign(nf, 0.0);
+    i_.assign(ni, 0);
+  }
+
+  [[nodiscard]] int n_links() const noexcept { return n_; }
+  [[nodiscard]] std::int64_t capacity() const noexcept { return cap_; }
+  /// Rows recorded since the start or the last clear() (may exceed the capacity).
+  [[nodiscard]] std::int64_t recorded() const noexcept { return count_; }
+  /// Rows retained: min(recorded, capacity).
+  [[nodiscard]] std::int64_t size() const noexcept { return std::min(count_, cap_); }
+  /// Width of column c for this log's chain.
+  [[nodiscard]] int width(std::size_t c) const noexcept { return width_[c]; }
+
+  /// Append one cycle's row (overwrites the oldest when full). No allocation, no exception.
+  void record(const CycleRecord& r) noexcept {
+    const std::int64_t slot = count_ % cap_;
+    for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
+      const LogColumn& col = kCycleColumns[c];
+      const std::int64_t at = slot * width_[c];
+      if (col.type == LogColumn::kFloat64)
+        col.f8(r, f_.data() + offset_[c] + at);
+      else
+        col.i8(r, i_.data() + offset_[c] + at);
+    }
+    ++count_;
+  }
+  /// Forget the last row recorded (e.g. the row of a period that diverged). No allocation.
+  void drop_last() noexcept {
+    if (count_ > 0) --count_;
+  }
+  void clear() noexcept { count_ = 0; }
+
+  /// The retained rows of column c, chronological, row-major, into `out` (size() × width(c)
+  /// values of the column's type T: double or std::int64_t). No allocation.
+  template <typename T>
+  void copy_column(std::size_t c, T* out) const noexcept {
+    const T* base = data<T>() + offset_[c];
+    const auto w = static_cast<std::size_t>(width_[c]);
+    const std::int64_t N = size();
+    const std::int64_t start = count_ > cap_ ? count_ % cap_ : 0;
+    const auto first = static_cast<std::size_t>(std::min(N, cap_ - start));
+    std::memcpy(out, base + static_cast<std::size_t>(start) * w, sizeof(T) * first * w);
+    std::memcpy(out + first * w, base, sizeof(T) * (static_cast<std::size_t>(N) - first) * w);
+  }
+  /// The retained rows of column c (allocates: after the loop).
+  template <typename T>
+  [[nodiscard]] std::vector<T> column(std::size_t c) const {
+    std::vector<T> v(static_cast<std::size_t>(size() * width_[c]));
+    copy_column(c, v.data());
+    return v;
+  }
+  /// Value k (chronological row, component j) of float column c.
+  [[nodiscard]] double at(std::size_t c, std::int64_t k, int j = 0) const noexcept {
+    const std::int64_t start = count_ > cap_ ? count_ % cap_ : 0;
+    return f_[offset_[c] + static_cast<std::size_t>(((start + k) % cap_) * width_[c] + j)];
+  }
+
+ private:
+  template <typename T>
+  [[nodiscard]] const T* data() const noexcept {
+    if constexpr (std::is_same_v<T, double>)
+      return f_.data();
+    else
+      return i_.data();
+  }
+
+  int n_;
+  std::int64_t cap_;
+  std::int64_t count_ = 0;
+  std::array<int, kCycleColumns.size()> width_{};
+  std::array<std::size_t, kCycleColumns.size()> offset_{};
+  std::vector<double> f_;
+  std::vector<std::int64_t> i_;
+};
+
+}  // namespace uvms

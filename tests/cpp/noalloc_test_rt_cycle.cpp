@@ -1,0 +1,102 @@
+// No heap allocation in the RT cycle (rt/cycle.hpp) run by the fixed-rate loop: on the
+// in-process plant (normal cycles, the log a ring shorter than the run), against a fake plant
+// that loses states (safe commands, the watchdog) and sends a non-finite one (the safe stop);
+// and ClosedLoop::run_cycles into a preallocated log.
+//
+// The guards are defined in noalloc_test_simulator.cpp (support/alloc_counter.hpp).
+
+// clang-format off
+#include "support/alloc_counter.hpp"
+// clang-format on
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "support/fake_plant.hpp"
+#include "uvms/rt/cycle.hpp"
+#include "uvms/rt/fixed_rate_loop.hpp"
+#include "uvms/rt/plant_interface.hpp"
+#include "uvms/sim/case_study.hpp"
+#include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/cycle_log.hpp"
+
+namespace uvms {
+namespace {
+
+template <typename F>
+void expect_no_allocation(const std::string& what, F&& f) {
+  const test::AllocCounts c = test::count_allocations(f);
+  EXPECT_EQ(c.news, 0) << what << ": operator new called";
+  EXPECT_EQ(c.deletes, 0) << what << ": operator delete called";
+  EXPECT_EQ(c.eigen_mallocs, 0) << what << ": Eigen allocated (" << test::last_eigen_assert()
+                                << ")";
+}
+
+rt::CycleOptions options_of(const CaseStudy& cs) {
+  rt::CycleOptions o;
+  o.h0_max = cs.controller.h0_max;
+  o.tau_max = cs.controller.tau_max;
+  return o;
+}
+
+TEST(NoAlloc, RtCycleOnTheInProcessPlant) {
+  const CaseStudy cs = paper_case_study();
+  ClosedLoop loop = make_closed_loop(cs);
+  rt::SimulatorPlant plant(loop.simulator(), cs.plant_substeps);
+  CycleLog log(loop.simulator().model().n_links(), 20);  // 50 cycles: the ring wraps
+  rt::MonotonicClock clock;
+  rt::RtCycle<rt::MonotonicClock> cycle(loop, plant, log, options_of(cs), clock);
+  rt::VirtualClock vclock;
+  rt::FixedRateLoop<rt::VirtualClock> fr(vclock, 1000000);
+  std::atomic<bool> stop{false};
+  rt::LoopStats s;
+  expect_no_allocation("RtCycle, in-process plant",
+                       [&] { s = fr.run(50, stop, [&](const rt::CycleInfo& c) { return cycle(c); }); });
+  EXPECT_EQ(s.cycles, 50);
+  EXPECT_EQ(log.recorded(), 50);
+  expect_no_allocation("RtCycle::read_final_state", [&] { cycle.read_final_state(50); });
+}
+
+TEST(NoAlloc, RtCycleSafeCommandsWatchdogAndSafeStop) {
+  const CaseStudy cs = paper_case_study();
+  for (int variant = 0; variant < 3; ++variant) {
+    ClosedLoop loop = make_closed_loop(cs);
+    test::FakePlant plant(cs.initial, cs.dt, 60);
+    rt::CycleOptions o = options_of(cs);
+    o.external_plant = true;
+    o.watchdog_cycles = 5;
+    if (variant == 0) plant.lose_states(10, 13);  // safe commands, then fresh states
+    if (variant == 1) plant.lose_states(20, 1000);  // the watchdog
+    if (variant == 2) o.inject_nan_command_at = 30;  // the safe stop
+    if (variant == 2) plant.lose_states(3, 4);
+    CycleLog log(loop.simulator().model().n_links(), 60);
+    test::TickClock tick;
+    rt::RtCycle<test::TickClock> cycle(loop, plant, log, o, tick);
+    rt::VirtualClock vclock;
+    rt::FixedRateLoop<rt::VirtualClock> fr(vclock, 1000000);
+    std::atomic<bool> stop{false};
+    expect_no_allocation("RtCycle, fake plant, variant " + std::to_string(variant), [&] {
+      fr.run(60, stop, [&](const rt::CycleInfo& c) { return cycle(c); });
+    });
+    EXPECT_EQ(cycle.status(), variant == 0   ? rt::RunStatus::Running
+                              : variant == 1 ? rt::RunStatus::Watchdog
+                                             : rt::RunStatus::Fault)
+        << variant;
+    EXPECT_GT(cycle.safe_commands(), 0) << variant;
+  }
+}
+
+TEST(NoAlloc, ClosedLoopRunCyclesIntoAPreallocatedLog) {
+  const CaseStudy cs = paper_case_study();
+  ClosedLoop loop = make_closed_loop(cs);
+  CycleLog log(loop.simulator().model().n_links(), 50);
+  expect_no_allocation("ClosedLoop::run_cycles", [&] { loop.run_cycles(50, log); });
+  EXPECT_EQ(log.size(), 50);
+}
+
+}  // namespace
+}  // namespace uvms

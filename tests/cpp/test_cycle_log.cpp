@@ -1,0 +1,136 @@
+// The per-cycle log (sim/cycle_log.hpp) and its NPZ file (io/npz.hpp, io/cycle_log_npz.hpp):
+// the schema's widths, the ring's chronological order, the CRC-32 of the zip format against its
+// published check value, and the bytes of the archive (numpy.load reads it in
+// tests/python/test_rt.py).
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "uvms/io/cycle_log_npz.hpp"
+#include "uvms/io/npz.hpp"
+#include "uvms/sim/case_study.hpp"
+#include "uvms/sim/closed_loop.hpp"
+#include "uvms/sim/cycle_log.hpp"
+
+namespace uvms::cycle_log_test {
+namespace {
+
+std::uint32_t le32(const std::string& s, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int k = 3; k >= 0; --k)
+    v = (v << 8) | static_cast<unsigned char>(s[at + static_cast<std::size_t>(k)]);
+  return v;
+}
+
+TEST(CycleLog, SchemaWidthsFollowTheChain) {
+  const int n = 6;
+  int total = 0;
+  for (const LogColumn& c : kCycleColumns) total += c.width(n);
+  // t, p0_W, Q0, nu0, 5 joint columns, p_ref, Q_ref, h0, theta_hat, 5 timings
+  EXPECT_EQ(total, 1 + 3 + 4 + 6 + 5 * n + 3 + 4 + 6 + 9 * (n + 1) + 5);
+  EXPECT_EQ(kCycleColumns[static_cast<std::size_t>(cycle_column_index("theta_hat"))].width(n),
+            63);
+  EXPECT_EQ(cycle_column_index("t"), 0);
+  EXPECT_EQ(cycle_column_index("nope"), -1);
+  EXPECT_TRUE(kCycleColumns[0].scalar);
+  EXPECT_FALSE(kCycleColumns[static_cast<std::size_t>(cycle_column_index("q"))].scalar);
+  EXPECT_STREQ(kCycleColumns[static_cast<std::size_t>(cycle_column_index("flags"))].dtype(),
+               "<i8");
+  const std::string js = cycle_log_schema_json(n);
+  EXPECT_NE(js.find("{\"name\": \"q\", \"shape\": [6], \"unit\": \"rad | m\", \"dtype\": \"<f8\""),
+            std::string::npos)
+      << js;
+  EXPECT_NE(js.find("{\"name\": \"t\", \"shape\": [], "), std::string::npos) << js;
+}
+
+TEST(CycleLog, RunCyclesRecordsWhatEachPeriodRead) {
+  const CaseStudy cs = paper_case_study();
+  ClosedLoop loop = make_closed_loop(cs);
+  CycleLog log;
+  loop.run_cycles(5, log);
+  ASSERT_EQ(log.size(), 5);
+  const auto qi = static_cast<std::size_t>(cycle_column_index("q"));
+  const auto hi = static_cast<std::size_t>(cycle_column_index("h0"));
+  // the state the next period read is the plant's after this one: replay with step()
+  ClosedLoop b = make_closed_loop(cs);
+  for (std::int64_t k = 0; k < 5; ++k) {
+    for (int j = 0; j < cs.initial.q.size(); ++j)
+      EXPECT_EQ(log.at(qi, k, j), b.simulator().state().q[j]) << k;
+    ASSERT_TRUE(b.step().ok());
+    for (int j = 0; j < 6; ++j) EXPECT_EQ(log.at(hi, k, j), b.h0_command()[j]) << k;
+  }
+  // a larger preallocated log is reused, a smaller one rebuilt
+  CycleLog big(cs.initial.q.size(), 100);
+  loop.run_cycles(3, big);
+  EXPECT_EQ(big.capacity(), 100);
+  EXPECT_EQ(big.size(), 3);
+  CycleLog small(cs.initial.q.size(), 2);
+  loop.run_cycles(3, small);
+  EXPECT_EQ(small.size(), 3);
+}
+
+TEST(Npz, Crc32CheckValue) {
+  const io::Crc32 crc;
+  EXPECT_EQ(crc("123456789", 9), 0xCBF43926u);  // the CRC-32/ISO-HDLC check value
+  EXPECT_EQ(crc("", 0), 0u);
+  EXPECT_EQ(crc("56789", 5, crc("1234", 4)), 0xCBF43926u);  // incremental
+}
+
+TEST(Npz, ArchiveLayout) {
+  io::NpzWriter z;
+  const double v[3] = {1.0, 2.0, 3.0};
+  z.add("a", "<f8", {3}, v, sizeof v);
+  z.add_string("meta", "{\"x\": \"\xc3\xa9\"}");  // é: one code point
+  const std::string path = ::testing::TempDir() + "uvms_npz_test.npz";
+  z.write(path);
+  std::ifstream in(path, std::ios::binary);
+  const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(path.c_str());
+  ASSERT_GT(s.size(), 30u);
+  EXPECT_EQ(le32(s, 0), 0x04034b50u);  // local file header
+  EXPECT_EQ(s.substr(30, 5), "a.npy");
+  const std::string npy = s.substr(35);
+  EXPECT_EQ(npy.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
+  const std::size_t hlen = static_cast<unsigned char>(npy[8]) +
+                           256u * static_cast<unsigned char>(npy[9]);
+  EXPECT_EQ((10 + hlen) % 64, 0u);
+  EXPECT_EQ(npy.substr(10, hlen).rfind("{'descr': '<f8', 'fortran_order': False, 'shape': (3,), }",
+                                       0),
+            0u);
+  EXPECT_EQ(npy[10 + hlen - 1], '\n');
+  double back[3];
+  std::memcpy(back, npy.data() + 10 + hlen, sizeof back);
+  EXPECT_EQ(back[2], 3.0);
+  EXPECT_EQ(le32(s, 14), io::Crc32()(npy.data(), 10 + hlen + sizeof v));  // the member's CRC
+  EXPECT_NE(s.find("{'descr': '<U10', 'fortran_order': False, 'shape': (), }"), std::string::npos);
+  EXPECT_EQ(le32(s, s.size() - 22), 0x06054b50u);  // end of central directory
+  EXPECT_EQ(static_cast<unsigned char>(s[s.size() - 22 + 10]), 2u);  // two members
+}
+
+TEST(Npz, CycleLogFileHoldsEveryColumnAndTheMeta) {
+  const CaseStudy cs = paper_case_study();
+  ClosedLoop loop = make_closed_loop(cs);
+  CycleLog log;
+  loop.run_cycles(4, log);
+  const std::string path = ::testing::TempDir() + "uvms_cycle_log_test.npz";
+  io::write_cycle_log(log, path, "{\"scenario\": \"paper\"}");
+  std::ifstream in(path, std::ios::binary);
+  const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(path.c_str());
+  for (const LogColumn& c : kCycleColumns)
+    EXPECT_NE(s.find(std::string(c.name) + ".npy"), std::string::npos) << c.name;
+  EXPECT_NE(s.find("'shape': (4, 63), }"), std::string::npos);  // theta_hat
+  EXPECT_NE(s.find("'shape': (4,), }"), std::string::npos);     // t
+  EXPECT_NE(s.find("meta.npy"), std::string::npos);
+  EXPECT_THROW(io::write_cycle_log(log, "/nonexistent-dir/x.npz"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace uvms::cycle_log_test
