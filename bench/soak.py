@@ -22,7 +22,8 @@ rt    uvms-rt in real time at 1 kHz for --rt-seconds with the per-cycle log: eve
 det   Determinism: uvms-rt --mode lockstep --log twice on the same scenario, and the Python run
       (uvms.run_closed_loop, then write_log) twice in two fresh interpreters: the logs are
       compared byte for byte. The uvms-rt logs hold two measured wall-clock columns
-      (controller_ns, plant_ns) which are compared as zero; every other byte must match.
+      (controller_ns, plant_ns), and a meta with the run's wall-clock summary, which are left
+      out; every byte of every other column must match.
 
 Exit status 0 when every check passes, 1 otherwise; --json writes the figures.
 """
@@ -35,7 +36,6 @@ import json
 import math
 import os
 import shutil
-import struct
 import subprocess
 import sys
 import sysconfig
@@ -352,17 +352,12 @@ def soak_rt(exe: str, seconds: float, rate_hz: float, workdir: Path) -> dict[str
 
 # --- (c) determinism ----------------------------------------------------------------------------
 def masked_log_bytes(path: Path) -> bytes:
-    """The bytes of a uvms-rt log with the measured wall-clock columns set to zero."""
-    data = bytearray(path.read_bytes())
-    (hlen,) = struct.unpack_from("<I", data, 8)
-    header = json.loads(bytes(data[12 : 12 + hlen]))
-    off = 12 + hlen
-    for c in header["columns"]:
-        size = header["rows"] * int(c["width"]) * np.dtype(c["dtype"]).itemsize
-        if c["name"] in MEASURED_COLUMNS:
-            data[off : off + size] = bytes(size)
-        off += size
-    return bytes(data)
+    """The bytes of a uvms-rt log's columns, in file order, with the measured wall-clock columns
+    left out (the meta, which holds the run's wall-clock summary, too)."""
+    import uvms
+
+    log = uvms.read_log(path)
+    return b"".join(a.tobytes() for name, a in log.columns.items() if name not in MEASURED_COLUMNS)
 
 
 PY_RUN = """

@@ -23,7 +23,9 @@
 /// non-finite state or command, or a diverged in-process plant, sends the safe command (zero
 /// wrench and torques), stops the loop and exits 3 with a message saying what and when; the
 /// watchdog stops the loop (exit 4) when the plant has not answered for --watchdog-ms.
-/// SIGINT/SIGTERM stop the loop cleanly (exit 0).
+/// SIGINT/SIGTERM stop the loop cleanly (exit 0). The cycle itself is rt/cycle.hpp; this file
+/// parses the arguments, sets up, runs the loop and reports. --log writes the per-cycle log
+/// (sim/cycle_log.hpp) as an NPZ file after the loop (io/cycle_log_npz.hpp).
 /// Exit codes: 0 done, 2 bad arguments or scenario, 3 non-finite value, 4 watchdog, 5 --rt
 /// require refused, 6 plant unreachable.
 
@@ -44,10 +46,10 @@
 
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/io/cycle_log_npz.hpp"
+#include "uvms/rt/cycle.hpp"
 #include "uvms/rt/fixed_rate_loop.hpp"
 #include "uvms/rt/plant_interface.hpp"
 #include "uvms/rt/realtime_setup.hpp"
-#include "uvms/rt/cycle.hpp"
 #include "uvms/sim/case_study.hpp"
 #include "uvms/sim/closed_loop.hpp"
 #include "uvms/spatial/quaternion.hpp"

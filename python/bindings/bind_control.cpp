@@ -120,7 +120,11 @@ py::typing::Dict<py::str, py::array> cycle_log_to_dict(const CycleLog& log) {
 
 void bind_control(py::module_& m) {
   m.def(
-      "cycle_log_schema", [](int n_links) { return cycle_log_schema_json(n_links); },
+      "cycle_log_schema",
+      [](int n_links) {
+        if (n_links < 0) detail::fail("n_links", "must be >= 0", std::to_string(n_links));
+        return cycle_log_schema_json(n_links);
+      },
       py::arg("n_links"),
       "The columns of the per-cycle log (sim/cycle_log.hpp) for a chain of n_links, as JSON: "
       "[{name, shape ([] or [width]), unit, dtype, timing, doc}, ...] in file order.");

@@ -35,7 +35,6 @@ import time
 import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -78,7 +77,8 @@ class CycleLog:
 def read_log(path: str | os.PathLike[str]) -> CycleLog:
     """Read a log written by ``uvms-rt --log``, ``uvms run`` or :func:`write_log`."""
     try:
-        with np.load(path, allow_pickle=False) as z:
+        # the file is opened here, not by np.load, so that it is closed whatever np.load meets
+        with open(path, "rb") as f, np.load(f, allow_pickle=False) as z:
             if "meta" not in z.files:
                 raise ValueError("no 'meta' member")
             header = json.loads(str(z["meta"][()]))

@@ -54,8 +54,9 @@ TEST(NoAlloc, RtCycleOnTheInProcessPlant) {
   rt::FixedRateLoop<rt::VirtualClock> fr(vclock, 1000000);
   std::atomic<bool> stop{false};
   rt::LoopStats s;
-  expect_no_allocation("RtCycle, in-process plant",
-                       [&] { s = fr.run(50, stop, [&](const rt::CycleInfo& c) { return cycle(c); }); });
+  expect_no_allocation("RtCycle, in-process plant", [&] {
+    s = fr.run(50, stop, [&](const rt::CycleInfo& c) { return cycle(c); });
+  });
   EXPECT_EQ(s.cycles, 50);
   EXPECT_EQ(log.recorded(), 50);
   expect_no_allocation("RtCycle::read_final_state", [&] { cycle.read_final_state(50); });
@@ -69,8 +70,8 @@ TEST(NoAlloc, RtCycleSafeCommandsWatchdogAndSafeStop) {
     rt::CycleOptions o = options_of(cs);
     o.external_plant = true;
     o.watchdog_cycles = 5;
-    if (variant == 0) plant.lose_states(10, 13);  // safe commands, then fresh states
-    if (variant == 1) plant.lose_states(20, 1000);  // the watchdog
+    if (variant == 0) plant.lose_states(10, 13);     // safe commands, then fresh states
+    if (variant == 1) plant.lose_states(20, 1000);   // the watchdog
     if (variant == 2) o.inject_nan_command_at = 30;  // the safe stop
     if (variant == 2) plant.lose_states(3, 4);
     CycleLog log(loop.simulator().model().n_links(), 60);

@@ -35,14 +35,12 @@ TEST(CycleLog, SchemaWidthsFollowTheChain) {
   for (const LogColumn& c : kCycleColumns) total += c.width(n);
   // t, p0_W, Q0, nu0, 5 joint columns, p_ref, Q_ref, h0, theta_hat, 5 timings
   EXPECT_EQ(total, 1 + 3 + 4 + 6 + 5 * n + 3 + 4 + 6 + 9 * (n + 1) + 5);
-  EXPECT_EQ(kCycleColumns[static_cast<std::size_t>(cycle_column_index("theta_hat"))].width(n),
-            63);
+  EXPECT_EQ(kCycleColumns[static_cast<std::size_t>(cycle_column_index("theta_hat"))].width(n), 63);
   EXPECT_EQ(cycle_column_index("t"), 0);
   EXPECT_EQ(cycle_column_index("nope"), -1);
   EXPECT_TRUE(kCycleColumns[0].scalar);
   EXPECT_FALSE(kCycleColumns[static_cast<std::size_t>(cycle_column_index("q"))].scalar);
-  EXPECT_STREQ(kCycleColumns[static_cast<std::size_t>(cycle_column_index("flags"))].dtype(),
-               "<i8");
+  EXPECT_STREQ(kCycleColumns[static_cast<std::size_t>(cycle_column_index("flags"))].dtype(), "<i8");
   const std::string js = cycle_log_schema_json(n);
   EXPECT_NE(js.find("{\"name\": \"q\", \"shape\": [6], \"unit\": \"rad | m\", \"dtype\": \"<f8\""),
             std::string::npos)
@@ -98,19 +96,19 @@ TEST(Npz, ArchiveLayout) {
   EXPECT_EQ(s.substr(30, 5), "a.npy");
   const std::string npy = s.substr(35);
   EXPECT_EQ(npy.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
-  const std::size_t hlen = static_cast<unsigned char>(npy[8]) +
-                           256u * static_cast<unsigned char>(npy[9]);
+  const std::size_t hlen =
+      static_cast<unsigned char>(npy[8]) + 256u * static_cast<unsigned char>(npy[9]);
   EXPECT_EQ((10 + hlen) % 64, 0u);
-  EXPECT_EQ(npy.substr(10, hlen).rfind("{'descr': '<f8', 'fortran_order': False, 'shape': (3,), }",
-                                       0),
-            0u);
+  EXPECT_EQ(
+      npy.substr(10, hlen).rfind("{'descr': '<f8', 'fortran_order': False, 'shape': (3,), }", 0),
+      0u);
   EXPECT_EQ(npy[10 + hlen - 1], '\n');
   double back[3];
   std::memcpy(back, npy.data() + 10 + hlen, sizeof back);
   EXPECT_EQ(back[2], 3.0);
   EXPECT_EQ(le32(s, 14), io::Crc32()(npy.data(), 10 + hlen + sizeof v));  // the member's CRC
   EXPECT_NE(s.find("{'descr': '<U10', 'fortran_order': False, 'shape': (), }"), std::string::npos);
-  EXPECT_EQ(le32(s, s.size() - 22), 0x06054b50u);  // end of central directory
+  EXPECT_EQ(le32(s, s.size() - 22), 0x06054b50u);                    // end of central directory
   EXPECT_EQ(static_cast<unsigned char>(s[s.size() - 22 + 10]), 2u);  // two members
 }
 

@@ -273,6 +273,29 @@ TEST(RtCycle, ALongRunKeepsTheLastRowsInOrder) {
     EXPECT_DOUBLE_EQ(t[k], static_cast<double>(43 + k) * cs.dt) << k;
 }
 
+TEST(RtCycle, ADivergedInProcessPlantStopsTheLoop) {
+  const CaseStudy cs = paper_case_study();
+  ClosedLoop loop = make_closed_loop(cs);
+  rt::SimulatorPlant plant(loop.simulator(), cs.plant_substeps);
+  Vector6 bad = Vector6::Zero();
+  bad[2] = std::numeric_limits<double>::quiet_NaN();
+  const VectorX tau = VectorX::Zero(loop.simulator().model().n_links());
+  ASSERT_FALSE(loop.simulator().step(bad, tau).ok());  // the plant refused a step
+  CycleLog rows(loop.simulator().model().n_links(), 10);
+  TickClock tick;
+  rt::RtCycle<TickClock> cycle(loop, plant, rows, options_of(cs), tick);
+  const rt::LoopStats s = run(cycle, 10);
+  EXPECT_EQ(cycle.status(), RunStatus::Fault);
+  EXPECT_EQ(s.cycles, 1);
+  EXPECT_STREQ(cycle.fault_what(), "plant diverged");
+  const std::string m = cycle.fault_message();
+  EXPECT_EQ(m.rfind("plant diverged (", 0), 0u) << m;
+  EXPECT_NE(m.find("; the simulator kept its last finite state) at cycle 0"), std::string::npos)
+      << m;
+  EXPECT_EQ(rows.size(), 1);
+  EXPECT_EQ(rows.column<std::int64_t>(col("flags"))[0], kFlagSafeCommand);
+}
+
 TEST(RtCycle, NonFiniteFieldNamesTheFirstOne) {
   State x(2);
   EXPECT_EQ(rt::non_finite_field(x), "");

@@ -6,7 +6,6 @@ work. Before the fix these were NaN results, out-of-bounds reads, hangs or empty
 from __future__ import annotations
 
 import io
-
 import math
 from collections.abc import Callable
 from pathlib import Path

@@ -29,9 +29,9 @@ import pytest
 import uvms
 import uvms.case_study
 import uvms.cli
+import uvms.cycle_log
 import uvms.faults
 import uvms.plant_server
-import uvms.cycle_log
 import uvms.singularity
 from uvms import _core
 from uvms.cli import ProgressLine, main

@@ -562,6 +562,7 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "motion_cross": simple(uvms.motion_cross, V(6), V(6)),
     "force_cross": simple(uvms.force_cross, V(6), V(6)),
     "coriolis_matrix": simple(uvms.coriolis_matrix, M(6, 6, sym(6)), V(6)),
+    "cycle_log_schema": simple(uvms.cycle_log_schema, I(0, 20)),
     "shift_inertia": simple(uvms.shift_inertia, M(6, 6), V(3)),
     # model
     "Environment": lambda draw: Call(
@@ -730,6 +731,8 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "ClosedLoop.reset": loop_case("reset", STATE(6)),
     "ClosedLoop.step": loop_case("step"),
     "ClosedLoop.run": loop_case("run", N_STEPS, LOG_EVERY),
+    "ClosedLoop.run_cycles": loop_case("run_cycles", N_STEPS),
+    "ClosedLoop.end_effector_error": loop_case("end_effector_error"),
     "ClosedLoop.end_effector_pose": loop_case("end_effector_pose"),
     # sim
     "Integrator": simple(uvms.Integrator, I(0, 1)),
@@ -778,7 +781,9 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "same_case_study": simple(uvms.same_case_study, CS, CS),
     # Python functions of uvms
     "model": simple(uvms.model, S(["paper", "paper_dry", "paper_chain_2"])),
-    "CycleLog": lambda draw: Call(uvms.CycleLog, [draw(st.one_of(st.just({}), BAD_OBJ))], {}, False),
+    "CycleLog": lambda draw: Call(
+        uvms.CycleLog, [draw(st.one_of(st.just({}), BAD_OBJ))], {}, False
+    ),
     "read_log": rtlog_read_case,
     "write_log": rtlog_write_case,
     "run_closed_loop": simple(uvms.run_closed_loop, CS, S(["x"])),
@@ -802,7 +807,14 @@ EXEMPT = {
 }
 
 # These take a long time with sane arguments: fewer examples.
-SLOW = {"run_paper", "ClosedLoop", "run_closed_loop", "case_study_trajectory", "ClosedLoop.run"}
+SLOW = {
+    "run_paper",
+    "ClosedLoop",
+    "run_closed_loop",
+    "case_study_trajectory",
+    "ClosedLoop.run",
+    "ClosedLoop.run_cycles",
+}
 
 
 # --- the checks ---------------------------------------------------------------------------

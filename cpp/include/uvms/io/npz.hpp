@@ -45,8 +45,8 @@ class NpzWriter {
  public:
   /// Add `NAME.npy`: `shape` ({} for 0-d), `descr` a NumPy dtype string ("<f8", "<i8"), `data`
   /// the C-order bytes.
-  void add(const std::string& name, const std::string& descr, const std::vector<std::int64_t>& shape,
-           const void* data, std::size_t bytes) {
+  void add(const std::string& name, const std::string& descr,
+           const std::vector<std::int64_t>& shape, const void* data, std::size_t bytes) {
     std::string dict = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': (";
     for (std::size_t k = 0; k < shape.size(); ++k)  // as NumPy writes it: (3,) (4, 63) ()
       dict += (k ? ", " : "") + std::to_string(shape[k]);
@@ -140,8 +140,15 @@ class NpzWriter {
     std::vector<std::uint32_t> out;
     for (std::size_t k = 0; k < s.size();) {
       const auto c = static_cast<unsigned char>(s[k]);
-      const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
-      std::uint32_t cp = extra == 0 ? c : extra == 1 ? (c & 0x1Fu) : extra == 2 ? (c & 0x0Fu) : (c & 0x07u);
+      const int extra = c < 0x80           ? 0
+                        : (c >> 5) == 0x6  ? 1
+                        : (c >> 4) == 0xE  ? 2
+                        : (c >> 3) == 0x1E ? 3
+                                           : -1;
+      std::uint32_t cp = extra == 0   ? c
+                         : extra == 1 ? (c & 0x1Fu)
+                         : extra == 2 ? (c & 0x0Fu)
+                                      : (c & 0x07u);
       bool ok = extra >= 0 && k + static_cast<std::size_t>(extra) < s.size();
       for (int j = 1; ok && j <= extra; ++j) {
         const auto d = static_cast<unsigned char>(s[k + static_cast<std::size_t>(j)]);

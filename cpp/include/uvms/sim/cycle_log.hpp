@@ -23,6 +23,7 @@
 
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/reference.hpp"
+#include "uvms/model/chain.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -90,8 +91,17 @@ inline void put(double* p, const Eigen::MatrixBase<D>& v) noexcept {
 constexpr LogColumn f8_column(const char* name, int fixed, int per_link, int per_body,
                               const char* unit, const char* doc,
                               void (*f)(const CycleRecord&, double*)) {
-  return {name,      fixed, per_link, per_body, fixed == 1 && per_link == 0 && per_body == 0,
-          LogColumn::kFloat64, unit, false, doc,      f, nullptr};
+  return {name,
+          fixed,
+          per_link,
+          per_body,
+          fixed == 1 && per_link == 0 && per_body == 0,
+          LogColumn::kFloat64,
+          unit,
+          false,
+          doc,
+          f,
+          nullptr};
 }
 constexpr LogColumn i8_column(const char* name, const char* unit, bool timing, const char* doc,
                               void (*f)(const CycleRecord&, std::int64_t*)) {
@@ -99,8 +109,9 @@ constexpr LogColumn i8_column(const char* name, const char* unit, bool timing, c
 }
 }  // namespace detail
 
-/// The columns of the per-cycle log, in file order.
-inline constexpr std::array<LogColumn, 18> kCycleColumns{{
+/// The columns of the per-cycle log, in file order (a new column: one more entry here; a new
+/// quantity it reads: one more member of CycleRecord, filled where the record is made).
+inline constexpr std::array kCycleColumns{
     detail::f8_column("t", 1, 0, 0, "s", "plant time of the state read",
                       [](const CycleRecord& r, double* p) { *p = r.t; }),
     detail::f8_column("p0_W", 3, 0, 0, "m", "vehicle position, inertial (state read)",
@@ -143,7 +154,7 @@ inline constexpr std::array<LogColumn, 18> kCycleColumns{{
     detail::i8_column("flags", "bits", true,
                       "bit 0 safe command sent, 1 state missing, 2 stale state (CycleFlags)",
                       [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.flags; }),
-}};
+};
 
 /// Index of the column called `name` in kCycleColumns, or -1.
 constexpr int cycle_column_index(const char* name) {
