@@ -74,8 +74,15 @@ class CycleLog:
         return name in self.columns
 
 
+def _path(path: Any) -> str:
+    if isinstance(path, bytes) or not isinstance(path, str | os.PathLike):
+        raise TypeError(f"path: must be a str or an os.PathLike (got {type(path).__name__})")
+    return os.fspath(path)
+
+
 def read_log(path: str | os.PathLike[str]) -> CycleLog:
     """Read a log written by ``uvms-rt --log``, ``uvms run`` or :func:`write_log`."""
+    path = _path(path)
     try:
         # the file is opened here, not by np.load, so that it is closed whatever np.load meets
         with open(path, "rb") as f, np.load(f, allow_pickle=False) as z:
@@ -112,6 +119,7 @@ def read_log(path: str | os.PathLike[str]) -> CycleLog:
 def write_log(path: str | os.PathLike[str], log: CycleLog) -> None:
     """Write a log in the format above (columns in the log's order; a column of the schema gets
     its dtype, another one float64). The file is the same for the same log (no time stamps)."""
+    path = _path(path)
     if not isinstance(log, CycleLog):
         raise TypeError(f"log: must be a CycleLog (got {type(log).__name__})")
     known = {c["name"]: c for c in schema(log.n_links)}
