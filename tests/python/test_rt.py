@@ -166,6 +166,31 @@ def test_json_interface_lockstep(lockstep_2s):
     assert s["warm"] is False
 
 
+def test_the_log_is_an_npz_that_numpy_reads(tmp_path):
+    log = tmp_path / "ls.npz"
+    s = rt_json("--duration", "0.05", "--mode", "lockstep", "--log", str(log))
+    schema = json.loads(uvms.cycle_log_schema(6))
+    with np.load(log) as z:  # no pickle, no uvms code
+        assert sorted(z.files) == sorted([c["name"] for c in schema] + ["meta"])
+        for c in schema:
+            assert z[c["name"]].dtype == np.dtype(c["dtype"]), c["name"]
+            assert z[c["name"]].shape == (50, *c["shape"]), c["name"]
+        meta = json.loads(str(z["meta"]))
+        q = z["q"]
+    assert meta["format"] == "uvms-cycle-log"
+    assert meta["columns"] == schema
+    assert meta["meta"]["summary"] == s  # the JSON summary, in the file
+    assert meta["meta"]["uvms_version"] == uvms.__version__
+    assert np.array_equal(uvms.read_log(log)["q"], q)
+    # the Python writer writes the same format
+    assert uvms_main(["run", str(PAPER), "--out", str(tmp_path / "py"), "--duration", "0.05"]) == 0
+    with np.load(tmp_path / "py" / "log.npz") as z:
+        assert sorted(z.files) == sorted([c["name"] for c in schema] + ["meta"])
+        py = json.loads(str(z["meta"]))
+        assert py["columns"] == schema
+        assert np.array_equal(z["q"].view(np.uint64), q.view(np.uint64))
+
+
 def test_lockstep_log_equals_python_run_bit_for_bit(tmp_path, lockstep_2s):
     s, a = lockstep_2s
     assert uvms_main(["run", str(PAPER), "--out", str(tmp_path / "py"), "--duration", "2"]) == 0
