@@ -41,6 +41,7 @@ from ._core import (
     body_twists,
     case_study_trajectory,
     coriolis_matrix,
+    cycle_log_schema,
     damping_wrench,
     dh_transform,
     dump_scenario,
@@ -95,7 +96,7 @@ from ._core import (
     wrench_transport,
 )
 from .case_study import run_paper
-from .rt_log import RtLog, read_rt_log, run_closed_loop, write_rt_log
+from .cycle_log import CycleLog, read_log, run_closed_loop, write_log
 
 
 class _Itself:
@@ -138,6 +139,7 @@ __all__ = [
     "ChainParameters",
     "ClosedLoop",
     "ControllerConfig",
+    "CycleLog",
     "Damping",
     "Desired",
     "DivergenceError",
@@ -153,7 +155,6 @@ __all__ = [
     "Pose",
     "PoseReference",
     "QuinticLaw",
-    "RtLog",
     "Scenario",
     "Simulator",
     "State",
@@ -164,6 +165,7 @@ __all__ = [
     "body_twists",
     "case_study_trajectory",
     "coriolis_matrix",
+    "cycle_log_schema",
     "damping_wrench",
     "dh_transform",
     "dump_scenario",
@@ -197,7 +199,7 @@ __all__ = [
     "quat_multiply",
     "quat_to_rotation",
     "quintic",
-    "read_rt_log",
+    "read_log",
     "regressor",
     "regressor_times",
     "regressor_transpose_times",
@@ -220,5 +222,5 @@ __all__ = [
     "unskew",
     "validate_state",
     "wrench_transport",
-    "write_rt_log",
+    "write_log",
 ]

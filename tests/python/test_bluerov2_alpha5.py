@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import uvms
 from uvms.case_study import configure, error_metrics, run_case
-from uvms.rt_log import model_fingerprint
+from uvms.cycle_log import model_fingerprint
 
 SCENARIO = Path(__file__).parents[2] / "scenarios" / "bluerov2_alpha5.yaml"
 G = 9.82  # von Benzon's g
@@ -260,7 +260,7 @@ def test_uvms_run_writes_the_figures(tmp_path):
     )
     for k in range(1, 9):
         assert (tmp_path / f"fig{k}.png").stat().st_size > 1000
-    assert (tmp_path / "log.uvmslog").exists()
+    assert (tmp_path / "log.npz").exists()
 
 
 def test_uvms_paper_runs_the_study_on_the_scenario(tmp_path):
