@@ -55,6 +55,7 @@ from ._core import (
     body_twists,
     case_study_trajectory,
     coriolis_matrix,
+    cycle_log_schema,
     damping_wrench,
     dh_transform,
     dump_scenario,
@@ -110,7 +111,7 @@ from ._core import (
     wrench_transport,
 )
 from .case_study import run_paper
-from .rt_log import RtLog, read_rt_log, run_closed_loop, write_rt_log
+from .cycle_log import CycleLog, read_log, run_closed_loop, write_log
 
 
 class _Itself:
@@ -156,6 +157,7 @@ __all__ = [
     "ChainParameters",
     "ClosedLoop",
     "ControllerConfig",
+    "CycleLog",
     "Damping",
     "Desired",
     "DivergenceError",
@@ -172,7 +174,6 @@ __all__ = [
     "Pose",
     "PoseReference",
     "QuinticLaw",
-    "RtLog",
     "Scenario",
     "Simulator",
     "State",
@@ -193,6 +194,7 @@ __all__ = [
     "body_twists",
     "case_study_trajectory",
     "coriolis_matrix",
+    "cycle_log_schema",
     "damping_wrench",
     "dh_transform",
     "dump_scenario",
@@ -226,7 +228,7 @@ __all__ = [
     "quat_multiply",
     "quat_to_rotation",
     "quintic",
-    "read_rt_log",
+    "read_log",
     "regressor",
     "regressor_times",
     "regressor_transpose_times",
@@ -250,5 +252,5 @@ __all__ = [
     "unskew",
     "validate_state",
     "wrench_transport",
-    "write_rt_log",
+    "write_log",
 ]

@@ -522,18 +522,18 @@ BAD_DIR = Path("/nonexistent-uvms-dir")
 
 
 def rtlog_write_case(draw: st.DrawFn) -> Call:
-    log = uvms.RtLog({"t": np.zeros(3)}, {}, 0)
-    dest = Arg(st.just(str(_TMP / "log.uvmslog")), BAD_PATH)
-    return call(draw, uvms.write_rt_log, dest, obj(st.just(log)), errors=(OSError,))
+    log = uvms.CycleLog({"t": np.zeros(3)}, {}, 0)
+    dest = Arg(st.just(str(_TMP / "log.npz")), BAD_PATH)
+    return call(draw, uvms.write_log, dest, obj(st.just(log)), errors=(OSError,))
 
 
 def rtlog_read_case(draw: st.DrawFn) -> Call:
-    good = _TMP / "good.uvmslog"
-    uvms.write_rt_log(good, uvms.RtLog({"t": np.arange(3.0)}, {}, 0))
-    junk = _TMP / "junk.uvmslog"
+    good = _TMP / "good.npz"
+    uvms.write_log(good, uvms.CycleLog({"t": np.arange(3.0)}, {}, 0))
+    junk = _TMP / "junk.npz"
     junk.write_bytes(b"UVMSRTLG" + draw(st.binary(max_size=40)))
     bad = st.one_of(st.just(str(junk)), st.just("/etc/hostname"), st.just(str(BAD_DIR)), BAD_PATH)
-    return call(draw, uvms.read_rt_log, Arg(st.just(str(good)), bad), errors=(OSError,))
+    return call(draw, uvms.read_log, Arg(st.just(str(good)), bad), errors=(OSError,))
 
 
 _TMP = Path(os.environ.get("TMPDIR", "/tmp")) / f"uvms_properties_{os.getpid()}"
@@ -569,6 +569,7 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "motion_cross": simple(uvms.motion_cross, V(6), V(6)),
     "force_cross": simple(uvms.force_cross, V(6), V(6)),
     "coriolis_matrix": simple(uvms.coriolis_matrix, M(6, 6, sym(6)), V(6)),
+    "cycle_log_schema": simple(uvms.cycle_log_schema, I(0, 20)),
     "shift_inertia": simple(uvms.shift_inertia, M(6, 6), V(3)),
     # model
     "Environment": lambda draw: Call(
@@ -743,6 +744,8 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "ClosedLoop.reset": loop_case("reset", STATE(6)),
     "ClosedLoop.step": loop_case("step"),
     "ClosedLoop.run": loop_case("run", N_STEPS, LOG_EVERY),
+    "ClosedLoop.run_cycles": loop_case("run_cycles", N_STEPS),
+    "ClosedLoop.end_effector_error": loop_case("end_effector_error"),
     "ClosedLoop.end_effector_pose": loop_case("end_effector_pose"),
     # sim
     "Integrator": simple(uvms.Integrator, I(0, 1)),
@@ -839,9 +842,11 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "ThrusterBank.reset": on(st.builds(lambda: uvms.ThrusterBank(HEAVY)), "reset"),
     # Python functions of uvms
     "model": simple(uvms.model, S(["paper", "paper_dry", "paper_chain_2"])),
-    "RtLog": lambda draw: Call(uvms.RtLog, [draw(st.one_of(st.just({}), BAD_OBJ))], {}, False),
-    "read_rt_log": rtlog_read_case,
-    "write_rt_log": rtlog_write_case,
+    "CycleLog": lambda draw: Call(
+        uvms.CycleLog, [draw(st.one_of(st.just({}), BAD_OBJ))], {}, False
+    ),
+    "read_log": rtlog_read_case,
+    "write_log": rtlog_write_case,
     "run_closed_loop": simple(uvms.run_closed_loop, CS, S(["x"])),
     "run_paper": lambda draw: Call(
         uvms.run_paper,
@@ -863,7 +868,14 @@ EXEMPT = {
 }
 
 # These take a long time with sane arguments: fewer examples.
-SLOW = {"run_paper", "ClosedLoop", "run_closed_loop", "case_study_trajectory", "ClosedLoop.run"}
+SLOW = {
+    "run_paper",
+    "ClosedLoop",
+    "run_closed_loop",
+    "case_study_trajectory",
+    "ClosedLoop.run",
+    "ClosedLoop.run_cycles",
+}
 
 
 # --- the checks ---------------------------------------------------------------------------
