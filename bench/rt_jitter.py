@@ -1,11 +1,12 @@
 """Timing of the fixed-rate executable uvms-rt: the loop's own compute time against the hot
 benchmark, with and without waking early (--spin-us) and warming the controller (--warm), at
-1 and 10 kHz; the highest rate sustained with no overruns, the UDP round-trip cost against
+1 and 10 kHz; the allocation to the thrusters inside the loop (thruster scenarios: its time
+and iterations); the highest rate sustained with no overruns, the UDP round-trip cost against
 `uvms plant-server`, and the lockstep wall time of the case study.
 
     python bench/rt_jitter.py [--uvms-rt PATH] [--duration 5] [--rates 1000 10000] [--rt try]
                               [--spin-us 1000=200 10000=30] [--hot-ns NS | --bench-controller EXE]
-                              [--loop-only] [--json out.json]
+                              [--loop-only | --allocation-only] [--json out.json]
 
 The in-loop controller time (uvms-rt's `controller_compute_ns`: trajectory, IK, control law,
 saturation, timed inside the real-time cycle) is compared with the hot median of the same
@@ -131,6 +132,82 @@ def loop_rows(
     return rows
 
 
+#: The thruster scenarios of the allocation rows: the case study with eight thrusters (a test
+#: layout, bench/README.md), with ample limits (the pseudo-inverse mostly) and saturated (the
+#: active set iterates in every cycle of the first seconds).
+ALLOCATION_SCENARIOS = {
+    "thrusters": ROOT / "scenarios" / "faults" / "thrusters.yaml",
+    "thrusters_saturated": ROOT / "scenarios" / "faults" / "thrusters_saturated.yaml",
+}
+
+
+def allocation_rows(
+    exe: str,
+    rates: list[float],
+    duration: float,
+    rt_policy: str,
+    scenarios: dict[str, Path] | None = None,
+) -> list[dict[str, Any]]:
+    """One uvms-rt run per thruster scenario and rate (in-process plant, sleeping until the
+    deadline): the allocator's in-loop time and iterations (the summary's "allocation": h0 to
+    the thrusters every cycle, timed inside the controller's time) and their ratios to the
+    controller's time and to the period."""
+    rows = []
+    for name, path in (scenarios or ALLOCATION_SCENARIOS).items():
+        for rate in rates:
+            args = ["--scenario", str(path), "--rate-hz", f"{rate:g}"]
+            args += ["--duration", f"{duration:g}", "--rt", rt_policy]
+            s = run(exe, *args)
+            a = s["allocation"]
+            if a is None:
+                raise SystemExit(f"uvms-rt {' '.join(args)}: no allocation in the summary")
+            ctl, comp = s["controller_compute_ns"], a["compute_ns"]
+            rows.append(
+                {
+                    "scenario": name,
+                    "rate_hz": rate,
+                    "args": args,
+                    "cycles": s["cycles"],
+                    "overruns": s["overruns"],
+                    "thrusters": a["thrusters"],
+                    "allocation_compute_ns": comp,
+                    "allocation_iterations": a["iterations"],
+                    "limited_cycles": a["limited_cycles"],
+                    "not_converged": a["not_converged"],
+                    "controller_compute_ns": ctl,
+                    "allocation_p50_over_controller_p50": comp["p50"] / ctl["p50"]
+                    if ctl["p50"]
+                    else None,
+                    "allocation_p99_over_period": comp["p99"] / (1e9 / rate),
+                }
+            )
+            print(f"rt: allocation, {name}, {rate:g} Hz: done", file=sys.stderr)
+    return rows
+
+
+def render_allocation_rows(rows: list[dict[str, Any]]) -> list[str]:
+    out = [
+        "| scenario | rate | cycles | limited cycles | iterations p50 / p99 / max "
+        "| allocation p50 / p99 [µs] | controller p50 / p99 [µs] | alloc p50 / controller p50 "
+        "| alloc p99 / period |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        a, it, c = (
+            r["allocation_compute_ns"],
+            r["allocation_iterations"],
+            r["controller_compute_ns"],
+        )
+        out.append(
+            f"| `{r['scenario']}` | {r['rate_hz'] / 1000:g} kHz | {r['cycles']} "
+            f"| {r['limited_cycles']} | {it['p50']:g} / {it['p99']:g} / {it['max']:g} "
+            f"| {us(a['p50'])} / {us(a['p99'])} | {us(c['p50'])} / {us(c['p99'])} "
+            f"| {ratio(r['allocation_p50_over_controller_p50'])} "
+            f"| {100 * r['allocation_p99_over_period']:.2f} % |"
+        )
+    return out
+
+
 def ratio(x: float | None) -> str:
     return "n/a" if x is None else f"{x:.2f}"
 
@@ -201,11 +278,20 @@ def main() -> int:
     ap.add_argument("--hot-ns", type=float, default=None, help="the hot median, not measured")
     ap.add_argument("--bench-controller", default=str(BENCH_CONTROLLER))
     ap.add_argument("--loop-only", action="store_true", help="only the loop table")
+    ap.add_argument(
+        "--allocation-only", action="store_true", help="only the allocation table (thrusters)"
+    )
     ap.add_argument("--json", default=None)
     a = ap.parse_args()
     if not a.uvms_rt:
         raise SystemExit("uvms-rt not found (pip install . or --uvms-rt PATH)")
     spins = parse_spins(a.spin_us)
+    if a.allocation_only:
+        alloc = allocation_rows(a.uvms_rt, a.rates, a.duration, a.rt)
+        print("\n".join(render_allocation_rows(alloc)))
+        if a.json:
+            Path(a.json).write_text(json.dumps({"cpu_model": cpu_model(), "allocation": alloc}))
+        return 0
     hot_ns = a.hot_ns
     if hot_ns is None:
         if not Path(a.bench_controller).is_file():

@@ -1018,6 +1018,16 @@ def render_rt(result: Result) -> list[str]:
         out += [*rows, ""]
         if loop.get("note"):
             out += [f"> {loop['note']}", ""]
+        if loop.get("allocation"):
+            out += [
+                "The allocation of h0 to the thrusters inside the loop (`uvms-rt --scenario S "
+                f"--rt {loop['rt']}`, the summary's `allocation`; 8 thrusters, in-process plant, "
+                "sleeping; timed within the controller's time; shared machine: see "
+                "bench/README.md)",
+                "",
+                *rt_jitter.render_allocation_rows(loop["allocation"]),
+                "",
+            ]
     return out
 
 
@@ -1042,6 +1052,12 @@ def run_rt_loop(ctx: Context, exe: Path) -> Result:
     rows = rt_jitter.loop_rows(
         str(exe), [1000.0, 10000.0], duration, "try", hot_ns, rt_jitter.DEFAULT_SPIN_US
     )
+    allocation: list[dict[str, Any]] = []
+    try:
+        allocation = rt_jitter.allocation_rows(str(exe), [1000.0, 10000.0], duration, "try")
+    except SystemExit as e:  # an executable without the thruster path: a note, no figure
+        note = (note + "; " if note else "") + f"no allocation figures ({e})"
+        print(f"NOTE: rt: {note}", file=sys.stderr)
     return {
         "duration_s": duration,
         "rt": "try",
@@ -1050,6 +1066,7 @@ def run_rt_loop(ctx: Context, exe: Path) -> Result:
         "cpu_model": rt_jitter.cpu_model(),
         "load_average_before": Path("/proc/loadavg").read_text().split()[:3],
         "rows": rows,
+        "allocation": allocation,
         "note": note,
     }
 
@@ -1107,6 +1124,9 @@ def run_rt(ctx: Context) -> Result:
                 "warm" if "--warm" in r["args"] else "spin" if "--spin-us" in r["args"] else "sleep"
             )
             part[key] = r["controller_compute_ns"]["p99"]
+    for r in loop["allocation"]:  # the allocator's in-loop p99 at 10 kHz, per scenario
+        if r["rate_hz"] == 10000.0:
+            part[f"rt_10khz_allocation_p99_ns_{r['scenario']}"] = r["allocation_compute_ns"]["p99"]
     return part
 
 

@@ -26,8 +26,15 @@
 /// SIGINT/SIGTERM stop the loop cleanly (exit 0). The cycle itself is rt/cycle.hpp; this file
 /// parses the arguments, sets up, runs the loop and reports. --log writes the per-cycle log
 /// (sim/cycle_log.hpp) as an NPZ file after the loop (io/cycle_log_npz.hpp).
+/// With thrusters (the scenario's thrusters: section, sim/thruster_loop.hpp) the controller
+/// allocates h0 to the thrusters every cycle and sends the thrust commands; the in-process
+/// plant applies them through its thruster model (with the scenario's thruster faults), the UDP
+/// plant receives them in its COMMAND packets (rt/plant_interface.hpp; its thrusters stay
+/// healthy: plant faults act on the in-process simulator only). The log and the JSON summary
+/// ("allocation": its compute time and iterations) carry the allocator's report.
 /// Exit codes: 0 done, 2 bad arguments or scenario, 3 non-finite value, 4 watchdog, 5 --rt
-/// require refused, 6 plant unreachable.
+/// require refused, 6 plant unreachable (or it refused the run: another protocol version, chain
+/// or thruster count).
 
 #include <algorithm>
 #include <atomic>
@@ -97,7 +104,8 @@ constexpr const char* kUsage =
     "  --version           print the version (the Python package's) and exit\n"
     "\n"
     "Exit codes: 0 done (or stopped by SIGINT/SIGTERM), 2 bad arguments or scenario,\n"
-    "3 non-finite state or command, 4 watchdog, 5 --rt require refused, 6 plant unreachable.\n"
+    "3 non-finite state or command, 4 watchdog, 5 --rt require refused, 6 plant unreachable\n"
+    "or refused the run (another chain or thruster count).\n"
     "'uvms-rt: ready' on stderr: the signal handlers are installed and the loop starts.\n";
 
 struct Args {
@@ -276,14 +284,15 @@ class Runner {
         loop_(make_closed_loop(cs_)),
         plant_model_(cs_.plant),
         plant_data_(plant_model_),
-        n_(plant_model_.n_links()) {
+        n_(plant_model_.n_links()),
+        m_(loop_.thrusters().active() ? loop_.thrusters().size() : 0) {
     period_ns_ = static_cast<std::int64_t>(std::llround(cs_.dt * 1e9));
     spin_ns_ = static_cast<std::int64_t>(std::llround(args_.spin_us * 1e3));
     n_cycles_ = static_cast<std::int64_t>(std::llround(cs_.duration / cs_.dt));
     const std::int64_t cap = std::max<std::int64_t>(
         args_.log_capacity > 0 ? args_.log_capacity : std::min<std::int64_t>(n_cycles_, 1 << 21),
         1);
-    log_ = std::make_unique<CycleLog>(n_, cap);
+    log_ = std::make_unique<CycleLog>(n_, cap, m_);
     sleep_latency_.assign(static_cast<std::size_t>(cap), 0);
     if (args_.warm) {
       warm_ik_ = std::make_unique<InverseKinematics>(loop_.inverse_kinematics());
@@ -298,13 +307,14 @@ class Runner {
     if (args_.fault == "nan-state") o.inject_nan_state_at = args_.fault_cycle;
     if (args_.fault == "nan-command") o.inject_nan_command_at = args_.fault_cycle;
     if (args_.plant == "sim") {
-      plant_ = std::make_unique<rt::SimulatorPlant>(loop_.simulator(), cs_.plant_substeps);
+      plant_ = std::make_unique<rt::SimulatorPlant>(loop_.simulator(), cs_.plant_substeps,
+                                                    &loop_.thrusters());
     } else {
       const int port = rt::UdpPlant::port_from_url(args_.plant);
       const double timeout_ms =
           args_.plant_timeout_ms > 0 ? args_.plant_timeout_ms : 0.5 * cs_.dt * 1e3;
       auto udp =
-          std::make_unique<rt::UdpPlant>(port, n_, static_cast<std::int64_t>(timeout_ms * 1e6));
+          std::make_unique<rt::UdpPlant>(port, n_, static_cast<std::int64_t>(timeout_ms * 1e6), m_);
       udp_ = udp.get();
       plant_ = std::move(udp);
       o.external_plant = true;
@@ -456,6 +466,39 @@ class Runner {
     if (skip_first && !v.empty() && log_->recorded() == log_->size()) v.erase(v.begin());
     return percentiles(std::move(v));
   }
+  /// Percentiles of an allocator column over the cycles that allocated (not the safe ones).
+  Percentiles allocation_percentiles(const char* name) const {
+    const std::vector<std::int64_t> v =
+        log_->column<std::int64_t>(static_cast<std::size_t>(cycle_column_index(name)));
+    const std::vector<std::int64_t> flags =
+        log_->column<std::int64_t>(static_cast<std::size_t>(cycle_column_index("flags")));
+    std::vector<std::int64_t> kept;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if ((flags[k] & kFlagSafeCommand) == 0) kept.push_back(v[k]);
+    return percentiles(std::move(kept));
+  }
+  /// Cycles (allocated, retained rows) whose column `name` is nonzero.
+  std::int64_t allocation_count(const char* name, bool nonzero) const {
+    const std::vector<std::int64_t> v =
+        log_->column<std::int64_t>(static_cast<std::size_t>(cycle_column_index(name)));
+    const std::vector<std::int64_t> flags =
+        log_->column<std::int64_t>(static_cast<std::size_t>(cycle_column_index("flags")));
+    std::int64_t k = 0;
+    for (std::size_t r = 0; r < v.size(); ++r)
+      if ((flags[r] & kFlagSafeCommand) == 0 && (v[r] != 0) == nonzero) ++k;
+    return k;
+  }
+  /// The summary's "allocation" object (null for the ideal actuator).
+  std::string allocation_json() const {
+    if (m_ == 0) return "null";
+    return "{\"thrusters\": " + std::to_string(m_) +
+           ", \"compute_ns\": " + json_percentiles(allocation_percentiles("allocation_ns")) +
+           ", \"iterations\": " + json_percentiles(allocation_percentiles("alloc_iterations")) +
+           ", \"limited_cycles\": " + std::to_string(allocation_count("dofs_limited", true)) +
+           ", \"not_converged\": " + std::to_string(allocation_count("alloc_converged", false)) +
+           "}";
+  }
+
   Percentiles sleep_percentiles() const {
     std::vector<std::int64_t> sl(
         sleep_latency_.begin(), sleep_latency_.begin() + static_cast<std::ptrdiff_t>(log_->size()));
@@ -473,6 +516,7 @@ class Runner {
       << ", \"period_target_ns\": " << period_ns_ << ", \"cycles_planned\": " << n_cycles_
       << ", \"controller_compute_ns\": "
       << json_percentiles(column_percentiles("controller_ns", false))
+      << ", \"allocation\": " << allocation_json()
       << ", \"plant_compute_ns\": " << json_percentiles(column_percentiles("plant_ns", false))
       << ", \"wakeup_latency_ns\": "
       << json_percentiles(column_percentiles("wakeup_latency_ns", false))
@@ -514,6 +558,14 @@ class Runner {
     if (warm_ctrl_ != nullptr) std::cout << ", warm";
     std::cout << "\n";
     line("controller compute", column_percentiles("controller_ns", false));
+    if (m_ > 0) {
+      line("  of it allocation", allocation_percentiles("allocation_ns"));
+      const Percentiles it = allocation_percentiles("alloc_iterations");
+      std::cout << "  allocation to " << m_ << " thrusters: iterations p50 " << it.p50 << ", p99 "
+                << it.p99 << ", max " << it.max << "; limited cycles "
+                << allocation_count("dofs_limited", true) << ", not converged "
+                << allocation_count("alloc_converged", false) << "\n";
+    }
     line("plant compute     ", column_percentiles("plant_ns", false));
     line("wake-up latency   ", column_percentiles("wakeup_latency_ns", false));
     if (spin_ns_ > 0) line("sleep latency     ", sleep_percentiles());
@@ -535,6 +587,7 @@ class Runner {
   ChainModel plant_model_;
   ChainData plant_data_;
   int n_;
+  int m_;  // thrusters (0: the ideal actuator)
   std::int64_t period_ns_ = 1000000;
   std::int64_t spin_ns_ = 0;
   std::int64_t n_cycles_ = 0;
@@ -563,11 +616,6 @@ int main(int argc, char** argv) {
       cs = load_scenario_file(args.scenario);
       name = cs.name;
       mode = cs.mode;
-      // its plant interface carries h0, not thrusts: refuse rather than bypass the thrusters
-      if (cs.thrusters.active())
-        throw std::invalid_argument(args.scenario +
-                                    ": thrusters: not supported by uvms-rt yet (layout '" +
-                                    cs.thrusters.layout.name + "'); run it with `uvms run`");
 #else
       throw std::invalid_argument("--scenario: this uvms-rt was built without yaml-cpp");
 #endif

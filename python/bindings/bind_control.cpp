@@ -102,12 +102,14 @@ py::typing::Dict<py::str, py::array> log_to_dict(ClosedLoopLog&& log) {
   return out;
 }
 
-/// The per-cycle log (sim/cycle_log.hpp) as a dict of arrays, one per column of kCycleColumns:
-/// (N,) for a scalar column, (N, width) otherwise, float64 or int64.
+/// The per-cycle log (sim/cycle_log.hpp) as a dict of arrays, one per column of kCycleColumns
+/// present in it (the thruster columns with thrusters only): (N,) for a scalar column,
+/// (N, width) otherwise, float64 or int64.
 py::typing::Dict<py::str, py::array> cycle_log_to_dict(const CycleLog& log) {
   py::typing::Dict<py::str, py::array> out;
   const auto N = static_cast<py::ssize_t>(log.size());
   for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
+    if (!log.present(c)) continue;
     const LogColumn& col = kCycleColumns[c];
     std::vector<py::ssize_t> shape{N};
     if (!col.scalar) shape.push_back(log.width(c));
@@ -129,12 +131,16 @@ py::typing::Dict<py::str, py::array> cycle_log_to_dict(const CycleLog& log) {
 void bind_control(py::module_& m) {
   m.def(
       "cycle_log_schema",
-      [](int n_links) {
+      [](int n_links, int n_thrusters) {
         if (n_links < 0) detail::fail("n_links", "must be >= 0", std::to_string(n_links));
-        return cycle_log_schema_json(n_links);
+        if (n_thrusters < 0 || n_thrusters > kMaxThrusters)
+          detail::fail("n_thrusters", "must be in 0.." + std::to_string(kMaxThrusters),
+                       std::to_string(n_thrusters));
+        return cycle_log_schema_json(n_links, n_thrusters);
       },
-      py::arg("n_links"),
-      "The columns of the per-cycle log (sim/cycle_log.hpp) for a chain of n_links, as JSON: "
+      py::arg("n_links"), py::arg("n_thrusters") = 0,
+      "The columns of the per-cycle log (sim/cycle_log.hpp) for a chain of n_links and "
+      "n_thrusters thrusters (0: the ideal actuator, no allocator columns), as JSON: "
       "[{name, shape ([] or [width]), unit, dtype, timing, doc}, ...] in file order.");
   // regressor, Eq. (14)
   m.def(
@@ -439,8 +445,10 @@ void bind_control(py::module_& m) {
           [](ClosedLoop& loop, Eigen::Index n_steps) {
             if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
             const int n = loop.simulator().model().n_links();
+            const int nt = loop.thrusters().active() ? loop.thrusters().size() : 0;
             long long width = 0;
-            for (const LogColumn& c : kCycleColumns) width += c.width(n);
+            for (const LogColumn& c : kCycleColumns)
+              if (c.present(nt)) width += c.width(n, nt);
             uvms::bind::check_log_size("n_steps", n_steps, 2 * width);
             CycleLog log;
             try {
@@ -454,7 +462,9 @@ void bind_control(py::module_& m) {
           py::arg("n_steps"),
           "Run n_steps control periods in C++ without the GIL; returns the per-cycle log (the "
           "schema of uvms-rt's log, uvms.cycle_log_schema): row k is period k's state read, "
-          "reference, IK output, command and theta_hat after the update; timing columns zero. "
+          "reference, IK output, command and theta_hat after the update, with thrusters the "
+          "allocator's report (thrust, h0_achieved, h0_unallocated, thrusters_limited, "
+          "dofs_limited, alloc_iterations, alloc_converged); timing columns zero. "
           "Equals uvms-rt --mode lockstep bit for bit. Raises DivergenceError as run() does, its "
           "rows the rows of the periods before it.")
       .def(

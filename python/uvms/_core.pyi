@@ -1935,7 +1935,7 @@ class ClosedLoop:
         self, n_steps: typing.SupportsInt | typing.SupportsIndex
     ) -> dict[str, numpy.ndarray]:
         """
-        Run n_steps control periods in C++ without the GIL; returns the per-cycle log (the schema of uvms-rt's log, uvms.cycle_log_schema): row k is period k's state read, reference, IK output, command and theta_hat after the update; timing columns zero. Equals uvms-rt --mode lockstep bit for bit. Raises DivergenceError as run() does, its rows the rows of the periods before it.
+        Run n_steps control periods in C++ without the GIL; returns the per-cycle log (the schema of uvms-rt's log, uvms.cycle_log_schema): row k is period k's state read, reference, IK output, command and theta_hat after the update, with thrusters the allocator's report (thrust, h0_achieved, h0_unallocated, thrusters_limited, dofs_limited, alloc_iterations, alloc_converged); timing columns zero. Equals uvms-rt --mode lockstep bit for bit. Raises DivergenceError as run() does, its rows the rows of the periods before it.
         """
     def step(self) -> None:
         """
@@ -2410,9 +2410,12 @@ def body_twists(
     Body twists nu_i^i = [v; w] (each in its own frame) of bodies 0..n by the recursion of Eq. (2), shape (n+1, 6) [m/s, rad/s].
     """
 
-def cycle_log_schema(n_links: typing.SupportsInt | typing.SupportsIndex) -> str:
+def cycle_log_schema(
+    n_links: typing.SupportsInt | typing.SupportsIndex,
+    n_thrusters: typing.SupportsInt | typing.SupportsIndex = 0,
+) -> str:
     """
-    The columns of the per-cycle log (sim/cycle_log.hpp) for a chain of n_links, as JSON: [{name, shape ([] or [width]), unit, dtype, timing, doc}, ...] in file order.
+    The columns of the per-cycle log (sim/cycle_log.hpp) for a chain of n_links and n_thrusters thrusters (0: the ideal actuator, no allocator columns), as JSON: [{name, shape ([] or [width]), unit, dtype, timing, doc}, ...] in file order.
     """
 
 def case_study_trajectory(cs: Scenario) -> WaypointTrajectory:

@@ -9,6 +9,12 @@ end-effector reference at t (``p_ref``, ``Q_ref``), the inverse kinematics' outp
 9 (n+1)), and the timings ``controller_ns``, ``plant_ns``, ``wakeup_latency_ns``, ``period_ns``
 and ``flags`` (bit 0 safe command, 1 state missing, 2 stale state), int64.
 
+A run with m thrusters (the scenario's ``thrusters:`` section) adds the allocator's report of
+each cycle: ``thrust`` (m) the thrust command per thruster [N], ``h0_achieved`` (6) the wrench
+B u, ``h0_unallocated`` (6) h0 - B u, the bit masks ``thrusters_limited`` and ``dofs_limited``,
+``alloc_iterations``, ``alloc_converged`` (1 or 0) and the timing ``allocation_ns``; the header
+then says ``"n_thrusters": m``. The log of the ideal actuator (the paper's) has none of them.
+
 The file (written by ``uvms-rt --log`` from its preallocated buffers after the loop,
 ``cpp/include/uvms/io/cycle_log_npz.hpp``, and by :func:`write_log`) is a zip of ``.npy`` arrays,
 every member stored uncompressed: one array per column, (N,) for ``t`` and the int64 columns,
@@ -45,23 +51,26 @@ FORMAT = "uvms-cycle-log"
 VERSION = 2
 
 
-def schema(n_links: int) -> list[dict[str, Any]]:
-    """The columns of the per-cycle log for a chain of n_links (the C++ table, in file order)."""
-    return list(json.loads(_core.cycle_log_schema(n_links)))
+def schema(n_links: int, n_thrusters: int = 0) -> list[dict[str, Any]]:
+    """The columns of the per-cycle log for a chain of n_links and n_thrusters thrusters (0: the
+    ideal actuator, no allocator columns) (the C++ table, in file order)."""
+    return list(json.loads(_core.cycle_log_schema(n_links, n_thrusters)))
 
 
 #: Columns that depend on the run's timing, not on its numbers (excluded when two runs are
-#: compared bit for bit).
-TIMING_COLUMNS = tuple(c["name"] for c in schema(0) if c["timing"])
+#: compared bit for bit); with thrusters, ``allocation_ns`` too.
+TIMING_COLUMNS = tuple(c["name"] for c in schema(0, 1) if c["timing"])
 
 
 @dataclass
 class CycleLog:
-    """A read log: ``columns[name]`` is an (N,) or (N, width) array; ``meta`` the writer's."""
+    """A read log: ``columns[name]`` is an (N,) or (N, width) array; ``meta`` the writer's;
+    ``n_thrusters`` the thrusters of the run (0: the ideal actuator, no allocator columns)."""
 
     columns: dict[str, np.ndarray]
     meta: dict[str, Any] = field(default_factory=dict)
     n_links: int = 0
+    n_thrusters: int = 0
 
     @property
     def rows(self) -> int:
@@ -113,7 +122,12 @@ def read_log(path: str | os.PathLike[str]) -> CycleLog:
         raise ValueError(f"{path}: not a readable uvms log ({type(e).__name__}: {e})") from e
     except (EOFError, KeyError, TypeError, ValueError, zipfile.BadZipFile) as e:
         raise ValueError(f"{path}: not a readable uvms log ({type(e).__name__}: {e})") from e
-    return CycleLog(cols, dict(header.get("meta", {})), int(header["n_links"]))
+    return CycleLog(
+        cols,
+        dict(header.get("meta", {})),
+        int(header["n_links"]),
+        int(header.get("n_thrusters", 0)),
+    )
 
 
 def write_log(path: str | os.PathLike[str], log: CycleLog) -> None:
@@ -122,7 +136,10 @@ def write_log(path: str | os.PathLike[str], log: CycleLog) -> None:
     path = _path(path)
     if not isinstance(log, CycleLog):
         raise TypeError(f"log: must be a CycleLog (got {type(log).__name__})")
-    known = {c["name"]: c for c in schema(log.n_links)}
+    n_thrusters = log.n_thrusters
+    if isinstance(n_thrusters, bool) or not isinstance(n_thrusters, int) or n_thrusters < 0:
+        raise ValueError(f"log.n_thrusters: must be an integer >= 0 (got {n_thrusters!r})")
+    known = {c["name"]: c for c in schema(log.n_links, n_thrusters)}
     cols = []
     arrays = {}
     for name, a in log.columns.items():
@@ -136,6 +153,7 @@ def write_log(path: str | os.PathLike[str], log: CycleLog) -> None:
         "format": FORMAT,
         "version": VERSION,
         "n_links": log.n_links,
+        **({"n_thrusters": n_thrusters} if n_thrusters else {}),
         "rows": log.rows,
         "columns": cols,
         "meta": log.meta,
@@ -351,4 +369,6 @@ def _log(cs: Any, name: str, loop: Any, chunks: list[dict[str, np.ndarray]]) -> 
         "ee_position_error_final_m": float(np.linalg.norm(e_p)) if n_steps else None,
         "ee_orientation_error_final": float(np.linalg.norm(e_o)) if n_steps else None,
     }
-    return CycleLog(cols, meta, len(cs.plant.joints))
+    thr = cs.thrusters
+    m = len(thr.layout) if thr.active else 0
+    return CycleLog(cols, meta, len(cs.plant.joints), m)

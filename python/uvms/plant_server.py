@@ -1,12 +1,21 @@
 """``uvms plant-server``: the C++ simulator (through the bindings) as an external plant that
 answers the UDP protocol of ``uvms-rt --plant udp://127.0.0.1:PORT``.
 
-Protocol (version 1, little-endian, packed; ``cpp/include/uvms/rt/plant_interface.hpp``):
+Protocol (version 2, little-endian, packed; ``cpp/include/uvms/rt/plant_interface.hpp``):
 a 20-byte header ``magic "UVMS", uint16 version, uint16 type, uint32 n_links, uint64 seq``;
-HELLO (1) resets the plant and is answered with STATE seq 0; STATE (2) carries
+HELLO (1) carries ``uint32 n_thrusters`` (m, 0 for the ideal actuator), resets the plant and is
+answered with STATE seq 0; STATE (2) carries
 ``float64 t, p0_W[3], Q0[4], nu0[6], q[n], qdot[n]; int64 plant_ns``; COMMAND (3) carries
-``float64 h0[6], tau[n]; uint64 flags`` and is answered with STATE seq + 1 after one control
-period of simulation; BYE (4) ends a run.
+``float64 h0[6], tau[n], thrust[m]; uint64 flags`` and is answered with STATE seq + 1 after one
+control period of simulation; BYE (4) ends a run; ERROR (5), server to client, carries the
+reason as UTF-8 text: a HELLO of another protocol version, chain size or thruster count than
+the server's scenario, or a COMMAND of another length, is answered with it (the client's
+handshake stops with that message).
+
+With thrusters (the scenario's ``thrusters:`` section) the vehicle is pushed by the plant's
+thruster model (:class:`uvms.ThrusterBank`: clamp, dead band, rotor lag, thrust map) driven by the
+COMMAND's thrusts, stepped with the simulator (h0 is then informative); the scenario's thruster
+faults act on the in-process plant of ``uvms-rt`` only, the server's thrusters stay healthy.
 
 Loopback only (binds 127.0.0.1). A bounded run: the server stops by itself after
 ``idle_timeout`` seconds without packets, or after ``max_runs`` BYEs. Packet loss and delay can
@@ -33,8 +42,8 @@ import numpy as np
 from . import _core
 
 HEADER = struct.Struct("<4sHHIQ")
-VERSION = 1
-HELLO, STATE, COMMAND, BYE = 1, 2, 3, 4
+VERSION = 2
+HELLO, STATE, COMMAND, BYE, ERROR = 1, 2, 3, 4, 5
 
 
 @dataclass
@@ -91,14 +100,25 @@ def serve(
     _check("delay_prob", delay_prob, lambda v: 0.0 <= v <= 1.0, "in [0, 1]")
     n = len(cs.initial.q)
     substeps = int(cs.plant_substeps)
-    sim = _core.Simulator(_core.ChainModel(cs.plant), cs.dt / substeps)
+    dt_plant = cs.dt / substeps  # as the C++ closed loop computes it
+    sim = _core.Simulator(_core.ChainModel(cs.plant), dt_plant)
+    thr = cs.thrusters
+    m = len(thr.layout) if thr.active else 0
+    bank = _core.ThrusterBank(thr.layout) if m else None
     rng = random.Random(seed)
     stats = ServerStats()
-    cmd_size = HEADER.size + 8 * (6 + n) + 8
+    cmd_size = HEADER.size + 8 * (6 + n + m) + 8
 
     def reset() -> None:
         sim.set_state(cs.initial)
         sim.set_time(0.0)
+        if bank is not None:
+            bank.reset()
+
+    def error_packet(seq: int, reason: str) -> bytes:
+        return HEADER.pack(b"UVMS", VERSION, ERROR, n, seq) + reason.encode()
+
+    ours = f"n_links {n}, thrusters {m}" + (f" (layout '{thr.layout.name}')" if m else "")
 
     offsets = {"p0_W": 1, "Q0": 4, "nu0": 8, "q": 14, "qdot": 14 + n}
 
@@ -135,22 +155,60 @@ def serve(
                 stats.bad_packets += 1
                 continue
             magic, version, kind, n_links, seq = HEADER.unpack_from(data)
-            if magic != b"UVMS" or version != VERSION or n_links != n:
+            if magic != b"UVMS":
                 stats.bad_packets += 1
                 continue
+            if version != VERSION or n_links != n:
+                stats.bad_packets += 1
+                if kind == HELLO:  # say why instead of leaving the client to time out
+                    why = (
+                        f"protocol version {version}, this server speaks version {VERSION}"
+                        if version != VERSION
+                        else f"the client's chain has n_links {n_links}, "
+                        f"the server's scenario {ours}"
+                    )
+                    sock.sendto(error_packet(seq, why), addr)
+                continue
             if kind == HELLO:
+                hello_m = (
+                    struct.unpack_from("<I", data, HEADER.size)[0]
+                    if len(data) == HEADER.size + 4
+                    else None
+                )
+                if hello_m != m:
+                    stats.bad_packets += 1
+                    told = "no thruster count" if hello_m is None else f"thrusters {hello_m}"
+                    sock.sendto(
+                        error_packet(
+                            seq, f"the client's run has {told}, the server's scenario {ours}"
+                        ),
+                        addr,
+                    )
+                    continue
                 stats.hellos += 1
                 reset()
                 sock.sendto(state_packet(0, 0), addr)
-            elif kind == COMMAND and len(data) == cmd_size:
+            elif kind == COMMAND and len(data) != cmd_size:
+                stats.bad_packets += 1
+                sock.sendto(
+                    error_packet(
+                        seq,
+                        f"COMMAND of {len(data)} bytes, expected {cmd_size} for the server's "
+                        f"scenario ({ours})",
+                    ),
+                    addr,
+                )
+            elif kind == COMMAND:
                 stats.commands += 1
                 h0 = np.frombuffer(data, "<f8", 6, HEADER.size)
                 tau = np.frombuffer(data, "<f8", n, HEADER.size + 48)
+                thrust = np.frombuffer(data, "<f8", m, HEADER.size + 8 * (6 + n))
                 t0 = time.perf_counter_ns()
                 diverged = None
                 try:
                     for _ in range(substeps):
-                        sim.step(h0, tau)
+                        # with thrusters the vehicle gets the thruster model's wrench
+                        sim.step(h0 if bank is None else bank.step(thrust, dt_plant), tau)
                 except ValueError:  # a non-finite command: hold the state
                     stats.bad_packets += 1
                 except _core.DivergenceError as e:

@@ -33,7 +33,8 @@ std::uint32_t le32(const std::string& s, std::size_t at) {
 TEST(CycleLog, SchemaWidthsFollowTheChain) {
   const int n = 6;
   int total = 0;
-  for (const LogColumn& c : kCycleColumns) total += c.width(n);
+  for (const LogColumn& c : kCycleColumns)
+    if (c.present(0)) total += c.width(n);
   // t, p0_W, Q0, nu0, 5 joint columns, p_ref, Q_ref, h0, theta_hat, 5 timings
   EXPECT_EQ(total, 1 + 3 + 4 + 6 + 5 * n + 3 + 4 + 6 + 9 * (n + 1) + 5);
   EXPECT_EQ(kCycleColumns[static_cast<std::size_t>(cycle_column_index("theta_hat"))].width(n), 63);
@@ -47,6 +48,87 @@ TEST(CycleLog, SchemaWidthsFollowTheChain) {
             std::string::npos)
       << js;
   EXPECT_NE(js.find("{\"name\": \"t\", \"shape\": [], "), std::string::npos) << js;
+}
+
+TEST(CycleLog, ThrusterColumnsExistOnlyWithThrusters) {
+  const int n = 6, m = 8;
+  int total0 = 0, total = 0, thruster_columns = 0;
+  for (const LogColumn& c : kCycleColumns) {
+    if (c.present(0)) total0 += c.width(n, 0);
+    if (c.present(m)) total += c.width(n, m);
+    thruster_columns += c.thrusters ? 1 : 0;
+    EXPECT_TRUE(c.present(m)) << c.name;
+  }
+  // thrust (m), h0_achieved, h0_unallocated (6 each), the two masks, iterations, converged
+  // and allocation_ns (1 each)
+  EXPECT_EQ(thruster_columns, 8);
+  EXPECT_EQ(total - total0, m + 6 + 6 + 5);
+  const LogColumn& thrust = kCycleColumns[static_cast<std::size_t>(cycle_column_index("thrust"))];
+  EXPECT_EQ(thrust.width(n, m), m);
+  EXPECT_EQ(thrust.width(n, 3), 3);
+  EXPECT_FALSE(thrust.scalar);
+  EXPECT_FALSE(thrust.present(0));
+  const LogColumn& at =
+      kCycleColumns[static_cast<std::size_t>(cycle_column_index("allocation_ns"))];
+  EXPECT_TRUE(at.timing);
+  EXPECT_TRUE(at.scalar);
+  EXPECT_FALSE(
+      kCycleColumns[static_cast<std::size_t>(cycle_column_index("alloc_iterations"))].timing);
+  const std::string js0 = cycle_log_schema_json(n), js = cycle_log_schema_json(n, m);
+  EXPECT_EQ(js0.find("thrust"), std::string::npos) << js0;
+  EXPECT_EQ(js0.find("alloc"), std::string::npos) << js0;
+  EXPECT_NE(js.find("{\"name\": \"thrust\", \"shape\": [8], \"unit\": \"N\""), std::string::npos)
+      << js;
+  EXPECT_NE(js.find("{\"name\": \"dofs_limited\", \"shape\": [], "), std::string::npos) << js;
+  // a log for m thrusters stores them; for 0 it has no storage for them
+  CycleLog log0(n, 4), log8(n, 4, m);
+  const auto ti = static_cast<std::size_t>(cycle_column_index("thrust"));
+  EXPECT_FALSE(log0.present(ti));
+  EXPECT_EQ(log0.width(ti), 0);
+  EXPECT_TRUE(log8.present(ti));
+  EXPECT_EQ(log8.width(ti), m);
+  EXPECT_EQ(log8.n_thrusters(), m);
+}
+
+TEST(CycleLog, RecordWritesTheAllocationReportOrZeros) {
+  const Scenario cs = paper_scenario();
+  ClosedLoop loop = make_closed_loop(cs);
+  const int n = loop.simulator().model().n_links();
+  loop.control(cs.initial, 0.0);
+  AllocationReport rep;
+  rep.thrust = VectorT::LinSpaced(3, 1.0, 3.0);
+  rep.achieved << 1, 2, 3, 4, 5, 6;
+  rep.unallocated = -rep.achieved;
+  rep.thrusters_limited = 5u;
+  rep.dofs_limited = 32u;
+  rep.iterations = 7;
+  rep.converged = false;
+  const CycleTiming tm{1, 2, 3, 4, 0, 99};
+  CycleLog log(n, 3, 3);
+  const auto& ik = loop.inverse_kinematics().desired();
+  log.record(CycleRecord{0.0, cs.initial, loop.reference(), ik, loop.h0_command(),
+                         loop.tau_command(), loop.controller(), tm, &rep});
+  log.record(CycleRecord{0.0, cs.initial, loop.reference(), ik, loop.h0_command(),
+                         loop.tau_command(), loop.controller(), tm, nullptr});
+  auto f = [&](const char* name) {
+    return log.column<double>(static_cast<std::size_t>(cycle_column_index(name)));
+  };
+  auto i = [&](const char* name) {
+    return log.column<std::int64_t>(static_cast<std::size_t>(cycle_column_index(name)));
+  };
+  EXPECT_EQ(f("thrust"), (std::vector<double>{1, 2, 3, 0, 0, 0}));
+  EXPECT_EQ(f("h0_achieved"), (std::vector<double>{1, 2, 3, 4, 5, 6, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(f("h0_unallocated"), (std::vector<double>{-1, -2, -3, -4, -5, -6, 0, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(i("thrusters_limited"), (std::vector<std::int64_t>{5, 0}));
+  EXPECT_EQ(i("dofs_limited"), (std::vector<std::int64_t>{32, 0}));
+  EXPECT_EQ(i("alloc_iterations"), (std::vector<std::int64_t>{7, 0}));
+  EXPECT_EQ(i("alloc_converged"), (std::vector<std::int64_t>{0, 0}));
+  EXPECT_EQ(i("allocation_ns"), (std::vector<std::int64_t>{99, 99}));
+  // a report for another thruster count is not written (zeros), nothing is overrun
+  rep.thrust = VectorT::Ones(5);
+  log.record(CycleRecord{0.0, cs.initial, loop.reference(), ik, loop.h0_command(),
+                         loop.tau_command(), loop.controller(), tm, &rep});
+  EXPECT_EQ(f("thrust"), (std::vector<double>{1, 2, 3, 0, 0, 0, 0, 0, 0}));
 }
 
 TEST(CycleLog, RunCyclesRecordsWhatEachPeriodRead) {
@@ -123,8 +205,8 @@ TEST(Npz, CycleLogFileHoldsEveryColumnAndTheMeta) {
   std::ifstream in(path, std::ios::binary);
   const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::remove(path.c_str());
-  for (const LogColumn& c : kCycleColumns)
-    EXPECT_NE(s.find(std::string(c.name) + ".npy"), std::string::npos) << c.name;
+  for (const LogColumn& c : kCycleColumns)  // the ideal actuator's: no thruster columns
+    EXPECT_EQ(s.find(std::string(c.name) + ".npy") != std::string::npos, c.present(0)) << c.name;
   EXPECT_NE(s.find("'shape': (4, 63), }"), std::string::npos);  // theta_hat
   EXPECT_NE(s.find("'shape': (4,), }"), std::string::npos);     // t
   EXPECT_NE(s.find("meta.npy"), std::string::npos);

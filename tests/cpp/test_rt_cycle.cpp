@@ -1,7 +1,8 @@
 // The RT cycle (rt/cycle.hpp) in the fixed-rate loop with a virtual clock: its rows equal
 // ClosedLoop::run_cycles bit for bit on the in-process plant; against a fake plant, the safe
 // stop on a non-finite state or command, the watchdog on lost states, the saturation of the
-// command and the timings it logs.
+// command and the timings it logs; with thrusters, the same equality with the allocator's
+// report in every row, the thrusts sent to the plant and the safe command's zero thrusts.
 
 #include <gtest/gtest.h>
 
@@ -22,6 +23,7 @@
 #include "uvms/sim/cycle_log.hpp"
 #include "uvms/sim/paper.hpp"
 #include "uvms/sim/scenario.hpp"
+#include "uvms/sim/thruster_loop.hpp"
 
 namespace uvms::rt_cycle_test {
 namespace {
@@ -304,6 +306,181 @@ TEST(RtCycle, NonFiniteFieldNamesTheFirstOne) {
   EXPECT_EQ(rt::non_finite_field(x), "qdot[1] = -inf");
   x.Q0[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(rt::non_finite_field(x), "Q0[2] = nan");
+}
+
+// --- with thrusters ------------------------------------------------------------------------
+
+/// The paper's case study with eight vectored thrusters (the BlueROV2 Heavy's geometry scaled
+/// ×(10, 4, 3) to the hull; not a real vehicle), limits `lim` [N] (reverse 0.8 lim), lag 0.05 s,
+/// and two faults early: thruster 2 fails at 0.1 s (told to the allocator), thruster 5 is
+/// degraded to 60 % at 0.15 s (not told).
+Scenario thruster_scenario(double lim) {
+  Scenario cs = paper_scenario();
+  ThrusterLayout L = bluerov2_heavy_thrusters();
+  L.name = "paper_test";
+  for (Thruster& t : L.thrusters) {
+    t.position = t.position.cwiseProduct(Vector3(10.0, 4.0, 3.0));
+    t.max_forward = lim;
+    t.max_reverse = 0.8 * lim;
+    t.time_constant = 0.05;
+  }
+  cs.thrusters.layout = L;
+  ThrusterFault failed;
+  failed.thruster = 2;
+  failed.time = 0.1;
+  ThrusterFault degraded;
+  degraded.thruster = 5;
+  degraded.time = 0.15;
+  degraded.health = ThrusterHealth::degraded(0.6);
+  degraded.allocator_informed = false;
+  cs.thrusters.faults = {failed, degraded};
+  return cs;
+}
+
+/// Column c of two logs equal byte for byte (its own type).
+bool same_column(const CycleLog& a, const CycleLog& b, std::size_t c) {
+  if (kCycleColumns[c].type == LogColumn::kFloat64) {
+    const std::vector<double> x = a.column<double>(c), y = b.column<double>(c);
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) == 0;
+  }
+  const std::vector<std::int64_t> x = a.column<std::int64_t>(c), y = b.column<std::int64_t>(c);
+  return x == y;
+}
+
+TEST(RtCycle, WithThrustersInProcessRowsEqualClosedLoopRunCyclesBitForBit) {
+  const Scenario cs = thruster_scenario(450.0);  // short in the first second: saturated
+  constexpr std::int64_t kN = 400;
+  constexpr int kM = 8;
+  ClosedLoop a = make_closed_loop(cs);
+  rt::SimulatorPlant plant(a.simulator(), cs.plant_substeps, &a.thrusters());
+  CycleLog rows(a.simulator().model().n_links(), kN, kM);
+  TickClock tick;
+  tick.tick = 100;
+  rt::RtCycle<TickClock> cycle(a, plant, rows, options_of(cs), tick);
+  const rt::LoopStats s = run(cycle, kN);
+  ASSERT_EQ(s.cycles, kN);
+  ASSERT_EQ(cycle.status(), RunStatus::Running);
+  EXPECT_EQ(cycle.thrust_command().size(), kM);
+
+  ClosedLoop b = make_closed_loop(cs);
+  CycleLog ref;
+  b.run_cycles(kN, ref);
+  ASSERT_EQ(ref.n_thrusters(), kM);
+  ASSERT_EQ(rows.size(), kN);
+  ASSERT_EQ(ref.size(), kN);
+  int compared = 0;
+  for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
+    ASSERT_TRUE(rows.present(c) && ref.present(c)) << kCycleColumns[c].name;
+    if (kCycleColumns[c].timing) continue;
+    EXPECT_TRUE(same_column(rows, ref, c)) << kCycleColumns[c].name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 20);  // the 13 columns of the ideal actuator and 7 of the allocator
+  // the plants moved alike (the in-process plant applied the thrusts through its model)
+  EXPECT_EQ(a.simulator().state().p0_W, b.simulator().state().p0_W);
+  EXPECT_EQ(a.simulator().state().q, b.simulator().state().q);
+
+  // the allocator's columns against their definitions, independently of its report
+  const Matrix6T B = allocation_matrix(cs.thrusters.layout);  // healthy columns
+  const std::vector<double> u = rows.column<double>(col("thrust"));
+  const std::vector<double> ach = rows.column<double>(col("h0_achieved"));
+  const std::vector<double> una = rows.column<double>(col("h0_unallocated"));
+  const std::vector<double> h0 = rows.column<double>(col("h0"));
+  const auto tl = rows.column<std::int64_t>(col("thrusters_limited"));
+  const auto dl = rows.column<std::int64_t>(col("dofs_limited"));
+  const auto it = rows.column<std::int64_t>(col("alloc_iterations"));
+  const auto conv = rows.column<std::int64_t>(col("alloc_converged"));
+  const auto ans = rows.column<std::int64_t>(col("allocation_ns"));
+  const auto ctrl = rows.column<std::int64_t>(col("controller_ns"));
+  int limited_rows = 0, iterated_rows = 0;
+  for (std::int64_t k = 0; k < kN; ++k) {
+    const auto K = static_cast<std::size_t>(k);
+    Eigen::Map<const Eigen::Matrix<double, kM, 1>> uk(u.data() + kM * K);
+    Vector6 Bu = B * uk;
+    for (int i = 0; i < kM; ++i) {
+      const double lo = -0.8 * 450.0, hi = 450.0;
+      const bool failed = i == 2 && rows.at(col("t"), k) >= 0.1;
+      if (failed) {
+        EXPECT_EQ(uk[i], 0.0) << k;  // the allocator knows: bounds [0, 0]
+      } else {
+        EXPECT_GE(uk[i], lo - 1e-9) << k << " " << i;
+        EXPECT_LE(uk[i], hi + 1e-9) << k << " " << i;
+        const bool at_bound = std::abs(uk[i] - lo) < 1e-6 || std::abs(uk[i] - hi) < 1e-6;
+        EXPECT_EQ(((tl[K] >> i) & 1) != 0, at_bound) << k << " " << i << " " << uk[i];
+      }
+    }
+    for (int j = 0; j < 6; ++j) {
+      EXPECT_NEAR(ach[6 * K + j], Bu[j], 1e-9 * (1.0 + std::abs(Bu[j]))) << k << " " << j;
+      // h0_unallocated = h0 − B u, h0 the command allocated (the RT's saturation changes
+      // nothing here: the controller saturates to the same h0_max)
+      EXPECT_NEAR(una[6 * K + j], h0[6 * K + j] - Bu[j], 1e-9 * (1.0 + std::abs(h0[6 * K + j])))
+          << k << " " << j;
+    }
+    EXPECT_GE(it[K], 0);
+    EXPECT_TRUE(conv[K] == 0 || conv[K] == 1) << k;
+    if (it[K] < b.thrusters().allocator().max_iterations()) EXPECT_EQ(conv[K], 1) << k;
+    limited_rows += dl[K] != 0 ? 1 : 0;
+    iterated_rows += it[K] > 0 ? 1 : 0;
+    // the allocation is timed inside the controller: one tick of the clock, of three
+    EXPECT_EQ(ans[K], 100) << k;
+    EXPECT_EQ(ctrl[K], 300) << k;
+  }
+  EXPECT_GT(limited_rows, 0);  // the run was saturated: the report says so in its rows
+  EXPECT_GT(iterated_rows, 0);
+  // the ideal actuator's log of the same cycle code has no allocator columns
+  ClosedLoop ideal = make_closed_loop(paper_scenario());
+  CycleLog ideal_rows;
+  ideal.run_cycles(3, ideal_rows);
+  EXPECT_EQ(ideal_rows.n_thrusters(), 0);
+  EXPECT_FALSE(ideal_rows.present(col("thrust")));
+  EXPECT_FALSE(ideal_rows.present(col("allocation_ns")));
+}
+
+TEST(RtCycle, WithThrustersTheThrustsGoToThePlantAndTheSafeCommandIsZeroThrust) {
+  const Scenario cs = thruster_scenario(450.0);
+  ClosedLoop loop = make_closed_loop(cs);
+  FakePlant plant(cs.initial, cs.dt, 20);
+  plant.lose_states(4, 6);
+  CycleOptions o = options_of(cs);
+  o.watchdog_cycles = 5;
+  o.external_plant = true;
+  CycleLog rows(loop.simulator().model().n_links(), 20, 8);
+  TickClock tick;
+  rt::RtCycle<TickClock> cycle(loop, plant, rows, o, tick);
+  run(cycle, 20);
+  ASSERT_EQ(cycle.status(), RunStatus::Running);
+  ASSERT_EQ(plant.written(), 20u);
+  const std::vector<double> u = rows.column<double>(col("thrust"));
+  const auto it = rows.column<std::int64_t>(col("alloc_iterations"));
+  const auto ans = rows.column<std::int64_t>(col("allocation_ns"));
+  for (std::size_t k = 0; k < 20; ++k) {
+    const FakePlant::Command& c = plant.command(k);
+    ASSERT_EQ(c.thrust.size(), 8) << k;
+    const bool safe = k == 4 || k == 5;
+    EXPECT_EQ(c.safe, safe) << k;
+    for (int i = 0; i < 8; ++i) EXPECT_EQ(c.thrust[i], u[8 * k + static_cast<std::size_t>(i)]);
+    if (safe) {
+      EXPECT_EQ(c.thrust.cwiseAbs().maxCoeff(), 0.0) << k;
+      EXPECT_EQ(rows.at(col("h0_achieved"), static_cast<std::int64_t>(k), 2), 0.0);
+      EXPECT_EQ(it[k], 0);
+      EXPECT_EQ(ans[k], 0);  // no allocation in a safe cycle
+    } else {
+      EXPECT_GT(c.thrust.cwiseAbs().maxCoeff(), 0.0) << k;
+      EXPECT_EQ(ans[k], 250) << k;
+    }
+  }
+  // a non-finite command stops the loop with zero thrusts sent
+  ClosedLoop loop2 = make_closed_loop(cs);
+  FakePlant plant2(cs.initial, cs.dt, 20);
+  o.inject_nan_command_at = 3;
+  CycleLog rows2(loop2.simulator().model().n_links(), 20, 8);
+  rt::RtCycle<TickClock> cycle2(loop2, plant2, rows2, o, tick);
+  run(cycle2, 20);
+  EXPECT_EQ(cycle2.status(), RunStatus::Fault);
+  ASSERT_EQ(plant2.written(), 4u);
+  EXPECT_TRUE(plant2.command(3).safe);
+  EXPECT_EQ(plant2.command(3).thrust.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(plant2.command(2).thrust.cwiseAbs().maxCoeff(), 0.0);
 }
 
 }  // namespace

@@ -569,7 +569,7 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "motion_cross": simple(uvms.motion_cross, V(6), V(6)),
     "force_cross": simple(uvms.force_cross, V(6), V(6)),
     "coriolis_matrix": simple(uvms.coriolis_matrix, M(6, 6, sym(6)), V(6)),
-    "cycle_log_schema": simple(uvms.cycle_log_schema, I(0, 20)),
+    "cycle_log_schema": simple(uvms.cycle_log_schema, I(0, 20), I(0, 12)),
     "shift_inertia": simple(uvms.shift_inertia, M(6, 6), V(3)),
     # model
     "Environment": lambda draw: Call(

@@ -2,7 +2,10 @@
 bit for bit, real-time runs with overrun accounting (with and without the spin window and the
 warm-up) whose logs equal the lockstep run's, the UDP plant path against `uvms plant-server`
 (with injected loss and delay), the safe stop on a non-finite state, the watchdog, SIGINT after
-the ready line, and argument and scenario errors naming key and value.
+the ready line, and argument and scenario errors naming key and value. With thrusters: the
+lockstep log (the allocator's columns included) equals the Python run bit for bit, the UDP plant
+applies the thrusts it is sent (its lockstep log equals the in-process one) and a plant for
+another thruster count refuses the run with a message.
 
 Timing: nothing here waits a fixed time for the executable; time budgets are generous and bound
 medians or the 2000-cycle p99 (its 20th worst cycle), never a maximum."""
@@ -29,6 +32,18 @@ from uvms.cycle_log import TIMING_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "scenarios" / "paper.yaml"
+THRUSTERS = ROOT / "scenarios" / "faults" / "thrusters.yaml"
+THRUSTERS_SATURATED = ROOT / "scenarios" / "faults" / "thrusters_saturated.yaml"
+ALLOCATOR_COLUMNS = (
+    "thrust",
+    "h0_achieved",
+    "h0_unallocated",
+    "thrusters_limited",
+    "dofs_limited",
+    "alloc_iterations",
+    "alloc_converged",
+    "allocation_ns",
+)
 KEYS = ("controller_compute_ns", "plant_compute_ns", "wakeup_latency_ns", "period_ns")
 
 
@@ -76,7 +91,7 @@ def rt_json(*args: str) -> dict[str, Any]:
 class PlantServer:
     """`uvms plant-server --port 0` in a subprocess; .port is the port it announced."""
 
-    def __init__(self, *extra: str) -> None:
+    def __init__(self, *extra: str, scenario: Path = PAPER) -> None:
         self.proc = subprocess.Popen(
             [
                 sys.executable,
@@ -86,7 +101,7 @@ class PlantServer:
                 "--port",
                 "0",
                 "--scenario",
-                str(PAPER),
+                str(scenario),
                 "--idle-timeout",
                 "3",
                 "--max-runs",
@@ -487,3 +502,157 @@ def test_bad_spin_options_are_rejected_with_a_message(args, fragment):
     assert p.returncode == 2, p.stderr
     assert fragment in p.stderr
     assert p.stdout == ""  # nothing ran
+
+
+# --- with thrusters ---------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def thruster_scenario(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The saturated thruster scenario for 1 s with two faults early: thruster 4 fails at 0.3 s
+    (the allocator is told: reconfigured), thruster 1 fails at 0.6 s (not told: unknown)."""
+    cs = uvms.load_scenario(str(THRUSTERS_SATURATED))
+    told = uvms.ThrusterFault()
+    told.thruster = 4
+    told.time = 0.3
+    unknown = uvms.ThrusterFault()
+    unknown.thruster = 1
+    unknown.time = 0.6
+    unknown.allocator_informed = False
+    cs.thrusters.faults = [told, unknown]
+    cs.duration = 1.0
+    path = tmp_path_factory.mktemp("thrusters") / "thrusters_1s.yaml"
+    uvms.dump_scenario(cs, str(path), "thrusters_1s", "lockstep")
+    return path
+
+
+def test_lockstep_with_thrusters_equals_python_run_bit_for_bit(tmp_path, thruster_scenario):
+    rt_log = tmp_path / "rt.npz"
+    s = rt_json("--scenario", str(thruster_scenario), "--log", str(rt_log))
+    assert s["cycles"] == 1000
+    assert s["stopped"] == "completed"
+    a_sum = s["allocation"]
+    assert a_sum["thrusters"] == 8
+    assert a_sum["limited_cycles"] > 0  # saturated
+    assert a_sum["iterations"]["max"] >= 1  # the active set iterated
+    assert a_sum["compute_ns"]["p50"] >= 0
+    assert uvms_main(["run", str(thruster_scenario), "--out", str(tmp_path / "py")]) == 0
+    a = uvms.read_log(rt_log)
+    b = uvms.read_log(tmp_path / "py" / "log.npz")
+    assert a.rows == b.rows == 1000
+    assert a.n_thrusters == b.n_thrusters == 8
+    assert_logs_bit_identical(a, b)  # the allocator's columns included
+    for name in ALLOCATOR_COLUMNS:
+        assert name in a, name
+    assert a["thrust"].shape == (1000, 8)
+    assert a["h0_achieved"].shape == a["h0_unallocated"].shape == (1000, 6)
+    assert a["dofs_limited"].dtype == np.int64
+    assert b["thrusters_limited"].dtype == np.int64  # the Python writer keeps the dtypes
+    # the allocator's columns against their definitions (B from the layout, independently)
+    cs = uvms.load_scenario(str(thruster_scenario))
+    B = uvms.allocation_matrix(cs.thrusters.layout)
+    u, t = a["thrust"], a["t"]
+    np.testing.assert_allclose(a["h0_achieved"], u @ B.T, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(a["h0_unallocated"], a["h0"] - u @ B.T, rtol=1e-9, atol=1e-7)
+    lo, hi = -0.8 * 410.0, 410.0
+    assert np.all(u >= lo - 1e-9)
+    assert np.all(u <= hi + 1e-9)
+    assert np.all(u[t >= 0.3, 4] == 0.0)  # told: its bounds are [0, 0]
+    assert np.any(u[t >= 0.6, 1] != 0.0)  # not told: the allocator still uses it
+    at_bound = (np.abs(u - lo) < 1e-6) | (np.abs(u - hi) < 1e-6)
+    bits = (a["thrusters_limited"][:, None] >> np.arange(8)) & 1
+    ok = ~((t >= 0.3)[:, None] & (np.arange(8) == 4))  # a failed thruster: limited by health
+    assert np.array_equal(bits.astype(bool)[ok], at_bound[ok])
+    assert np.any(a["dofs_limited"] != 0)
+    assert set(np.unique(a["alloc_converged"])) <= {0, 1}
+    assert np.all(a["alloc_iterations"] >= 0)
+    # the summary's figures are the log's
+    assert a_sum["limited_cycles"] == int(np.count_nonzero(a["dofs_limited"]))
+    assert a_sum["iterations"]["max"] == a["alloc_iterations"].max()
+    assert a_sum["compute_ns"]["max"] == a["allocation_ns"].max()
+    # the ideal actuator's log has none of the allocator's columns, nor the header key
+    with np.load(tmp_path / "py" / "log.npz") as z:
+        assert json.loads(str(z["meta"]))["n_thrusters"] == 8
+    ideal = tmp_path / "ideal.npz"
+    rt_json("--duration", "0.01", "--mode", "lockstep", "--log", str(ideal))
+    with np.load(ideal) as z:
+        assert not set(ALLOCATOR_COLUMNS) & set(z.files)
+        assert "n_thrusters" not in json.loads(str(z["meta"]))
+    assert uvms.read_log(ideal).n_thrusters == 0
+
+
+def test_realtime_with_thrusters_equals_lockstep(tmp_path, thruster_scenario):
+    """In-process plant, wall-clock timing: the same rows; the allocation is timed."""
+    rt_log, ls_log = tmp_path / "rt.npz", tmp_path / "ls.npz"
+    s = rt_json(
+        "--scenario",
+        str(thruster_scenario),
+        "--mode",
+        "realtime",
+        "--duration",
+        "0.3",
+        "--log",
+        str(rt_log),
+    )
+    rt_json("--scenario", str(thruster_scenario), "--duration", "0.3", "--log", str(ls_log))
+    a, b = uvms.read_log(rt_log), uvms.read_log(ls_log)
+    assert s["cycles"] == a.rows == 300
+    assert_logs_bit_identical(a, b)
+    assert np.all(a["allocation_ns"] > 0)
+    assert np.all(a["allocation_ns"] <= a["controller_ns"])  # timed within the controller
+    assert s["allocation"]["compute_ns"]["p99"] < 0.5e6  # a generous budget: half a period
+
+
+def test_udp_plant_server_applies_the_thrusts(tmp_path):
+    # lockstep over UDP with a generous timeout: every state arrives, and the server's plant
+    # (the thruster model and the simulator through the bindings) gives the in-process rows
+    udp_log, ls_log = tmp_path / "udp.npz", tmp_path / "ls.npz"
+    with PlantServer(scenario=THRUSTERS) as server:
+        s = rt_json(
+            "--scenario",
+            str(THRUSTERS),
+            "--duration",
+            "0.5",
+            "--mode",
+            "lockstep",
+            "--plant",
+            server.url,
+            "--plant-timeout-ms",
+            "2000",
+            "--log",
+            str(udp_log),
+        )
+        assert server.wait() == 0
+    assert s["cycles"] == 500
+    assert s["stopped"] == "completed"
+    assert s["states_missing"] == 0
+    assert s["allocation"]["thrusters"] == 8
+    rt_json(
+        "--scenario",
+        str(THRUSTERS),
+        "--duration",
+        "0.5",
+        "--mode",
+        "lockstep",
+        "--log",
+        str(ls_log),
+    )
+    a, b = uvms.read_log(udp_log), uvms.read_log(ls_log)
+    assert_logs_bit_identical(a, b)
+    # the vehicle moved by the thrusts: with h0 applied instead it would not be these rows
+    assert np.any(a["h0"] != a["h0_achieved"])
+
+
+@pytest.mark.parametrize(
+    ("server_scenario", "client_scenario", "fragment"),
+    [
+        (PAPER, THRUSTERS, "the client's run has thrusters 8, the server's scenario n_links 6, "),
+        (THRUSTERS, PAPER, "thrusters 0, the server's scenario n_links 6, thrusters 8 (layout"),
+    ],
+)
+def test_udp_plant_for_other_thrusters_refuses_the_run(server_scenario, client_scenario, fragment):
+    with PlantServer(scenario=server_scenario) as server:
+        p = rt("--scenario", str(client_scenario), "--duration", "0.1", "--plant", server.url)
+    assert p.returncode == 6, p.stderr
+    assert "refused the run: " in p.stderr, p.stderr
+    assert fragment in p.stderr, p.stderr

@@ -8,7 +8,10 @@
 - rank after every single and double failure against numpy.linalg.matrix_rank, and the capacity per
   DOF against scipy.optimize.linprog (HiGHS);
 - the plant's thrusters: time constant, exact discretisation for dt >> tau, dead band, limits;
-- bad arguments name the field and the value.
+- bad arguments name the field and the value;
+- the per-cycle log with thrusters: the allocator's columns in the schema only with thrusters,
+  ClosedLoop.run_cycles / uvms.run_closed_loop rows against B u and h0 - B u, and the NPZ file
+  (write_log / read_log) keeping their dtypes and the thruster count.
 """
 
 from __future__ import annotations
@@ -248,3 +251,85 @@ def test_bad_arguments_name_the_field(layout):
         uvms.Allocator(layout).allocate([1, 2, 3])
     with pytest.raises(ValueError, match=r"layout: has no thrusters"):
         uvms.Allocator(uvms.ThrusterLayout())
+
+
+# --- the per-cycle log with thrusters -----------------------------------------------------------
+
+ALLOCATOR_COLUMNS = {
+    "thrust",
+    "h0_achieved",
+    "h0_unallocated",
+    "thrusters_limited",
+    "dofs_limited",
+    "alloc_iterations",
+    "alloc_converged",
+    "allocation_ns",
+}
+
+
+def test_cycle_log_schema_has_the_allocator_columns_only_with_thrusters():
+    ideal = {c["name"]: c for c in uvms.cycle_log.schema(6)}
+    thr = {c["name"]: c for c in uvms.cycle_log.schema(6, 8)}
+    assert not ALLOCATOR_COLUMNS & set(ideal)
+    assert set(thr) == set(ideal) | ALLOCATOR_COLUMNS
+    assert thr["thrust"]["shape"] == [8]
+    assert {c["name"]: c for c in uvms.cycle_log.schema(6, 3)}["thrust"]["shape"] == [3]
+    assert thr["h0_achieved"]["shape"] == thr["h0_unallocated"]["shape"] == [6]
+    for name in ("thrusters_limited", "dofs_limited", "alloc_iterations", "alloc_converged"):
+        assert thr[name]["shape"] == [], name
+        assert thr[name]["dtype"] == "<i8", name
+        assert thr[name]["timing"] is False, name
+    assert thr["allocation_ns"]["timing"] is True
+    assert "allocation_ns" in uvms.cycle_log.TIMING_COLUMNS
+    for bad in (-1, 13):
+        with pytest.raises(ValueError, match=rf"n_thrusters: must be in 0..12 .*{bad}"):
+            uvms.cycle_log_schema(6, bad)
+
+
+def thruster_case(limit: float) -> uvms.Scenario:
+    """The case study with the test layout of uvms.faults (limits `limit` N, reverse 0.8)."""
+    from uvms.faults import paper_test_thrusters
+
+    text = uvms.scenario_to_yaml(uvms.paper_case_study()) + paper_test_thrusters(limit)
+    return uvms.load_scenario_string(text)
+
+
+def test_run_cycles_and_read_log_carry_the_allocator_report(tmp_path):
+    cs = thruster_case(410.0)  # saturated early
+    cs.duration = 0.2
+    log, _ = uvms.run_closed_loop(cs, "thr", chunk_steps=70)  # chunks: the same rows
+    assert log.n_thrusters == 8
+    assert set(log.columns) >= ALLOCATOR_COLUMNS
+    rows = uvms.ClosedLoop(cs).run_cycles(200)
+    for name in log.columns:
+        assert np.array_equal(log[name], rows[name]), name
+    # against the definitions: B u, h0 - B u, the limits
+    B = uvms.allocation_matrix(cs.thrusters.layout)
+    u = rows["thrust"]
+    assert u.shape == (200, 8)
+    np.testing.assert_allclose(rows["h0_achieved"], u @ B.T, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(rows["h0_unallocated"], rows["h0"] - u @ B.T, atol=1e-7)
+    assert np.all((u >= -328.0 - 1e-9) & (u <= 410.0 + 1e-9))
+    assert np.any(rows["dofs_limited"] != 0)
+    assert np.all(rows["allocation_ns"] == 0)  # not timed outside uvms-rt
+    # the file keeps the dtypes and the thruster count
+    path = tmp_path / "thr.npz"
+    uvms.write_log(path, log)
+    back = uvms.read_log(path)
+    assert back.n_thrusters == 8
+    assert list(back.columns) == list(log.columns)
+    for name in log.columns:
+        assert back[name].dtype == log[name].dtype, name
+        assert np.array_equal(back[name], log[name]), name
+    # the ideal actuator's run has none of them
+    ideal = uvms.ClosedLoop(uvms.paper_case_study()).run_cycles(2)
+    assert not ALLOCATOR_COLUMNS & set(ideal)
+
+
+def test_write_log_checks_the_thruster_count(tmp_path):
+    log = uvms.CycleLog({"t": np.zeros(2)}, {}, 0, -1)
+    with pytest.raises(ValueError, match=r"log.n_thrusters: must be an integer >= 0 \(got -1\)"):
+        uvms.write_log(tmp_path / "x.npz", log)
+    log.n_thrusters = 99
+    with pytest.raises(ValueError, match=r"n_thrusters: must be in 0..12"):
+        uvms.write_log(tmp_path / "x.npz", log)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "uvms/model/chain.hpp"
+#include "uvms/model/thrusters.hpp"
 #include "uvms/rt/plant_interface.hpp"
 #include "uvms/types.hpp"
 
@@ -21,6 +22,7 @@ class FakePlant final : public rt::PlantInterface {
     std::int64_t cycle = -1;
     Vector6 h0 = Vector6::Zero();
     double tau0 = 0.0;
+    VectorT thrust;  ///< empty for the ideal actuator
     bool safe = false;
   };
 
@@ -51,12 +53,13 @@ class FakePlant final : public rt::PlantInterface {
     return true;
   }
   bool write_command(std::int64_t cycle, const Vector6& h0, const VectorX& tau,
-                     bool safe) noexcept override {
+                     const VectorT& thrust, bool safe) noexcept override {
     if (written_ < commands_.size()) {
       Command& c = commands_[written_++];
       c.cycle = cycle;
       c.h0 = h0;
       c.tau0 = tau.size() > 0 ? tau[0] : 0.0;
+      c.thrust = thrust;  // fixed capacity: no allocation
       c.safe = safe;
     }
     return true;

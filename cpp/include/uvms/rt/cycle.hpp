@@ -10,6 +10,11 @@
 /// sends the safe command and the watchdog stops the loop after `watchdog_cycles` in a row.
 /// After a fault the in-process plant is not stepped again (the safe command is what a real
 /// plant would hold); an external plant (`external_plant`) still receives it.
+/// With thrusters (sim/thruster_loop.hpp) control() also allocates h₀ to the thrusters (timed:
+/// the log's allocation_ns) and the command sent is the allocated thrust per thruster, which
+/// the allocator keeps within the thrusters' limits (h₀ and τ are still saturated and sent; the
+/// plant is pushed by the thrusts through its thruster model); the row carries the allocator's
+/// report. The safe command is then zero thrusts, and its row a report of zero thrusts.
 /// The cycle allocates nothing, locks nothing, throws nothing, prints nothing; the fault is
 /// described (fault_message(), allocating) after the loop.
 
@@ -19,7 +24,9 @@
 #include <sstream>
 #include <string>
 
+#include "uvms/control/allocation.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/model/thrusters.hpp"
 #include "uvms/rt/fixed_rate_loop.hpp"
 #include "uvms/rt/plant_interface.hpp"
 #include "uvms/sim/closed_loop.hpp"
@@ -83,10 +90,14 @@ class RtCycle {
                      ? options.tau_max
                      : VectorX::Constant(n_, std::numeric_limits<double>::infinity())),
         tau_cmd_(VectorX::Zero(n_)),
+        thr_(loop.thrusters().active()),
+        thrust_cmd_(VectorT::Zero(thr_ ? loop.thrusters().size() : 0)),
         watchdog_cycles_(options.watchdog_cycles < 1 ? 1 : options.watchdog_cycles),
         external_(options.external_plant),
         nan_state_at_(options.inject_nan_state_at),
-        nan_command_at_(options.inject_nan_command_at) {}
+        nan_command_at_(options.inject_nan_command_at) {
+    safe_report_.thrust = thrust_cmd_;  // zeros; B u = 0, nothing unallocated of h₀ = 0
+  }
 
   /// One cycle (see @file). No allocation, no exception.
   bool operator()(const CycleInfo& c) noexcept {
@@ -119,13 +130,14 @@ class RtCycle {
     }
     if (!safe) {
       const std::int64_t t0 = clock_.now();
-      loop_.control(x_, t_);
+      loop_.control(x_, t_, clock_, tm.allocation_ns);
       // the controller's command through the scenario's actuator faults (sim/faults.hpp)
       h0_cmd_ = loop_.h0_command().cwiseMax(-h0_max_).cwiseMin(h0_max_);
       tau_cmd_ = loop_.tau_command().cwiseMax(-tau_max_).cwiseMin(tau_max_);
+      if (thr_) thrust_cmd_ = loop_.thrusters().report().thrust;  // same size: no allocation
       tm.controller_ns = clock_.now() - t0;
       if (c.cycle == nan_command_at_) h0_cmd_[0] = std::numeric_limits<double>::quiet_NaN();
-      if (!(h0_cmd_.allFinite() && tau_cmd_.allFinite())) {
+      if (!(h0_cmd_.allFinite() && tau_cmd_.allFinite() && thrust_cmd_.allFinite())) {
         safe = true;
         go_on = false;
         stop(RunStatus::Fault, c.cycle, "non-finite command");
@@ -134,13 +146,16 @@ class RtCycle {
     if (safe) {
       h0_cmd_.setZero();
       tau_cmd_.setZero();
+      thrust_cmd_.setZero();
       tm.flags |= kFlagSafeCommand;
       ++safe_commands_;
     }
-    if (go_on || external_) plant_.write_command(c.cycle, h0_cmd_, tau_cmd_, safe);
+    if (go_on || external_) plant_.write_command(c.cycle, h0_cmd_, tau_cmd_, thrust_cmd_, safe);
     tm.plant_ns = plant_.plant_ns();
+    const AllocationReport* report = nullptr;
+    if (thr_) report = safe ? &safe_report_ : &loop_.thrusters().report();
     log_.record(CycleRecord{t_, x_, loop_.reference(), loop_.inverse_kinematics().desired(),
-                            h0_cmd_, tau_cmd_, loop_.controller(), tm});
+                            h0_cmd_, tau_cmd_, loop_.controller(), tm, report});
     return go_on;
   }
 
@@ -158,6 +173,8 @@ class RtCycle {
   [[nodiscard]] double time() const noexcept { return t_; }
   [[nodiscard]] const Vector6& h0_command() const noexcept { return h0_cmd_; }
   [[nodiscard]] const VectorX& tau_command() const noexcept { return tau_cmd_; }
+  /// The thrust per thruster sent last (empty for the ideal actuator).
+  [[nodiscard]] const VectorT& thrust_command() const noexcept { return thrust_cmd_; }
 
   /// After the loop: read the state after the last command (cycle `cycles`), when no fault
   /// stopped the run. Returns whether a state was read.
@@ -203,6 +220,9 @@ class RtCycle {
   VectorX tau_max_;
   Vector6 h0_cmd_ = Vector6::Zero();
   VectorX tau_cmd_;
+  bool thr_;
+  VectorT thrust_cmd_;
+  AllocationReport safe_report_;
   std::int64_t watchdog_cycles_;
   bool external_;
   std::int64_t nan_state_at_, nan_command_at_;

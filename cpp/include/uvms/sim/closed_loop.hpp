@@ -10,6 +10,7 @@
 /// plant is pushed by the thruster model's wrench; the layout `ideal` changes nothing.
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "uvms/control/adaptive_controller.hpp"
@@ -143,6 +144,17 @@ class ClosedLoop {
   /// With thrusters, the command is allocated (the thruster faults due at t first), and when
   /// the allocation leaves a degree of freedom short the update law (16) counts as saturated.
   void control(const State& x, double t) noexcept {
+    NoClock clock;
+    std::int64_t allocation_ns = 0;
+    control(x, t, clock, allocation_ns);
+  }
+
+  /// control(x, t), with the allocation timed on `clock` (a `std::int64_t now()` [ns], read
+  /// twice around the allocator, and only with thrusters): allocation_ns is its compute time
+  /// (0 for the ideal layout). The numbers are those of control(x, t).
+  template <typename Clock>
+  void control(const State& x, double t, Clock& clock, std::int64_t& allocation_ns) noexcept {
+    allocation_ns = 0;
     faults_.plant_events(t, sim_);
     const State& x_meas = faults_.measure(x);
     ref_ = traj_.evaluate(t);
@@ -155,7 +167,9 @@ class ClosedLoop {
     thr_.events(t);
     ctrl_.compute(x_meas, d);
     faults_.command(t, ctrl_.h0(), ctrl_.tau(), h0_cmd_, tau_cmd_);
+    const std::int64_t t0 = clock.now();
     const AllocationReport& r = thr_.allocate(h0_cmd_);
+    allocation_ns = clock.now() - t0;
     if (thr_.config().adaptation_follows_allocation && r.limited()) ctrl_.mark_saturated();
     ctrl_.adapt(dt_);
   }
@@ -167,6 +181,8 @@ class ClosedLoop {
   [[nodiscard]] const FaultInjector& faults() const noexcept { return faults_; }
   /// The thrusters: allocator, its last report, the plant's thruster model.
   [[nodiscard]] const ThrusterLoop& thrusters() const noexcept { return thr_; }
+  /// The thrusters, for an in-process plant that steps their model (rt/plant_interface.hpp).
+  [[nodiscard]] ThrusterLoop& thrusters() noexcept { return thr_; }
 
   /// The plant half of step(): plant_substeps simulator steps with h₀ and τ held, up to the
   /// first one that is not ok() (its status is returned). With thrusters the vehicle gets the
@@ -209,21 +225,27 @@ class ClosedLoop {
 
   /// Run n_steps control periods recording each one's row of the per-cycle log
   /// (sim/cycle_log.hpp: the state read, the reference at its time, the IK output, the command
-  /// sent, θ̂ after the update; timings zero). `log` is rebuilt first when it is too small or
-  /// for another chain (allocates then, not in the loop); its rows equal those of
-  /// `uvms-rt --mode lockstep` bit for bit (the same control() and actuate()). Throws
-  /// DivergenceError as run() does, with `log` holding the rows of the periods before it.
+  /// sent, θ̂ after the update, with thrusters the allocator's report; timings zero). `log` is
+  /// rebuilt first when it is too small or for another chain or thruster count (allocates then,
+  /// not in the loop); its rows equal those of `uvms-rt --mode lockstep` bit for bit (the same
+  /// control() and actuate()). Throws DivergenceError as run() does, with `log` holding the
+  /// rows of the periods before it.
   void run_cycles(Eigen::Index n_steps, CycleLog& log) {
     if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
     const int n = sim_.model().n_links();
-    if (log.n_links() != n || log.capacity() < n_steps) log = CycleLog(n, n_steps);
+    const int m = thr_.active() ? thr_.size() : 0;
+    if (log.n_links() != n || log.n_thrusters() != m || log.capacity() < n_steps)
+      log = CycleLog(n, n_steps, m);
     log.clear();
     const CycleTiming timing;
+    const AllocationReport* report = thr_.active() ? &thr_.report() : nullptr;
     for (Eigen::Index k = 0; k < n_steps; ++k) {
       x_read_ = sim_.state();  // same sizes: no allocation
       const double t = sim_.time();
       control(x_read_, t);
-      log.record(CycleRecord{t, x_read_, ref_, ik_.desired(), h0_cmd_, tau_cmd_, ctrl_, timing});
+      if (report != nullptr) report = &thr_.report();  // the stage after the faults due at t
+      log.record(
+          CycleRecord{t, x_read_, ref_, ik_.desired(), h0_cmd_, tau_cmd_, ctrl_, timing, report});
       const Vector6 h0 = h0_cmd_;
       const StepStatus s = actuate(h0, tau_cmd_);
       if (!s.ok()) {
@@ -307,6 +329,11 @@ class ClosedLoop {
       log.alloc_iterations[r] = a.iterations;
     }
   }
+
+  /// The clock of control(x, t): no timing.
+  struct NoClock {
+    [[nodiscard]] static std::int64_t now() noexcept { return 0; }
+  };
 
   Simulator sim_;
   AdaptiveController ctrl_;

@@ -12,6 +12,13 @@
 /// The file (io/npz.hpp, written after the loop) is an NPZ that `numpy.load` reads: one array
 /// per column, (N,) or (N, width), plus `meta`, a JSON string (the schema, the writer's
 /// figures); reader `uvms.read_log(path)`.
+///
+/// With thrusters (sim/thruster_loop.hpp) a row also carries what the allocator did in the
+/// cycle (control/allocation.hpp's AllocationReport): the thrust command per thruster, the
+/// achieved wrench B u, the unallocated part h₀ − B u, the limited thrusters and degrees of
+/// freedom, the iterations and the convergence, and the allocation's compute time. These
+/// columns exist only in a log made for m > 0 thrusters: the log of the ideal 6-DOF actuator
+/// (the paper's case) has exactly the columns it had without them.
 
 #include <algorithm>
 #include <array>
@@ -22,6 +29,7 @@
 #include <vector>
 
 #include "uvms/control/adaptive_controller.hpp"
+#include "uvms/control/allocation.hpp"
 #include "uvms/control/reference.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/types.hpp"
@@ -42,11 +50,13 @@ struct CycleTiming {
   std::int64_t wakeup_latency_ns = 0;
   std::int64_t period_ns = 0;
   std::int64_t flags = 0;
+  std::int64_t allocation_ns = 0;  ///< with thrusters: the allocator's compute time
 };
 
 /// What one cycle saw and did: the state read at plant time t, the end-effector reference at t,
 /// the inverse kinematics' output, the command sent (after saturation and safety), the
-/// controller after its update, and the timings.
+/// controller after its update, the timings, and with thrusters the allocator's report of the
+/// cycle (null for the ideal layout; its thrusts are the ones sent).
 struct CycleRecord {
   double t;
   const State& x;
@@ -56,14 +66,17 @@ struct CycleRecord {
   const VectorX& tau;
   const AdaptiveController& controller;
   const CycleTiming& timing;
+  const AllocationReport* allocation;
 };
 
-/// One column of the log. Its width per row is fixed + per_link·n + per_body·(n+1) for a chain
-/// of n links; `scalar` columns (width 1) are stored as (N,), the others as (N, width).
+/// One column of the log. Its width per row is fixed + per_link·n + per_body·(n+1) +
+/// per_thruster·m for a chain of n links and m thrusters; `scalar` columns (width 1) are stored
+/// as (N,), the others as (N, width). A `thrusters` column exists only in a log with m > 0.
 struct LogColumn {
   enum Type { kFloat64, kInt64 };
   const char* name;
-  int fixed, per_link, per_body;
+  int fixed, per_link, per_body, per_thruster;
+  bool thrusters;
   bool scalar;
   Type type;
   const char* unit;
@@ -74,8 +87,12 @@ struct LogColumn {
   void (*f8)(const CycleRecord&, double*);        ///< kFloat64: write the row's width values
   void (*i8)(const CycleRecord&, std::int64_t*);  ///< kInt64: write the row's width values
 
-  [[nodiscard]] constexpr int width(int n_links) const noexcept {
-    return fixed + per_link * n_links + per_body * (n_links + 1);
+  [[nodiscard]] constexpr int width(int n_links, int n_thrusters = 0) const noexcept {
+    return fixed + per_link * n_links + per_body * (n_links + 1) + per_thruster * n_thrusters;
+  }
+  /// Whether the column is in a log for m thrusters.
+  [[nodiscard]] constexpr bool present(int n_thrusters) const noexcept {
+    return !thrusters || n_thrusters > 0;
   }
   /// NumPy's dtype string.
   [[nodiscard]] constexpr const char* dtype() const noexcept {
@@ -95,6 +112,8 @@ constexpr LogColumn f8_column(const char* name, int fixed, int per_link, int per
           fixed,
           per_link,
           per_body,
+          0,
+          false,
           fixed == 1 && per_link == 0 && per_body == 0,
           LogColumn::kFloat64,
           unit,
@@ -105,7 +124,19 @@ constexpr LogColumn f8_column(const char* name, int fixed, int per_link, int per
 }
 constexpr LogColumn i8_column(const char* name, const char* unit, bool timing, const char* doc,
                               void (*f)(const CycleRecord&, std::int64_t*)) {
-  return {name, 1, 0, 0, true, LogColumn::kInt64, unit, timing, doc, nullptr, f};
+  return {name, 1, 0, 0, 0, false, true, LogColumn::kInt64, unit, timing, doc, nullptr, f};
+}
+/// A column of the allocator's report (present with thrusters only): width fixed + m.
+constexpr LogColumn thruster_f8_column(const char* name, int fixed, int per_thruster,
+                                       const char* unit, const char* doc,
+                                       void (*f)(const CycleRecord&, double*)) {
+  return {name, fixed, 0,   0, per_thruster, true, false, LogColumn::kFloat64,
+          unit, false, doc, f, nullptr};
+}
+constexpr LogColumn thruster_i8_column(const char* name, const char* unit, bool timing,
+                                       const char* doc,
+                                       void (*f)(const CycleRecord&, std::int64_t*)) {
+  return {name, 1, 0, 0, 0, true, true, LogColumn::kInt64, unit, timing, doc, nullptr, f};
 }
 }  // namespace detail
 
@@ -142,6 +173,29 @@ inline constexpr std::array kCycleColumns{
                         for (int i = 0; i < r.controller.model().n_bodies(); ++i)
                           detail::put(p + kParamsPerBody * i, r.controller.body(i).theta_hat());
                       }),
+    // with thrusters (CycleRecord::allocation is then set; CycleLog::record() writes zeros
+    // where it is null)
+    detail::thruster_f8_column(
+        "thrust", 0, 1, "N", "thrust command per thruster (allocated; zeros: safe command)",
+        [](const CycleRecord& r, double* p) { detail::put(p, r.allocation->thrust); }),
+    detail::thruster_f8_column(
+        "h0_achieved", 6, 0, "N, N m", "achieved wrench B u of the thrust commands, body frame",
+        [](const CycleRecord& r, double* p) { detail::put(p, r.allocation->achieved); }),
+    detail::thruster_f8_column(
+        "h0_unallocated", 6, 0, "N, N m", "unallocated part h0 - B u of the demand, body frame",
+        [](const CycleRecord& r, double* p) { detail::put(p, r.allocation->unallocated); }),
+    detail::thruster_i8_column(
+        "thrusters_limited", "bits", false, "bit i: thruster i at a limit",
+        [](const CycleRecord& r, std::int64_t* p) { *p = r.allocation->thrusters_limited; }),
+    detail::thruster_i8_column(
+        "dofs_limited", "bits", false, "bit k: degree of freedom k of h0 short by the limits",
+        [](const CycleRecord& r, std::int64_t* p) { *p = r.allocation->dofs_limited; }),
+    detail::thruster_i8_column(
+        "alloc_iterations", "1", false, "active-set iterations (0: the pseudo-inverse)",
+        [](const CycleRecord& r, std::int64_t* p) { *p = r.allocation->iterations; }),
+    detail::thruster_i8_column(
+        "alloc_converged", "1", false, "1: converged, 0: stopped at the iteration cap",
+        [](const CycleRecord& r, std::int64_t* p) { *p = r.allocation->converged ? 1 : 0; }),
     detail::i8_column("controller_ns", "ns", true, "controller compute time",
                       [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.controller_ns; }),
     detail::i8_column("plant_ns", "ns", true, "plant compute time for the last command",
@@ -154,6 +208,9 @@ inline constexpr std::array kCycleColumns{
     detail::i8_column("flags", "bits", true,
                       "bit 0 safe command sent, 1 state missing, 2 stale state (CycleFlags)",
                       [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.flags; }),
+    detail::thruster_i8_column(
+        "allocation_ns", "ns", true, "allocator compute time (within controller_ns)",
+        [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.allocation_ns; }),
 };
 
 /// Index of the column called `name` in kCycleColumns, or -1.
@@ -167,32 +224,41 @@ constexpr int cycle_column_index(const char* name) {
   return -1;
 }
 
-/// The schema as JSON for chain size n: [{"name", "shape": [] or [width], "unit", "dtype",
-/// "timing", "doc"}, ...] in file order (written into every log's meta).
-inline std::string cycle_log_schema_json(int n_links) {
+/// The schema as JSON for chain size n and m thrusters: [{"name", "shape": [] or [width],
+/// "unit", "dtype", "timing", "doc"}, ...] in file order (written into every log's meta); the
+/// thruster columns only for m > 0.
+inline std::string cycle_log_schema_json(int n_links, int n_thrusters = 0) {
   std::string s = "[";
+  bool first = true;
   for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
     const LogColumn& col = kCycleColumns[c];
-    s += std::string(c ? ", " : "") + "{\"name\": \"" + col.name + "\", \"shape\": [" +
-         (col.scalar ? "" : std::to_string(col.width(n_links))) + "], \"unit\": \"" + col.unit +
-         "\", \"dtype\": \"" + col.dtype() + "\", \"timing\": " + (col.timing ? "true" : "false") +
-         ", \"doc\": \"" + col.doc + "\"}";
+    if (!col.present(n_thrusters)) continue;
+    s += std::string(first ? "" : ", ") + "{\"name\": \"" + col.name + "\", \"shape\": [" +
+         (col.scalar ? "" : std::to_string(col.width(n_links, n_thrusters))) + "], \"unit\": \"" +
+         col.unit + "\", \"dtype\": \"" + col.dtype() +
+         "\", \"timing\": " + (col.timing ? "true" : "false") + ", \"doc\": \"" + col.doc + "\"}";
+    first = false;
   }
   return s + "]";
 }
 
 /// The preallocated rows of a run (a ring of `capacity` rows), one buffer per column laid out
-/// as its file array (row-major N × width).
+/// as its file array (row-major N × width). A column absent for the log's thrusters
+/// (present(c) false) has width 0 and no storage.
 class CycleLog {
  public:
   CycleLog() : CycleLog(0, 1) {}
-  /// @param n_links  chain size; @param capacity  rows kept (≥ 1)
-  CycleLog(int n_links, std::int64_t capacity)
-      : n_(n_links), cap_(std::max<std::int64_t>(capacity, 1)) {
+  /// @param n_links  chain size; @param capacity  rows kept (≥ 1); @param n_thrusters  m,
+  /// 0 for the ideal layout (no thruster columns), at most kMaxThrusters
+  CycleLog(int n_links, std::int64_t capacity, int n_thrusters = 0)
+      : n_(n_links),
+        m_(std::clamp(n_thrusters, 0, kMaxThrusters)),
+        cap_(std::max<std::int64_t>(capacity, 1)) {
     std::size_t nf = 0, ni = 0;
     for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
       const LogColumn& col = kCycleColumns[c];
-      const auto w = static_cast<std::size_t>(col.width(n_));
+      present_[c] = col.present(m_);
+      const auto w = static_cast<std::size_t>(present_[c] ? col.width(n_, m_) : 0);
       width_[c] = static_cast<int>(w);
       offset_[c] = col.type == LogColumn::kFloat64 ? nf : ni;
       (col.type == LogColumn::kFloat64 ? nf : ni) += w * static_cast<std::size_t>(cap_);
@@ -202,21 +268,32 @@ class CycleLog {
   }
 
   [[nodiscard]] int n_links() const noexcept { return n_; }
+  /// m: the thrusters of the run (0: the ideal layout, no thruster columns).
+  [[nodiscard]] int n_thrusters() const noexcept { return m_; }
+  /// Whether column c is in this log (the thruster columns: only for m > 0).
+  [[nodiscard]] bool present(std::size_t c) const noexcept { return present_[c]; }
   [[nodiscard]] std::int64_t capacity() const noexcept { return cap_; }
   /// Rows recorded since the start or the last clear() (may exceed the capacity).
   [[nodiscard]] std::int64_t recorded() const noexcept { return count_; }
   /// Rows retained: min(recorded, capacity).
   [[nodiscard]] std::int64_t size() const noexcept { return std::min(count_, cap_); }
-  /// Width of column c for this log's chain.
+  /// Width of column c for this log's chain and thrusters (0: absent).
   [[nodiscard]] int width(std::size_t c) const noexcept { return width_[c]; }
 
-  /// Append one cycle's row (overwrites the oldest when full). No allocation, no exception.
+  /// Append one cycle's row (overwrites the oldest when full); the thruster columns from
+  /// r.allocation (zeros when it is null). No allocation, no exception.
   void record(const CycleRecord& r) noexcept {
     const std::int64_t slot = count_ % cap_;
     for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
+      if (!present_[c]) continue;
       const LogColumn& col = kCycleColumns[c];
       const std::int64_t at = slot * width_[c];
-      if (col.type == LogColumn::kFloat64)
+      if (col.thrusters && (r.allocation == nullptr || r.allocation->thrust.size() != m_)) {
+        if (col.type == LogColumn::kFloat64)
+          std::fill_n(f_.data() + offset_[c] + at, width_[c], 0.0);
+        else
+          std::fill_n(i_.data() + offset_[c] + at, width_[c], std::int64_t{0});
+      } else if (col.type == LogColumn::kFloat64)
         col.f8(r, f_.data() + offset_[c] + at);
       else
         col.i8(r, i_.data() + offset_[c] + at);
@@ -264,10 +341,12 @@ class CycleLog {
   }
 
   int n_;
+  int m_;
   std::int64_t cap_;
   std::int64_t count_ = 0;
   std::array<int, kCycleColumns.size()> width_{};
   std::array<std::size_t, kCycleColumns.size()> offset_{};
+  std::array<bool, kCycleColumns.size()> present_{};
   std::vector<double> f_;
   std::vector<std::int64_t> i_;
 };

@@ -163,6 +163,11 @@ class ThrusterLoop {
 
   /// One plant step: the thruster model with the held commands; returns the wrench B T.
   const Vector6& plant_step(double dt) noexcept { return bank_.step(command_, dt); }
+  /// One plant step with the thrust commands u (size() entries) received by the plant, e.g. by
+  /// the RT executable's in-process plant; returns the wrench B T. No allocation.
+  const Vector6& plant_step(const Eigen::Ref<const VectorX>& u, double dt) noexcept {
+    return bank_.step(u, dt);
+  }
 
   [[nodiscard]] const Allocator& allocator() const noexcept { return stages_[stage_]; }
   [[nodiscard]] const AllocationReport& report() const noexcept { return stages_[stage_].report(); }
