@@ -51,7 +51,12 @@ std::vector<bool> bits(std::uint32_t mask, int n) {
 
 ThrusterHealthMask health_or_default(const py::object& h, int n) {
   if (h.is_none()) return ThrusterHealthMask(n);
-  return h.cast<ThrusterHealthMask>();
+  try {
+    return h.cast<ThrusterHealthMask>();
+  } catch (const py::cast_error&) {  // a TypeError naming the argument, not a RuntimeError
+    throw py::type_error("health: must be None or a list of ThrusterHealth (got " +
+                         std::string(py::str(py::type::of(h).attr("__name__"))) + ")");
+  }
 }
 
 }  // namespace thrusters_binding

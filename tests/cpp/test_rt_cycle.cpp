@@ -418,7 +418,9 @@ TEST(RtCycle, WithThrustersInProcessRowsEqualClosedLoopRunCyclesBitForBit) {
     }
     EXPECT_GE(it[K], 0);
     EXPECT_TRUE(conv[K] == 0 || conv[K] == 1) << k;
-    if (it[K] < b.thrusters().allocator().max_iterations()) EXPECT_EQ(conv[K], 1) << k;
+    if (it[K] < b.thrusters().allocator().max_iterations()) {
+      EXPECT_EQ(conv[K], 1) << k;
+    }
     limited_rows += dl[K] != 0 ? 1 : 0;
     iterated_rows += it[K] > 0 ? 1 : 0;
     // the allocation is timed inside the controller: one tick of the clock, of three

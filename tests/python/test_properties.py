@@ -633,7 +633,6 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
             "IkConfig",
             "Scenario",
             "FaultConfig",
-            "Thruster",
             "ThrusterLayout",
             "ThrusterHealth",
             "AllocatorConfig",
@@ -641,6 +640,7 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
             "ThrusterConfig",
         )
     },
+    "Thruster.copy": on(st.builds(lambda: uvms.bluerov2_heavy_thrusters().thrusters[0]), "copy"),
     # live views of the lists inside a plain-data object (made by its attributes only)
     "JointParametersList": no_constructor(_core.JointParametersList),
     "BodyParametersList": no_constructor(_core.BodyParametersList),
