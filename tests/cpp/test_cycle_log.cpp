@@ -123,7 +123,7 @@ TEST(CycleLog, RecordWritesTheAllocationReportOrZeros) {
   EXPECT_EQ(i("dofs_limited"), (std::vector<std::int64_t>{32, 0}));
   EXPECT_EQ(i("alloc_iterations"), (std::vector<std::int64_t>{7, 0}));
   EXPECT_EQ(i("alloc_converged"), (std::vector<std::int64_t>{0, 0}));
-  EXPECT_EQ(i("allocation_ns"), (std::vector<std::int64_t>{99, 99}));
+  EXPECT_EQ(i("allocation_ns"), (std::vector<std::int64_t>{99, 0}));  // no report: zeros too
   // a report for another thruster count is not written (zeros), nothing is overrun
   rep.thrust = VectorT::Ones(5);
   log.record(CycleRecord{0.0, cs.initial, loop.reference(), ik, loop.h0_command(),
