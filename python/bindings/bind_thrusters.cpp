@@ -51,7 +51,12 @@ std::vector<bool> bits(std::uint32_t mask, int n) {
 
 ThrusterHealthMask health_or_default(const py::object& h, int n) {
   if (h.is_none()) return ThrusterHealthMask(n);
-  return h.cast<ThrusterHealthMask>();
+  try {
+    return h.cast<ThrusterHealthMask>();
+  } catch (const py::cast_error&) {
+    throw py::type_error("health: must be a list of ThrusterHealth or None (got " +
+                         std::string(py::repr(h)) + ")");
+  }
 }
 
 }  // namespace thrusters_binding
