@@ -53,9 +53,9 @@ ThrusterHealthMask health_or_default(const py::object& h, int n) {
   if (h.is_none()) return ThrusterHealthMask(n);
   try {
     return h.cast<ThrusterHealthMask>();
-  } catch (const py::cast_error&) {  // a TypeError naming the argument, not a RuntimeError
-    throw py::type_error("health: must be None or a list of ThrusterHealth (got " +
-                         std::string(py::str(py::type::of(h).attr("__name__"))) + ")");
+  } catch (const py::cast_error&) {
+    throw py::type_error("health: must be a list of ThrusterHealth or None (got " +
+                         std::string(py::repr(h)) + ")");
   }
 }
 

@@ -640,7 +640,6 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
             "ThrusterConfig",
         )
     },
-    "Thruster.copy": on(st.builds(lambda: uvms.bluerov2_heavy_thrusters().thrusters[0]), "copy"),
     # live views of the lists inside a plain-data object (made by its attributes only)
     "JointParametersList": no_constructor(_core.JointParametersList),
     "BodyParametersList": no_constructor(_core.BodyParametersList),
@@ -807,6 +806,7 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     ),
     "ThrusterLayout.validate": on(st.builds(uvms.bluerov2_heavy_thrusters), "validate"),
     "ThrusterList": no_constructor(_core.ThrusterList),
+    "Thruster.copy": on(st.builds(lambda: HEAVY.thrusters[0]), "copy"),
     "ThrusterList.copy": on(st.builds(lambda: uvms.bluerov2_heavy_thrusters().thrusters), "copy"),
     "ThrusterState": simple(uvms.ThrusterState, I(0, 3)),
     "ThrusterHealth": simple(uvms.ThrusterHealth, S(["healthy", "failed", "stuck", "degraded"])),
