@@ -1,11 +1,14 @@
 // Timing of the thruster allocator (control/allocation.hpp) on the BlueROV2 Heavy layout
 // (8 thrusters), against the controller's control step (Eqs. (10)-(18), the paper's case study)
 // timed in the same process. Every call is timed alone with steady_clock (its ~20-30 ns overhead
-// included). Demands: a smooth random wrench sequence with a jump every 500 calls, scaled so
+// included, and measured: clock_overhead_ns, the median of an empty pair of clock reads); and
+// the same calls are timed in batches of kBatch consecutive calls (ns per call of each batch:
+// batch_p50_ns, batch_p99_ns), as the control step is, so that the two compare without the
+// clock's overhead. Demands: a smooth random wrench sequence with a jump every 500 calls, scaled so
 // that it stays unsaturated, and scaled so that most calls saturate; warm and cold starts.
 // Prints one JSON object: per case p50/p99/max [ns], mean and max iterations, the worst
-// per-iteration time times the iteration cap (the bound of a call at the cap), and the median
-// control step [ns].
+// per-iteration time times the iteration cap (the bound of a call at the cap), the batched
+// p50/p99, and the median control step [ns].
 
 #include <algorithm>
 #include <chrono>
@@ -49,6 +52,20 @@ double quantile(std::vector<double> v, double q) {
   return v[i];
 }
 
+// calls per batch of the batched timing: short (about 0.2-10 us), so that an interruption
+// of the shared machine spoils few batches, long enough that the ~20 ns clock overhead is 2 ns
+constexpr std::size_t kBatch = 10;
+
+double clock_overhead_ns() {
+  std::vector<double> ns;
+  for (int k = 0; k < 20000; ++k) {
+    const auto t0 = Clock::now();
+    const auto t1 = Clock::now();
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  return quantile(ns, 0.5);
+}
+
 std::string run_case(const char* name, bool warm, const std::vector<Vector6>& hs) {
   uvms::AllocatorConfig c;
   c.warm_start = warm;
@@ -74,15 +91,26 @@ std::string run_case(const char* name, bool warm, const std::vector<Vector6>& hs
     unconverged += !r.converged;
   }
   const double per_it_p99 = per_it.empty() ? 0.0 : quantile(per_it, 0.99);
-  char buf[640];
+  // the same sequence again, timed kBatch calls at a time (the same warm/cold state sequence)
+  al.reset();
+  std::vector<double> batch;
+  for (std::size_t b = 0; b + kBatch <= hs.size(); b += kBatch) {
+    const auto t0 = Clock::now();
+    for (std::size_t k = b; k < b + kBatch; ++k) g_sink = g_sink + al.allocate(hs[k]).thrust[0];
+    const auto t1 = Clock::now();
+    batch.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / kBatch);
+  }
+  char buf[800];
   std::snprintf(buf, sizeof buf,
                 "\"%s\": {\"calls\": %zu, \"saturated\": %d, \"unconverged\": %d, "
                 "\"p50_ns\": %.1f, \"p99_ns\": %.1f, \"max_ns\": %.1f, \"mean_iterations\": %.3f, "
                 "\"max_iterations\": %d, \"iteration_cap\": %d, \"per_iteration_p99_ns\": %.1f, "
-                "\"cap_bound_ns\": %.1f}",
+                "\"cap_bound_ns\": %.1f, \"batch\": %zu, \"batch_p50_ns\": %.1f, "
+                "\"batch_p99_ns\": %.1f}",
                 name, hs.size(), saturated, unconverged, quantile(ns, 0.5), quantile(ns, 0.99),
                 *std::max_element(ns.begin(), ns.end()), it_sum / hs.size(), it_max,
-                al.max_iterations(), per_it_p99, per_it_p99 * al.max_iterations());
+                al.max_iterations(), per_it_p99, per_it_p99 * al.max_iterations(), kBatch,
+                quantile(batch, 0.5), quantile(batch, 0.99));
   return buf;
 }
 
@@ -113,7 +141,8 @@ int main() {
   const int count = 20000;
   const std::vector<Vector6> small = demands(8.0, 1.5, count, 1);
   const std::vector<Vector6> large = demands(150.0, 30.0, count, 2);
-  std::printf("{\"control_step_ns\": %.1f, %s, %s, %s, %s}\n", control_step_ns(),
+  std::printf("{\"control_step_ns\": %.1f, \"clock_overhead_ns\": %.1f, %s, %s, %s, %s}\n",
+              control_step_ns(), clock_overhead_ns(),
               run_case("unsaturated_warm", true, small).c_str(),
               run_case("saturated_warm", true, large).c_str(),
               run_case("saturated_cold", false, large).c_str(),

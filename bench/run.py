@@ -1191,8 +1191,11 @@ def render_allocation(result: Result) -> list[str]:
     lines = [
         "### Thruster allocation (8 thrusters, BlueROV2 Heavy)",
         "",
-        f"Every call timed alone (steady_clock overhead included); control step (Eqs. (10)-(18), "
-        f"paper case study) {step:.0f} ns median in the same run.",
+        f"Every call timed alone (steady_clock overhead of about "
+        f"{sec.get('clock_overhead_ns', float('nan')):.0f} ns included), and in batches of "
+        f"{sec[ALLOCATION_CASES[0]].get('batch', 0)} consecutive calls (ns per call, as the "
+        f"control step is timed; the ratio uses the batches' p99); control step (Eqs. "
+        f"(10)-(18), paper case study) {step:.0f} ns median in the same run.",
         "",
     ]
     rows = []
@@ -1204,13 +1207,15 @@ def render_allocation(result: Result) -> list[str]:
                 f"{c['saturated']}/{c['calls']}",
                 f"{c['p50_ns']:.0f}",
                 f"{c['p99_ns']:.0f}",
+                f"{c['batch_p50_ns']:.1f}",
+                f"{c['batch_p99_ns']:.1f}",
                 f"{c['mean_iterations']:.2f} / {c['max_iterations']}",
                 f"{c['cap_bound_ns']:.0f}" if c["cap_bound_ns"] else "-",
-                f"{c['p99_ns'] / step:.2f}",
+                f"{c['batch_p99_ns'] / step:.3f}",
             ]
         )
-    head = ["case", "saturated", "p50 [ns]", "p99 [ns]", "iterations mean / max"]
-    head += ["cap bound [ns]", "p99 / control step"]
+    head = ["case", "saturated", "p50 [ns]", "p99 [ns]", "batched p50 [ns]", "batched p99 [ns]"]
+    head += ["iterations mean / max", "cap bound [ns]", "batched p99 / control step"]
     return lines + table(head, rows) + [""]
 
 
@@ -1223,12 +1228,12 @@ def run_allocation(ctx: Context) -> Result:
     step = raw["control_step_ns"]
     ratios = {}
     for name in ALLOCATION_CASES:
-        r = raw[name]["p99_ns"] / step
+        r = raw[name]["batch_p99_ns"] / step
         ratios[f"allocation_{name}_p99_over_control_step"] = {
             "median": r,
             "min": r,
             "max": r,
-            "numerator": f"allocation {name} p99",
+            "numerator": f"allocation {name} p99 (batches of {raw[name]['batch']} calls)",
             "denominator": "control step median",
         }
     bound = max(raw[c]["cap_bound_ns"] for c in ALLOCATION_CASES) / step

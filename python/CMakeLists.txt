@@ -60,4 +60,5 @@ install(TARGETS _core LIBRARY DESTINATION uvms COMPONENT python)
 # uvms plant-server).
 install(FILES "${PROJECT_SOURCE_DIR}/scenarios/paper.yaml"
               "${PROJECT_SOURCE_DIR}/scenarios/bluerov2_alpha5.yaml"
+              "${PROJECT_SOURCE_DIR}/scenarios/bluerov2_alpha5_thrusters.yaml"
         DESTINATION uvms/scenarios COMPONENT python)

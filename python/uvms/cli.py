@@ -235,16 +235,31 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _faults(args: argparse.Namespace) -> int:
-    from .faults import FAULT_NAMES, fault_table, run_faults, write_fault_scenarios
+    from .faults import (
+        FAULT_NAMES,
+        fault_table,
+        run_faults,
+        scenario_faults,
+        write_fault_scenarios,
+        write_scenario_fault_files,
+    )
 
+    scenario = None
+    names: tuple[str, ...] = FAULT_NAMES
+    if args.scenario is not None:  # the thruster rows on this scenario file
+        scenario = scenario_path(args.scenario)
+        names = tuple(f.name for f in scenario_faults(_load(args.scenario, None, None)[0]))
     for name in args.only or ():
-        if name not in FAULT_NAMES:
-            raise ValueError(
-                f"--only: unknown fault (got {name!r}); known: {', '.join(FAULT_NAMES)}"
-            )
+        if name not in names:
+            raise ValueError(f"--only: unknown fault (got {name!r}); known: {', '.join(names)}")
     if args.scenarios:
         _out_dir(args.scenarios)
-        for path in write_fault_scenarios(args.scenarios):
+        paths = (
+            write_fault_scenarios(args.scenarios)
+            if scenario is None
+            else write_scenario_fault_files(scenario, args.scenarios)
+        )
+        for path in paths:
             print(f"wrote {path}")
         return 0
 
@@ -254,7 +269,7 @@ def _faults(args: argparse.Namespace) -> int:
 
     on_run = _faults_animator(args, say) if args.animate else None
     _out_dir(args.out)
-    rows = run_faults(args.out, args.only, args.duration, say, on_run)
+    rows = run_faults(args.out, args.only, args.duration, say, on_run, scenario)
     if args.json:
         print(json.dumps(rows))
     else:
@@ -574,6 +589,14 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--duration", type=_positive_float, default=None, help="run length [s]")
     f.add_argument("--only", nargs="+", default=None, metavar="FAULT", help="run these faults")
     f.add_argument("--scenarios", default=None, metavar="DIR", help="write the scenario files only")
+    f.add_argument(
+        "--scenario",
+        default=None,
+        metavar="FILE",
+        help="the thruster rows (ideal, thrusters, saturated, a failed thruster told or not told "
+        "to the allocator) on this scenario file, which needs a thruster layout (default: the "
+        "paper's fault table)",
+    )
     f.add_argument("--json", action="store_true", help="print the rows as JSON on stdout")
     f.add_argument("--quiet", action="store_true", help="no progress messages")
     f.add_argument(

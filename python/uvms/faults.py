@@ -150,49 +150,103 @@ THRUSTER_LIMIT_TIGHT = 410.0
 THRUSTER_FAILED = 4  #: the front-right vertical thruster (index 0..7) of the failure rows
 
 
-def paper_test_thrusters(limit: float, faults: str = "") -> str:
-    """The ``thrusters:`` section of the test layout (see THRUSTER_LIMIT)."""
-    c = math.sqrt(0.5)
+#: The test layout's thrusters: name, position [m], axis (body frame).
+_C = math.sqrt(0.5)
+PAPER_TEST_THRUSTERS = (
+    ("front_right_horizontal", (1.56, 0.444, 0.255), (-_C, _C, 0.0)),
+    ("front_left_horizontal", (1.56, -0.444, 0.255), (-_C, -_C, 0.0)),
+    ("rear_right_horizontal", (-1.56, 0.444, 0.255), (_C, _C, 0.0)),
+    ("rear_left_horizontal", (-1.56, -0.444, 0.255), (_C, -_C, 0.0)),
+    ("front_right_vertical", (1.2, 0.872, 0.0), (0.0, 0.0, 1.0)),
+    ("front_left_vertical", (1.2, -0.872, 0.0), (0.0, 0.0, 1.0)),
+    ("rear_right_vertical", (-1.2, 0.872, 0.0), (0.0, 0.0, 1.0)),
+    ("rear_left_vertical", (-1.2, -0.872, 0.0), (0.0, 0.0, 1.0)),
+)
+
+
+def paper_test_layout(limit: float) -> dict[str, Any]:
+    """The ``layout:`` of the test layout's ``thrusters:`` section (see THRUSTER_LIMIT)."""
     rows = [
-        ("front_right_horizontal", (1.56, 0.444, 0.255), (-c, c, 0.0)),
-        ("front_left_horizontal", (1.56, -0.444, 0.255), (-c, -c, 0.0)),
-        ("rear_right_horizontal", (-1.56, 0.444, 0.255), (c, c, 0.0)),
-        ("rear_left_horizontal", (-1.56, -0.444, 0.255), (c, -c, 0.0)),
-        ("front_right_vertical", (1.2, 0.872, 0.0), (0.0, 0.0, 1.0)),
-        ("front_left_vertical", (1.2, -0.872, 0.0), (0.0, 0.0, 1.0)),
-        ("rear_right_vertical", (-1.2, 0.872, 0.0), (0.0, 0.0, 1.0)),
-        ("rear_left_vertical", (-1.2, -0.872, 0.0), (0.0, 0.0, 1.0)),
+        {
+            "name": name,
+            "position": list(r),
+            "axis": list(d),
+            "max_forward": limit,
+            "max_reverse": 0.8 * limit,
+            "time_constant": 0.05,
+        }
+        for name, r, d in PAPER_TEST_THRUSTERS
     ]
-    lines = ["thrusters:", "  layout:", "    name: paper_test", "    thrusters:"]
-    for name, r, d in rows:
-        lines += [
-            f"      - name: {name}",
-            f"        position: [{r[0]!r}, {r[1]!r}, {r[2]!r}]",
-            f"        axis: [{d[0]!r}, {d[1]!r}, {d[2]!r}]",
-            f"        max_forward: {limit!r}",
-            f"        max_reverse: {0.8 * limit!r}",
-            "        time_constant: 0.05",
-        ]
-    return "\n".join(lines) + "\n" + faults
+    return {"name": "paper_test", "thrusters": rows}
 
 
-def _failure(informed: bool) -> str:
-    return (
-        "  faults:\n"
-        f"    - {{thruster: {THRUSTER_FAILED}, time: {FAULT_TIME!r}, state: failed, "
-        f"allocator_informed: {'true' if informed else 'false'}}}\n"
-    )
+def paper_test_thrusters(limit: float, faults: str = "") -> str:
+    """The ``thrusters:`` section of the test layout (see THRUSTER_LIMIT), as YAML text; then
+    ``faults`` (text, the section's further keys)."""
+    return yaml_section("thrusters", {"layout": paper_test_layout(limit)}) + faults
+
+
+def _yaml_scalar(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return ".inf" if v == math.inf else "-.inf" if v == -math.inf else repr(v)
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, str):
+        return v
+    if isinstance(v, list | tuple):
+        return "[" + ", ".join(_yaml_scalar(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k}: {_yaml_scalar(x)}" for k, x in v.items()) + "}"
+    raise TypeError(f"yaml: cannot write {type(v).__name__} {v!r}")
+
+
+def yaml_section(key: str, value: Any, indent: int = 0) -> str:
+    """``key: value`` as YAML text: mappings in block style, a list of mappings one flow
+    mapping per line (a thruster, a fault per line), anything else in flow style."""
+    pad = " " * indent
+    if isinstance(value, dict):
+        return f"{pad}{key}:\n" + "".join(yaml_section(k, v, indent + 2) for k, v in value.items())
+    if isinstance(value, list) and value and all(isinstance(x, dict) for x in value):
+        return f"{pad}{key}:\n" + "".join(f"{pad}  - {_yaml_scalar(x)}\n" for x in value)
+    return f"{pad}{key}: {_yaml_scalar(value)}\n"
+
+
+def merge_sections(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """``over`` on ``base`` as a scenario file's ``base:`` merges them: mappings key by key at
+    every depth, anything else (lists too) replaces."""
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = (
+            merge_sections(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+        )
+    return out
+
+
+def _failure(informed: bool, thruster: int = -1, time: float = FAULT_TIME) -> dict[str, Any]:
+    """The ``faults:`` of a thruster failure (THRUSTER_FAILED by default)."""
+    i = THRUSTER_FAILED if thruster < 0 else thruster
+    return {
+        "faults": [{"thruster": i, "time": time, "state": "failed", "allocator_informed": informed}]
+    }
 
 
 @dataclass(frozen=True)
 class Fault:
-    """One row of the fault table: its name, what it does, and whether it allows recovery."""
+    """One row of the fault table: its name, what it does, and whether it allows recovery.
+    A thruster row holds the keys of its ``thrusters:`` section (sim/thruster_loop.hpp) as data:
+    ``thrusters`` on the section of the row ``thrusters_base`` (merged as a scenario file's
+    ``base:`` merges), or the whole section when that is ""; ``controller`` holds keys of the
+    ``controller:`` section the same way."""
 
     name: str
     description: str
     apply: Callable[[Any, Any], None]
     recovers: bool
-    thrusters: str = ""  #: a ``thrusters:`` section (sim/thruster_loop.hpp), "" = ideal actuator
+    thrusters: dict[str, Any] | None = None  #: None: the ideal actuator
+    thrusters_base: str = ""  #: the row whose section ``thrusters`` changes ("" = none)
+    controller: dict[str, Any] | None = None  #: keys of controller: (on the base's)
 
 
 #: The faults of the table, in its order (``none`` is the fault-free run with projection).
@@ -249,7 +303,7 @@ FAULTS: tuple[Fault, ...] = (
         "tau 0.05 s, allocated",
         _no_change,
         False,
-        paper_test_thrusters(THRUSTER_LIMIT),
+        {"layout": paper_test_layout(THRUSTER_LIMIT)},
     ),
     Fault(
         "thrusters_saturated",
@@ -257,21 +311,24 @@ FAULTS: tuple[Fault, ...] = (
         "adaptation frozen on limited DOFs",
         _saturation_freeze_only,
         False,
-        paper_test_thrusters(THRUSTER_LIMIT_TIGHT),
+        {"layout": paper_test_layout(THRUSTER_LIMIT_TIGHT)},
+        "thrusters",
     ),
     Fault(
         "thruster_failed_reconfigured",
         f"thruster {THRUSTER_FAILED} fails at {FAULT_TIME:g} s, the allocator is told",
         _no_change,
         False,
-        paper_test_thrusters(THRUSTER_LIMIT, _failure(True)),
+        _failure(True),
+        "thrusters",
     ),
     Fault(
         "thruster_failed_unknown",
         f"thruster {THRUSTER_FAILED} fails at {FAULT_TIME:g} s, the allocator is not told",
         _no_change,
         False,
-        paper_test_thrusters(THRUSTER_LIMIT, _failure(False)),
+        _failure(False),
+        "thrusters",
     ),
 )
 
@@ -286,19 +343,174 @@ def fault(name: str) -> Fault:
     raise ValueError(f"fault: unknown (got {name!r}); known: {', '.join(FAULT_NAMES)}")
 
 
-def fault_case(name: str, duration: float | None = None) -> Any:
-    """The paper's case study with projection bounds and the named fault."""
+def thruster_section(spec: Fault, table: Sequence[Fault] = FAULTS) -> dict[str, Any] | None:
+    """The whole ``thrusters:`` section of a row: its keys on its base row's section."""
+    if spec.thrusters is None:
+        return None
+    if not spec.thrusters_base:
+        return spec.thrusters
+    base = next((f for f in table if f.name == spec.thrusters_base), None)
+    if base is None:
+        raise ValueError(f"fault {spec.name}: unknown thrusters_base {spec.thrusters_base!r}")
+    return merge_sections(thruster_section(base, table) or {}, spec.thrusters)
+
+
+def _ideal_fault_case(name: str, duration: float | None) -> Any:
+    """fault_case() before its thrusters: section."""
     cs = with_projection(_core.paper_case_study())
     f = _core.FaultConfig()
-    spec = fault(name)
-    spec.apply(f, cs)
+    fault(name).apply(f, cs)
     cs.faults = f
     if duration is not None:
         cs.duration = float(duration)
-    if spec.thrusters:  # through the scenario file's thrusters: section (io/scenario_thrusters.hpp)
-        text = _core.scenario_to_yaml(cs, f"paper_{name}") + spec.thrusters
+    return cs
+
+
+def fault_case(name: str, duration: float | None = None) -> Any:
+    """The paper's case study with projection bounds and the named fault."""
+    cs = _ideal_fault_case(name, duration)
+    section = thruster_section(fault(name))
+    if section is not None:  # through the scenario file's section (io/scenario_thrusters.hpp)
+        text = _core.scenario_to_yaml(cs, f"paper_{name}") + yaml_section("thrusters", section)
         cs = _core.load_scenario_string(text, f"fault {name}")
     return cs
+
+
+# --- the thruster rows of another scenario (`uvms faults --scenario FILE`) -------------------
+
+#: Limits of the saturated row of a scenario: this fraction of its layout's limits. On the
+#: BlueROV2 Heavy + Alpha 5 (scenarios/bluerov2_alpha5_thrusters.yaml): 0.2 x the T200's
+#: 50.0 / 40.2 N = 10.0 / 8.0 N, below the thrust the task's first seconds ask for.
+SCENARIO_SATURATION = 0.2
+#: The thruster that fails in the failure rows of a scenario, and when [s].
+SCENARIO_FAILED = 4
+SCENARIO_FAULT_TIME = FAULT_TIME
+
+
+def _layout_rows(layout: Any, factor: float) -> dict[str, Any]:
+    """A layout as a ``layout:`` mapping, its limits times ``factor``."""
+    rows = [
+        {
+            "name": t.name,
+            "position": [float(x) for x in t.position],
+            "axis": [float(x) for x in t.axis],
+            "max_forward": factor * t.max_forward,
+            "max_reverse": factor * t.max_reverse,
+            "dead_band": t.dead_band,
+            "time_constant": t.time_constant,
+        }
+        for t in layout.thrusters
+    ]
+    return {"name": f"{layout.name}_x{factor:g}", "thrusters": rows}
+
+
+def scenario_faults(cs: Any) -> tuple[Fault, ...]:
+    """The thruster rows of a scenario with a thruster layout: the ideal actuator, the
+    scenario as it is, its limits × SCENARIO_SATURATION with the adaptation frozen on the
+    limited DOFs, and thruster SCENARIO_FAILED failing at SCENARIO_FAULT_TIME, told to the
+    allocator or not. Each row's ``thrusters``/``controller`` keys apply on the scenario's
+    (ValueError for a scenario without thrusters)."""
+    thr = cs.thrusters
+    if not thr.active:
+        raise ValueError(
+            f"--scenario: the scenario {cs.name!r} has no thruster layout (thrusters.layout: "
+            "'ideal'); its fault table needs one (e.g. scenarios/bluerov2_alpha5_thrusters.yaml)"
+        )
+    L = thr.layout
+    n = len(L.thrusters)
+    if n <= SCENARIO_FAILED:
+        raise ValueError(f"--scenario: the layout has {n} thrusters, fewer than the row needs")
+    k, t, f = SCENARIO_SATURATION, SCENARIO_FAULT_TIME, SCENARIO_FAILED
+    fwd, rev = L.thrusters[0].max_forward, L.thrusters[0].max_reverse
+    failed = L.thrusters[f].name
+    return (
+        Fault(
+            "ideal",
+            "the ideal 6-DOF actuator (layout: ideal)",
+            _no_change,
+            False,
+            {"layout": "ideal"},
+        ),
+        Fault(
+            "thrusters",
+            f"{L.name}: {n} thrusters, +{fwd:.3g} / -{rev:.3g} N, allocated",
+            _no_change,
+            False,
+            {},
+        ),
+        Fault(
+            "thrusters_saturated",
+            f"limits x {k:g} (+{k * fwd:.3g} / -{k * rev:.3g} N), adaptation frozen on the "
+            "limited DOFs",
+            _no_change,
+            False,
+            {"layout": _layout_rows(L, k)},
+            controller={"freeze_adaptation_when_saturated": True},
+        ),
+        Fault(
+            "thruster_failed_reconfigured",
+            f"thruster {f} ({failed}) fails at {t:g} s, the allocator is told",
+            _no_change,
+            False,
+            _failure(True, f, t),
+        ),
+        Fault(
+            "thruster_failed_unknown",
+            f"thruster {f} ({failed}) fails at {t:g} s, the allocator is not told",
+            _no_change,
+            False,
+            _failure(False, f, t),
+        ),
+    )
+
+
+def scenario_fault_text(cs: Any, spec: Fault, base_path: str) -> str:
+    """The scenario file of a row of scenario_faults(): ``base: base_path`` and its keys."""
+    text = f"base: {base_path}\nname: {cs.name}_{spec.name}\n"
+    if spec.controller:
+        text += yaml_section("controller", spec.controller)
+    if spec.thrusters:
+        text += yaml_section("thrusters", spec.thrusters)
+    return text
+
+
+def scenario_fault_case(
+    scenario: str | os.PathLike[str], name: str, duration: float | None = None
+) -> tuple[Fault, Any]:
+    """The row ``name`` of scenario_faults() on the scenario file, and its case."""
+    path = Path(scenario).resolve()
+    cs = _core.load_scenario_file(path)
+    table = scenario_faults(cs)
+    spec = next((f for f in table if f.name == name), None)
+    if spec is None:
+        known = ", ".join(f.name for f in table)
+        raise ValueError(f"fault: unknown (got {name!r}); known for {path.name}: {known}")
+    case = _core.load_scenario_string(scenario_fault_text(cs, spec, path.as_posix()), str(path))
+    if duration is not None:
+        case.duration = float(duration)
+    return spec, case
+
+
+def write_scenario_fault_files(
+    scenario: str | os.PathLike[str], out_dir: str | os.PathLike[str]
+) -> list[Path]:
+    """Each row of scenario_faults() as ``<out_dir>/<name>.yaml`` on the scenario (``base:``
+    relative to out_dir)."""
+    path = Path(scenario).resolve()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    cs = _core.load_scenario_file(path)
+    rel = Path(os.path.relpath(path, out.resolve())).as_posix()
+    paths = []
+    for f in scenario_faults(cs):
+        p = out / f"{f.name}.yaml"
+        p.write_text(
+            f"# {path.name} with one change: {f.description}.\n"
+            f"# Written by `uvms faults --scenario {path.name} --scenarios DIR` "
+            "(python/uvms/faults.py).\n" + scenario_fault_text(cs, f, rel)
+        )
+        paths.append(p)
+    return paths
 
 
 @dataclass
@@ -313,17 +525,26 @@ class FaultRun:
     diverged: dict[str, Any] | None = None
 
 
-def run_fault(name: str, duration: float | None = None, log_every: int = 10) -> FaultRun:
-    """Run the case study with the named fault; the log keeps every ``log_every``-th period."""
-    cs = fault_case(name, duration)
+def run_fault(
+    name: str,
+    duration: float | None = None,
+    log_every: int = 10,
+    scenario: str | os.PathLike[str] | None = None,
+) -> FaultRun:
+    """Run the case study with the named fault (or, with ``scenario``, the row of
+    scenario_faults() on that scenario file); the log keeps every ``log_every``-th period."""
+    if scenario is None:
+        spec, cs = fault(name), fault_case(name, duration)
+    else:
+        spec, cs = scenario_fault_case(scenario, name, duration)
     loop = _core.ClosedLoop(cs)
     t0 = time.perf_counter()
     try:
         log = loop.run(round(cs.duration / cs.dt), log_every)
     except _core.DivergenceError as e:
         where = {"time_s": e.time, "quantity": e.quantity, "message": str(e)}
-        return FaultRun(fault(name), cs, e.rows, time.perf_counter() - t0, where)
-    return FaultRun(fault(name), cs, log, time.perf_counter() - t0)
+        return FaultRun(spec, cs, e.rows, time.perf_counter() - t0, where)
+    return FaultRun(spec, cs, log, time.perf_counter() - t0)
 
 
 def theta_bounds(cs: Any) -> np.ndarray:
@@ -364,7 +585,9 @@ def fault_metrics(run: FaultRun) -> dict[str, Any]:
     eo = np.linalg.norm(log["e_o"], axis=1)
     th = log["theta_hat"]
     finite = all(bool(np.isfinite(v).all()) for v in log.values())
-    ratio = float(np.nanmax(np.abs(th) / theta_bounds(run.case)))
+    bounds = theta_bounds(run.case)
+    boxed = np.isfinite(bounds)  # no box (no projection bounds): no ratio
+    ratio = float(np.nanmax(np.abs(th[:, boxed]) / bounds[boxed])) if boxed.any() else None
     m: dict[str, Any] = {
         "fault": run.fault.name,
         "description": run.fault.description,
@@ -378,7 +601,8 @@ def fault_metrics(run: FaultRun) -> dict[str, Any]:
         "joint_torque_peak_Nm": float(np.nanmax(np.abs(log["tau"]))),
         "finite": finite,
         "theta_hat_max_over_bound": ratio,
-        "theta_hat_bounded": finite and ratio <= 1.0,
+        "theta_hat_max": float(np.nanmax(np.abs(th))),
+        "theta_hat_bounded": finite and (ratio is None or ratio <= 1.0),
         "wall_time_s": run.wall_time_s,
     }
     m["fault_time_s"] = fault_time(run.case)
@@ -400,6 +624,11 @@ def fault_time(cs: Any) -> float:
     times += [tf.time for tf in cs.thrusters.faults]  # thruster faults (sim/thruster_loop.hpp)
     finite = [t for t in times if math.isfinite(t)]
     return min(finite) if finite else 0.0
+
+
+def _ratio(m: dict[str, Any]) -> str:
+    r = m["theta_hat_max_over_bound"]
+    return f"{r:.2f}" if r is not None else f"no box; max |θ̂| {m['theta_hat_max']:.3g}"
 
 
 def _mm(x: float | None) -> str:
@@ -431,7 +660,7 @@ def _table_row(m: dict[str, Any]) -> str:
         f"{m['ee_position_error_final_m'] * 1e3:.1f} | {m['ee_orientation_error_max']:.2e} | "
         f"{m['ee_orientation_error_final']:.2e} | {m['vehicle_force_peak_N']:.0f} | "
         f"{m['vehicle_moment_peak_Nm']:.0f} | {m['joint_torque_peak_Nm']:.0f} | "
-        f"{'yes' if m['theta_hat_bounded'] else 'NO'} ({m['theta_hat_max_over_bound']:.2f}) |\n"
+        f"{'yes' if m['theta_hat_bounded'] else 'NO'} ({_ratio(m)}) |\n"
     )
 
 
@@ -480,15 +709,21 @@ def write_fault_scenarios(
         if f.name == "none":
             continue
         path = out / f"{f.name}.yaml"
-        cs = fault_case(f.name)
+        cs = _ideal_fault_case(f.name, None)
         cs.name = f"paper_{f.name}"
+        on = f"{f.thrusters_base}.yaml" if f.thrusters_base else PROJECTION_SCENARIO
         header = (
             f"# The paper's case study with projection bounds on theta_hat (the base,\n"
-            f"# {PROJECTION_SCENARIO})"
-            f" and one fault: {f.description}.\n"
+            f"# {PROJECTION_SCENARIO}"
+            + (f", through {on}" if on != PROJECTION_SCENARIO else "")
+            + f") and one fault: {f.description}.\n"
             f"# Written by `uvms faults --scenarios scenarios/faults` (python/uvms/faults.py).\n"
         )
-        text = _core.scenario_to_yaml(cs, base=base, base_path=PROJECTION_SCENARIO)
+        # the keys the fault changes: against projection.yaml (a thruster row's base differs
+        # from it in its thrusters: section only), then the row's own thrusters: keys
+        text = _core.scenario_to_yaml(cs, base=base, base_path=on)
+        if f.thrusters is not None:
+            text += yaml_section("thrusters", f.thrusters)
         path.write_text(header + text)
         paths.append(path)
     return paths
@@ -500,16 +735,22 @@ def run_faults(
     duration: float | None = None,
     progress: Callable[[str], None] | None = None,
     on_run: Callable[[FaultRun], None] | None = None,
+    scenario: str | os.PathLike[str] | None = None,
 ) -> list[dict[str, Any]]:
-    """Run the named faults (all by default); write ``faults.md`` and ``faults.json``.
-    ``on_run`` is given each run as it ends (``uvms faults --animate``)."""
+    """Run the named faults (all by default; with ``scenario`` the rows of scenario_faults()
+    on that file); write ``faults.md`` and ``faults.json``. ``on_run`` is given each run as it
+    ends (``uvms faults --animate``)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda _msg: None)
+    if scenario is None:
+        all_names: Sequence[str] = FAULT_NAMES
+    else:
+        all_names = [f.name for f in scenario_faults(_core.load_scenario_file(Path(scenario)))]
     rows = []
-    for name in names or FAULT_NAMES:
+    for name in names or all_names:
         say(f"running {name}")
-        run = run_fault(name, duration)
+        run = run_fault(name, duration, scenario=scenario)
         rows.append(fault_metrics(run))
         if on_run is not None:
             on_run(run)

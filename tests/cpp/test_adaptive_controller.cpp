@@ -9,6 +9,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -462,6 +463,61 @@ TEST(AdaptiveController, SaturationClipsTheOutputsAndCanFreezeAdaptation) {
       EXPECT_GT((ctrl.theta_hat() - theta0).norm(), 0.0);
     }
   }
+}
+
+TEST(AdaptiveController, Eq16LimitedVehicleDofsFreezeOrSlowTheirRegressorRowsOnly) {
+  // The allocator reports some of h₀'s degrees of freedom limited: the vehicle's update (16)
+  // drops (freeze) or scales (slow) the rows of its regressor (14) of those DOFs only, and the
+  // links' updates are those of an unmarked step. Hand computation of one update: the sum over
+  // the rows k of Y₀ written out with regressor()'s matrix, weights 1 / 0 / the scale.
+  std::mt19937 rng(test::kSeed + 11);
+  const ChainModel model(paper_parameters());
+  const double dt = 1e-3;
+  int cases = 0;
+  for (const std::uint8_t mask : {0x04, 0x21, 0x3f, 0x12}) {
+    for (const double scale : {0.0, 0.1, 1.0}) {
+      for (const bool freeze : {false, true}) {
+        ControllerConfig cfg = paper_controller_config(model);
+        for (BodyGains& g : cfg.bodies)  // a non-uniform K_θ, so that each row's weight shows
+          g.K_theta = Vector9(test::random_vector(rng, 9, 0.5, 2.0)).asDiagonal();
+        cfg.freeze_adaptation_when_saturated = freeze;
+        cfg.adaptation_scale_when_saturated = scale;
+        AdaptiveController marked(model, cfg), plain(model, cfg);
+        const State x = random_state(rng, model);
+        const Desired d = random_desired(rng, model);
+        marked.compute(x, d);
+        plain.compute(x, d);
+        ASSERT_FALSE(marked.saturated());
+        marked.mark_vehicle_dofs_limited(mask);
+        EXPECT_EQ(marked.vehicle_dofs_limited(), mask);
+        const Vector9 th0 = marked.body(0).theta_hat();
+        const Vector6 s0 = marked.s()[0];
+        const Matrix69 Y = regressor(marked.body_rotation(0));
+        marked.adapt(dt);
+        plain.adapt(dt);
+        const double w = freeze ? 0.0 : scale;
+        Vector9 g = Vector9::Zero();
+        for (int k = 0; k < 6; ++k)
+          g += (((mask >> k) & 1) ? w : 1.0) * Y.row(k).transpose() * s0[k];
+        Vector9 expected = th0;
+        for (int j = 0; j < 9; ++j) expected[j] += dt * g[j] / cfg.bodies[0].K_theta(j, j);
+        EXPECT_MATRIX_NEAR(marked.body(0).theta_hat(), expected,
+                           1e-14 * (1.0 + expected.cwiseAbs().maxCoeff()))
+            << "mask " << int(mask) << " scale " << scale << " freeze " << freeze;
+        for (int i = 1; i < model.n_bodies(); ++i)
+          EXPECT_MATRIX_NEAR(marked.body(i).theta_hat(), plain.body(i).theta_hat(), 0.0) << i;
+        // a limited row does change the update (unless its weight is 1)
+        if (w != 1.0) {
+          EXPECT_GT((marked.body(0).theta_hat() - plain.body(0).theta_hat()).norm(), 0.0);
+        }
+        // compute() clears the mark
+        marked.compute(x, d);
+        EXPECT_EQ(marked.vehicle_dofs_limited(), 0);
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 24);
 }
 
 TEST(AdaptiveController, Eq13OneBodyControllerServesTheVehicleAndEveryLink) {

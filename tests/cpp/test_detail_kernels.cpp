@@ -11,6 +11,7 @@
 #include "support/expect.hpp"
 #include "support/random.hpp"
 #include "uvms/control/regressor.hpp"
+#include "uvms/detail/allocation_kernels.hpp"
 #include "uvms/detail/body_kernels.hpp"
 #include "uvms/detail/regressor_kernels.hpp"
 #include "uvms/detail/spatial_kernels.hpp"
@@ -21,6 +22,9 @@
 
 namespace uvms::detail_kernels_test {
 namespace {
+
+using detail::MatrixK;
+using detail::VectorK;
 
 constexpr int kSamples = 200;
 constexpr double kRel = 1e-14;
@@ -184,6 +188,54 @@ TEST(DetailKernels, Eq3BodyBiasEqualsTheReadableBias) {
     detail::body_bias(body, nu, R, v_c, out);
     EXPECT_MATRIX_NEAR(out, expected, tol(expected)) << "sample " << k;
   }
+}
+
+TEST(DetailKernels, UnsaturatedAllocationEqualsTheReadableForm) {
+  // random pseudo-inverses, offsets, bounds (some rows held: lo = hi; the padding rows zero),
+  // 1..12 thrusters (the kernel on 8 rows up to 8, on 12 above), demands inside and outside:
+  // the verdict identical, u and B u to 1e-14
+  std::mt19937 rng(test::kSeed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int inside = 0, outside = 0;
+  for (int k = 0; k < 20 * kSamples; ++k) {
+    const int n = 1 + k % kMaxThrusters;
+    MatrixK K = MatrixK::Zero();
+    VectorK c = VectorK::Zero(), lo = VectorK::Zero(), hi = VectorK::Zero();
+    for (int i = 0; i < n; ++i) {
+      const bool held = k % 7 == 0 && i % 3 == 0;
+      if (!held) K.row(i) = test::random_vector6(rng, -2.0, 2.0).transpose();
+      c[i] = 5.0 * U(rng);
+      lo[i] = held ? c[i] : -40.0 - 10.0 * U(rng);
+      hi[i] = held ? c[i] : 50.0 + 10.0 * U(rng);
+    }
+    Matrix6 G;
+    for (int j = 0; j < 6; ++j) G.col(j) = test::random_vector6(rng, -3.0, 3.0);
+    const Vector6 g = test::random_vector6(rng, -1.0, 1.0);
+    const Vector6 h0 = test::random_vector6(rng, -1.0, 1.0) * (k % 2 == 0 ? 5.0 : 60.0);
+    VectorK u_readable, u;
+    Vector6 w_readable = Vector6::Zero(), w = Vector6::Zero();
+    const bool in_readable =
+        detail::pinv_allocate_readable(K, c, lo, hi, G, g, h0, u_readable, w_readable);
+    u = VectorK::Constant(7.0);
+    const bool in = n <= 8 ? detail::pinv_allocate<8>(K, c, lo, hi, G, g, h0, u, w)
+                           : detail::pinv_allocate<kMaxThrusters>(K, c, lo, hi, G, g, h0, u, w);
+    const int rows = n <= 8 ? 8 : kMaxThrusters;
+    ASSERT_EQ(in, in_readable) << "sample " << k;
+    EXPECT_MATRIX_NEAR(u.head(rows), u_readable.head(rows), tol(u_readable)) << "sample " << k;
+    if (in) {
+      EXPECT_MATRIX_NEAR(w, w_readable, tol(w_readable)) << "sample " << k;
+    }
+    (in ? inside : outside)++;
+  }
+  EXPECT_GT(inside, kSamples);  // both verdicts are exercised
+  EXPECT_GT(outside, kSamples);
+  // a NaN demand is never inside
+  VectorK u;
+  Vector6 w;
+  const Vector6 nan = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_FALSE(detail::pinv_allocate<8>(MatrixK::Ones(), VectorK::Zero(), VectorK::Constant(-1.0),
+                                        VectorK::Constant(1.0), Matrix6::Zero(), Vector6::Zero(),
+                                        nan, u, w));
 }
 
 }  // namespace

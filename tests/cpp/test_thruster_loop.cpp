@@ -2,9 +2,10 @@
 // study with a TEST layout (the published NPS AUV II has no thrusters: eight vectored
 // thrusters placed like the BlueROV2 Heavy's, scaled to the 5.3 m hull; not a real vehicle):
 // with ample limits and no lag the run tracks like the ideal actuator; the thrusts stay within
-// the limits and the log holds the allocator's report; a saturated run freezes Eq. (16) while
-// a DOF is limited; a failed thruster, told or not told to the allocator, gives a finite run;
-// the thrusters: section of a scenario file reads back what was written; bad input is named.
+// the limits and the log holds the allocator's report; a saturated run freezes the vehicle's
+// Eq. (16) on the rows of the limited DOFs while they are limited; a failed thruster, told or not
+// told to the allocator, gives a finite run; the thrusters: section of a scenario file reads back
+// what was written; bad input is named.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "uvms/control/regressor.hpp"
 #include "uvms/model/thrusters.hpp"
 #include "uvms/sim/closed_loop.hpp"
 #include "uvms/sim/paper.hpp"
@@ -59,13 +61,17 @@ TEST(ThrusterLoop, AmpleLimitsTrackLikeTheIdealActuator) {
   EXPECT_EQ(b.dofs_limited.cwiseAbs().maxCoeff(), 0.0);
 }
 
-TEST(ThrusterLoop, SaturatedRunFreezesTheAdaptationWhileLimited) {
-  // 450 N: short in the first second (from the 30 % initial estimation error), then enough
+TEST(ThrusterLoop, SaturatedRunFreezesTheAdaptationOnTheLimitedDofsWhileLimited) {
+  // 450 N: short in the first second (from the 30 % initial estimation error), then enough.
+  // While the allocator reports DOFs limited, the vehicle's Eq. (16) drops the rows of its
+  // regressor of those DOFs (computed here by hand from s₀ and R₀ of the same period); the
+  // links keep adapting.
   Scenario cs = with_thrusters(450.0, 0.05);
   cs.controller.freeze_adaptation_when_saturated = true;
   ClosedLoop loop = make_closed_loop(cs);
   const Allocator& al = loop.thrusters().allocator();
-  int limited = 0, free_steps = 0;
+  const Matrix9 K0 = cs.controller.bodies[0].K_theta;
+  int limited = 0, free_steps = 0, links_moved = 0, partial = 0;
   VectorX th_prev(kParamsPerBody * 7), th(kParamsPerBody * 7);
   loop.controller().theta_hat_into(th_prev);
   for (int k = 0; k < kSteps; ++k) {
@@ -79,14 +85,27 @@ TEST(ThrusterLoop, SaturatedRunFreezesTheAdaptationWhileLimited) {
     loop.controller().theta_hat_into(th);
     if (r.limited()) {
       ++limited;
-      EXPECT_EQ(th, th_prev) << k;  // Eq. (16) frozen
+      partial += r.dofs_limited != 0x3f;
+      const Matrix69 Y = regressor(loop.controller().body_rotation(0));
+      Vector6 s0 = loop.controller().s()[0];
+      for (int d = 0; d < 6; ++d)
+        if (r.dof_limited(d)) s0[d] = 0.0;  // Eq. (16) frozen on this row
+      const Vector9 expected =
+          th_prev.head<kParamsPerBody>() + 1e-3 * K0.inverse() * (Y.transpose() * s0);
+      ASSERT_LT((th.head<kParamsPerBody>() - expected).cwiseAbs().maxCoeff(),
+                1e-12 * (1.0 + expected.cwiseAbs().maxCoeff()))
+          << k;
+      links_moved +=
+          th.tail(th.size() - kParamsPerBody) != th_prev.tail(th.size() - kParamsPerBody);
     } else if (th != th_prev) {
       ++free_steps;
     }
     th_prev = th;
   }
   EXPECT_GT(limited, 100);
-  EXPECT_GT(free_steps, 0);  // and it adapts when not limited
+  EXPECT_GT(partial, 0);      // some periods limit some DOFs, not all
+  EXPECT_GT(links_moved, 0);  // the links adapt through the limited periods
+  EXPECT_GT(free_steps, 0);   // and the vehicle adapts when not limited
   // the same run without the link to the allocator adapts through the limited periods
   cs.thrusters.adaptation_follows_allocation = false;
   ClosedLoop loose = make_closed_loop(cs);

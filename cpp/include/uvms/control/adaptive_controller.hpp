@@ -10,6 +10,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <utility>
@@ -256,19 +257,38 @@ class AdaptiveController {
   }
 
   /// Eq. (16) for every body over dt, with the s and R of the last compute(); while saturated,
-  /// frozen or over adaptation_scale_when_saturated · dt, as configured.
+  /// frozen or over adaptation_scale_when_saturated · dt, as configured. While only some of
+  /// the vehicle's degrees of freedom are limited (mark_vehicle_dofs_limited), the same options
+  /// act on those degrees of freedom only: the vehicle's law becomes
+  ///     θ̂̇₀ = K_θ,0⁻¹ Σ_k w_k Y₀,kᵀ s₀,k,   w_k = 1 (k free), 0 (k limited, frozen) or the scale,
+  /// Y₀,k the row k of the vehicle's regressor (14); the links' laws are unchanged.
   void adapt(double dt) noexcept {
     if (saturated_) {
       if (cfg_.freeze_adaptation_when_saturated || cfg_.adaptation_scale_when_saturated == 0.0)
         return;
       dt *= cfg_.adaptation_scale_when_saturated;
     }
-    for (int i = 0; i < model_.n_bodies(); ++i) bodies_[i].update(data_.T_W[i].R, s_[i], dt);
+    int first = 0;
+    if (limited_dofs_ != 0 && !saturated_) {
+      const double w =
+          cfg_.freeze_adaptation_when_saturated ? 0.0 : cfg_.adaptation_scale_when_saturated;
+      Vector6 s0 = s_[0];
+      for (int k = 0; k < 6; ++k)
+        if ((limited_dofs_ >> k) & 1u) s0[k] = w == 0.0 ? 0.0 : w * s0[k];
+      bodies_[0].update(data_.T_W[0].R, s0, dt);
+      first = 1;
+    }
+    for (int i = first; i < model_.n_bodies(); ++i) bodies_[i].update(data_.T_W[i].R, s_[i], dt);
   }
 
-  /// Count the last compute() as saturated (for the next adapt()): an actuator downstream,
-  /// e.g. the thruster allocation, could not produce the output.
-  void mark_saturated() noexcept { saturated_ = true; }
+  /// Count the vehicle's degrees of freedom in `dofs` (bit k = component k of h₀, [force;
+  /// moment]) as limited for the next adapt(): an actuator downstream, e.g. the thruster
+  /// allocation, could not produce them. Cleared by compute().
+  void mark_vehicle_dofs_limited(std::uint8_t dofs) noexcept {
+    limited_dofs_ = static_cast<std::uint8_t>(limited_dofs_ | (dofs & 0x3fu));
+  }
+  /// The vehicle's degrees of freedom marked limited since the last compute() (bit k = DOF k).
+  [[nodiscard]] std::uint8_t vehicle_dofs_limited() const noexcept { return limited_dofs_; }
 
   /// Replace the output limits |h₀| ≤ h0_max and |τ| ≤ tau_max (validated as in
   /// ControllerConfig::validate; outside the control step: allocates).
@@ -422,6 +442,7 @@ class AdaptiveController {
   [[gnu::always_inline]] void backward_wrenches() noexcept {
     const int n = model_.n_links();
     saturated_ = false;
+    limited_dofs_ = 0;
     for (int i = n; i >= 0; --i) {
       // h_r,i = Y(R_i) θ̂_i + K_v,i s_i (+ the feed-forward)   (13), (14)
       bodies_[i].required_wrench(data_.T_W[i].R, s_[i], h_r_[i]);
@@ -491,6 +512,7 @@ class AdaptiveController {
   Vector6 h0_ = Vector6::Zero();
   Vector6 h0_unsat_ = Vector6::Zero();
   bool saturated_ = false;
+  std::uint8_t limited_dofs_ = 0;  // the vehicle's DOFs limited downstream (bit k = DOF k)
 };
 
 }  // namespace uvms

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "uvms/detail/allocation_kernels.hpp"
 #include "uvms/detail/validate.hpp"
 #include "uvms/fields.hpp"
 #include "uvms/model/thrusters.hpp"
@@ -205,29 +206,33 @@ class Allocator {
   /// Forget the previous working set (the next allocate() starts cold).
   void reset() noexcept {
     have_warm_ = false;
+    last_pinv_ = false;
     status_.fill(0);
   }
 
   /// Allocate h₀: fills and returns report(). No allocation.
   const AllocationReport& allocate(const Vector6& h0) noexcept {
     rep_.demand = h0;
-    build_rhs(h0);
-    // the unconstrained optimum over the free thrusters: the precomputed pseudo-inverse
-    u_ = fixed_u_;
-    bool inside = true;
-    for (int a = 0; a < n_free_; ++a) {
-      const int i = free_idx_[a];
-      double s = c_free_[a];
-      for (int k = 0; k < 6; ++k) s += K_(a, k) * h0[k];
-      u_[i] = s;
-      inside = inside && s >= lo_[i] && s <= hi_[i];
-    }
-    if (inside) {
-      for (int i = 0; i < n_; ++i) status_[i] = fixed_[i] ? kFixed : kFree;
+    // the unconstrained optimum: the precomputed pseudo-inverse, u = K h₀ + c, B u = G h₀ + g
+    const bool inside = n_ <= 8 ? detail::pinv_allocate<8>(K_, c_, lo_pad_, hi_pad_, G_, g_, h0,
+                                                           u_pad_, rep_.achieved)
+                                : detail::pinv_allocate<kMaxThrusters>(
+                                      K_, c_, lo_pad_, hi_pad_, G_, g_, h0, u_pad_, rep_.achieved);
+    if (inside) {  // the working set of the next call, if warm: status_pinv_ (see below)
+      rep_.thrust = u_pad_.head(n_);
+      rep_.unallocated = h0 - rep_.achieved;
+      rep_.thrusters_limited = 0;
+      rep_.dofs_limited = 0;
+      rep_.iterations = 0;
+      rep_.converged = true;
       have_warm_ = true;
-      finish(0, true, false);
+      last_pinv_ = true;
       return rep_;
     }
+    if (last_pinv_) status_ = status_pinv_;  // every thruster free but the held ones
+    last_pinv_ = false;
+    u_ = u_pad_.head(n_);
+    build_rhs(h0);
     r_pinv_.noalias() = B_ * u_;
     r_pinv_ = h0 - r_pinv_;
     // starting point: the previous working set (warm) or the clipped pseudo-inverse (cold)
@@ -247,7 +252,7 @@ class Allocator {
     for (int i = 0; i < n_; ++i) {
       if (status_[i] == kLower) u_[i] = lo_[i];
       if (status_[i] == kUpper) u_[i] = hi_[i];
-      if (status_[i] == kFree) u_[i] = std::clamp(prev_u_[i], lo_[i], hi_[i]);
+      if (status_[i] == kFree) u_[i] = std::clamp(rep_.thrust[i], lo_[i], hi_[i]);  // previous
       if (status_[i] == kFixed) u_[i] = lo_[i];
     }
     const double gtol =
@@ -339,7 +344,6 @@ class Allocator {
         rep_.dofs_limited |= static_cast<std::uint8_t>(1u << k);
     rep_.iterations = iterations;
     rep_.converged = converged;
-    prev_u_ = u_;
   }
 
   /// The stacked matrix, and the pseudo-inverse of the free thrusters: u_F = K h₀ + c.
@@ -363,7 +367,7 @@ class Allocator {
     }
     // columns of the pseudo-inverse: the free least squares for b = W_v e_k, and for the
     // constant part (u_p rows, the fixed thrusters' wrench)
-    K_.setZero(n_free_, 6);
+    Kf_.setZero(n_free_, 6);
     c_free_.setZero(n_free_);
     if (n_free_ > 0) {
       for (int col = 0; col <= 6; ++col) {
@@ -379,14 +383,30 @@ class Allocator {
         }
         detail::householder_least_squares(Af_, rhs_, x_);
         if (col < 6)
-          K_.col(col) = x_;
+          Kf_.col(col) = x_;
         else
           c_free_ = x_;
       }
     }
+    // the same in thruster order, padded (detail/allocation_kernels.hpp): K's rows of the
+    // thrusters held are zero and c holds their thrust; G = B K, g = B c
+    K_.setZero();
+    c_.setZero();
+    lo_pad_.setZero();
+    hi_pad_.setZero();
+    c_.head(n_) = fixed_u_;
+    for (int a = 0; a < n_free_; ++a) {
+      K_.row(free_idx_[a]) = Kf_.row(a);
+      c_[free_idx_[a]] = c_free_[a];
+    }
+    lo_pad_.head(n_) = lo_;
+    hi_pad_.head(n_) = hi_;
+    G_.noalias() = B_ * K_.topRows(n_);
+    g_.noalias() = B_ * c_.head(n_);
+    for (int i = 0; i < n_; ++i) status_pinv_[i] = fixed_[i] ? kFixed : kFree;
     status_.fill(0);
-    prev_u_ = fixed_u_;
     have_warm_ = false;
+    last_pinv_ = false;
     r_.setZero(m_);
     b_.setZero(m_);
     u_ = fixed_u_;
@@ -401,14 +421,20 @@ class Allocator {
   double sqrt_eps_ = 0.0, a_scale_ = 1.0, u_scale_ = 1.0;
   Matrix6T B_;
   Vector6 r_pinv_ = Vector6::Zero();  // h₀ − B u_pinv of the last clipped call
-  VectorT lo_, hi_, up_, fixed_u_, u_, prev_u_, x_, c_free_;
+  VectorT lo_, hi_, up_, fixed_u_, u_, x_, c_free_;
   detail::MatrixA A_, Af_;
-  Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxThrusters, 6> K_;
+  Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxThrusters, 6> Kf_;  // free thrusters' rows
+  detail::MatrixK K_ = detail::MatrixK::Zero();  // u = K h₀ + c, thruster order, padded
+  detail::VectorK c_ = detail::VectorK::Zero(), lo_pad_ = detail::VectorK::Zero(),
+                  hi_pad_ = detail::VectorK::Zero(), u_pad_ = detail::VectorK::Zero();
+  Matrix6 G_ = Matrix6::Zero();  // B K
+  Vector6 g_ = Vector6::Zero();  // B c
   detail::VectorA b_, rhs_, r_;
-  std::array<std::int8_t, kMaxThrusters> status_{};
+  std::array<std::int8_t, kMaxThrusters> status_{}, status_pinv_{};
   std::array<bool, kMaxThrusters> fixed_{};
   std::array<int, kMaxThrusters> free_idx_{}, sub_idx_{};
   bool have_warm_ = false;
+  bool last_pinv_ = false;  // the last call took the pseudo-inverse (status_ not yet set)
   AllocationReport rep_;
 };
 

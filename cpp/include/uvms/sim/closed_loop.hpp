@@ -141,7 +141,9 @@ class ClosedLoop {
   /// at the measured state (x through the sensor faults); then the command the actuators apply
   /// (the controller's through the actuator faults): read h0_command() and tau_command().
   /// With thrusters, the command is allocated (the thruster faults due at t first), and when
-  /// the allocation leaves a degree of freedom short the update law (16) counts as saturated.
+  /// the allocation leaves degrees of freedom short the update law (16) of the vehicle counts
+  /// them as saturated (AdaptiveController::mark_vehicle_dofs_limited: frozen or slowed on
+  /// those rows of its regressor only).
   void control(const State& x, double t) noexcept {
     faults_.plant_events(t, sim_);
     const State& x_meas = faults_.measure(x);
@@ -156,7 +158,8 @@ class ClosedLoop {
     ctrl_.compute(x_meas, d);
     faults_.command(t, ctrl_.h0(), ctrl_.tau(), h0_cmd_, tau_cmd_);
     const AllocationReport& r = thr_.allocate(h0_cmd_);
-    if (thr_.config().adaptation_follows_allocation && r.limited()) ctrl_.mark_saturated();
+    if (thr_.config().adaptation_follows_allocation)
+      ctrl_.mark_vehicle_dofs_limited(r.dofs_limited);
     ctrl_.adapt(dt_);
   }
 

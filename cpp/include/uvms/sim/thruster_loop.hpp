@@ -50,9 +50,11 @@ constexpr auto fields(Tag<ThrusterFault>) {
 struct ThrusterConfig {
   ThrusterLayout layout;      ///< `ideal` (default): no thrusters, h₀ applied as it is
   AllocatorConfig allocator;  ///< options of the allocator
-  /// The allocator's limited degrees of freedom count as a saturation of the controller's
-  /// output: the update law (16) is then frozen or slowed as ControllerConfig says
-  /// (freeze_adaptation_when_saturated, adaptation_scale_when_saturated).
+  /// The allocator's limited degrees of freedom count as a saturation of those components of
+  /// the controller's h₀: the vehicle's update law (16) is then frozen or slowed on the rows of
+  /// its regressor of those degrees of freedom, as ControllerConfig says
+  /// (freeze_adaptation_when_saturated, adaptation_scale_when_saturated;
+  /// AdaptiveController::adapt).
   bool adaptation_follows_allocation = true;
   std::vector<ThrusterFault> faults;  ///< in any order
 
