@@ -379,9 +379,11 @@ def fault_case(name: str, duration: float | None = None) -> Any:
 # --- the thruster rows of another scenario (`uvms faults --scenario FILE`) -------------------
 
 #: Limits of the saturated row of a scenario: this fraction of its layout's limits. On the
-#: BlueROV2 Heavy + Alpha 5 (scenarios/bluerov2_alpha5_thrusters.yaml): 0.2 x the T200's
-#: 50.0 / 40.2 N = 10.0 / 8.0 N, below the thrust the task's first seconds ask for.
-SCENARIO_SATURATION = 0.2
+#: BlueROV2 Heavy + Alpha 5 (scenarios/bluerov2_alpha5_thrusters.yaml): 0.12 x the T200's
+#: 50.0 / 40.2 N = 6.0 / 4.8 N, below the 8.2 N peak thrust of the unlimited run: surge and
+#: sway are short during half of the run (measured: 0.15 x leaves them short 11 % of the time,
+#: 0.1 x loses the task).
+SCENARIO_SATURATION = 0.12
 #: The thruster that fails in the failure rows of a scenario, and when [s].
 SCENARIO_FAILED = 4
 SCENARIO_FAULT_TIME = FAULT_TIME
@@ -485,7 +487,8 @@ def scenario_fault_case(
     if spec is None:
         known = ", ".join(f.name for f in table)
         raise ValueError(f"fault: unknown (got {name!r}); known for {path.name}: {known}")
-    case = _core.load_scenario_string(scenario_fault_text(cs, spec, path.as_posix()), str(path))
+    source = path.with_name(f"{path.stem}_{name}.yaml")  # as if beside it (error messages)
+    case = _core.load_scenario_string(scenario_fault_text(cs, spec, path.as_posix()), str(source))
     if duration is not None:
         case.duration = float(duration)
     return spec, case

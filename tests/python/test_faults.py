@@ -171,7 +171,9 @@ def test_recoverable_faults_converge_in_180_s(name):
 
 
 def test_shipped_fault_scenarios_are_a_few_lines_on_a_base():
-    """Each fault file is `base: projection.yaml` and the keys the fault changes."""
+    """Each fault file is `base: projection.yaml` and the keys the fault changes; a thruster
+    row's is its base row's file (thrusters.yaml) or projection.yaml, and its thrusters: keys,
+    one line per thruster of a layout and per thruster fault."""
     proj = uvms.load_scenario_file(FAULT_SCENARIOS / "projection.yaml")
     assert uvms.same_case_study(proj, uf.with_projection(uvms.paper_case_study()))
     for f in uf.FAULTS:
@@ -182,5 +184,9 @@ def test_shipped_fault_scenarios_are_a_few_lines_on_a_base():
             for ln in (FAULT_SCENARIOS / f"{f.name}.yaml").read_text().splitlines()
             if not ln.startswith("#")
         ]
-        assert lines[0] == "base: projection.yaml", f.name
-        assert len(lines) <= 12, (f.name, lines)
+        base = f"{f.thrusters_base}.yaml" if f.thrusters_base else "projection.yaml"
+        assert lines[0] == f"base: {base}", f.name
+        section = f.thrusters or {}
+        per_thruster = len(section.get("layout", {}).get("thrusters", ()))
+        per_thruster += len(section.get("faults", ()))
+        assert len(lines) <= 12 + per_thruster, (f.name, lines)
