@@ -631,7 +631,7 @@ def fault_time(cs: Any) -> float:
 
 def _ratio(m: dict[str, Any]) -> str:
     r = m["theta_hat_max_over_bound"]
-    return f"{r:.2f}" if r is not None else f"no box; max |θ̂| {m['theta_hat_max']:.3g}"
+    return f"{r:.2f}" if r is not None else f"no box; largest θ̂ {m['theta_hat_max']:.3g}"
 
 
 def _mm(x: float | None) -> str:

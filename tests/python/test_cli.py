@@ -505,6 +505,19 @@ def case_faults(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     assert json.loads((tmp / "f" / "faults.json").read_text()) == rows
 
 
+def case_scenario_faults(tmp: Path, wrap: Callable[[Path], Any]) -> None:
+    scenario = PAPER.parent / "bluerov2_alpha5_thrusters.yaml"
+    paths = uvms.faults.write_scenario_fault_files(wrap(scenario), wrap(tmp / "s"))
+    assert [p.name for p in paths] == [
+        f"{f.name}.yaml" for f in uvms.faults.scenario_faults(uvms.load_scenario(scenario))
+    ]
+    one = uvms.load_scenario_file(tmp / "s" / "thruster_failed_unknown.yaml")
+    _, case = uvms.faults.scenario_fault_case(wrap(scenario), "thruster_failed_unknown")
+    assert uvms.same_case_study(one, case)
+    rows = uvms.faults.run_faults(wrap(tmp / "f"), ["thrusters"], 0.01, scenario=wrap(scenario))
+    assert json.loads((tmp / "f" / "faults.json").read_text()) == rows
+
+
 def case_animate(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     import uvms.animate
 
@@ -542,6 +555,7 @@ PATH_FUNCTIONS: dict[str, Callable[[Path, Callable[[Path], Any]], None]] = {
     "uvms.case_study.write_comparison_figure": case_figures,
     "uvms.faults.write_fault_scenarios": case_faults,
     "uvms.faults.run_faults": case_faults,
+    "uvms.faults.write_scenario_fault_files": case_scenario_faults,
     "uvms.cli.scenario_path": case_scenario_path,
     "uvms.animate.animate": case_animate,
     "uvms.animate.animate_run": case_animate,

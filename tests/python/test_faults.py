@@ -12,6 +12,7 @@ The 60 s runs cost about 1.5 s each (Release module); the faults that do not rec
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -147,6 +148,32 @@ def test_cli_faults_writes_the_table(tmp_path, capsys):
     assert "| delay |" in text
     assert main(["faults", "--only", "nope"]) == 2
     assert "unknown fault" in capsys.readouterr().err
+
+
+def test_cli_faults_on_a_scenario_runs_its_thruster_rows(tmp_path, capsys):
+    scenario = FAULT_SCENARIOS.parent / "bluerov2_alpha5_thrusters.yaml"
+    out = tmp_path / "br"
+    args = ["faults", "--scenario", str(scenario), "--out", str(out), "--duration", "0.5"]
+    assert main([*args, "--only", "thrusters", "thruster_failed_unknown", "--quiet"]) == 0
+    text = (out / "faults.md").read_text()
+    assert "| thrusters |" in text
+    assert "| thruster_failed_unknown |" in text
+    assert "no box" in text  # this scenario has no projection bounds
+    rows = json.loads((out / "faults.json").read_text())
+    assert [r["fault"] for r in rows] == ["thrusters", "thruster_failed_unknown"]
+    assert all(r["finite"] for r in rows)
+    capsys.readouterr()
+    # the paper's rows are not this scenario's
+    assert main([*args, "--only", "payload"]) == 2
+    assert "unknown fault" in capsys.readouterr().err
+    # a scenario without thrusters has no such table
+    plain = FAULT_SCENARIOS.parent / "bluerov2_alpha5.yaml"
+    assert main(["faults", "--scenario", str(plain), "--out", str(out)]) == 2
+    assert "no thruster layout" in capsys.readouterr().err
+    # its scenario files, on the scenario
+    assert main(["faults", "--scenario", str(scenario), "--scenarios", str(tmp_path / "s")]) == 0
+    first = (tmp_path / "s" / "thrusters_saturated.yaml").read_text().splitlines()
+    assert next(ln for ln in first if not ln.startswith("#")).startswith("base: ")
 
 
 def test_cli_writes_the_scenarios(tmp_path):
