@@ -1,6 +1,7 @@
 """The ``uvms`` command: ``uvms paper --out DIR`` reproduces the paper's case study (Sec. 4);
 ``uvms run SCENARIO --out DIR`` runs a scenario file's closed loop (with its faults) and writes
-its log; ``uvms faults --out DIR`` writes the fault table of the README;
+its log; ``uvms faults --out DIR`` writes the fault table of the README (``--scenario FILE``: the
+thruster rows on that scenario, e.g. scenarios/bluerov2_alpha5_thrusters.yaml);
 ``uvms animate LOG --out FILE`` animates a log (GIF, MP4 or an interactive HTML page);
 ``uvms plant-server --port PORT --scenario FILE`` serves the simulator to ``uvms-rt`` over UDP;
 ``uvms campaign run|report|replay`` runs many cases on Dask, reports on them, replays one.

@@ -5,7 +5,9 @@ Each fault is a :class:`uvms.FaultConfig` (C++ ``sim/faults.hpp``) set on the ca
 (:data:`FAULTS`) and the reasons for them are in the README's "Faults" section. ``uvms faults
 --out DIR`` runs them all and writes ``faults.md`` and ``faults.json``; ``--scenarios DIR``
 writes each as a scenario file (``scenarios/faults/*.yaml``), which ``uvms run`` and
-``uvms-rt`` apply through the same C++ loop. The same from Python::
+``uvms-rt`` apply through the same C++ loop. ``uvms faults --scenario FILE`` runs the thruster
+rows of :func:`scenario_faults` on another scenario with a thruster layout (the BlueROV2 Heavy
++ Alpha 5 on its T200: scenarios/bluerov2_alpha5_thrusters.yaml). The same from Python::
 
     import uvms.faults as f
     run = f.run_fault("payload")
