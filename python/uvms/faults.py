@@ -182,12 +182,6 @@ def paper_test_layout(limit: float) -> dict[str, Any]:
     return {"name": "paper_test", "thrusters": rows}
 
 
-def paper_test_thrusters(limit: float, faults: str = "") -> str:
-    """The ``thrusters:`` section of the test layout (see THRUSTER_LIMIT), as YAML text; then
-    ``faults`` (text, the section's further keys)."""
-    return yaml_section("thrusters", {"layout": paper_test_layout(limit)}) + faults
-
-
 def _yaml_scalar(v: Any) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
