@@ -66,6 +66,27 @@ endforeach()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 message(STATUS "uvms: Eigen3 ${Eigen3_VERSION} from ${Eigen3_DIR}")
 
+# tinyxml2 reads URDF files (io/urdf.hpp): the cmeel-tinyxml2 wheel (PyPI, found through the
+# cmeel.prefix entries above) or Debian's libtinyxml2-dev, both with a CMake package. Optional,
+# like yaml-cpp: without it a scenario's arm cannot be a URDF file. uvms_urdf carries it and
+# UVMS_HAVE_URDF to our own targets (not installed: consumers link tinyxml2 themselves).
+find_package(tinyxml2 CONFIG QUIET)
+add_library(uvms_urdf INTERFACE)
+if(TARGET tinyxml2::tinyxml2)
+  set(UVMS_TINYXML2_TARGET tinyxml2::tinyxml2)
+elseif(TARGET tinyxml2)
+  set(UVMS_TINYXML2_TARGET tinyxml2)
+endif()
+if(UVMS_TINYXML2_TARGET)
+  set(UVMS_HAVE_TINYXML2 ON)
+  target_link_libraries(uvms_urdf INTERFACE ${UVMS_TINYXML2_TARGET})
+  target_compile_definitions(uvms_urdf INTERFACE UVMS_HAVE_URDF=1)
+  message(STATUS "uvms: tinyxml2 ${tinyxml2_VERSION} (${tinyxml2_DIR}): URDF import")
+else()
+  set(UVMS_HAVE_TINYXML2 OFF)
+  message(STATUS "uvms: tinyxml2 not found (cmeel-tinyxml2 or libtinyxml2-dev): no URDF import")
+endif()
+
 # --- The library: headers + usage requirements ------------------------------------------------
 add_library(uvms INTERFACE)
 add_library(uvms::uvms ALIAS uvms)

@@ -18,6 +18,9 @@ if(EXISTS "${_uvms_rt_source}")
   endif()
   if(yaml-cpp_FOUND)
     target_compile_definitions(uvms-rt PRIVATE UVMS_HAVE_YAML=1)
+    if(UVMS_HAVE_TINYXML2)
+      target_link_libraries(uvms-rt PRIVATE uvms_urdf)  # a scenario's arm from a URDF file
+    endif()
     message(STATUS "uvms: uvms-rt with yaml-cpp ${yaml-cpp_VERSION} (${yaml-cpp_DIR})")
   else()
     message(STATUS "uvms: yaml-cpp not found (install libyaml-cpp-dev or cmeel-yaml-cpp); "

@@ -49,9 +49,18 @@ else()
   message(STATUS "uvms: yaml-cpp not found; _core is built without YAML support")
 endif()
 
+# URDF import (io/urdf.hpp) with tinyxml2, a shared library of cmeel-tinyxml2 beside yaml-cpp's
+# (the same RPATH), and only with yaml-cpp (the hydrodynamics files and the scenario hook).
+if(UVMS_HAVE_TINYXML2 AND yaml-cpp_FOUND)
+  target_link_libraries(_core PRIVATE uvms_urdf)
+endif()
+
 install(TARGETS _core LIBRARY DESTINATION uvms COMPONENT python)
 # The scenario files shipped with the package (uvms run paper, uvms run bluerov2_alpha5,
 # uvms plant-server).
 install(FILES "${PROJECT_SOURCE_DIR}/scenarios/paper.yaml"
               "${PROJECT_SOURCE_DIR}/scenarios/bluerov2_alpha5.yaml"
         DESTINATION uvms/scenarios COMPONENT python)
+# The shipped robots (URDF and hydrodynamics files), beside the scenarios that use them.
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenarios/robots" DESTINATION uvms/scenarios
+        COMPONENT python)

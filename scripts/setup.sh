@@ -11,6 +11,8 @@
 #   libeigen3-dev              Eigen for the plain CMake builds (ctest, sanitizers, fuzzer);
 #                              pip builds and bench/run.py can use the cmeel-eigen wheel instead
 #   libyaml-cpp-dev            the scenario loader in the C++ tests and the fuzzer
+#   libtinyxml2-dev            the URDF importer (io/urdf.hpp) in the C++ tests and uvms-rt;
+#                              pip builds use the cmeel-tinyxml2 wheel instead
 #   libgtest-dev               GoogleTest, the C++ test framework
 #   clang-format               lint (scripts/lint.sh)
 #   clang, libclang-rt-N-dev   libFuzzer and its sanitizer runtimes (scripts/fuzz.sh)
@@ -24,7 +26,7 @@ section "set-up (scripts/setup.sh)"
 
 missing=()
 # chromium, chromium-driver: the HTML animation opened in a headless browser (test_animate.py)
-for pkg in libgtest-dev libeigen3-dev libyaml-cpp-dev clang-format clang valgrind ccache \
+for pkg in libgtest-dev libeigen3-dev libyaml-cpp-dev libtinyxml2-dev clang-format clang valgrind ccache \
   chromium chromium-driver; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done

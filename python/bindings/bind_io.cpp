@@ -13,6 +13,10 @@
 #ifdef UVMS_HAVE_YAML
 #include "uvms/io/scenario.hpp"
 #endif
+#ifdef UVMS_HAVE_URDF
+#include "uvms/io/urdf.hpp"
+#include "uvms/io/urdf_scenario.hpp"
+#endif
 
 namespace {
 
@@ -61,8 +65,110 @@ struct type_caster<uvms::bind::FsPath> {
 };
 }  // namespace pybind11::detail
 
+namespace {
+
+/// The URDF importer (io/urdf.hpp): import_urdf and its result UrdfArm.
+void bind_urdf(py::module_& m) {
+  using namespace uvms;
+#ifdef UVMS_HAVE_URDF
+  m.attr("HAVE_URDF") = true;
+  py::class_<UrdfArm>(m, "UrdfArm",
+                      "An arm imported from a URDF file (import_urdf): the ChainParameters pieces "
+                      "in standard DH and what the import found. Read-only; attributes are copies.")
+      .def_property_readonly(
+          "source", [](const UrdfArm& a) { return a.source; }, "The URDF file.")
+      .def_property_readonly(
+          "joint_names", [](const UrdfArm& a) { return a.joint_names; },
+          "URDF names of joints 1..n.")
+      .def_property_readonly(
+          "joints", [](const UrdfArm& a) { return a.joints; },
+          "Standard-DH joints 1..n (friction from <dynamics damping>).")
+      .def_property_readonly(
+          "links", [](const UrdfArm& a) { return a.links; },
+          "Bodies 1..n, each in its DH frame (fixed joints folded, hydrodynamics attached).")
+      .def_property_readonly(
+          "base_dh0", [](const UrdfArm& a) { return a.base_dh0; },
+          "DH frame 0 in base_link's frame (FLU).")
+      .def_property_readonly(
+          "tool", [](const UrdfArm& a) { return a.tool; }, "tip_link's frame in DH frame n.")
+      .def_property_readonly(
+          "base_load", [](const UrdfArm& a) { return a.base_load; },
+          "The links rigid with base_link as one body in base_link's frame (mass 0: none).")
+      .def_property_readonly(
+          "link_groups", [](const UrdfArm& a) { return a.link_groups; },
+          "URDF links of the base ([0]) and of each body 1..n.")
+      .def_property_readonly(
+          "dry_links", [](const UrdfArm& a) { return a.dry_links; },
+          "Links used without hydrodynamics (dry).")
+      .def_property_readonly(
+          "ignored_links", [](const UrdfArm& a) { return a.ignored_links; },
+          "Links off the chain (branches, and below the tip unless folded).")
+      .def_property_readonly(
+          "folded_beyond_tip", [](const UrdfArm& a) { return a.folded_beyond_tip; },
+          "Links below the tip folded into body n (beyond_tip='fold').")
+      .def("report", &UrdfArm::report,
+           "The import summary: DH table, base and tool transforms, dry and ignored links.")
+      .def("__str__", &UrdfArm::report)
+      .def(
+          "mount",
+          [](const UrdfArm& a, const Transform& base_in_vehicle_flu) {
+            return mount_from_flu(a, base_in_vehicle_flu);
+          },
+          py::arg("base_in_vehicle_flu") = Transform{},
+          "The engine's mount (DH frame 0 in the NED-style vehicle frame) for base_link at "
+          "base_in_vehicle_flu in the vehicle's FLU frame: Rx(pi) * base_in_vehicle_flu * "
+          "base_dh0.")
+      .def(
+          "attach",
+          [](const UrdfArm& a, const ChainParameters& p, const Transform& base_in_vehicle_flu,
+             bool fold_base) {
+            ChainParameters c = p;
+            attach_urdf_arm(c, a, base_in_vehicle_flu, fold_base);
+            return c;
+          },
+          py::arg("params"), py::arg("base_in_vehicle_flu") = Transform{},
+          py::arg("fold_base") = true,
+          "A copy of params with this arm: mount (see mount()), joints, links and tool; with "
+          "fold_base the base load is added to the vehicle.");
+  m.def(
+      "import_urdf",
+      [](const bind::FsPath& path, const std::string& base_link, const std::string& tip_link,
+         const py::object& hydrodynamics, const std::string& beyond_tip) {
+        UrdfOptions opt;
+        opt.base_link = base_link;
+        opt.tip_link = tip_link;
+        if (beyond_tip == "fold") {
+          opt.beyond_tip = BeyondTip::Fold;
+        } else if (beyond_tip != "ignore") {
+          throw std::invalid_argument("beyond_tip: must be 'ignore' or 'fold' (got '" + beyond_tip +
+                                      "')");
+        }
+        if (!hydrodynamics.is_none()) {
+          const std::string h =
+              checked_name(hydrodynamics.cast<bind::FsPath>().bytes, "hydrodynamics");
+          opt.hydrodynamics = detail::load_hydrodynamics_file<detail::ScenarioReader>(h);
+        }
+        return import_urdf_file(checked_name(path.bytes, "path"), opt);
+      },
+      py::arg("path"), py::arg("base_link"), py::arg("tip_link"), py::kw_only(),
+      py::arg("hydrodynamics") = py::none(), py::arg("beyond_tip") = "ignore",
+      "Import the serial chain base_link -> tip_link of a URDF file as standard DH (exact; "
+      "fixed joints folded); hydrodynamics: a YAML file of per-link parameters (None: every link "
+      "dry); beyond_tip: 'ignore' or 'fold' the links below tip_link. ValueError naming the file, "
+      "the element and the value on a bad file.");
+#else
+  m.attr("HAVE_URDF") = false;
+  m.def("import_urdf", [](const py::args&, const py::kwargs&) {
+    throw std::runtime_error("uvms was built without tinyxml2 and yaml-cpp: no URDF import");
+  });
+#endif
+}
+
+}  // namespace
+
 void bind_io(py::module_& m) {
   using namespace uvms;
+  bind_urdf(m);
 #ifdef UVMS_HAVE_YAML
   m.attr("HAVE_YAML") = true;
   m.def(

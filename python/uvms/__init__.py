@@ -9,6 +9,7 @@ from importlib import metadata as _metadata
 
 from . import _core
 from ._core import (
+    HAVE_URDF,
     AdaptiveController,
     BodyGains,
     BodyModel,
@@ -36,6 +37,7 @@ from ._core import (
     Simulator,
     State,
     Transform,
+    UrdfArm,
     WaypointTrajectory,
     body_bias,
     body_twists,
@@ -48,6 +50,7 @@ from ._core import (
     force_cross,
     forward_dynamics,
     forward_kinematics,
+    import_urdf,
     integrator_from_string,
     inverse_dynamics,
     jacobian,
@@ -129,6 +132,7 @@ def model(name: str) -> ChainModel:
 
 
 __all__ = [
+    "HAVE_URDF",
     "AdaptiveController",
     "BodyGains",
     "BodyModel",
@@ -158,6 +162,7 @@ __all__ = [
     "Simulator",
     "State",
     "Transform",
+    "UrdfArm",
     "WaypointTrajectory",
     "__version__",
     "body_bias",
@@ -171,6 +176,7 @@ __all__ = [
     "force_cross",
     "forward_dynamics",
     "forward_kinematics",
+    "import_urdf",
     "integrator_from_string",
     "inverse_dynamics",
     "jacobian",

@@ -14,6 +14,7 @@ import numpy
 import numpy.typing
 
 __all__: list[str] = [
+    "HAVE_URDF",
     "HAVE_YAML",
     "AdaptiveController",
     "ArrayList",
@@ -46,6 +47,7 @@ __all__: list[str] = [
     "Simulator",
     "State",
     "Transform",
+    "UrdfArm",
     "WaypointTrajectory",
     "body_bias",
     "body_twists",
@@ -58,6 +60,7 @@ __all__: list[str] = [
     "force_cross",
     "forward_dynamics",
     "forward_kinematics",
+    "import_urdf",
     "integrator_from_string",
     "inverse_dynamics",
     "jacobian",
@@ -348,7 +351,7 @@ class BodyParameters:
     @property
     def volume(self) -> float:
         """
-        Displaced volume [m^3], > 0.
+        Displaced volume [m^3], >= 0 (0: a dry body, no buoyancy).
         """
     @volume.setter
     def volume(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
@@ -1509,6 +1512,81 @@ class PoseReference:
     @v.setter
     def v(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None: ...
 
+class UrdfArm:
+    """
+    An arm imported from a URDF file (import_urdf): the ChainParameters pieces in standard DH and what the import found. Read-only; attributes are copies.
+    """
+    def __str__(self) -> str: ...
+    def attach(
+        self, params: ChainParameters, base_in_vehicle_flu: Transform = ..., fold_base: bool = True
+    ) -> ChainParameters:
+        """
+        A copy of params with this arm: mount (see mount()), joints, links and tool; with fold_base the base load is added to the vehicle.
+        """
+    def mount(self, base_in_vehicle_flu: Transform = ...) -> Transform:
+        """
+        The engine's mount (DH frame 0 in the NED-style vehicle frame) for base_link at base_in_vehicle_flu in the vehicle's FLU frame: Rx(pi) * base_in_vehicle_flu * base_dh0.
+        """
+    def report(self) -> str:
+        """
+        The import summary: DH table, base and tool transforms, dry and ignored links.
+        """
+    @property
+    def base_dh0(self) -> Transform:
+        """
+        DH frame 0 in base_link's frame (FLU).
+        """
+    @property
+    def base_load(self) -> BodyParameters:
+        """
+        The links rigid with base_link as one body in base_link's frame (mass 0: none).
+        """
+    @property
+    def dry_links(self) -> list[str]:
+        """
+        Links used without hydrodynamics (dry).
+        """
+    @property
+    def folded_beyond_tip(self) -> list[str]:
+        """
+        Links below the tip folded into body n (beyond_tip='fold').
+        """
+    @property
+    def ignored_links(self) -> list[str]:
+        """
+        Links off the chain (branches, and below the tip unless folded).
+        """
+    @property
+    def joint_names(self) -> list[str]:
+        """
+        URDF names of joints 1..n.
+        """
+    @property
+    def joints(self) -> list[JointParameters]:
+        """
+        Standard-DH joints 1..n (friction from <dynamics damping>).
+        """
+    @property
+    def link_groups(self) -> list[list[str]]:
+        """
+        URDF links of the base ([0]) and of each body 1..n.
+        """
+    @property
+    def links(self) -> list[BodyParameters]:
+        """
+        Bodies 1..n, each in its DH frame (fixed joints folded, hydrodynamics attached).
+        """
+    @property
+    def source(self) -> str:
+        """
+        The URDF file.
+        """
+    @property
+    def tool(self) -> Transform:
+        """
+        tip_link's frame in DH frame n.
+        """
+
 class WaypointTrajectory:
     """
     Pose waypoints joined with the quintic law, then held.
@@ -2053,6 +2131,18 @@ def forward_kinematics(model: ChainModel, state: State) -> numpy.typing.NDArray[
     Poses of frames 0..n+1 (vehicle, links, end effector) in the inertial frame as 4x4 homogeneous transforms, shape (n+2, 4, 4) [m].
     """
 
+def import_urdf(
+    path: os.PathLike | str | bytes,
+    base_link: str,
+    tip_link: str,
+    *,
+    hydrodynamics: os.PathLike | str | bytes | None = None,
+    beyond_tip: str = "ignore",
+) -> UrdfArm:
+    """
+    Import the serial chain base_link -> tip_link of a URDF file as standard DH (exact; fixed joints folded); hydrodynamics: a YAML file of per-link parameters (None: every link dry); beyond_tip: 'ignore' or 'fold' the links below tip_link. ValueError naming the file, the element and the value on a bad file.
+    """
+
 def integrator_from_string(s: str) -> Integrator:
     """
     Parse 'rk4' / 'semi_implicit_euler'; ValueError otherwise.
@@ -2382,5 +2472,6 @@ def wrench_transport(
     Wrench transport U_{i+1}^i below Eq. (2): U = [[R, 0], [S(r) R, R]] (6, 6) from R (3, 3) and r (3,) [m]; U maps wrenches i+1 -> i (1), U^T twists i -> i+1 (2).
     """
 
+HAVE_URDF: bool = True
 HAVE_YAML: bool = True
 __version__: str  # pyproject.toml's [project] version, through CMake

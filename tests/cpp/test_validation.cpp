@@ -60,13 +60,16 @@ TEST(Validation, NonPositiveMassNamesTheLink) {
   expect_model_rejects(p, "vehicle.mass", "-3.25");
 }
 
-TEST(Validation, NonPositiveVolume) {
+TEST(Validation, NegativeVolume) {
   ChainParameters p = paper_parameters();
   p.vehicle.volume = -0.125;
   expect_model_rejects(p, "vehicle.volume", "-0.125");
   p = paper_parameters();
-  p.links[5].volume = 0.0;
-  expect_model_rejects(p, "links[5].volume", "got 0");
+  p.links[5].volume = -1e-3;
+  expect_model_rejects(p, "links[5].volume", "got -0.001");
+  p = paper_parameters();
+  p.links[5].volume = 0.0;  // a dry body: no buoyancy
+  EXPECT_NO_THROW(ChainModel{p});
 }
 
 TEST(Validation, NonSymmetricInertia) {

@@ -16,12 +16,15 @@ import inspect
 import math
 import re
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 import uvms
 from uvms import _core
+
+ALPHA5_URDF = Path(__file__).resolve().parents[2] / "scenarios/robots/alpha5/alpha5.urdf"
 
 # --- introspection ----------------------------------------------------------------------------
 
@@ -34,6 +37,7 @@ ENGINE = {
     "ClosedLoop",
     "InverseKinematics",
     "Simulator",
+    "UrdfArm",
     "WaypointTrajectory",
 }
 
@@ -220,6 +224,7 @@ def test_the_walk_reaches_every_class_and_every_attribute() -> None:
         "AdaptiveController": uvms.AdaptiveController(model, cs.controller),
         "InverseKinematics": uvms.InverseKinematics(model, cs.ik),
         "WaypointTrajectory": uvms.case_study_trajectory(cs),
+        "UrdfArm": uvms.import_urdf(ALPHA5_URDF, "m3_inline_link", "alpha5_tcp"),
         "QuinticLaw": uvms.quintic(0.5, 1.0),
     }
     assert set(engine) == ENGINE | {"QuinticLaw"}
@@ -375,7 +380,7 @@ def test_views_keep_their_owner_alive() -> None:
     ("write", "error"),
     [
         (lambda cs: setattr(cs.plant.links[2], "mass", -1.0), r"links\[2\]\.mass"),
-        (lambda cs: setattr(cs.plant.vehicle, "volume", 0.0), r"vehicle\.volume"),
+        (lambda cs: setattr(cs.plant.vehicle, "volume", -1.0), r"vehicle\.volume"),
         (lambda cs: setattr(cs.plant.joints[1], "friction", -1.0), r"joints\[1\]\.friction"),
         (
             lambda cs: setattr(cs.controller.bodies[0], "K_v", -np.eye(6)),

@@ -33,7 +33,7 @@ PARAMETER_RULES: list[tuple[str, Callable[[uvms.ChainParameters], None], str]] =
     ("vehicle mass zero", lambda p: setattr(p.vehicle, "mass", 0.0), r"vehicle\.mass"),
     ("link mass negative", lambda p: _set_link(p, 2, "mass", -1.0), r"links\[2\]\.mass"),
     ("mass NaN", lambda p: setattr(p.vehicle, "mass", np.nan), r"vehicle\.mass.*finite"),
-    ("vehicle volume zero", lambda p: setattr(p.vehicle, "volume", 0.0), r"vehicle\.volume"),
+    ("vehicle volume negative", lambda p: setattr(p.vehicle, "volume", -1.0), r"vehicle\.volume"),
     ("link volume negative", lambda p: _set_link(p, 0, "volume", -1e-3), r"links\[0\]\.volume"),
     ("I_G asymmetric", lambda p: _set_link(p, 1, "I_G", ASYMMETRIC), r"links\[1\]\.I_G.*symm"),
     ("I_G indefinite", lambda p: _set_link(p, 3, "I_G", INDEFINITE), r"links\[3\]\.I_G.*defin"),

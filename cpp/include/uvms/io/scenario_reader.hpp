@@ -46,6 +46,9 @@
 #include <vector>
 
 #include "uvms/fields.hpp"
+#ifdef UVMS_HAVE_URDF
+#include "uvms/io/urdf_scenario.hpp"  // a chain's `arm: {urdf: ...}`
+#endif
 #include "uvms/io/yaml_number.hpp"
 #include "uvms/sim/scenario.hpp"
 #include "uvms/types.hpp"
@@ -263,6 +266,17 @@ class ScenarioReader {
   void read_struct(const YAML::Node& node, const std::string& path, T& out,
                    const std::vector<std::string>& extra_required = {},
                    const std::vector<std::string>& extra_optional = {}) const {
+    if constexpr (std::is_same_v<T, ChainParameters>) {
+      if (node.IsMap() && node["arm"]) {  // the arm from a URDF file: io/urdf_scenario.hpp
+#ifdef UVMS_HAVE_URDF
+        out = urdf_chain(*this, node, path);
+        after_read(out, path);
+        return;
+#else
+        fail(join(path, "arm"), "needs URDF support (uvms was built without tinyxml2)", "arm");
+#endif
+      }
+    }
     std::vector<std::string> req = extra_required, opt = extra_optional, sections;
     for_each_field<T>([&](const auto& f) {
       if (f.rule.in_list) return;

@@ -28,7 +28,7 @@ struct BodyParameters {
   double mass = 1.0;                  ///< [kg], > 0
   Vector3 r_G = Vector3::Zero();      ///< centre of gravity [m]
   Matrix3 I_G = Matrix3::Identity();  ///< inertia about the centre of gravity [kg m²], SPD
-  double volume = 1e-3;               ///< displaced volume Δ [m³], > 0
+  double volume = 1e-3;               ///< displaced volume Δ [m³], ≥ 0 (0: a dry body)
   Vector3 r_B = Vector3::Zero();      ///< centre of buoyancy [m]
   Matrix6 M_A = Matrix6::Zero();      ///< added mass about the origin, symmetric PSD
   Damping damping;                    ///< linear and quadratic damping
@@ -39,7 +39,7 @@ struct BodyParameters {
     require_positive(prefix + ".mass", mass);
     require_finite(prefix + ".r_G", r_G);
     require_symmetric_psd(prefix + ".I_G", I_G, /*definite=*/true);
-    require_positive(prefix + ".volume", volume);
+    require_nonnegative(prefix + ".volume", volume);
     require_finite(prefix + ".r_B", r_B);
     require_symmetric_psd(prefix + ".M_A", M_A, /*definite=*/false);
     require_finite(prefix + ".damping.D_lin", damping.D_lin);
