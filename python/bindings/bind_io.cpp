@@ -29,6 +29,16 @@ const std::string& checked_name(const std::string& s, const char* what) {
   return s;
 }
 
+/// A pose argument: finite, and R a rotation matrix (as ChainModel checks its mount).
+const uvms::Transform& checked_pose(const uvms::Transform& X, const std::string& name) {
+  uvms::detail::require_finite(name + ".R", X.R);
+  uvms::detail::require_finite(name + ".r", X.r);
+  const double orth = (X.R.transpose() * X.R - uvms::Matrix3::Identity()).cwiseAbs().maxCoeff();
+  if (orth > 1e-9 || X.R.determinant() < 0.0)
+    uvms::detail::fail(name + ".R", "must be a rotation matrix", uvms::detail::format_value(X.R));
+  return X;
+}
+
 }  // namespace
 
 namespace uvms::bind {
@@ -112,7 +122,7 @@ void bind_urdf(py::module_& m) {
       .def(
           "mount",
           [](const UrdfArm& a, const Transform& base_in_vehicle_flu) {
-            return mount_from_flu(a, base_in_vehicle_flu);
+            return mount_from_flu(a, checked_pose(base_in_vehicle_flu, "base_in_vehicle_flu"));
           },
           py::arg("base_in_vehicle_flu") = Transform{},
           "The engine's mount (DH frame 0 in the NED-style vehicle frame) for base_link at "
@@ -123,7 +133,8 @@ void bind_urdf(py::module_& m) {
           [](const UrdfArm& a, const ChainParameters& p, const Transform& base_in_vehicle_flu,
              bool fold_base) {
             ChainParameters c = p;
-            attach_urdf_arm(c, a, base_in_vehicle_flu, fold_base);
+            attach_urdf_arm(c, a, checked_pose(base_in_vehicle_flu, "base_in_vehicle_flu"),
+                            fold_base);
             return c;
           },
           py::arg("params"), py::arg("base_in_vehicle_flu") = Transform{},
@@ -133,19 +144,18 @@ void bind_urdf(py::module_& m) {
   m.def(
       "import_urdf",
       [](const bind::FsPath& path, const std::string& base_link, const std::string& tip_link,
-         const py::object& hydrodynamics, const std::string& beyond_tip) {
+         const std::optional<bind::FsPath>& hydrodynamics, const std::string& beyond_tip) {
         UrdfOptions opt;
-        opt.base_link = base_link;
-        opt.tip_link = tip_link;
+        opt.base_link = checked_name(base_link, "base_link");
+        opt.tip_link = checked_name(tip_link, "tip_link");
         if (beyond_tip == "fold") {
           opt.beyond_tip = BeyondTip::Fold;
         } else if (beyond_tip != "ignore") {
           throw std::invalid_argument("beyond_tip: must be 'ignore' or 'fold' (got '" + beyond_tip +
                                       "')");
         }
-        if (!hydrodynamics.is_none()) {
-          const std::string h =
-              checked_name(hydrodynamics.cast<bind::FsPath>().bytes, "hydrodynamics");
+        if (hydrodynamics) {
+          const std::string h = checked_name(hydrodynamics->bytes, "hydrodynamics");
           opt.hydrodynamics = detail::load_hydrodynamics_file<detail::ScenarioReader>(h);
         }
         return import_urdf_file(checked_name(path.bytes, "path"), opt);

@@ -407,6 +407,10 @@ class Call:
     kwargs: dict[str, Any]
     sane: bool
     errors: tuple[type[BaseException], ...] = (ValueError, TypeError)
+    #: what a ValueError's message must contain (the offending field, the value, the file)
+    message: tuple[str, ...] = ()
+    #: an invariant of the result of a sane call (raises AssertionError)
+    post: Callable[[Any], None] | None = None
 
 
 def call(
@@ -539,6 +543,207 @@ def rtlog_read_case(draw: st.DrawFn) -> Call:
 _TMP = Path(os.environ.get("TMPDIR", "/tmp")) / f"uvms_properties_{os.getpid()}"
 _TMP.mkdir(parents=True, exist_ok=True)
 atexit.register(shutil.rmtree, _TMP, ignore_errors=True)
+
+# --- the URDF importer ------------------------------------------------------------------------
+ALPHA5 = ROOT / "scenarios" / "robots" / "alpha5" / "alpha5.urdf"
+ALPHA5_HYDRO = ALPHA5.with_name("alpha5_hydrodynamics.yaml")
+INDUSTRIAL = ROOT / "tests" / "data" / "industrial7.urdf"
+#: URDF file, the links of a serial path in it (root first), its hydrodynamics file (or None)
+URDF_PATHS = [
+    (
+        ALPHA5,
+        ["m3_inline_link", "m2_1_1_link", "m2_link", "m2_1_3_link", "m1_link", "alpha5_tcp"],
+        ALPHA5_HYDRO,
+    ),
+    (
+        INDUSTRIAL,
+        [
+            "base_link",
+            "flange",
+            "link_1",
+            "link_2",
+            "link_3",
+            "elbow_cover",
+            "link_4",
+            "link_5",
+            "link_6",
+            "link_7",
+            "tool0",
+        ],
+        None,
+    ),
+]
+URDF_JUNK = ["<", ">", '"', "&", "nan", "-1", "1e999", "</link>", "<link name='x'/>", "<robot>"]
+URDF_JUNK += ['<joint name="j" type="fixed"/>', '<inertial><mass value="-1"/></inertial>']
+
+
+def urdf_masses(path: Path) -> dict[str, float]:
+    """The mass of every link of a URDF file, read with ElementTree (independently of uvms)."""
+    import xml.etree.ElementTree as ET
+
+    out = {}
+    for link in ET.parse(path).getroot().iter("link"):
+        m = link.find("inertial/mass")
+        out[link.get("name")] = 0.0 if m is None else float(m.get("value"))
+    return out
+
+
+def is_pose(X: Any) -> bool:
+    R, r = np.asarray(X.R), np.asarray(X.r)
+    finite = bool(np.all(np.isfinite(R)) and np.all(np.isfinite(r)))
+    return finite and np.allclose(R.T @ R, np.eye(3), atol=1e-12) and np.linalg.det(R) > 0
+
+
+def one_bad(draw: st.DrawFn, *args: Arg) -> tuple[list[Any], int | None]:
+    """Every argument sane, or (half the time) exactly one of them bad, whose index is returned."""
+    k = draw(st.integers(0, len(args) - 1)) if args and draw(st.booleans()) else None
+    return [draw(a.bad if i == k else a.sane) for i, a in enumerate(args)], k
+
+
+def urdf_arm_invariants(path: Path, chain: list[str], hydro: Any, beyond: str) -> Callable:
+    """What a sane import must give: one DH joint and one body per moving joint of the path, every
+    link of the path in one group, the URDF's mass kept, bodies that validate, rigid base and tool
+    transforms, a report naming every joint."""
+
+    def post(arm: Any) -> None:
+        n = len(arm.joints)
+        assert len(arm.joint_names) == len(arm.links) == n
+        assert len(arm.link_groups) == n + 1
+        grouped = [name for g in arm.link_groups for name in g]
+        assert len(set(grouped + arm.ignored_links)) == len(grouped) + len(arm.ignored_links)
+        assert set(chain) <= set(grouped), (chain, arm.link_groups)
+        assert set(arm.folded_beyond_tip) <= set(arm.link_groups[-1])
+        assert beyond == "fold" or not arm.folded_beyond_tip
+        if hydro is None:
+            assert sorted(arm.dry_links) == sorted(grouped)
+        masses = urdf_masses(path)
+        found = arm.base_load.mass + sum(b.mass for b in arm.links)
+        assert found == pytest.approx(sum(masses[name] for name in grouped), rel=1e-12, abs=1e-15)
+        for k, b in enumerate(arm.links):
+            b.validate(f"links[{k}]")
+        assert is_pose(arm.base_dh0)
+        assert is_pose(arm.tool)
+        text = arm.report()
+        assert all(name in text for name in arm.joint_names), text
+
+    return post
+
+
+def import_urdf_case(draw: st.DrawFn) -> Call:
+    """import_urdf on a path of a test URDF (base at or above tip, hydrodynamics or none, the
+    gripper ignored or folded); bad: one argument at a time (a missing, unreadable or mutated file,
+    a link name not in the file, a bad option), whose ValueError names it and its value."""
+    path, chain, hydro_file = draw(st.sampled_from(URDF_PATHS))
+    i = draw(st.integers(0, len(chain) - 1))
+    j = draw(st.integers(i, len(chain) - 1))
+    mutated = _TMP / "mutated.urdf"
+    text = path.read_text()
+    junk = st.one_of(st.sampled_from(URDF_JUNK), st.text(max_size=20))
+    mutate = st.builds(lambda k, s: text[:k] + s + text[k:], st.integers(0, len(text)), junk)
+    bad_file = st.sampled_from(["/nonexistent-uvms-dir/x.urdf", "/", str(_TMP), "/etc/hostname"])
+    # the hydrodynamics file's links are at and below the root, and folding two of its damped
+    # links into one body is an error (damping acts at one point per body): the whole arm only
+    hydro = st.just(hydro_file) if i == 0 and j >= len(chain) - 2 else st.none()
+    args = [
+        Arg(st.just(path), st.one_of(bad_file, st.just("mutated"), BAD_PATH, st.just("\0"))),
+        Arg(st.just(chain[i]), BAD_STR),
+        Arg(st.just(chain[j]), BAD_STR),
+        Arg(st.one_of(st.none(), hydro), st.one_of(bad_file, BAD_PATH.filter(bool))),
+        S(["ignore", "fold"]),
+    ]
+    (p, base, tip, h, beyond), k = one_bad(draw, *args)
+    if p == "mutated":
+        mutated.write_text(draw(mutate))
+        p = str(mutated)
+    message: tuple[str, ...] = ()
+    field = {1: "base_link", 2: "tip_link", 4: "beyond_tip"}
+    if k in field:
+        value = (p, base, tip, h, beyond)[k]
+        message = (field[k],) + ((value,) if isinstance(value, str) and "\0" not in value else ())
+    elif k == 0 and isinstance(p, str):
+        message = ("path",) if "\0" in p else (p,) if p else ("cannot open",)
+    elif k == 3 and isinstance(h, str):
+        message = (h,)
+    c = Call(
+        uvms.import_urdf, [p, base, tip], {"hydrodynamics": h, "beyond_tip": beyond}, k is None
+    )
+    c.message = message
+    c.post = urdf_arm_invariants(path, chain[i : j + 1], h, beyond)
+    return c
+
+
+URDF_ARMS = st.sampled_from(
+    [
+        (ALPHA5, "m3_inline_link", "alpha5_tcp", ALPHA5_HYDRO, "ignore"),
+        (ALPHA5, "m3_inline_link", "m1_link", None, "fold"),
+        (INDUSTRIAL, "base_link", "tool0", None, "fold"),
+        (INDUSTRIAL, "flange", "link_5", None, "ignore"),
+    ]
+).map(lambda a: uvms.import_urdf(*a[:3], hydrodynamics=a[3], beyond_tip=a[4]))
+
+
+@st.composite
+def non_rotation(draw: st.DrawFn) -> Any:
+    R = draw(st.sampled_from([2.0 * np.eye(3), np.diag([1.0, 1.0, -1.0]), np.ones((3, 3))]))
+    return uvms.Transform(R, draw(vec(3)))
+
+
+FLU = Arg(transform(), st.one_of(bad_transform(), non_rotation(), BAD_OBJ))
+RX_PI = np.diag([1.0, -1.0, -1.0])  # FLU -> NED
+
+
+def flu_mount(arm: Any, X: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The engine's mount of `arm` for base_link at X in the vehicle's FLU frame, by hand."""
+    R0, r0 = np.asarray(arm.base_dh0.R), np.asarray(arm.base_dh0.r)
+    return RX_PI @ X.R @ R0, RX_PI @ (X.R @ r0 + X.r)
+
+
+def urdf_mount_case(draw: st.DrawFn) -> Call:
+    arm = draw(URDF_ARMS)
+    (X,), k = one_bad(draw, FLU)
+
+    def post(out: Any) -> None:
+        R, r = flu_mount(arm, X)
+        assert is_pose(out)
+        np.testing.assert_allclose(out.R, R, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(out.r, r, rtol=0, atol=1e-12)
+
+    return Call(arm.mount, [X], {}, k is None, message=("base_in_vehicle_flu",), post=post)
+
+
+def urdf_attach_case(draw: st.DrawFn) -> Call:
+    arm = draw(URDF_ARMS)
+    params = Arg(chain_params(), st.one_of(bad_chain_params(), BAD_OBJ))
+    (p, X, fold), k = one_bad(draw, params, FLU, Arg(st.booleans(), BAD_OBJ))
+    n_before = len(p.joints) if k != 0 else 0
+
+    def post(out: Any) -> None:
+        assert len(out.joints) == len(out.links) == len(arm.joints)
+        assert [j.a for j in out.joints] == [j.a for j in arm.joints]
+        assert [b.mass for b in out.links] == [b.mass for b in arm.links]
+        R, r = flu_mount(arm, X)
+        np.testing.assert_allclose(out.mount.R, R, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(out.mount.r, r, rtol=0, atol=1e-12)
+        base = arm.base_load.mass if fold else 0.0
+        assert out.vehicle.mass == pytest.approx(p.vehicle.mass + base, rel=1e-14)
+        assert len(p.joints) == len(p.links) == n_before  # params itself is left as it was
+        uvms.ChainModel(out)  # a valid chain
+
+    message = ("base_in_vehicle_flu",) if k == 1 else ()
+    return Call(arm.attach, [p, X, fold], {}, k is None, message=message, post=post)
+
+
+def urdf_report_case(draw: st.DrawFn) -> Call:
+    arm = draw(URDF_ARMS)
+
+    def post(text: str) -> None:
+        assert arm.source in text
+        assert all(name in text for name in arm.joint_names)
+        assert all(name in text for name in arm.dry_links)
+        assert str(arm) == text
+
+    return Call(arm.report, [], {}, True, post=post)
+
 
 CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     # spatial
@@ -776,6 +981,11 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
         Arg(st.just(str(_TMP / "dump.yaml")), BAD_PATH),
     ),
     "same_case_study": simple(uvms.same_case_study, CS, CS),
+    "import_urdf": import_urdf_case,
+    "UrdfArm": no_constructor(uvms.UrdfArm),
+    "UrdfArm.report": urdf_report_case,
+    "UrdfArm.mount": urdf_mount_case,
+    "UrdfArm.attach": urdf_attach_case,
     # Python functions of uvms
     "model": simple(uvms.model, S(["paper", "paper_dry", "paper_chain_2"])),
     "RtLog": lambda draw: Call(uvms.RtLog, [draw(st.one_of(st.just({}), BAD_OBJ))], {}, False),
@@ -798,6 +1008,7 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
 EXEMPT = {
     "DivergenceError": "an exception class (tests/python/test_divergence.py)",
     "HAVE_YAML": "a constant",
+    "HAVE_URDF": "a constant",
     "__version__": "a constant",
 }
 
@@ -876,8 +1087,13 @@ def check(c: Call) -> None:
     if err is not None:
         assert str(err).strip(), f"{type(err).__name__} without a message"
         assert not c.sane, f"sane inputs raised {type(err).__name__}: {err}"
+        if isinstance(err, ValueError):
+            for part in c.message:
+                assert part in str(err), f"the message does not name {part!r}: {err}"
     elif c.sane:
         assert all_finite(out), f"finite, sane inputs gave a non-finite result: {out!r}"
+        if c.post is not None:
+            c.post(out)
 
 
 def test_every_public_callable_is_covered() -> None:
