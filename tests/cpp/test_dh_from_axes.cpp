@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -172,6 +173,41 @@ TEST(DhFromAxes, PlanarArmGivesItsLinkLengths) {
   }
   EXPECT_MATRIX_NEAR(dh.tool.r, Vector3(0.2, 0.0, 0.0), kTol);
   EXPECT_MATRIX_NEAR(dh.base_dh0.R, Matrix3::Identity(), kTol);
+}
+
+TEST(DhFromAxes, TheLastFrameTakesTheTipZWhereItMeetsTheLastAxis) {
+  // two joints: axis 1 along z at the origin, axis 2 along z at x = 0.3; the tip on axis 2,
+  // 0.1 m up, its z along the base's x (a tool pointing forward from a wrist centre) and turned
+  // by 0.3 rad about it: frame 2 takes the tip's z, x_2 = z_1 x z_2 = y (theta_2 = pi/2 from
+  // x_1 = x), alpha_2 = pi/2, a_2 = 0, origin at the tip, so the tool is Rz(0.3 - pi/2) alone
+  AxisChain c;
+  for (const double x : {0.0, 0.3}) {
+    AxisJoint j;
+    j.origin.r = Vector3(x, 0.0, 0.0);
+    c.joints.push_back(j);
+  }
+  const Matrix3 Ry = Eigen::AngleAxisd(kPi / 2, Vector3::UnitY()).toRotationMatrix();
+  c.tip.R = Ry * Eigen::AngleAxisd(0.3, Vector3::UnitZ()).toRotationMatrix();
+  c.tip.r = Vector3(0.0, 0.0, 0.1);
+  DhConversion dh = dh_from_axes(c);
+  EXPECT_NEAR(dh.joints[1].a, 0.0, kTol);
+  EXPECT_NEAR(dh.joints[1].alpha, kPi / 2, kTol);
+  EXPECT_NEAR(dh.joints[1].d, 0.1, kTol);
+  EXPECT_NEAR(dh.joints[1].theta, kPi / 2, kTol);
+  EXPECT_MATRIX_NEAR(dh.tool.r, Vector3::Zero(), kTol);
+  const Matrix3 Rz = Eigen::AngleAxisd(0.3 - kPi / 2, Vector3::UnitZ()).toRotationMatrix();
+  EXPECT_MATRIX_NEAR(dh.tool.R, Rz, kTol);
+  std::mt19937 rng(kSeed + 3);
+  expect_same_frames(c, dh, rng, "tip z meets axis 2");
+  // the tip 0.05 m off axis 2 (along y): its z line misses the axis, frame 2 keeps z_1 and the
+  // tool absorbs the turn and the offset
+  c.tip.r = Vector3(0.0, 0.05, 0.1);
+  dh = dh_from_axes(c);
+  EXPECT_NEAR(dh.joints[1].alpha, 0.0, kTol);
+  EXPECT_NEAR(dh.joints[1].theta, 0.0, kTol);
+  EXPECT_MATRIX_NEAR(dh.tool.R, c.tip.R, kTol);
+  EXPECT_MATRIX_NEAR(dh.tool.r, Vector3(0.0, 0.05, 0.0), kTol);
+  expect_same_frames(c, dh, rng, "tip z misses axis 2");
 }
 
 TEST(DhFromAxes, RejectsAZeroOrNonUnitAxisAndABadOriginNamingTheJoint) {

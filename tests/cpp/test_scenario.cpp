@@ -6,6 +6,7 @@
 #ifdef UVMS_HAVE_YAML
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -309,6 +310,30 @@ TEST(Scenario, BaseMergesMappingsAndReplacesLists) {
   write_file(dir / "sub" / "bad.yaml", "base: ../paper.yaml\ncontroller:\n  lamda_p0: 1\n");
   EXPECT_NE(load_error(dir / "sub" / "bad.yaml").find("bad.yaml: controller.lamda_p0: unknown key"),
             std::string::npos);
+}
+
+TEST(Scenario, BaseArmFormsReplaceEachOther) {
+  // a chain's arm is given either as mount/joints/links/tool or as arm: over a base, one form
+  // drops the other (a key cannot be removed otherwise); other keys merge as before
+  const YAML::Node dh = YAML::Load(
+      "plant: {name: p, vehicle: {mass: 1}, mount: {r: [0, 0, 1]}, joints: [1], links: [2], "
+      "tool: {r: [0, 0, 0]}}");
+  const YAML::Node arm = YAML::Load("plant: {vehicle: {volume: 2}, arm: {urdf: a.urdf}}");
+  const YAML::Node m = uvms::detail::merge_scenario(dh, arm)["plant"];
+  for (const char* k : {"mount", "joints", "links", "tool"}) EXPECT_FALSE(m[k]) << k;
+  EXPECT_EQ(m["arm"]["urdf"].as<std::string>(), "a.urdf");
+  EXPECT_EQ(m["name"].as<std::string>(), "p");
+  EXPECT_EQ(m["vehicle"]["mass"].as<double>(), 1.0);
+  EXPECT_EQ(m["vehicle"]["volume"].as<double>(), 2.0);
+  // and back: a DH arm over a URDF arm
+  const YAML::Node back = uvms::detail::merge_scenario(arm, YAML::Load("plant: {joints: [3]}"));
+  EXPECT_FALSE(back["plant"]["arm"]);
+  EXPECT_EQ(back["plant"]["joints"][0].as<int>(), 3);
+  // a file that gives both forms keeps both (the reader then names the unknown keys)
+  const YAML::Node both =
+      uvms::detail::merge_scenario(dh, YAML::Load("plant: {arm: {urdf: a.urdf}, joints: [3]}"));
+  EXPECT_TRUE(both["plant"]["arm"]);
+  EXPECT_TRUE(both["plant"]["mount"]);
 }
 
 TEST(Scenario, BaseCyclesAndMissingBasesNameTheFiles) {

@@ -278,15 +278,16 @@ def test_alpha5_dh_table_is_the_datasheet_s() -> None:
     arm = uvms.import_urdf(ALPHA5, "m3_inline_link", "alpha5_tcp")
     print("\n" + arm.report())
     assert arm.joint_names == ["axis_e", "axis_d", "axis_c", "axis_b"]
-    for i, (j, row) in enumerate(zip(arm.joints[:3], DATASHEET_DH, strict=False)):
+    for i, (j, row) in enumerate(zip(arm.joints, DATASHEET_DH, strict=True)):
         found = (j.a, j.alpha, j.d, j.theta)
         np.testing.assert_allclose(found, row, rtol=0, atol=1e-12, err_msg=f"joint {i + 1}")
-    # frame 0 is the housing frame; the last frame's z is free: the importer keeps z_4 = z_3
-    # (a = alpha = theta = 0) where the data sheet turns it by alpha_4 = pi/2; the tool absorbs it
+    # frame 0 is the housing frame; the last frame's z is free: the tool frame's z meets axis 4 at
+    # the wrist, so frame 4 takes it (alpha_4 = pi/2, as the data sheet) and the tool is the data
+    # sheet's Rz(-pi/2)
     np.testing.assert_allclose(arm.base_dh0.R, np.eye(3), rtol=0, atol=1e-15)
     np.testing.assert_allclose(arm.base_dh0.r, np.zeros(3), rtol=0, atol=1e-15)
-    j4 = arm.joints[3]
-    np.testing.assert_allclose([j4.a, j4.alpha, j4.theta], 0.0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(arm.tool.R, [[0, 1, 0], [-1, 0, 0], [0, 0, 1]], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(arm.tool.r, np.zeros(3), rtol=0, atol=1e-15)
     assert arm.dry_links == [
         "m3_inline_link",
         "m2_1_1_link",
@@ -336,12 +337,91 @@ def test_alpha5_urdf_and_datasheet_dh_are_one_model(rng) -> None:
             qdot=rng.normal(size=4),
         )
         P, P_ref = uvms.forward_kinematics(m_ours, x), uvms.forward_kinematics(m_ref, x)
-        assert rel_err(P[:4], P_ref[:4]) < 1e-12, k  # vehicle, frames 1..3
-        assert rel_err(P[-1], P_ref[-1]) < 1e-12, k  # the tool frame {5}
+        assert rel_err(P, P_ref) < 1e-12, k  # vehicle, frames 1..4, the tool frame {5}
         assert rel_err(uvms.mass_matrix(m_ours, x), uvms.mass_matrix(m_ref, x)) < 1e-12, k
         a = rng.normal(size=10)
         h = uvms.inverse_dynamics(m_ours, x, a[:6], a[6:])
         assert rel_err(h, uvms.inverse_dynamics(m_ref, x, a[:6], a[6:])) < 1e-12, k
+
+
+# --- the second platform through the URDF path ---------------------------------------------------
+
+SCENARIOS = ROOT / "scenarios"
+
+
+def chain_numbers(c: uvms.ChainParameters) -> dict[str, np.ndarray]:
+    """Every number of a chain but the names, by field."""
+    out: dict[str, np.ndarray] = {}
+
+    def body(prefix: str, b: uvms.BodyParameters) -> None:
+        d = b.damping
+        for name, v in (
+            ("mass", b.mass),
+            ("r_G", b.r_G),
+            ("I_G", b.I_G),
+            ("volume", b.volume),
+            ("r_B", b.r_B),
+            ("M_A", b.M_A),
+            ("D_lin", d.D_lin),
+            ("D_quad", d.D_quad),
+            ("drag_norm", d.drag_norm),
+            ("r_D", d.r_D),
+        ):
+            out[f"{prefix}.{name}"] = np.asarray(v, dtype=float)
+
+    env = c.environment
+    out["environment"] = np.array([env.rho, env.g, *env.current_W])
+    body("vehicle", c.vehicle)
+    for name, X in (("mount", c.mount), ("tool", c.tool)):
+        out[f"{name}.R"], out[f"{name}.r"] = np.asarray(X.R), np.asarray(X.r)
+    for i, (j, link) in enumerate(zip(c.joints, c.links, strict=True)):
+        out[f"joints[{i}]"] = np.array([j.a, j.alpha, j.d, j.theta, j.friction])
+        body(f"links[{i}]", link)
+    return out
+
+
+def max_difference(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> tuple[float, str]:
+    assert a.keys() == b.keys()
+    return max((float(np.max(np.abs(a[k] - b[k]), initial=0.0)), k) for k in a)
+
+
+def test_bluerov2_alpha5_through_the_urdf_is_the_named_model() -> None:
+    """scenarios/bluerov2_alpha5_urdf.yaml (the arm from alpha5.urdf and its hydrodynamics file,
+    the vehicle without the housing, which the URDF's base link brings) gives the named model
+    bluerov2_alpha5: DH table, masses, CoMs, inertias, volumes, CoBs, added masses and damping of
+    every body, mount and tool, to 1e-12; and the rest of the study is the base file's."""
+    named = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5.yaml")
+    urdf = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5_urdf.yaml")
+    model = uvms.parameters_by_name("bluerov2_alpha5")
+    model.environment.current_W = named.plant.environment.current_W
+    assert len(urdf.plant.joints) == 4
+    assert [j.type for j in urdf.plant.joints] == [j.type for j in model.joints]
+    for label, ours, ref in (
+        ("plant", urdf.plant, model),
+        ("nominal", urdf.nominal, named.nominal),
+    ):
+        err, where = max_difference(chain_numbers(ours), chain_numbers(ref))
+        print(f"\n{label}: max |URDF path - named model| = {err:.1e} ({where})")
+        assert err <= 1e-12, (label, where, err)
+    # everything else (controller, task, IK, initial state, run) is the base file's
+    same = urdf.copy()
+    same.name, same.plant, same.nominal = named.name, named.plant, named.nominal
+    assert uvms.same_case_study(same, named)
+
+
+def test_bluerov2_alpha5_through_the_urdf_runs_the_same_closed_loop() -> None:
+    """2 s of the closed loop (adaptive controller, CLIK, RK4 plant in the current) on the two
+    scenarios: every logged signal the same to 1e-9."""
+    named = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5.yaml")
+    urdf = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5_urdf.yaml")
+    steps = round(2.0 / named.dt)
+    a, b = uvms.ClosedLoop(urdf).run(steps), uvms.ClosedLoop(named).run(steps)
+    assert a.keys() == b.keys()
+    assert len(a["t"]) == steps + 1 or len(a["t"]) == steps
+    assert float(np.max(np.abs(b["e_p"]))) > 1e-4  # the loop does move (an error to follow)
+    err, where = max_difference(a, b)
+    print(f"\nclosed loop, 2 s: max |URDF path - named model| = {err:.1e} ({where})")
+    assert err <= 1e-9, (where, err)
 
 
 # --- FLU -> NED -------------------------------------------------------------------------------

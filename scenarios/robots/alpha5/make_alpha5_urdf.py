@@ -1,6 +1,8 @@
 """Writes alpha5.urdf: the Reach Alpha 5's joints as the public URDFs place them, with the
 inertial data of Reach's data sheet re-expressed in the URDF link frames; and its hydrodynamics
-file (data-sheet volumes and centres of buoyancy, an assumed cylinder model for the rest).
+file: the link hydrodynamics of uvms' named model bluerov2_alpha5 (data-sheet volumes and
+centres of buoyancy, the model's assumed cylinders and jaws for the rest), taken from the
+installed uvms, so that the URDF path and the named model are one model.
 
     python scenarios/robots/alpha5/make_alpha5_urdf.py > scenarios/robots/alpha5/alpha5.urdf
     python scenarios/robots/alpha5/make_alpha5_urdf.py hydrodynamics \
@@ -233,74 +235,7 @@ def main() -> None:
     sys.stdout.write("\n".join(out) + "\n")
 
 
-# ASSUMPTION (no drag or added mass of the Alpha 5's links is published): each moving link is a
-# circular cylinder of radius 0.020 m (the 40 mm tube), rho = 1000 kg/m^3; transverse added mass
-# rho pi r^2 L (C_a = 1), axial 0; transverse added inertia about the centre rho pi r^2 L^3 / 12;
-# an isotropic quadratic drag 1/2 rho C_D (2 r L) on the speed of the centre, C_D = 1.1 (cross
-# flow; it over-estimates the axial drag); the rotational drag (<= 3.5e-4 N m s^2) and the jaw
-# plates are left out; no linear damping. Cylinders in the URDF link frames: (axis, centre, L).
-CYLINDERS = {
-    "m2_1_1_link": (2, (0.0, 0.0, 0.0165), 0.040),  # knuckle, along axis_e
-    "m2_link": (2, (-0.02, 0.0, -0.0725), 0.150),  # upper-arm tube
-    "m2_1_3_link": (2, (0.02, 0.0, 0.0165), 0.040),  # knuckle, along the wrist axis
-    "m1_link": (2, (0.0, 0.0, 0.055), 0.110),  # forearm, along the wrist axis
-}
-RHO, RADIUS, CD = 1000.0, 0.020, 1.1
-
-
-def cylinder_added_mass(axis: int, centre: tuple, length: float) -> np.ndarray:
-    """6x6 added mass about the link origin, link axes: diag at the centre, moved by the
-    congruence Phi^T M Phi with Phi the twist transport from the origin to the centre."""
-    m = RHO * PI * RADIUS**2 * length
-    inertia = m * length**2 / 12.0
-    diag = np.full(6, m)
-    diag[3:] = inertia
-    diag[axis] = 0.0
-    diag[3 + axis] = 0.0
-    c = np.asarray(centre)
-    S = np.array([[0, -c[2], c[1]], [c[2], 0, -c[0]], [-c[1], c[0], 0]])
-    Phi = np.eye(6)
-    Phi[:3, 3:] = -S  # v_c = v + w x c = v - S(c) w
-    return Phi.T @ np.diag(diag) @ Phi
-
-
 def hydrodynamics() -> None:
-    check()
-    L = [np.eye(4), *urdf_frames(np.zeros(4))]
-    _, inertial = dh_frames(np.zeros(4))
-    w = []
-    w.append(
-        "# Reach Alpha 5 hydrodynamics for uvms (io/urdf_scenario.hpp), per link of alpha5.urdf,"
-    )
-    w.append("# in the URDF link frames, about their origins, magnitudes (the engine's signs).")
-    w.append("# Written by make_alpha5_urdf.py. Volumes and centres of buoyancy: Reach data sheet")
-    w.append("# (Kinematic and Dynamic Properties V7, Table 3), re-expressed in the link frames.")
-    w.append(
-        "# ASSUMPTION for the rest (nothing is published): a cylinder of radius 20 mm per moving"
-    )
-    w.append("# link (see CYLINDERS in make_alpha5_urdf.py): added mass and inertia, isotropic")
-    w.append("# quadratic drag 1/2 rho C_D 2 r L at the cylinder's centre (C_D = 1.1).")
-    w.append("uvms_hydrodynamics: 1")
-    w.append("links:")
-    for k, name in enumerate(LINKS):
-        vol, cob = BUOYANCY[k]
-        X = np.linalg.inv(L[k]) @ inertial[k]
-        r_B = X[:3, :3] @ (np.array(cob) * 1e-3) + X[:3, 3]
-        w.append(f"  {name}:")
-        w.append(f"    volume: {num(vol * 1e-3)}")
-        w.append(f"    r_B: [{', '.join(num(x) for x in r_B)}]")
-        if name in CYLINDERS:
-            axis, centre, length = CYLINDERS[name]
-            M = cylinder_added_mass(axis, centre, length)
-            w.append("    M_A:")
-            for row in M:
-                w.append(f"      - [{', '.join(num(x) for x in row)}]")
-            w.append(f"    drag_norm: {num(0.5 * RHO * CD * 2 * RADIUS * length)}")
-            w.append(f"    r_D: [{', '.join(num(x) for x in centre)}]")
-    sys.stdout.write("\n".join(w) + "\n")
-
-
-def hydrodynamics_of_named_model() -> None:
     """The hydrodynamics of uvms' named model bluerov2_alpha5 (model/bluerov2_alpha5.hpp: the
     data sheet's volumes and CoBs, its cylinder ASSUMPTION for added mass and drag), written in
     the data sheet's DH frames (frame: DH frame k placed in link k), so that the numbers are the
@@ -320,7 +255,7 @@ def hydrodynamics_of_named_model() -> None:
     )
     w.append("# in the URDF link frame), about its origin. Written by make_alpha5_urdf.py")
     w.append(
-        "# hydrodynamics-of-model from uvms' bluerov2_alpha5 (model/bluerov2_alpha5.hpp), where"
+        "# hydrodynamics from uvms' named model bluerov2_alpha5 (model/bluerov2_alpha5.hpp), where"
     )
     w.append(
         "# the sources and the ASSUMPTIONS are: volumes and centres of buoyancy from the Reach"
@@ -359,7 +294,5 @@ def hydrodynamics_of_named_model() -> None:
 if __name__ == "__main__":
     if sys.argv[1:] == ["hydrodynamics"]:
         hydrodynamics()
-    elif sys.argv[1:] == ["hydrodynamics-of-model"]:
-        hydrodynamics_of_named_model()
     else:
         main()

@@ -16,8 +16,10 @@
 /// `base: other.yaml` (relative to the file) starts from another scenario file and applies this
 /// file's keys over it: mappings merge key by key, at every depth; anything else — a number, a
 /// string, a list (joints, links, controller.bodies, a vector) — replaces the base's value
-/// whole. A key cannot be removed. Bases may have bases; a cycle or a base that cannot be read
-/// is an error naming the files.
+/// whole. A key cannot be removed, with one exception: a chain's `arm` (a URDF arm,
+/// io/urdf_scenario.hpp) and its `mount`, `joints`, `links`, `tool` are alternatives, so giving
+/// one form over a base drops the other form of the base's chain. Bases may have bases; a cycle
+/// or a base that cannot be read is an error naming the files.
 ///
 /// Every bad value throws std::invalid_argument whose message names the file, the key path and
 /// the value: `paper.yaml: controller.bodies[2].K_v: must be symmetric positive definite (...)
@@ -496,10 +498,19 @@ inline YAML::Node parse_scenario(const std::string& text, const std::string& sou
 }
 
 /// `over` applied on `base`: mappings merge key by key at every depth, anything else (scalars,
-/// lists) replaces the base's value.
+/// lists) replaces the base's value; a chain's arm given in one form in `over` drops the base's
+/// other form (`arm` against `mount`, `joints`, `links`, `tool`).
 inline YAML::Node merge_scenario(const YAML::Node& base, const YAML::Node& over) {
   if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
   YAML::Node out = YAML::Clone(base);
+  static const char* const dh_keys[] = {"mount", "joints", "links", "tool"};
+  bool over_dh = false;
+  for (const char* k : dh_keys) over_dh = over_dh || bool(over[k]);
+  if (over["arm"] && !over_dh) {
+    for (const char* k : dh_keys) out.remove(k);
+  } else if (over_dh && !over["arm"]) {
+    out.remove("arm");
+  }
   for (const auto& kv : over) {
     if (!kv.first.IsScalar()) {
       out[YAML::Clone(kv.first)] = YAML::Clone(kv.second);  // an odd key: the reader names it

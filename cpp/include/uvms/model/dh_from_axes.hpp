@@ -21,14 +21,19 @@
 ///      - intersecting axes (distance ≤ kDhIntersectTol): x_i = z_{i-1} × z_i / ‖·‖, a_i = 0;
 ///      - parallel axes (‖z_{i-1} × z_i‖ ≤ kDhParallelTol): the normal through o_{i-1}, so
 ///        d_i = 0 (the convention of Craig and Spong); coincident axes: x_i = x_{i-1}, a_i = 0;
-///  - frame n (its z is free: there is no joint n+1): z_n = z_{n-1}, x_n = x_{n-1}, a_n = α_n =
-///    θ_n = 0, origin at the foot of the tip origin on axis n (d_n); the tool transform (tip in
-///    frame n) absorbs the rest;
+///  - frame n (its z is free: there is no joint n+1): when the tip's z axis (the approach
+///    direction) meets axis n at an angle, as a tool frame at a wrist centre does, z_n is the
+///    tip's z, x_n = z_{n-1} × z_n / ‖·‖ (a_n = 0, α_n ∈ (0, π)) and the origin is where the two
+///    meet, so the tool transform is a turn about z_n and a shift along it (Craig's tool frame
+///    {T} on the wrist frame); otherwise z_n = z_{n-1}, x_n = x_{n-1}, a_n = α_n = θ_n = 0, origin
+///    at the foot of the tip origin on axis n (d_n); the tool transform (tip in frame n) absorbs
+///    the rest;
 ///  - θ_i, d_i, a_i, α_i are read off X = F_{i-1}⁻¹ F_i, and F_i is then rebuilt as
 ///    F_{i-1} A_i(0), so the frames are exactly those of the DH table.
 /// Joint offsets: the θ_i (revolute) and d_i (prismatic) found at q = 0 are the DH offsets, so
 /// q = 0 of the file is q = 0 of the engine.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -178,9 +183,27 @@ inline Transform joint_motion(const AxisJoint& j, double q) {
       G.R = detail::frame_from_zx(un, x);
       G.r = on;
     } else {
-      // the last frame: frame n-1 moved along its z to the foot of the tip origin
-      G.R = F.R;
-      G.r = o + (tip_B.r - o).dot(z) * z;
+      const Vector3 zt = tip_B.R.col(2), pt = tip_B.r;
+      const Vector3 cr = z.cross(zt);
+      const double s = cr.norm();
+      bool meets = false;
+      if (s > kDhParallelTol) {
+        // closest point of axis n to the tip's z line: the two meet if their distance is ~0
+        const Vector3 w = o - pt;
+        const double b = z.dot(zt), t = (b * zt.dot(w) - z.dot(w)) / (1.0 - b * b);
+        const Vector3 c1 = o + t * z;
+        const Vector3 v = (c1 - pt) - (c1 - pt).dot(zt) * zt;  // c1 off the tip's z line
+        meets = v.norm() <= kDhIntersectTol * std::max(1.0, (c1 - pt).norm());
+        if (meets) {
+          G.R = detail::frame_from_zx(zt, cr / s);
+          G.r = c1;
+        }
+      }
+      if (!meets) {
+        // frame n-1 moved along its z to the foot of the tip origin
+        G.R = F.R;
+        G.r = o + (tip_B.r - o).dot(z) * z;
+      }
     }
     const Transform A = F.inverse() * G;
     JointParameters jp;
