@@ -462,6 +462,16 @@ def case_load_scenario(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     assert uvms.same_case_study(uvms.load_scenario(wrap(PAPER)), uvms.load_scenario(str(PAPER)))
 
 
+def case_import_urdf(tmp: Path, wrap: Callable[[Path], Any]) -> None:
+    robots = ROOT / "scenarios" / "robots" / "alpha5"
+    urdf, hydro = robots / "alpha5.urdf", robots / "alpha5_hydrodynamics.yaml"
+    a = uvms.import_urdf(wrap(urdf), "m3_inline_link", "alpha5_tcp", hydrodynamics=wrap(hydro))
+    b = uvms.import_urdf(str(urdf), "m3_inline_link", "alpha5_tcp", hydrodynamics=str(hydro))
+    assert a.report() == b.report()
+    assert [x.mass for x in a.links] == [x.mass for x in b.links]
+    assert a.links[1].volume == b.links[1].volume > 0  # the hydrodynamics file was read
+
+
 def case_dump_scenario(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     cs = uvms.paper_case_study()
     uvms.dump_scenario(cs, wrap(tmp / "s.yaml"))
@@ -535,6 +545,7 @@ PATH_FUNCTIONS: dict[str, Callable[[Path, Callable[[Path], Any]], None]] = {
     "uvms._core.load_scenario_file": case_load_scenario_file,
     "uvms._core.load_scenario": case_load_scenario,
     "uvms._core.dump_scenario": case_dump_scenario,
+    "uvms._core.import_urdf": case_import_urdf,
     "uvms.rt_log.read_rt_log": case_rt_log,
     "uvms.rt_log.write_rt_log": case_rt_log,
     "uvms.case_study.run_paper": case_run_paper,
