@@ -9,6 +9,7 @@ from importlib import metadata as _metadata
 
 from . import _core
 from ._core import (
+    HAVE_URDF,
     AdaptiveController,
     BodyGains,
     BodyModel,
@@ -36,6 +37,7 @@ from ._core import (
     Simulator,
     State,
     Transform,
+    UrdfArm,
     WaypointTrajectory,
     body_bias,
     body_twists,
@@ -49,6 +51,7 @@ from ._core import (
     force_cross,
     forward_dynamics,
     forward_kinematics,
+    import_urdf,
     integrator_from_string,
     inverse_dynamics,
     jacobian,
@@ -130,6 +133,7 @@ def model(name: str) -> ChainModel:
 
 
 __all__ = [
+    "HAVE_URDF",
     "AdaptiveController",
     "BodyGains",
     "BodyModel",
@@ -159,6 +163,7 @@ __all__ = [
     "Simulator",
     "State",
     "Transform",
+    "UrdfArm",
     "WaypointTrajectory",
     "__version__",
     "body_bias",
@@ -173,6 +178,7 @@ __all__ = [
     "force_cross",
     "forward_dynamics",
     "forward_kinematics",
+    "import_urdf",
     "integrator_from_string",
     "inverse_dynamics",
     "jacobian",

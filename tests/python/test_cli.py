@@ -462,6 +462,16 @@ def case_load_scenario(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     assert uvms.same_case_study(uvms.load_scenario(wrap(PAPER)), uvms.load_scenario(str(PAPER)))
 
 
+def case_import_urdf(tmp: Path, wrap: Callable[[Path], Any]) -> None:
+    robots = ROOT / "scenarios" / "robots" / "alpha5"
+    urdf, hydro = robots / "alpha5.urdf", robots / "alpha5_hydrodynamics.yaml"
+    a = uvms.import_urdf(wrap(urdf), "m3_inline_link", "alpha5_tcp", hydrodynamics=wrap(hydro))
+    b = uvms.import_urdf(str(urdf), "m3_inline_link", "alpha5_tcp", hydrodynamics=str(hydro))
+    assert a.report() == b.report()
+    assert [x.mass for x in a.links] == [x.mass for x in b.links]
+    assert a.links[1].volume == b.links[1].volume > 0  # the hydrodynamics file was read
+
+
 def case_dump_scenario(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     cs = uvms.paper_case_study()
     uvms.dump_scenario(cs, wrap(tmp / "s.yaml"))
@@ -537,6 +547,7 @@ PATH_FUNCTIONS: dict[str, Callable[[Path, Callable[[Path], Any]], None]] = {
     "uvms._core.dump_scenario": case_dump_scenario,
     "uvms.cycle_log.read_log": case_cycle_log,
     "uvms.cycle_log.write_log": case_cycle_log,
+    "uvms._core.import_urdf": case_import_urdf,
     "uvms.case_study.run_paper": case_run_paper,
     "uvms.case_study.write_figures": case_figures,
     "uvms.case_study.write_comparison_figure": case_figures,
