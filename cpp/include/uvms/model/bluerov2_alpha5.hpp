@@ -317,12 +317,7 @@ struct TrimFloat {
   p.mount = alpha5_mount();
   for (int k = 0; k < 4; ++k) {
     const detail::AlphaLink L = detail::alpha5_link(k);
-    JointParameters j;
-    j.a = L.a;
-    j.alpha = L.alpha;
-    j.d = L.d;
-    j.theta = L.theta;
-    p.joints.push_back(j);
+    p.joints.push_back({JointType::Revolute, L.a, L.alpha, L.d, L.theta, 0.0});
     p.links.push_back(alpha5_link_body(k, p.environment.rho));
   }
   const double c = std::cos(-detail::kAlphaPi / 2), s = std::sin(-detail::kAlphaPi / 2);

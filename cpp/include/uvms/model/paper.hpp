@@ -126,12 +126,7 @@ inline Smart3SLink smart3s_link(int k) {
   p.mount.r = Vector3(0.0, 0.0, 1.5);
   for (int k = 0; k < n_links; ++k) {
     const detail::Smart3SLink L = detail::smart3s_link(k);
-    JointParameters j;
-    j.a = L.a;
-    j.alpha = L.alpha;
-    j.d = L.d;
-    j.friction = L.friction;
-    p.joints.push_back(j);
+    p.joints.push_back({JointType::Revolute, L.a, L.alpha, L.d, 0.0, L.friction});
     p.links.push_back(smart3s_link_body(k, p.environment.rho));
   }
   return p;
