@@ -3,8 +3,10 @@ random states."""
 
 from __future__ import annotations
 
+import signal
+import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -66,3 +68,27 @@ def random_state(
 def make_state() -> Callable[..., uvms.State]:
     """Factory fixture: make_state(model, rng, speed=1.0) -> a random State."""
     return random_state
+
+
+@pytest.fixture
+def interrupt() -> Callable[..., tuple[int, str, str]]:
+    """Ctrl-C on a command once it is ready: ``interrupt(cmd, ready)`` starts `cmd` (stdout and
+    stderr piped, text), calls ``ready(proc)`` (it reads what it waits for and fails the test if
+    that does not come), sends SIGINT and returns (returncode, stdout, stderr) of what followed.
+    A process still alive at the end, whatever failed, is killed."""
+
+    def run(
+        cmd: Sequence[str], ready: Callable[[subprocess.Popen[str]], object], timeout: float = 60
+    ) -> tuple[int, str, str]:
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        try:
+            ready(proc)
+            proc.send_signal(signal.SIGINT)
+            out, err = proc.communicate(timeout=timeout)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.communicate()
+        return proc.returncode, out, err
+
+    return run

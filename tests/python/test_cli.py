@@ -14,7 +14,6 @@ import json
 import os
 import pkgutil
 import re
-import signal
 import subprocess
 import sys
 import sysconfig
@@ -217,45 +216,28 @@ def test_run_closed_loop_checks_its_arguments() -> None:
 
 
 # --- Ctrl-C --------------------------------------------------------------------------------
-def test_ctrl_c_ends_the_plant_server_cleanly() -> None:
-    proc = subprocess.Popen(
-        uvms_cmd("plant-server --port 0 --idle-timeout 60"),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
+def test_ctrl_c_ends_the_plant_server_cleanly(interrupt: Callable[..., Any]) -> None:
+    def listening(proc: subprocess.Popen[str]) -> None:
         assert proc.stdout is not None
         ready = proc.stdout.readline()
         assert "listening on udp://127.0.0.1:" in ready, ready
-        proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
-    assert proc.returncode == 130, err
+
+    code, _, err = interrupt(uvms_cmd("plant-server --port 0 --idle-timeout 60"), listening, 30)
+    assert code == 130, err
     assert one_error_line(err).startswith("uvms plant-server: interrupted: 0 commands")
 
 
-def test_ctrl_c_ends_a_long_run_cleanly_and_writes_what_was_run(tmp_path: Path) -> None:
-    proc = subprocess.Popen(
-        uvms_cmd("run paper --duration 100 --progress-every 0 --json --out", str(tmp_path)),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
+def test_ctrl_c_ends_a_long_run_cleanly_and_writes_what_was_run(
+    tmp_path: Path, interrupt: Callable[..., Any]
+) -> None:
+    def first_progress_line(proc: subprocess.Popen[str]) -> None:
         assert proc.stderr is not None
         first = proc.stderr.readline()
         assert PROGRESS.match(first.rstrip("\n")), first
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
-    assert proc.returncode == 130, err
+
+    cmd = uvms_cmd("run paper --duration 100 --progress-every 0 --json --out", str(tmp_path))
+    code, out, err = interrupt(cmd, first_progress_line)
+    assert code == 130, err
     assert "Traceback" not in err
     summary = json.loads(out)
     assert summary["interrupted"] is True

@@ -13,7 +13,6 @@ import json
 import os
 import selectors
 import shutil
-import signal
 import subprocess
 import sys
 import sysconfig
@@ -401,26 +400,17 @@ def wait_for_line(proc: subprocess.Popen[str], text: str, timeout: float) -> lis
     return lines
 
 
-def test_sigint_stops_cleanly(tmp_path):
+def test_sigint_stops_cleanly(tmp_path, interrupt):
     assert UVMS_RT is not None
     log = tmp_path / "s.npz"
-    proc = subprocess.Popen(
-        [UVMS_RT, "--duration", "60", "--log", str(log), "--json"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
+
+    def started(proc: subprocess.Popen[str]) -> None:
         # the handlers are installed when it says so, however long the set-up took
         wait_for_line(proc, "uvms-rt: ready", timeout=60)
         time.sleep(0.2)  # let a few cycles run (not needed for a clean stop)
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
-    assert proc.returncode == 0, err
+
+    code, out, err = interrupt([UVMS_RT, "--duration", "60", "--log", str(log), "--json"], started)
+    assert code == 0, err
     s = json.loads(out)
     assert s["stopped"] == "signal"
     assert 0 < s["cycles"] < 60000
