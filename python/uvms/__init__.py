@@ -9,6 +9,7 @@ from importlib import metadata as _metadata
 
 from . import _core
 from ._core import (
+    HAVE_URDF,
     AdaptiveController,
     AllocationReport,
     Allocator,
@@ -47,6 +48,7 @@ from ._core import (
     ThrusterLayout,
     ThrusterState,
     Transform,
+    UrdfArm,
     WaypointTrajectory,
     allocation_matrix,
     analyse_layout,
@@ -63,6 +65,7 @@ from ._core import (
     force_cross,
     forward_dynamics,
     forward_kinematics,
+    import_urdf,
     integrator_from_string,
     inverse_dynamics,
     jacobian,
@@ -145,6 +148,7 @@ def model(name: str) -> ChainModel:
 
 
 __all__ = [
+    "HAVE_URDF",
     "AdaptiveController",
     "AllocationReport",
     "Allocator",
@@ -185,6 +189,7 @@ __all__ = [
     "ThrusterLayout",
     "ThrusterState",
     "Transform",
+    "UrdfArm",
     "WaypointTrajectory",
     "__version__",
     "allocation_matrix",
@@ -202,6 +207,7 @@ __all__ = [
     "force_cross",
     "forward_dynamics",
     "forward_kinematics",
+    "import_urdf",
     "integrator_from_string",
     "inverse_dynamics",
     "jacobian",

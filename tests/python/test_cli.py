@@ -14,7 +14,6 @@ import json
 import os
 import pkgutil
 import re
-import signal
 import subprocess
 import sys
 import sysconfig
@@ -217,45 +216,28 @@ def test_run_closed_loop_checks_its_arguments() -> None:
 
 
 # --- Ctrl-C --------------------------------------------------------------------------------
-def test_ctrl_c_ends_the_plant_server_cleanly() -> None:
-    proc = subprocess.Popen(
-        uvms_cmd("plant-server --port 0 --idle-timeout 60"),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
+def test_ctrl_c_ends_the_plant_server_cleanly(interrupt: Callable[..., Any]) -> None:
+    def listening(proc: subprocess.Popen[str]) -> None:
         assert proc.stdout is not None
         ready = proc.stdout.readline()
         assert "listening on udp://127.0.0.1:" in ready, ready
-        proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
-    assert proc.returncode == 130, err
+
+    code, _, err = interrupt(uvms_cmd("plant-server --port 0 --idle-timeout 60"), listening, 30)
+    assert code == 130, err
     assert one_error_line(err).startswith("uvms plant-server: interrupted: 0 commands")
 
 
-def test_ctrl_c_ends_a_long_run_cleanly_and_writes_what_was_run(tmp_path: Path) -> None:
-    proc = subprocess.Popen(
-        uvms_cmd("run paper --duration 100 --progress-every 0 --json --out", str(tmp_path)),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    try:
+def test_ctrl_c_ends_a_long_run_cleanly_and_writes_what_was_run(
+    tmp_path: Path, interrupt: Callable[..., Any]
+) -> None:
+    def first_progress_line(proc: subprocess.Popen[str]) -> None:
         assert proc.stderr is not None
         first = proc.stderr.readline()
         assert PROGRESS.match(first.rstrip("\n")), first
-        proc.send_signal(signal.SIGINT)
-        out, err = proc.communicate(timeout=60)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.communicate()
-    assert proc.returncode == 130, err
+
+    cmd = uvms_cmd("run paper --duration 100 --progress-every 0 --json --out", str(tmp_path))
+    code, out, err = interrupt(cmd, first_progress_line)
+    assert code == 130, err
     assert "Traceback" not in err
     summary = json.loads(out)
     assert summary["interrupted"] is True
@@ -462,6 +444,16 @@ def case_load_scenario(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     assert uvms.same_case_study(uvms.load_scenario(wrap(PAPER)), uvms.load_scenario(str(PAPER)))
 
 
+def case_import_urdf(tmp: Path, wrap: Callable[[Path], Any]) -> None:
+    robots = ROOT / "scenarios" / "robots" / "alpha5"
+    urdf, hydro = robots / "alpha5.urdf", robots / "alpha5_hydrodynamics.yaml"
+    a = uvms.import_urdf(wrap(urdf), "m3_inline_link", "alpha5_tcp", hydrodynamics=wrap(hydro))
+    b = uvms.import_urdf(str(urdf), "m3_inline_link", "alpha5_tcp", hydrodynamics=str(hydro))
+    assert a.report() == b.report()
+    assert [x.mass for x in a.links] == [x.mass for x in b.links]
+    assert a.links[1].volume == b.links[1].volume > 0  # the hydrodynamics file was read
+
+
 def case_dump_scenario(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     cs = uvms.paper_case_study()
     uvms.dump_scenario(cs, wrap(tmp / "s.yaml"))
@@ -505,6 +497,19 @@ def case_faults(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     assert json.loads((tmp / "f" / "faults.json").read_text()) == rows
 
 
+def case_scenario_faults(tmp: Path, wrap: Callable[[Path], Any]) -> None:
+    scenario = PAPER.parent / "bluerov2_alpha5_thrusters.yaml"
+    paths = uvms.faults.write_scenario_fault_files(wrap(scenario), wrap(tmp / "s"))
+    assert [p.name for p in paths] == [
+        f"{f.name}.yaml" for f in uvms.faults.scenario_faults(uvms.load_scenario(scenario))
+    ]
+    one = uvms.load_scenario_file(tmp / "s" / "thruster_failed_unknown.yaml")
+    _, case = uvms.faults.scenario_fault_case(wrap(scenario), "thruster_failed_unknown")
+    assert uvms.same_case_study(one, case)
+    rows = uvms.faults.run_faults(wrap(tmp / "f"), ["thrusters"], 0.01, scenario=wrap(scenario))
+    assert json.loads((tmp / "f" / "faults.json").read_text()) == rows
+
+
 def case_animate(tmp: Path, wrap: Callable[[Path], Any]) -> None:
     import uvms.animate
 
@@ -537,11 +542,13 @@ PATH_FUNCTIONS: dict[str, Callable[[Path, Callable[[Path], Any]], None]] = {
     "uvms._core.dump_scenario": case_dump_scenario,
     "uvms.cycle_log.read_log": case_cycle_log,
     "uvms.cycle_log.write_log": case_cycle_log,
+    "uvms._core.import_urdf": case_import_urdf,
     "uvms.case_study.run_paper": case_run_paper,
     "uvms.case_study.write_figures": case_figures,
     "uvms.case_study.write_comparison_figure": case_figures,
     "uvms.faults.write_fault_scenarios": case_faults,
     "uvms.faults.run_faults": case_faults,
+    "uvms.faults.write_scenario_fault_files": case_scenario_faults,
     "uvms.cli.scenario_path": case_scenario_path,
     "uvms.animate.animate": case_animate,
     "uvms.animate.animate_run": case_animate,

@@ -17,6 +17,7 @@
 from __future__ import annotations
 
 import itertools
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -286,16 +287,15 @@ def test_cycle_log_schema_has_the_allocator_columns_only_with_thrusters():
             uvms.cycle_log_schema(6, bad)
 
 
-def thruster_case(limit: float) -> uvms.Scenario:
-    """The case study with the test layout of uvms.faults (limits `limit` N, reverse 0.8)."""
-    from uvms.faults import paper_test_thrusters
-
-    text = uvms.scenario_to_yaml(uvms.paper_case_study()) + paper_test_thrusters(limit)
-    return uvms.load_scenario_string(text)
+def saturated_case() -> uvms.Scenario:
+    """The case study with the 8 thrusters of the TEST layout at +410 / -328 N (the shipped
+    scenario scenarios/faults/thrusters_saturated.yaml)."""
+    path = Path(__file__).resolve().parents[2] / "scenarios" / "faults" / "thrusters_saturated.yaml"
+    return uvms.load_scenario(str(path))
 
 
 def test_run_cycles_and_read_log_carry_the_allocator_report(tmp_path):
-    cs = thruster_case(410.0)  # saturated early
+    cs = saturated_case()  # saturated early
     cs.duration = 0.2
     log, _ = uvms.run_closed_loop(cs, "thr", chunk_steps=70)  # chunks: the same rows
     assert log.n_thrusters == 8

@@ -142,7 +142,9 @@ class ClosedLoop {
   /// at the measured state (x through the sensor faults); then the command the actuators apply
   /// (the controller's through the actuator faults): read h0_command() and tau_command().
   /// With thrusters, the command is allocated (the thruster faults due at t first), and when
-  /// the allocation leaves a degree of freedom short the update law (16) counts as saturated.
+  /// the allocation leaves degrees of freedom short the update law (16) of the vehicle counts
+  /// them as saturated (AdaptiveController::mark_vehicle_dofs_limited: frozen or slowed on
+  /// those rows of its regressor only).
   void control(const State& x, double t) noexcept {
     NoClock clock;
     std::int64_t allocation_ns = 0;
@@ -170,7 +172,8 @@ class ClosedLoop {
     const std::int64_t t0 = clock.now();
     const AllocationReport& r = thr_.allocate(h0_cmd_);
     allocation_ns = clock.now() - t0;
-    if (thr_.config().adaptation_follows_allocation && r.limited()) ctrl_.mark_saturated();
+    if (thr_.config().adaptation_follows_allocation)
+      ctrl_.mark_vehicle_dofs_limited(r.dofs_limited);
     ctrl_.adapt(dt_);
   }
 
