@@ -23,14 +23,7 @@
 namespace uvms {
 namespace {
 
-template <typename F>
-void expect_no_allocation(const std::string& what, F&& f) {
-  const test::AllocCounts c = test::count_allocations(f);
-  EXPECT_EQ(c.news, 0) << what << ": operator new called";
-  EXPECT_EQ(c.deletes, 0) << what << ": operator delete called";
-  EXPECT_EQ(c.eigen_mallocs, 0) << what << ": Eigen allocated (" << test::last_eigen_assert()
-                                << ")";
-}
+using test::expect_no_allocation;
 
 std::vector<Vector6> demands() {
   std::mt19937_64 rng(17);

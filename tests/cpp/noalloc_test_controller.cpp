@@ -37,14 +37,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kSteps = 50;  // steps per guarded run: enough to reach every branch repeatedly
 
-template <typename F>
-void expect_no_allocation(const std::string& what, F&& f) {
-  const test::AllocCounts c = test::count_allocations(f);
-  EXPECT_EQ(c.news, 0) << what << ": operator new called";
-  EXPECT_EQ(c.deletes, 0) << what << ": operator delete called";
-  EXPECT_EQ(c.eigen_mallocs, 0) << what << ": Eigen allocated (" << test::last_eigen_assert()
-                                << ")";
-}
+using test::expect_no_allocation;
 
 /// The paper's case study, and the same study with a 12-link chain on the same vehicle
 /// (Smart-3S rows repeated; a posture away from singularities).

@@ -31,14 +31,7 @@
 namespace uvms {
 namespace {
 
-template <typename F>
-void expect_no_allocation(const std::string& what, F&& f) {
-  const test::AllocCounts c = test::count_allocations(f);
-  EXPECT_EQ(c.news, 0) << what << ": operator new called";
-  EXPECT_EQ(c.deletes, 0) << what << ": operator delete called";
-  EXPECT_EQ(c.eigen_mallocs, 0) << what << ": Eigen allocated (" << test::last_eigen_assert()
-                                << ")";
-}
+using test::expect_no_allocation;
 
 /// The case study with eight thrusters (a test layout), tight limits (saturated: the active
 /// set iterates) and a failure told to the allocator at 20 ms (its next stage).

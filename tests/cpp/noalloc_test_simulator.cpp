@@ -117,6 +117,11 @@ void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
   std::free(p);
 }
 
+// The counters' declarations and the shared helpers (their definitions are above).
+// clang-format off
+#include "support/alloc_counter.hpp"
+// clang-format on
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -140,37 +145,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kSteps = 50;  // steps per guarded run: enough to hit every branch repeatedly
 
-/// Allocation counts observed while a guard was armed.
-struct AllocCounts {
-  long news = 0;
-  long deletes = 0;
-  long eigen_mallocs = 0;
-};
-
-/// Runs `f` with both guards armed and returns what they saw.
-template <typename F>
-AllocCounts count_allocations(F&& f) {
-  using namespace uvms_noalloc;
-  g_news = 0;
-  g_deletes = 0;
-  g_eigen_asserts = 0;
-  g_last_assert = "";
-  Eigen::internal::set_is_malloc_allowed(false);
-  g_armed = true;
-  f();
-  g_armed = false;
-  Eigen::internal::set_is_malloc_allowed(true);
-  return AllocCounts{g_news.load(), g_deletes.load(), g_eigen_asserts.load()};
-}
-
-template <typename F>
-void expect_no_allocation(const std::string& what, F&& f) {
-  const AllocCounts c = count_allocations(f);
-  EXPECT_EQ(c.news, 0) << what << ": operator new called";
-  EXPECT_EQ(c.deletes, 0) << what << ": operator delete called";
-  EXPECT_EQ(c.eigen_mallocs, 0) << what << ": Eigen allocated (" << uvms_noalloc::g_last_assert
-                                << ")";
-}
+using test::AllocCounts;
+using test::count_allocations;
+using test::expect_no_allocation;
 
 /// The two models: the paper's case study and a 12-link chain on the same vehicle.
 std::vector<ChainParameters> models() {

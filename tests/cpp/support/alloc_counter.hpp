@@ -11,7 +11,7 @@
 /// through eigen_assert, also works under NDEBUG in the including translation unit.
 ///
 /// Include it FIRST, before any Eigen header (an #error says so otherwise). Use
-/// count_allocations(f) to run f with both guards armed.
+/// count_allocations(f) to run f with both guards armed, expect_no_allocation(what, f) to test it.
 
 #if defined(EIGEN_CORE_H)
 #error "support/alloc_counter.hpp must be included before any Eigen header"
@@ -40,7 +40,10 @@ extern std::atomic<const char*> g_last_assert;  // the expression of the last fa
   } while (false)
 #endif
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
+#include <string>
 
 namespace uvms::test {
 
@@ -70,5 +73,15 @@ AllocCounts count_allocations(F&& f) {
 
 /// The expression of the last failed eigen_assert while armed ("" if none).
 inline const char* last_eigen_assert() noexcept { return uvms_noalloc::g_last_assert.load(); }
+
+/// GoogleTest expectations that f() allocated nothing (operator new, delete, Eigen's malloc),
+/// each failure naming `what`.
+template <typename F>
+void expect_no_allocation(const std::string& what, F&& f) {
+  const AllocCounts c = count_allocations(f);
+  EXPECT_EQ(c.news, 0) << what << ": operator new called";
+  EXPECT_EQ(c.deletes, 0) << what << ": operator delete called";
+  EXPECT_EQ(c.eigen_mallocs, 0) << what << ": Eigen allocated (" << last_eigen_assert() << ")";
+}
 
 }  // namespace uvms::test
