@@ -72,7 +72,9 @@ TEST(RtCycle, InProcessRowsEqualClosedLoopRunCyclesBitForBit) {
   ASSERT_EQ(rows.size(), kN);
   ASSERT_EQ(ref.size(), kN);
   for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
-    if (kCycleColumns[c].timing) continue;
+    // timing columns differ by design; a column of width 0 (the thruster columns of an ideal
+    // layout) is absent from both logs
+    if (kCycleColumns[c].timing || rows.width(c) == 0) continue;
     const std::vector<double> x = rows.column<double>(c), y = ref.column<double>(c);
     ASSERT_EQ(x.size(), y.size());
     EXPECT_EQ(std::memcmp(x.data(), y.data(), sizeof(double) * x.size()), 0)
