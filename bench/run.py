@@ -68,6 +68,7 @@ class Context:
     workdir: Path  # a temporary directory for the sections' files
     result: Result  # the merged result so far (earlier sections, or the existing --json FILE)
     ran: list[str] = field(default_factory=list)  # the sections run so far in this invocation
+    force_loaded: bool = False  # a verdict on figures measured on a loaded machine
 
 
 @dataclass(frozen=True)
@@ -1134,26 +1135,51 @@ def run_rt(ctx: Context) -> Result:
 # Section "campaign": campaigns on local Dask workers (bench/bench_campaign.py, own process)
 
 
+def _spread(r: dict[str, float], digits: int = 2) -> str:
+    """'median (min-max)' of a ratio."""
+    return f"{r['median']:.{digits}f} ({r['min']:.{digits}f}-{r['max']:.{digits}f})"
+
+
 def render_campaign(result: Result) -> list[str]:
     sec = result.get("sections", {}).get("campaign")
     if not sec:
         return []
     if "skipped" in sec:
         return [f"> **campaign**: {sec['skipped']}", ""]
+    if not isinstance(sec.get("scaling_2w_over_1w"), dict):
+        return ["> **campaign**: figures of an older format; re-run the section", ""]
+    load = (
+        f"load average {sec['loadavg_at_start'][0]:.2f} at the start, "
+        f"{sec['loadavg_at_end'][0]:.2f} at the end (this benchmark's own processes included); "
+        f"other processes used {sec['others_cores_during_rounds']:.2f} cores during the rounds"
+    )
     lines = [
-        f"Campaigns on local Dask workers ({sec['n_work_cases']} cases of "
-        f"{sec['work_case_duration_sim_s']:g} s simulated, {sec['direct_case_s']:.2f} s each "
-        f"directly; load average at start {sec['loadavg_at_start'][0]:.1f}): "
-        f"**{sec['throughput_1w_cases_per_s']:.2f} cases/s on 1 worker, "
-        f"{sec['throughput_2w_cases_per_s']:.2f} on 2 "
-        f"(× {result['campaign_scaling_2w_over_1w']:.2f})**; "
-        f"campaign on 1 worker ÷ direct loop **{result['campaign_overhead_over_direct']:.3f}** "
-        f"(medians of {sec['rounds']} alternating rounds; per round "
-        + ", ".join(f"{r:.3f}" for r in sec["overhead_campaign_1w_over_direct_rounds"])
-        + f"; the campaign's wall ÷ the time inside its cases "
-        f"{sec['machinery_1w_over_in_case']:.3f}); cluster start-up "
-        f"{sec['cluster_start_1w_s']:.1f} s (1 worker), {sec['cluster_start_2w_s']:.1f} s "
-        "(2 workers), not in the figures.",
+        f"Campaigns on local Dask workers ({sec['dask_settings']}): {sec['n_work_cases']} cases "
+        f"of {sec['work_case_duration_sim_s']:g} s simulated ({sec['direct_case_s']:.2f} s each "
+        f"directly) run four ways in {sec['rounds']} alternating rounds; each ratio is formed "
+        "within a round, median (min-max) over the rounds.",
+        "",
+        f"- **throughput 2 ÷ 1 worker {_spread(sec['scaling_2w_over_1w'])}** "
+        f"({sec['throughput_1w_cases_per_s']:.2f} and {sec['throughput_2w_cases_per_s']:.2f} "
+        f"cases/s); the machine's own ceiling, 2 plain processes ÷ 1 (no Dask), "
+        f"{_spread(sec['ceiling_2p_over_1p'])}: the campaign reaches "
+        f"{_spread(sec['scaling_fraction_of_ceiling'], 3)} of it",
+        "- **campaign on 1 worker ÷ direct loop "
+        f"{_spread(sec['overhead_campaign_1w_over_direct'], 3)}**; its wall ÷ the time inside "
+        f"its cases {_spread(sec['machinery_1w_over_in_case'], 3)}",
+        f"- CPU besides the cases: the driver (scheduler, nannies, client) "
+        f"{100 * sec['driver_cores_2w']['median']:.1f} % of a core during the 2-worker runs "
+        f"({100 * sec['driver_cores_1w']['median']:.1f} % on 1 worker), "
+        f"{100 * sec['driver_cpu_over_case_cpu_2w']['median']:.1f} % of the cases' CPU; the "
+        f"workers' CPU ÷ the direct loop's for the same cases "
+        f"{_spread(sec['workers_cpu_over_direct_cpu_2w'], 3)} (2 workers), "
+        f"{_spread(sec['workers_cpu_over_direct_cpu_1w'], 3)} (1 worker); 2 plain processes "
+        f"{_spread(sec['plain_2p_cpu_over_direct_cpu'], 3)}",
+        f"- {load}"
+        + (f": **machine loaded ({sec['loaded']}), no verdict**" if sec.get("loaded") else "")
+        + (" (verdict forced)" if sec.get("forced") else ""),
+        f"- cluster start-up {sec['cluster_start_1w_s']:.1f} s (1 worker), "
+        f"{sec['cluster_start_2w_s']:.1f} s (2 workers), not in the figures",
         "",
     ]
     rows = [
@@ -1170,6 +1196,20 @@ def render_campaign(result: Result) -> list[str]:
     return lines + table(head, rows) + [""]
 
 
+def _ratio(r: dict[str, float], numerator: str, denominator: str) -> dict[str, Any]:
+    return {**r, "numerator": numerator, "denominator": denominator}
+
+
+OTHER_SECTION_RATIOS.update(
+    {
+        "campaign_scaling_2w_over_1w",
+        "campaign_overhead_over_direct",
+        "campaign_ceiling_2p_over_1p",
+        "campaign_scaling_fraction_of_ceiling",
+    }
+)
+
+
 @section("campaign", render_campaign)
 def run_campaign_section(ctx: Context) -> Result:
     try:
@@ -1182,12 +1222,30 @@ def run_campaign_section(ctx: Context) -> Result:
     out_json = ctx.workdir / "campaign.json"
     cmd = [sys.executable, str(REPO / "bench" / "bench_campaign.py"), "--json", str(out_json)]
     cmd += ["--quick"] if ctx.quick else []
+    cmd += ["--force"] if ctx.force_loaded else []
     print("+ " + " ".join(cmd), file=sys.stderr)
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     raw = json.loads(out_json.read_text())
+    w1, w2 = "campaign throughput on 1 worker", "campaign throughput on 2 workers"
     return {
-        "campaign_scaling_2w_over_1w": raw["scaling_2w_over_1w"],
-        "campaign_overhead_over_direct": raw["overhead_campaign_1w_over_direct"],
+        "ratios": {
+            "campaign_scaling_2w_over_1w": _ratio(raw["scaling_2w_over_1w"], w2, w1),
+            "campaign_overhead_over_direct": _ratio(
+                raw["overhead_campaign_1w_over_direct"],
+                "campaign wall on 1 worker",
+                "the same cases directly in one loop",
+            ),
+            "campaign_ceiling_2p_over_1p": _ratio(
+                raw["ceiling_2p_over_1p"],
+                "throughput of 2 plain processes (no Dask)",
+                "throughput of 1 (the direct loop)",
+            ),
+            "campaign_scaling_fraction_of_ceiling": _ratio(
+                raw["scaling_fraction_of_ceiling"],
+                "campaign scaling 2 ÷ 1 worker",
+                "the ceiling 2 ÷ 1 plain process",
+            ),
+        },
         "campaign_throughput_2w_cases_per_s": raw["throughput_2w_cases_per_s"],
         "sections": {"campaign": {"script": "bench/bench_campaign.py", **raw}},
     }
@@ -1283,6 +1341,9 @@ class Target:
     op: str  # "<=" or ">="
     bound: float
     what: str
+    # the section whose "loaded" note (the machine was loaded while it measured) withholds the
+    # verdict
+    gate: str | None = None
 
 
 BR = "bluerov2_alpha5"
@@ -1306,8 +1367,16 @@ TARGETS = [
     Target("realtime_factor_rt", ">=", 100.0, "case study from uvms-rt, × real time"),
     Target("numpy_over_cpp_control_step", ">=", 50.0, "NumPy control step ÷ C++"),
     Target("rt_10khz_controller_p99_ns_warm", "<=", 5000.0, "uvms-rt 10 kHz controller p99 [ns]"),
-    Target("campaign_scaling_2w_over_1w", ">=", 1.8, "campaign throughput, 2 ÷ 1 worker"),
-    Target("campaign_overhead_over_direct", "<=", 1.05, "campaign on 1 worker ÷ direct loop"),
+    Target(
+        "campaign_scaling_2w_over_1w", ">=", 1.8, "campaign throughput, 2 ÷ 1 worker", "campaign"
+    ),
+    Target(
+        "campaign_overhead_over_direct",
+        "<=",
+        1.05,
+        "campaign on 1 worker ÷ direct loop",
+        "campaign",
+    ),
     Target(
         "allocation_unsaturated_warm_p99_over_control_step",
         "<=",
@@ -1333,8 +1402,11 @@ def render_targets(result: Result) -> list[str]:
     rows, missed = [], 0
     for t in TARGETS:
         v = target_value(result, t.key)
+        loaded = result.get("sections", {}).get(t.gate, {}).get("loaded") if t.gate else None
         if v is None:
             state = "not measured"
+        elif loaded:
+            state = f"not measured: machine loaded ({loaded})"
         elif (v <= t.bound) if t.op == "<=" else (v >= t.bound):
             state = "met"
         else:
@@ -1402,6 +1474,11 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="build the C++ benchmarks with -march=native in build/bench-native (measured apart)",
     )
+    parser.add_argument(
+        "--force-loaded",
+        action="store_true",
+        help="give met/missed for figures measured on a loaded machine (section campaign)",
+    )
     args = parser.parse_args(argv)
     if args.native:
         use_native_build()
@@ -1410,7 +1487,13 @@ def main(argv: list[str] | None = None) -> int:
     merge(result, {"machine": {**cpu_flags(), "native_build": args.native}})
     chosen = args.section or names
     with tempfile.TemporaryDirectory(prefix="uvms_bench_") as tmp:
-        ctx = Context(args.quick, args.force_mujoco_python, Path(tmp), result)
+        ctx = Context(
+            args.quick,
+            args.force_mujoco_python,
+            Path(tmp),
+            result,
+            force_loaded=args.force_loaded,
+        )
         for sec in SECTIONS:
             if sec.name in chosen:
                 print(f"== section {sec.name}", file=sys.stderr)

@@ -23,7 +23,7 @@ import pyarrow as pa
 import pytest
 import uvms
 import uvms.campaign as uc
-from distributed import Client, LocalCluster
+from distributed import Client
 from uvms.campaign import runner, spec
 from uvms.cli import main
 
@@ -71,13 +71,7 @@ def client() -> Any:
     # case kill 4 workers at each of its 3 attempts: batch, single, alone); the campaign's own
     # retries still run every case again. The scheduler runs here and reads it when created.
     with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
-        cluster = LocalCluster(
-            n_workers=2,
-            processes=True,
-            threads_per_worker=1,
-            dashboard_address=":0",  # any free port (None: 8787, maybe taken)
-            host="127.0.0.1",
-        )
+        cluster = uc.local_cluster(2, host="127.0.0.1")  # what `uvms campaign run` starts
         c = Client(cluster)
         try:
             yield c
@@ -163,6 +157,52 @@ def test_cases_grid_draws_and_values(small: Path) -> None:
         separators=(",", ":"),
     )
     assert c5.case_id == hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def test_shipped_example_campaign() -> None:
+    """campaigns/paper_robustness.yaml is what the README says: 200 draws of the current, the
+    buoyancy error, the initial estimates and the noise seed, each run with adaptation on and
+    off (400 cases of 60 s, the pair sharing its draw), and its cases build."""
+    s = uc.load_campaign(ROOT / "campaigns" / "paper_robustness.yaml")
+    assert s.name == "paper_robustness"
+    assert s.draws == 200
+    assert s.duration == 60.0
+    cases = list(s.cases())
+    assert s.n_cases() == len(cases) == 400
+    assert len({c.case_id for c in cases}) == 400
+    names = {"current_speed", "current_direction_deg", "buoyancy_error", "estimate_factor"}
+    assert set(s.parameter_names) == names | {"adaptation", "noise_seed"}
+    for a, b in zip(cases[::2], cases[1::2], strict=True):
+        assert (a.values["adaptation"], b.values["adaptation"]) == (True, False)
+        assert a.draw == b.draw
+        assert {k: a.values[k] for k in names} == {k: b.values[k] for k in names}
+        assert a.values["noise_seed"] == b.values["noise_seed"]
+    col = {k: np.array([c.values[k] for c in cases]) for k in names | {"noise_seed"}}
+    assert col["current_speed"].min() >= 0.0
+    assert col["current_speed"].max() <= 0.5
+    assert col["current_speed"].max() > 0.45  # the draws span the range
+    assert np.abs(col["buoyancy_error"]).max() <= 0.02
+    assert col["estimate_factor"].min() >= 0.5
+    assert col["estimate_factor"].max() <= 1.5
+    assert len(set(col["noise_seed"])) > 190  # a different noise seed in (nearly) every draw
+    assert s.success == {
+        "ee_position_error_final_m": {"max": 0.02},
+        "ee_position_error_max_m": {"max": 0.15},
+    }
+    # its base is written over another file (`base: projection.yaml`): the campaign's data of
+    # it is the whole scenario, as the C++ loader reads the file
+    base_file = ROOT / "scenarios" / "faults" / "sensor_noise.yaml"
+    assert "base" in spec.load_yaml(base_file.read_text(), "sensor_noise")
+    flat = uvms.load_scenario_string(spec.dump_yaml(s.applier.base), "flat").cs
+    assert uvms.same_case_study(flat, uvms.load_scenario_file(str(base_file)).cs)
+    for case in (cases[0], cases[1], cases[-1]):
+        cs = uc.build_case(s.applier, case)
+        assert cs.duration == 60.0
+        assert [b.adapt for b in cs.controller.bodies] == [case.values["adaptation"]] * len(
+            cs.controller.bodies
+        )
+        speed = float(np.linalg.norm(np.asarray(cs.plant.environment.current_W)[:2]))
+        assert speed == pytest.approx(case.values["current_speed"], abs=1e-12)
 
 
 def test_case_scenario_matches_the_bindings(small: Path) -> None:
@@ -529,3 +569,22 @@ def test_case_that_always_fails_is_recorded(
     assert "KilledWorker" in bad["message"]
     assert math.isnan(bad["ee_position_error_final_m"])
     same_rows(df[df.case_id != target], direct[direct.case_id != target])
+
+
+def test_local_cluster_settings_reach_the_workers(client: Any) -> None:
+    """The campaign's LocalCluster runs one thread per worker process and its housekeeping at
+    the slower pace of LOCAL_CLUSTER_CONFIG, in the workers too (their nannies pass the
+    settings on); a restarted worker (the killed-worker tests) keeps them."""
+    keys = list(uc.LOCAL_CLUSTER_CONFIG)
+    assert set(client.nthreads().values()) == {1}
+    seen = client.run(lambda: {k: dask.config.get(k) for k in keys})
+    assert len(seen) == 2
+    for got in seen.values():
+        assert got == uc.LOCAL_CLUSTER_CONFIG
+    # Dask's defaults differ (the test would pass without the settings otherwise)
+    for k, v in uc.LOCAL_CLUSTER_CONFIG.items():
+        assert dask.config.get(k) != v, k
+    # the lean=False cluster of the benchmark's comparison does get Dask's defaults
+    with uc.local_cluster(1, lean=False, host="127.0.0.1") as cluster, Client(cluster) as c:
+        (got,) = c.run(lambda: dask.config.get("distributed.worker.profile.enabled")).values()
+        assert got is True

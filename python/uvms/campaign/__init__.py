@@ -22,10 +22,12 @@ from .report import replay, summarize, write_report
 from .results import read_frame as results
 from .results import read_table as results_table
 from .runner import (
+    LOCAL_CLUSTER_CONFIG,
     Payload,
     RunSummary,
     build_case,
     case_metrics,
+    local_cluster,
     payload_of,
     run_batch,
     run_campaign,
@@ -47,6 +49,7 @@ from .stats import wilson_interval
 __all__ = [
     "DEFAULT_SUCCESS",
     "DISTRIBUTIONS",
+    "LOCAL_CLUSTER_CONFIG",
     "METRICS",
     "CampaignError",
     "CampaignSpec",
@@ -56,6 +59,7 @@ __all__ = [
     "build_case",
     "case_metrics",
     "load_campaign",
+    "local_cluster",
     "parse_campaign",
     "payload_of",
     "replay",

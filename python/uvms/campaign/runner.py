@@ -30,6 +30,7 @@ recorded as ``error`` with the reason, never dropped.
 from __future__ import annotations
 
 import contextlib
+import copy
 import math
 import os
 import socket
@@ -346,22 +347,65 @@ class RunSummary:
     parts_written: int
 
 
+#: Dask settings of the campaign's own LocalCluster. On a machine with as many cores as workers,
+#: every CPU-second the scheduler, the nannies, the client and the workers' helper threads spend
+#: is taken from the cases: Dask's defaults cost about 14 % of one core on an idle 2-worker
+#: cluster (event-loop health ticks every 20 ms in each of the scheduler, nannies, client and
+#: workers; a statistical profiler sampling each busy worker's stack every 10 ms; a system monitor
+#: every 0.5 s; a memory check every 0.1 s; the cluster's repr refreshed every 0.5 s), these
+#: about 2 % (bench/README.md, section campaign). Campaign tasks are whole cases of about a
+#: second, so slower housekeeping loses nothing: a dead worker is still seen at once (its
+#: connection closes) and its nanny restarts it.
+LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.tick.limit": "30s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.profile.enabled": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.deploy.cluster-repr-interval": "1h",
+    "distributed.client.scheduler-info-interval": "10s",
+}
+
+
+def local_cluster(n_workers: int, *, lean: bool = True, **kwargs: Any) -> Any:
+    """The ``LocalCluster`` a campaign runs on by default: ``n_workers`` worker processes of one
+    thread each (the cases release the GIL but a second thread would only share the core), the
+    dashboard's HTTP server on any free port (``None`` would mean the fixed 8787, taken by a
+    second campaign), and :data:`LOCAL_CLUSTER_CONFIG` (``lean=False``: Dask's defaults, to
+    measure the difference), with the rest of this process's Dask configuration: the workers get
+    them from their nannies, also when a nanny restarts its worker. ``kwargs`` go to
+    ``LocalCluster`` (e.g. ``host="127.0.0.1"``)."""
+    import dask
+    from distributed import LocalCluster
+
+    opts: dict[str, Any] = {
+        "n_workers": n_workers,
+        "threads_per_worker": 1,
+        "processes": True,
+        "dashboard_address": ":0",
+    }
+    opts.update(kwargs)
+    with dask.config.set(LOCAL_CLUSTER_CONFIG if lean else {}):
+        # a deep copy for the nannies: theirs is a shallow copy of the global configuration,
+        # whose nested dicts the end of this block restores, and a worker restarted later (after
+        # a crash) would start with Dask's defaults
+        opts.setdefault("config", copy.deepcopy(dask.config.config))
+        return LocalCluster(**opts)
+
+
 def _open_client(client: Any, scheduler: str | None, workers: int | None) -> tuple[Any, list[Any]]:
     """The Dask client to use and the objects to close afterwards."""
     if client is not None:
         return client, []
-    from distributed import Client, LocalCluster
+    import dask
+    from distributed import Client
 
     if scheduler:
         c = Client(scheduler)
         return c, [c]
-    n = workers or os.cpu_count() or 1
-    # the scheduler's HTTP server always starts (None means its default port 8787, taken by a
-    # second campaign); ":0" takes any free port
-    cluster = LocalCluster(
-        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0"
-    )
-    c = Client(cluster)
+    cluster = local_cluster(workers or os.cpu_count() or 1)
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):
+        c = Client(cluster)
     return c, [c, cluster]
 
 

@@ -451,6 +451,11 @@ def parse_campaign(
     except ValueError as e:
         raise CampaignError(f"{source}: base: {e}") from None
     base = load_yaml(base_text, str(base_path))
+    if isinstance(base, dict) and "base" in base:
+        # a scenario written over another (`base: FILE`): flattened by the C++ loader and writer
+        # (the merge rules are the loader's), so that the parameters' paths see every key
+        flat = _core.scenario_to_yaml(_core.load_scenario_file(str(base_path)))
+        base = load_yaml(flat, str(base_path))
     probe_source = f"{source} (base {base_path.name})"
 
     def probe(sc: Any, where: str) -> None:
