@@ -30,9 +30,11 @@ A parameter varies in exactly one way: ``grid: [values]`` (every value; grids ar
 the same length), or ``dist: NAME`` with its arguments (one random value per draw; see
 :data:`DISTRIBUTIONS`). The cases are draws × grid × list, draw-major. ``path`` is a dotted path
 into the scenario (``faults.buoyancy_error``, ``controller.bodies.0.adapt``; ``*`` means every
-element of a list); ``op`` is ``set`` (default), ``scale`` (multiply the base value, elementwise)
-or ``add``. Random values are drawn from ``numpy.random.default_rng([seed, draw, key(name)])``,
-so a parameter's values do not change when another parameter is added.
+element of a list; a base written over another scenario file, ``base: FILE``, is first
+flattened by the C++ loader, so every key of the whole scenario has a path); ``op`` is ``set``
+(default), ``scale`` (multiply the base value, elementwise) or ``add``. Random values are drawn
+from ``numpy.random.default_rng([seed, draw, key(name)])``, so a parameter's values do not
+change when another parameter is added.
 
 Every case has a ``case_id``: the first 16 hex digits of the SHA-256 of the canonical JSON of the
 base scenario (after the overrides), the case's parameter values and its seed, so the same case
