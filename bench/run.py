@@ -1193,7 +1193,18 @@ def render_campaign(result: Result) -> list[str]:
         for r in sec["count_scaling"]
     ]
     head = ["cases (2 workers)", "wall [s]", "per case [ms]", "driver RSS [MB]", "growth [MB]"]
-    return lines + table(head, rows) + [""]
+    growth = []
+    cs = sec["count_scaling"]
+    if len(cs) >= 2:
+        a, b = cs[-2], cs[-1]
+        growth = [
+            f"Per case at {b['cases']} ÷ at {a['cases']} cases: "
+            f"{b['per_case_s'] / a['per_case_s']:.2f} (at most 1: at most linear); the driver's "
+            f"memory grew {max(r['driver_rss_growth_mb'] for r in cs):.1f} MB at most (flat: "
+            "the rows stream to disk).",
+            "",
+        ]
+    return lines + table(head, rows) + [""] + growth
 
 
 def _ratio(r: dict[str, float], numerator: str, denominator: str) -> dict[str, Any]:

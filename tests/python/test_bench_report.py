@@ -94,7 +94,16 @@ def _campaign_section(loaded: str | None, forced: bool = False) -> dict:
         "others_cores_during_rounds": 0.04,
         "cluster_start_1w_s": 1.1,
         "cluster_start_2w_s": 1.6,
-        "count_scaling": [],
+        "count_scaling": [
+            {
+                "cases": n,
+                "wall_s": w,
+                "per_case_s": w / n,
+                "driver_rss_peak_mb": 150.0 + g,
+                "driver_rss_growth_mb": g,
+            }
+            for n, w, g in ((10, 0.14, 0.0), (100, 0.76, 2.3), (1000, 5.0, 4.6))
+        ],
         "loaded": loaded,
         "forced": forced,
     }
@@ -132,6 +141,9 @@ def test_campaign_section_reports_spreads_ceiling_and_load(run: ModuleType) -> N
     assert "direct loop 1.012 (0.990-1.040)" in text
     assert "load average 0.30 at the start, 1.40 at the end" in text
     assert "machine loaded" not in text
+    assert "| 1000 | 5.00 | 5.0 | 155 | 4.6 |" in text
+    assert "Per case at 1000 ÷ at 100 cases: 0.66 (at most 1" in text
+    assert "memory grew 4.6 MB at most" in text
     loaded = run.render_campaign(
         {"sections": {"campaign": _campaign_section("others used 0.80 cores in the rounds")}}
     )
