@@ -430,6 +430,23 @@ def test_resume_after_interruption(
     same_rows(df, direct)
 
 
+def test_more_draws_add_the_new_cases(
+    client: Any, small: Path, direct: pd.DataFrame, tmp_path: Path
+) -> None:
+    """The same campaign file with more draws, rerun into the same directory, runs only the new
+    draws' cases: the first draws keep their values and ids."""
+    out = tmp_path / "out"
+    fewer = write(tmp_path, SMALL.replace("draws: 12", "draws: 3"), "fewer.yaml")
+    r = uc.run_campaign(fewer, out, client=client)
+    assert (r.total, r.ran) == (6, 6)
+    same_rows(uc.results(out), direct[direct["draw"] < 3])
+    r = uc.run_campaign(small, out, client=client)
+    assert (r.total, r.skipped, r.ran) == (24, 6, 18)
+    df = uc.results(out)
+    assert df["case_id"].is_unique
+    same_rows(df, direct)
+
+
 def test_bad_case_value_is_an_error_row(client: Any, tmp_path: Path) -> None:
     text = SMALL.replace("draws: 12", "draws: 1").replace(
         "  adaptation:", "  duration: {path: run.duration, values: [0.3, -1.0, 0.2]}\n  adaptation:"
