@@ -447,6 +447,25 @@ def test_more_draws_add_the_new_cases(
     same_rows(df, direct)
 
 
+def test_own_local_cluster(small: Path, direct: pd.DataFrame, tmp_path: Path) -> None:
+    """Without a client or a scheduler (what `uvms campaign run` does by default) the campaign
+    starts its own LocalCluster of `workers` processes and closes it at the end."""
+    import psutil
+
+    fewer = write(tmp_path, SMALL.replace("draws: 12", "draws: 2"), "fewer.yaml")
+    before = {p.pid for p in psutil.Process().children(recursive=True)}
+    r = uc.run_campaign(fewer, tmp_path / "out", workers=2)
+    assert (r.n_workers, r.ran) == (2, 4)
+    same_rows(uc.results(tmp_path / "out"), direct[direct["draw"] < 2])
+    left = [
+        p
+        for p in psutil.Process().children(recursive=True)
+        if p.pid not in before and p.is_running() and p.status() != psutil.STATUS_ZOMBIE
+    ]
+    for p in left:  # the multiprocessing resource tracker may outlive the cluster
+        assert "resource_tracker" in " ".join(p.cmdline()), p.cmdline()
+
+
 def test_bad_case_value_is_an_error_row(client: Any, tmp_path: Path) -> None:
     text = SMALL.replace("draws: 12", "draws: 1").replace(
         "  adaptation:", "  duration: {path: run.duration, values: [0.3, -1.0, 0.2]}\n  adaptation:"
