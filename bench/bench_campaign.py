@@ -31,6 +31,7 @@ import contextlib
 import json
 import multiprocessing as mp
 import os
+import shutil
 import statistics
 import sys
 import tempfile
@@ -355,6 +356,7 @@ def main(argv: list[str] | None = None) -> int:
         plain.close()
         for c in list(clients.values()) + list(clusters.values()):
             c.close()
+        shutil.rmtree(tmp, ignore_errors=True)
     per_case_2w = 1.0 / out["throughput_2w_cases_per_s"]
     out["cost_10000_cases_this_machine_s"] = 10000 * per_case_2w
     out["per_case_core_s_paper_60s"] = 60.0 * per_sim_s
