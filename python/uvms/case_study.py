@@ -281,12 +281,17 @@ def run_paper(
     duration: float | None = None,
     progress: Callable[[str], None] | None = None,
     base: Any = None,
+    scenario_file: str | os.PathLike[str] | None = None,
 ) -> dict[str, Any]:
     """Run the case study, the comparison runs, write the figures and ``metrics.json``.
 
     With ``base`` (a CaseStudy, e.g. ``load_scenario_file(path).cs``) the same study runs on
     that system with its own gains: the adaptive controller as configured, then the same
-    comparison runs (the ``literal_k_theta`` run only concerns the paper's Eq. (20), so not)."""
+    comparison runs (the ``literal_k_theta`` run only concerns the paper's Eq. (20), so not).
+
+    ``paper_log.npz`` holds the controller's run (``ClosedLoop.run``'s columns) and ``run_meta``,
+    a JSON string naming its scenario (``scenario_file`` when given) and model (name, joint count,
+    fingerprint), so that ``uvms animate`` finds and checks the model of the log."""
     if duration is not None:
         if isinstance(duration, bool) or not isinstance(duration, int | float):
             kind = type(duration).__name__
@@ -333,5 +338,19 @@ def run_paper(
     if comparisons:
         first = "paper (adaptive, Eq. (20))" if base is None else "adaptive (the scenario's gains)"
         (out / "comparison.md").write_text(comparison_table(metrics, first))
-    np.savez_compressed(out / "paper_log.npz", **paper.log)  # type: ignore[arg-type]
+    from .cycle_log import model_meta
+
+    run_meta: dict[str, Any] = {
+        "writer": "uvms paper",
+        "scenario": "paper",
+        "model": model_meta(paper.case.plant),
+    }
+    if scenario_file is not None:
+        run_meta["scenario"] = _core.load_scenario_file(os.fspath(scenario_file)).name
+        run_meta["scenario_file"] = str(Path(scenario_file).resolve())
+    np.savez_compressed(
+        out / "paper_log.npz",
+        **paper.log,  # type: ignore[arg-type]
+        run_meta=np.array(json.dumps(run_meta)),
+    )
     return metrics

@@ -111,6 +111,7 @@ def _paper(args: argparse.Namespace) -> int:
         duration=args.duration,
         progress=say,
         base=base,
+        scenario_file=None if args.scenario is None else scenario_path(args.scenario),
     )
     if args.json:
         print(json.dumps(metrics))

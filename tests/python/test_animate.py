@@ -405,7 +405,7 @@ def chromium_driver(tmp_path: Path) -> object:
         f"--user-data-dir={tmp_path / 'chromium'}",
     ):
         opts.add_argument(a)
-    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL", "performance": "ALL"})
     return webdriver.Chrome(service=Service(driver_exe), options=opts)
 
 
@@ -497,6 +497,20 @@ def test_html_in_a_headless_browser(tmp_path: Path, model: uvms.ChainModel) -> N
 
         errors = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
         assert not errors, f"console errors: {errors}"
+        # nothing fetched from the network: every request the page made is the file itself or
+        # an inline data:/blob: URL
+        urls = [
+            json.loads(e["message"])["message"]["params"]["request"]["url"]
+            for e in driver.get_log("performance")
+            if '"Network.requestWillBeSent"' in e["message"]
+        ]
+        assert urls, "the performance log recorded no request (not even the page)"
+        fetched = [u for u in urls if not u.startswith(("file:", "data:", "blob:"))]
+        assert not fetched, f"the page fetched {fetched}"
+        resources = driver.execute_script(
+            "return performance.getEntriesByType('resource').map(e => e.name);"
+        )
+        assert not [u for u in resources if u.startswith(("http:", "https:"))], resources
 
         # Play from the start advances the slider; Pause stops it
         driver.execute_async_script(
@@ -600,6 +614,9 @@ def test_cli_animate_run_paper_and_faults(
         == 0
     )
     assert (paper / "animation.html").stat().st_size > 3_000_000
+    # the log `uvms paper` writes is one `uvms animate` reads, its model found and checked
+    assert main(["animate", str(paper / "paper_log.npz"), "--out", str(paper / "a.html")]) == 0
+    capsys.readouterr()
     faults = tmp_path / "faults"
     assert (
         main(
@@ -621,6 +638,133 @@ def test_cli_animate_run_paper_and_faults(
     )
     assert (faults / "payload.html").is_file()
     assert (faults / "lost_surge.html").is_file()
+
+
+def test_animate_the_log_of_uvms_paper_on_either_platform(tmp_path: Path) -> None:
+    """``uvms paper`` writes ``paper_log.npz`` (ClosedLoop.run columns and ``run_meta``):
+    animate reads it, finds the scenario (the paper's, or the one of ``--scenario``) and
+    checks the model; the frames are the logged rows."""
+    for scenario, n in ((None, 6), ("bluerov2_alpha5", 4)):
+        out = tmp_path / (scenario or "paper")
+        extra = [] if scenario is None else ["--scenario", scenario]
+        args = ["paper", "--duration", "0.5", "--no-comparisons", "--no-figures", "--quiet"]
+        assert main([*args, *extra, "--out", str(out)]) == 0
+        log = out / "paper_log.npz"
+        motion = ua.read_motion(log)
+        with np.load(log) as z:
+            np.testing.assert_array_equal(motion.q, z["q"])
+            np.testing.assert_array_equal(motion.p_ref, z["p_e_d"])
+        assert motion.meta["writer"] == "uvms paper"
+        assert motion.meta["model"]["n_links"] == n
+        info = ua.animate(log, out / "a.gif", fps=10.0, size=(160, 120))
+        assert info["scenario"] == (scenario or "paper")
+        assert info["frames"] == 5
+    # the BlueROV2's log is not the paper's model, and the reverse
+    with pytest.raises(ValueError, match=r"has 6: the log belongs to another model"):
+        ua.animate(
+            tmp_path / "bluerov2_alpha5" / "paper_log.npz", tmp_path / "x.html", scenario="paper"
+        )
+    # a paper_log.npz without its run_meta (an older file): the scenario must be given
+    with np.load(tmp_path / "paper" / "paper_log.npz") as z:
+        raw = {k: z[k] for k in z.files if k != "run_meta"}
+    bare = tmp_path / "bare.npz"
+    np.savez(bare, **raw)
+    with pytest.raises(ValueError, match=r"pass the run's scenario with --scenario FILE"):
+        ua.animate(bare, tmp_path / "x.html")
+    assert ua.animate(bare, tmp_path / "x.html", scenario="paper", fps=5.0)["frames"] == 3
+
+
+def test_animate_a_campaign_replay(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A replayed case's log names its scenario.yaml (the drawn current), also when the
+    directory is moved; the current drawn is the case's, not the base scenario's."""
+    from uvms import campaign as uc
+
+    paper = Path(__file__).resolve().parents[2] / "scenarios" / "paper.yaml"
+    spec = tmp_path / "c.yaml"
+    spec.write_text(
+        f"""uvms_campaign: 1
+name: tiny
+base: {paper}
+overrides: {{run.duration: 0.5}}
+seed: 3
+draws: 1
+parameters:
+  current_speed: {{dist: uniform, low: 0.4, high: 0.5}}
+  current_direction_deg: {{dist: uniform, low: 100, high: 200}}
+derived:
+  plant.environment.current_W: {{horizontal_polar: [current_speed, current_direction_deg]}}
+success: {{ee_position_error_final_m: {{max: 0.03}}}}
+"""
+    )
+    case_id = next(uc.load_campaign(spec).cases()).case_id
+    case = tmp_path / "case"
+    assert main(["campaign", "replay", str(spec), case_id, "--out", str(case), "--json"]) == 0
+    capsys.readouterr()
+    current = uvms.load_scenario_file(str(case / "scenario.yaml")).cs.plant.environment.current_W
+    assert np.linalg.norm(current) > 0.39  # the case's current, not the paper's 0.32 m/s
+    for d in (case, tmp_path / "moved"):
+        if d != case:
+            case.rename(d)
+        log = d / "log.npz"
+        motion = ua.read_motion(log)
+        cs, name, path = ua.scenario_for_log(motion)
+        assert path.resolve() == (d / "scenario.yaml").resolve()
+        np.testing.assert_array_equal(ua.current_of(cs)(0.0), current)
+        fig = uhtml.build_figure(Scene(uvms.ChainModel(cs.plant), motion, fps=4.0))
+        assert ua.animate(log, d / "a.html", fps=4.0)["scenario"] == name
+        cone = fig.data[uhtml.TRACES["current"]]
+        u = np.array([cone.u[0], cone.v[0], cone.w[0]])
+        np.testing.assert_allclose(
+            u / np.linalg.norm(u),
+            ua.scene.to_display(current) / np.linalg.norm(current),
+            atol=1e-12,
+        )
+
+
+def test_an_npz_that_is_no_log_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "other.npz"
+    np.savez(path, t=np.arange(3.0), x=np.zeros(3))
+    with pytest.raises(
+        ValueError,
+        match=r"other\.npz: neither a cycle log \(no member 'meta'\) nor a ClosedLoop\.run log "
+        r"\(no column 'p0_W', 'Q0', 'q'; members: t, x\)",
+    ):
+        ua.animate(path, tmp_path / "a.html")
+    npy = tmp_path / "array.npz"
+    np.save(npy.with_suffix(".npy"), np.zeros(3))
+    npy.with_suffix(".npy").rename(npy)
+    with pytest.raises(ValueError, match=r"array\.npz: not a readable uvms log"):
+        ua.animate(npy, tmp_path / "a.html")
+
+
+def test_the_camera_frames_a_small_rov_as_it_frames_the_auv(tmp_path: Path) -> None:
+    """The axes' box is the bodies' box padded by a fraction of its size: the BlueROV2 (0.4 m)
+    fills the picture as the NPS AUV II (5 m) does, and neither leaves it."""
+    for scenario in ("paper", "bluerov2_alpha5"):
+        sc = uvms.load_scenario_file(
+            str(Path(__file__).resolve().parents[2] / "scenarios" / f"{scenario}.yaml")
+        )
+        cs = sc.cs
+        cs.duration = 0.3
+        log, _ = uvms.run_closed_loop(cs, scenario)
+        model = uvms.ChainModel(cs.plant)
+        scene = Scene(model, ua.motion_from_log(log), fps=10.0)
+        lo, hi = scene.bounds()
+        body_lo, body_hi = scene.bounds(pad=0.0)
+        margin = 0.06 * (body_hi - body_lo).max()
+        np.testing.assert_allclose(body_lo - lo, margin, rtol=1e-12)
+        np.testing.assert_allclose(hi - body_hi, margin, rtol=1e-12)
+        r = raster.Renderer(scene, (320, 240))
+        rgb = r.render(0)
+        box = legend_box(r)
+        px = vehicle_pixels(rgb, box)
+        width = (px[:, 1].max() - px[:, 1].min()) / 320
+        assert width > 0.25, f"{scenario}: the vehicle spans {width:.0%} of the picture"
+        (top, left), (bottom, right) = px.min(axis=0), px.max(axis=0)
+        assert top > 0, f"{scenario}: the vehicle leaves the picture"
+        assert left > 0, f"{scenario}: the vehicle leaves the picture"
+        assert bottom < 239, f"{scenario}: the vehicle leaves the picture"
+        assert right < 319, f"{scenario}: the vehicle leaves the picture"
 
 
 def test_current_step_fault_changes_the_current_at_its_time() -> None:

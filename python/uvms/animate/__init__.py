@@ -30,6 +30,7 @@ from .scene import (
     check_model,
     motion_from_closed_loop,
     motion_from_log,
+    read_motion,
     scenario_for_log,
     slerp,
 )
@@ -97,20 +98,20 @@ def animate(
     end: float | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
-    """Animate a log (a path to a ``uvms-rt``/``uvms run`` log, or an :class:`uvms.CycleLog`) into
+    """Animate a log (a path to a log of ``uvms run``, ``uvms-rt --log``, a campaign replay or
+    ``uvms paper``'s ``paper_log.npz``, or an :class:`uvms.CycleLog`) into
     ``out``. The model comes from ``scenario`` or from the log's metadata and is checked against
     the log (ValueError: another model, a truncated or malformed log, an unknown suffix)."""
-    from ..cycle_log import CycleLog, read_log
+    from ..cycle_log import CycleLog
 
     output_kind(out)  # a bad suffix fails before any work
     if isinstance(log, CycleLog):
-        rt, source = log, "log"
+        motion = motion_from_log(log, "log")
     else:
         path = Path(log)
         if not path.is_file():
             raise ValueError(f"LOG: no such file (got {str(log)!r})")
-        rt, source = read_log(path), str(path)
-    motion = motion_from_log(rt, source)
+        motion = read_motion(path)
     cs, name, _ = scenario_for_log(motion, scenario)
     scene = Scene(
         _core.ChainModel(cs.plant),
@@ -165,6 +166,7 @@ __all__ = [
     "motion_from_closed_loop",
     "motion_from_log",
     "output_kind",
+    "read_motion",
     "render",
     "scenario_for_log",
     "slerp",

@@ -76,7 +76,7 @@ class Renderer:
             (ax.set_xlabel, ax.set_ylabel, ax.set_zlabel), AXIS_TITLES, strict=True
         ):
             setter(label, fontsize=fs, labelpad=-4)
-        ax.tick_params(labelsize=fs * 0.85, pad=-2)
+        ax.tick_params(labelsize=fs * 0.85, pad=0)  # a minus sign clear of its tick
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
             axis.set_major_locator(MaxNLocator(5))
         ax.view_init(elev=elev, azim=azim)
@@ -113,7 +113,8 @@ class Renderer:
         self._light = light / np.linalg.norm(light)
         # the camera does not move: draw the axes, grid and legend once and each frame only the
         # moving artists over them, bodies first, then the paths and the current (never hidden)
-        self._moving = [self.poly, self.ref, self.trail, self.tip, *self.arrow, self.text]
+        # (the dashed reference over the path: where they coincide both stay visible)
+        self._moving = [self.poly, self.trail, self.ref, self.tip, *self.arrow, self.text]
         for a in self._moving:
             a.set_animated(True)
         self.canvas.draw()

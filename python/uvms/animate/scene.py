@@ -154,6 +154,60 @@ def motion_from_log(log: Any, source: str = "log") -> Motion:
     return m
 
 
+#: The columns a ``ClosedLoop.run`` dictionary saved as an NPZ (``uvms paper``'s
+#: ``paper_log.npz``) has at least.
+CLOSED_LOOP_COLUMNS = ("t", "p0_W", "Q0", "q")
+
+
+def read_motion(path: str | os.PathLike[str]) -> Motion:
+    """The motion of a log file of any writer: a cycle log (``uvms run``, ``uvms-rt --log``, a
+    campaign replay; :func:`uvms.read_log`) or a ``ClosedLoop.run`` dictionary saved as an NPZ
+    (``uvms paper``'s ``paper_log.npz``, its ``run_meta`` member the JSON of its scenario and
+    model). ValueError naming the file and the problem for anything else."""
+    import json
+    import zipfile
+
+    from ..cycle_log import read_log
+
+    src = os.fspath(path)
+    members: list[str] = []
+    raw: dict[str, np.ndarray] = {}
+    meta_text = None
+    try:
+        # the file is opened here, not by np.load, so that it is closed whatever np.load meets
+        with open(src, "rb") as f, np.load(f, allow_pickle=False) as z:
+            members = list(z.files)
+            if "meta" not in members and all(c in members for c in CLOSED_LOOP_COLUMNS):
+                raw = {k: z[k] for k in members if k != "run_meta"}
+                if "run_meta" in members:
+                    meta_text = str(z["run_meta"][()])
+    except OSError as e:
+        if e.errno is not None:  # the system's (no such file, a directory, no permission)
+            raise
+        members = []  # not an NPZ: read_log names the problem
+    except (AttributeError, EOFError, KeyError, TypeError, ValueError, zipfile.BadZipFile) as e:
+        if members:  # an NPZ whose members do not read
+            raise ValueError(f"{src}: not a readable uvms log ({type(e).__name__}: {e})") from e
+        # not an NPZ (a .npy, text, a truncated file): read_log names the problem
+    if raw:
+        meta: Any = {}
+        if meta_text is not None:
+            try:
+                meta = json.loads(meta_text)
+            except ValueError as e:
+                raise ValueError(f"{src}: member 'run_meta' is not JSON ({e})") from e
+            if not isinstance(meta, dict):
+                raise ValueError(f"{src}: member 'run_meta' is not a JSON object")
+        return motion_from_closed_loop(raw, src, meta)
+    if members and "meta" not in members:
+        missing = [c for c in CLOSED_LOOP_COLUMNS if c not in members]
+        raise ValueError(
+            f"{src}: neither a cycle log (no member 'meta') nor a ClosedLoop.run log (no column "
+            f"{', '.join(repr(c) for c in missing)}; members: {', '.join(members) or 'none'})"
+        )
+    return motion_from_log(read_log(src), src)
+
+
 def motion_from_closed_loop(
     raw: Mapping[str, np.ndarray], source: str = "run", meta: dict[str, Any] | None = None
 ) -> Motion:
@@ -196,7 +250,9 @@ def scenario_for_log(
     """The case study of the scenario the log was written from, checked against the log.
 
     ``scenario`` (a file or a shipped name) if given, else the log's ``scenario_file`` (written by
-    ``uvms run``), else the shipped scenario of the log's scenario name. Raises ValueError when
+    ``uvms run``, ``uvms paper`` and a campaign replay), else the shipped scenario of the log's
+    scenario name, else the ``scenario.yaml`` beside the log (a replay's directory moved
+    elsewhere). Raises ValueError when
     none is found or when the log does not belong to it: the joint count, and the model
     fingerprint when the log stores one (Python writers), else the scenario name (``uvms-rt``)."""
     src = motion.source
@@ -211,14 +267,18 @@ def scenario_for_log(
     else:
         path = None
         sf = meta.get("scenario_file")
+        beside = Path(src).parent / "scenario.yaml"  # a campaign replay's directory
         if isinstance(sf, str) and Path(sf).exists():
             path = Path(sf)
-        elif isinstance(meta.get("scenario"), str):
+        elif isinstance(meta.get("scenario"), str) and _shipped_scenario(meta["scenario"]):
             path = _shipped_scenario(meta["scenario"])
+        elif Path(src).is_file() and beside.is_file():
+            path = beside
         if path is None:
             raise ValueError(
-                f"{src}: the log's scenario {meta.get('scenario')!r} is not a shipped scenario "
-                f"and its file {sf!r} does not exist: pass the run's scenario with --scenario FILE"
+                f"{src}: the log's scenario {meta.get('scenario')!r} is not a shipped scenario, "
+                f"its file {sf!r} does not exist and there is no scenario.yaml beside the log: "
+                "pass the run's scenario with --scenario FILE"
             )
     sc = _core.load_scenario_file(str(path))
     check_model(motion, sc.cs.plant, sc.name, str(path))
@@ -569,8 +629,10 @@ class Scene:
         rows = [self._row(float(tk)) for tk in self.times]
         return np.array([self._lerp(self.motion.p_ref, j, w) for j, w in rows])
 
-    def bounds(self, pad: float = 0.3) -> tuple[np.ndarray, np.ndarray]:
-        """Axis-aligned box (lo, hi) (3,) holding every body at every frame, padded [m]."""
+    def bounds(self, pad: float = 0.06) -> tuple[np.ndarray, np.ndarray]:
+        """Axis-aligned box (lo, hi) (3,) holding every body at every frame, padded on each side
+        by ``pad`` times the box's largest extent (the camera frames a 0.5 m ROV as it frames a
+        5 m AUV)."""
         meshes = self.meshes(12, 6)
         lo = np.full(3, np.inf)
         hi = np.full(3, -np.inf)
@@ -584,7 +646,8 @@ class Scene:
         if ref is not None:
             lo = np.minimum(lo, ref.min(axis=0))
             hi = np.maximum(hi, ref.max(axis=0))
-        return lo - pad, hi + pad
+        margin = pad * float((hi - lo).max())
+        return lo - margin, hi + margin
 
     def errors(self) -> np.ndarray | None:
         """|p_ref - p_e| at every frame (F,) [m], or None without a reference."""

@@ -320,6 +320,7 @@ def replay(
         return row
     cs = build_case(spec.applier, case)
     log, _wall = run_closed_loop(cs, f"{spec.name}/{case.case_id}")
+    log.meta["scenario_file"] = str((out / "scenario.yaml").resolve())  # for uvms animate
     write_log(out / "log.npz", log)
     from .. import _core
 
