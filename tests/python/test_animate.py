@@ -328,6 +328,51 @@ def test_mp4_reads_back_with_its_frames_size_duration_and_the_vehicle_where_logg
     check_vehicle_motion(frames, scene, size)
 
 
+def test_the_current_arrow_points_along_the_current_and_scales_with_its_speed(
+    model: uvms.ChainModel,
+) -> None:
+    """The cyan pixels of a frame run from the arrow's base to base + the current (scaled to
+    0.3 of the box's width at the largest speed), as the camera projects them; a current that
+    doubles doubles the arrow."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    def current(t: float) -> np.ndarray:
+        return np.array([0.1, -0.2, 0.0]) * (1.0 if t < 1.0 else 2.0)
+
+    scene = Scene(model, moving_vehicle(), fps=2.0, current=current)
+    size = (640, 480)
+    r = raster.Renderer(scene, size)
+    lo, hi = r._lo_d, r._hi_d
+    base = ua.scene.current_arrow_base(lo, hi)
+    span = float(max(hi[0] - lo[0], hi[1] - lo[1]))
+    cyan = np.array([int(raster.CURRENT_COLOUR[i : i + 2], 16) for i in (1, 3, 5)])
+
+    def pixel(d: np.ndarray) -> np.ndarray:  # (row, col) of a point in display coordinates
+        x, y, _ = proj3d.proj_transform(d[0], d[1], d[2], r.ax.get_proj())
+        px, py = r.ax.transData.transform((x, y))
+        return np.array([size[1] - py, px])
+
+    x0, y0, x1, y1 = legend_box(r)  # its "current" line is cyan too
+    lengths = []
+    for k in (0, len(scene) - 1):
+        v = ua.scene.to_display(current(float(scene.times[k])))
+        tip = base + 0.3 * span * v / np.linalg.norm(current(99.0))
+        rgb = r.render(k).astype(int)
+        mask = np.abs(rgb - cyan).sum(axis=2) < 60
+        mask[y0:y1, x0:x1] = False
+        px = np.argwhere(mask)
+        assert len(px) > 20, f"frame {k}: no current arrow"
+        a, b = pixel(base), pixel(tip)
+        u = (b - a) / np.linalg.norm(b - a)
+        along = (px - a) @ u
+        across = np.abs((px - a) @ np.array([-u[1], u[0]]))
+        assert along.min() == pytest.approx(0.0, abs=3.0), k
+        assert along.max() == pytest.approx(np.linalg.norm(b - a), abs=3.0), k
+        assert np.median(across) < 2.0, k  # a line, not a blob
+        lengths.append(along.max() - along.min())
+    assert lengths[1] == pytest.approx(2 * lengths[0], rel=0.1)
+
+
 def test_mp4_without_ffmpeg_says_what_to_install(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, model: uvms.ChainModel
 ) -> None:
@@ -376,6 +421,14 @@ def test_html_is_self_contained_with_one_frame_per_scene_frame(
         got = np.column_stack([np.asarray(fr.data[0][a], dtype=float) for a in "xyz"])
         np.testing.assert_allclose(got, v, atol=1e-5)  # float32
         assert list(fr.data[5].x) == [scene.times[k]] * 2  # the error plot's cursor
+    # the camera stands off as far as the normalised box is large, so that a near-cubic box
+    # (the BlueROV2's) fits the view as the AUV's long one does; the scene right of the legend
+    sc = fig.layout.scene
+    aspect = np.array([sc.aspectratio.x, sc.aspectratio.y, sc.aspectratio.z])
+    eye = np.array([sc.camera.eye.x, sc.camera.eye.y, sc.camera.eye.z])
+    assert aspect.max() == 1.0
+    assert np.linalg.norm(eye) == pytest.approx(uhtml.EYE_DISTANCE * np.linalg.norm(aspect))
+    assert sc.domain.x[0] >= 0.1
 
 
 def chromium_driver(tmp_path: Path) -> object:
@@ -497,15 +550,16 @@ def test_html_in_a_headless_browser(tmp_path: Path, model: uvms.ChainModel) -> N
 
         errors = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
         assert not errors, f"console errors: {errors}"
-        # nothing fetched from the network: every request the page made is the file itself or
-        # an inline data:/blob: URL
+        # nothing fetched from the network: the browser's requests (the page's and chromium's
+        # own chrome:// pages) use no network scheme
         urls = [
             json.loads(e["message"])["message"]["params"]["request"]["url"]
             for e in driver.get_log("performance")
             if '"Network.requestWillBeSent"' in e["message"]
         ]
-        assert urls, "the performance log recorded no request (not even the page)"
-        fetched = [u for u in urls if not u.startswith(("file:", "data:", "blob:"))]
+        assert page.as_uri() in urls, "the request log does not hold the page itself"
+        network = ("http", "https", "ws", "wss", "ftp")
+        fetched = [u for u in urls if u.split(":", 1)[0].lower() in network]
         assert not fetched, f"the page fetched {fetched}"
         resources = driver.execute_script(
             "return performance.getEntriesByType('resource').map(e => e.name);"
@@ -845,8 +899,8 @@ def test_a_log_without_a_fingerprint_is_checked_by_its_scenario_name(
     uvms.write_log(path, uvms.CycleLog(log_2s.columns, meta, 6))
     with pytest.raises(
         ValueError,
-        match=r"the log's scenario 'my_tank_test' is not a shipped "
-        r"scenario .* pass the run's scenario with --scenario FILE",
+        match=r"the log's scenario 'my_tank_test' is not a shipped scenario, .* no "
+        r"scenario\.yaml beside the log: pass the run's scenario with --scenario FILE",
     ):
         ua.animate(path, tmp_path / "a.html")
 

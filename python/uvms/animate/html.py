@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from .scene import AXIS_TITLES, Scene, to_display
+from .scene import AXIS_TITLES, Scene, current_arrow_base, to_display
 
 #: Index of each trace in the figure (frames update the moving ones by index).
 TRACES = {
@@ -49,6 +49,12 @@ MOVING = (
 )
 #: id of the plot's div in the page.
 DIV_ID = "uvms-animation"
+#: The camera's initial eye: its direction (display coordinates east, north, up the screen) and
+#: its distance in units of the normalised box's diagonal.
+EYE_DIRECTION = np.array([-0.95, -1.1, 0.5])
+EYE_DISTANCE = 1.3
+#: The 3-D scene's horizontal extent in the page (the legend to its left).
+SCENE_DOMAIN_X = (0.14, 0.62)
 
 
 def _f32(a: np.ndarray) -> np.ndarray:
@@ -97,9 +103,7 @@ def build_figure(scene: Scene) -> Any:
     currents = np.array([to_display(f.current_W) for f in frames])
     vmax = max(float(np.linalg.norm(currents, axis=1).max()), 1e-9)
     span = float(max(hi_d[0] - lo_d[0], hi_d[1] - lo_d[1]))
-    c_base = np.array(
-        [lo_d[0] + 0.12 * (hi_d[0] - lo_d[0]), lo_d[1] + 0.12 * (hi_d[1] - lo_d[1]), lo_d[2]]
-    )
+    c_base = current_arrow_base(lo_d, hi_d)
 
     fig = make_subplots(
         rows=2,
@@ -308,6 +312,10 @@ def build_figure(scene: Scene) -> Any:
         for k, t in enumerate(times)
     ]
     ext = hi_d - lo_d
+    aspect = ext / ext.max()
+    # the camera from the south-west and above, as far out as the box is large (plotly's eye is
+    # in units of the normalised box): a near-cubic box fits the view as an elongated one does
+    eye = EYE_DIRECTION / np.linalg.norm(EYE_DIRECTION) * EYE_DISTANCE * np.linalg.norm(aspect)
     title = scene.title or scene.motion.source
     fig.update_layout(
         title={
@@ -323,8 +331,9 @@ def build_figure(scene: Scene) -> Any:
             "yaxis": {"title": {"text": AXIS_TITLES[1]}, "range": [lo_d[1], hi_d[1]]},
             "zaxis": {"title": {"text": AXIS_TITLES[2]}, "range": [hi_d[2], lo_d[2]]},
             "aspectmode": "manual",
-            "aspectratio": dict(zip("xyz", (ext / ext.max()).tolist(), strict=True)),
-            "camera": {"eye": {"x": -0.95, "y": -1.1, "z": 0.5}},
+            "aspectratio": dict(zip("xyz", aspect.tolist(), strict=True)),
+            "camera": {"eye": dict(zip("xyz", eye.tolist(), strict=True))},
+            "domain": {"x": list(SCENE_DOMAIN_X), "y": [0.0, 1.0]},
             "uirevision": "uvms",
         },
         updatemenus=[

@@ -26,7 +26,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from .scene import AXIS_TITLES, Scene, to_display
+from .scene import AXIS_TITLES, Scene, current_arrow_base, to_display
 
 #: Face colours (RGB in [0, 1]) of the body kinds.
 COLOURS = {
@@ -165,7 +165,7 @@ class Renderer:
         span = float(max(hi[0] - lo[0], hi[1] - lo[1]))
         v = to_display(v_W)
         speed = float(np.linalg.norm(v))
-        base = np.array([lo[0] + 0.12 * (hi[0] - lo[0]), lo[1] + 0.12 * (hi[1] - lo[1]), lo[2]])
+        base = current_arrow_base(lo, hi)
         if speed < 1e-12:
             for line in self.arrow:
                 line.set_data_3d([], [], [])

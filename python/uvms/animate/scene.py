@@ -662,5 +662,13 @@ def to_display(p: np.ndarray) -> np.ndarray:
     return p[..., [1, 0, 2]]
 
 
+def current_arrow_base(lo_d: np.ndarray, hi_d: np.ndarray) -> np.ndarray:
+    """Where both renderers root the current's arrow, in display coordinates: near the box's
+    (west, south) corner, just below its top face (on the face itself a WebGL line fights with
+    the face's grid and is drawn dashed)."""
+    lo_d, hi_d = np.asarray(lo_d, dtype=float), np.asarray(hi_d, dtype=float)
+    return lo_d + np.array([0.12, 0.12, 0.04]) * (hi_d - lo_d)
+
+
 #: Axis titles of the display coordinates.
 AXIS_TITLES = ("east y [m]", "north x [m]", "depth z [m]")
