@@ -821,6 +821,31 @@ def test_the_camera_frames_a_small_rov_as_it_frames_the_auv(tmp_path: Path) -> N
         assert right < 319, f"{scenario}: the vehicle leaves the picture"
 
 
+def test_an_html_page_holds_a_bounded_number_of_frames(
+    tmp_path: Path, model: uvms.ChainModel, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """uvms animate refuses a page of more than MAX_FRAMES frames, naming the remedies, before
+    any file is made; paper/faults --animate lower the frame rate of a long run's page."""
+    scene = Scene(model, moving_vehicle(duration=2.0), fps=1600.0)  # 3201 frames
+    assert len(scene) > uhtml.MAX_FRAMES
+    out = tmp_path / "long.html"
+    with pytest.raises(
+        ValueError,
+        match=r"html: 3201 frames \(2\.0 s of log at 1600 fps, speed 1\) exceed the 3000 an "
+        r"HTML page holds .*: lower --fps, raise --speed or choose --start/--end",
+    ):
+        ua.render(scene, out)
+    assert not out.exists()
+    monkeypatch.setattr(uhtml, "MAX_FRAMES", 12)
+    cs = uvms.paper_case_study()
+    cs.duration = 1.0
+    raw = uvms.ClosedLoop(cs).run(1000, 10)
+    info = ua.animate_run(cs, raw, tmp_path / "run.html", fps=25.0)
+    assert info["frames"] == 12  # 0.99 s of log at 11 / 0.99 fps
+    assert info["fps"] == pytest.approx(11 / 0.99)
+    assert ua.animate_run(cs, raw, tmp_path / "run.gif", fps=25.0, size=(96, 72))["frames"] == 25
+
+
 def test_current_step_fault_changes_the_current_at_its_time() -> None:
     cs = uvms.paper_case_study()
     f = uvms.FaultConfig()

@@ -71,6 +71,10 @@ def render(
     """Write the scene to ``out`` (kind from the suffix); returns what was written and the wall
     time."""
     kind = output_kind(out)
+    if kind == "html":
+        from .html import check_frame_count
+
+        check_frame_count(scene)  # before any file is made
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     if kind == "html":
@@ -140,10 +144,17 @@ def animate_run(
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
     """Animate a ``ClosedLoop.run`` log of the case study ``cs`` (``uvms paper --animate``,
-    ``uvms faults --animate``)."""
-    output_kind(out)
+    ``uvms faults --animate``). An HTML page of a long run gets a lower frame rate, so that it
+    holds at most :data:`uvms.animate.html.MAX_FRAMES` frames."""
+    kind = output_kind(out)
     motion = motion_from_closed_loop(raw, title)
     check_model(motion, cs.plant, title, "the case study")
+    if kind == "html":
+        from . import html
+
+        span = float(motion.t[-1] - motion.t[0])
+        if span * fps / speed >= html.MAX_FRAMES:
+            fps = (html.MAX_FRAMES - 1) * speed / span
     scene = Scene(
         _core.ChainModel(cs.plant),
         motion,

@@ -53,6 +53,9 @@ DIV_ID = "uvms-animation"
 #: its distance in units of the normalised box's diagonal.
 EYE_DIRECTION = np.array([-0.95, -1.1, 0.5])
 EYE_DISTANCE = 1.3
+#: Most frames a page holds: each costs about 7 kB of the file and 0.1 MB of memory while the
+#: page is built (every frame's vertices are in the page); 3000 frames make a 25 MB page.
+MAX_FRAMES = 3000
 #: The 3-D scene's horizontal extent in the page (the legend to its left).
 SCENE_DOMAIN_X = (0.14, 0.62)
 
@@ -401,8 +404,22 @@ def build_figure(scene: Scene) -> Any:
     return fig
 
 
+def check_frame_count(scene: Scene) -> None:
+    """ValueError naming the remedies when the scene has more frames than a page holds."""
+    n = len(scene)
+    if n > MAX_FRAMES:
+        span = float(scene.times[-1] - scene.times[0])
+        raise ValueError(
+            f"html: {n} frames ({span:.1f} s of log at {scene.fps:g} fps, speed {scene.speed:g}) "
+            f"exceed the {MAX_FRAMES} an HTML page holds (each frame's vertices are in the page): "
+            "lower --fps, raise --speed or choose --start/--end"
+        )
+
+
 def write_html(scene: Scene, out: str | os.PathLike[str]) -> dict[str, Any]:
-    """Write the viewer to ``out``; returns the frame count and the file size."""
+    """Write the viewer to ``out``; returns the frame count and the file size. ValueError for more
+    than :data:`MAX_FRAMES` frames (the page would not be bounded by the run's length)."""
+    check_frame_count(scene)
     fig = build_figure(scene)
     out = Path(out)
     fig.write_html(
