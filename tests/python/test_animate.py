@@ -373,6 +373,43 @@ def test_the_current_arrow_points_along_the_current_and_scales_with_its_speed(
     assert lengths[1] == pytest.approx(2 * lengths[0], rel=0.1)
 
 
+def test_the_inset_magnifies_the_end_effectors_path_and_reference(
+    model: uvms.ChainModel, log_2s: uvms.CycleLog
+) -> None:
+    """The inset's cube holds the whole reference and path; at a frame the red tip is drawn
+    where the inset's camera puts the end effector's logged position (forward kinematics)."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    scene = Scene(model, ua.motion_from_log(log_2s), fps=5.0)
+    size = (640, 480)
+    r = raster.Renderer(scene, size)
+    pts = np.vstack([ua.scene.to_display(scene.ref_path()), ua.scene.to_display(scene.ee_path())])
+    z = r.zoom
+    lims = np.array([z.get_xlim(), z.get_ylim(), sorted(z.get_zlim())])
+    assert (pts >= lims[:, 0]).all()
+    assert (pts <= lims[:, 1]).all()
+    extent = pts.max(axis=0) - pts.min(axis=0)
+    assert (lims[:, 1] - lims[:, 0]).max() < 1.5 * extent.max()  # magnified, not the scene
+    red = np.array([int(raster.PATH_COLOUR[i : i + 2], 16) for i in (1, 3, 5)])
+    x0, y0, w, h = raster.INSET_BOX
+    box = (
+        int(x0 * size[0]),
+        int((1 - y0 - h) * size[1]),
+        int((x0 + w) * size[0]),
+        int((1 - y0) * size[1]),
+    )
+    for k in (0, len(scene) - 1):
+        rgb = r.render(k).astype(int)
+        d = ua.scene.to_display(scene.frame(k).p_e)
+        x, y, _ = proj3d.proj_transform(d[0], d[1], d[2], z.get_proj())
+        px, py = z.transData.transform((x, y))
+        row, col = size[1] - py, px
+        assert box[0] < col < box[2]
+        assert box[1] < row < box[3]
+        near = rgb[int(row) - 3 : int(row) + 4, int(col) - 3 : int(col) + 4]
+        assert (np.abs(near - red).sum(axis=2) < 80).sum() >= 6, (k, row, col)
+
+
 def test_mp4_without_ffmpeg_says_what_to_install(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, model: uvms.ChainModel
 ) -> None:

@@ -10,7 +10,8 @@ grow with the length of the run):
 The picture: the vehicle (gold) and the links (blue) as the scene's shapes, shaded by their
 orientation and sorted by depth, the end effector's reference (green, dashed) and its path so far
 (red), the current as an arrow (cyan, length proportional to the speed), the time and the
-end-effector error. Depth increases downwards (NED z down; see ``scene.to_display``).
+end-effector error, and in an inset (upper left) the reference and the path magnified in a cube
+around them. Depth increases downwards (NED z down; see ``scene.to_display``).
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ COLOURS = {
     "link": np.array([0.25, 0.45, 0.80]),
 }
 REF_COLOUR = "#2ca02c"
+#: Figure rectangle (left, bottom, width, height) of the end effector's magnified view.
+INSET_BOX = (0.0, 0.50, 0.24, 0.34)
 PATH_COLOUR = "#d62728"
 CURRENT_COLOUR = "#17becf"
 
@@ -108,6 +111,7 @@ class Renderer:
             Line2D([], [], color=CURRENT_COLOUR, lw=2, label="current"),
         ]
         self.fig.legend(handles=handles, loc="upper right", fontsize=fs, frameon=False)
+        self._inset(r, fs, elev, azim)
         # light from above (display up), ahead and to the side
         light = np.array([0.3, -0.5, -0.8])
         self._light = light / np.linalg.norm(light)
@@ -115,7 +119,8 @@ class Renderer:
         # moving artists over them, bodies first, then the paths and the current (never hidden)
         # (the dashed reference over the path: where they coincide both stay visible)
         self._moving = [self.poly, self.trail, self.ref, self.tip, *self.arrow, self.text]
-        for a in self._moving:
+        self._moving_inset = [self.zoom_trail, self.zoom_ref_tip, self.zoom_tip]
+        for a in [*self._moving, *self._moving_inset]:
             a.set_animated(True)
         self.canvas.draw()
         self._background = self.canvas.copy_from_bbox(self.fig.bbox)
@@ -158,7 +163,42 @@ class Renderer:
         self.poly.do_3d_projection()
         for a in self._moving:
             (self.fig if a is self.text else self.ax).draw_artist(a)
+        self.zoom_trail.set_data_3d(p[:, 0], p[:, 1], p[:, 2])
+        self.zoom_tip.set_data_3d(p[-1:, 0], p[-1:, 1], p[-1:, 2])
+        q = np.full(3, np.nan) if f.p_ref is None else to_display(f.p_ref)
+        self.zoom_ref_tip.set_data_3d(q[:1], q[1:2], q[2:])
+        for a in self._moving_inset:
+            self.zoom.draw_artist(a)
         return np.asarray(self.canvas.buffer_rgba())[:, :, :3].copy()
+
+    def _inset(self, ref: np.ndarray, fs: float, elev: float, azim: float) -> None:
+        """The end effector's reference and path magnified, in a cube around them (upper left,
+        below the time stamp), seen from the main camera's direction: on a 5 m vehicle a
+        decimetre of error is a few pixels of the main view."""
+        pts = np.vstack([ref, self._path]) if len(ref) else self._path
+        centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+        half = max(0.5 * float((pts.max(axis=0) - pts.min(axis=0)).max()), 0.01) * 1.15
+        zoom = self.fig.add_axes(INSET_BOX, projection="3d")
+        zoom.set_xlim(centre[0] - half, centre[0] + half)
+        zoom.set_ylim(centre[1] - half, centre[1] + half)
+        zoom.set_zlim(centre[2] + half, centre[2] - half)  # depth increasing downwards
+        zoom.set_box_aspect((1.0, 1.0, 1.0), zoom=0.9)
+        zoom.view_init(elev=elev, azim=azim)
+        zoom.patch.set_visible(False)  # the main view shows through around the cube
+        zoom.set_xticklabels([])
+        zoom.set_yticklabels([])
+        zoom.set_zticklabels([])
+        zoom.tick_params(length=0)
+        for axis in (zoom.xaxis, zoom.yaxis, zoom.zaxis):
+            axis.set_pane_color((0.87, 0.91, 0.97, 1.0))  # apart from the main view's panes
+        zoom.set_title(
+            f"end effector, box {2 * half * 100:.0f} cm", fontsize=fs * 0.9, pad=0, y=0.97
+        )
+        zoom.plot(ref[:, 0], ref[:, 1], ref[:, 2], "--", color=REF_COLOUR, lw=1.4)
+        (self.zoom_trail,) = zoom.plot([], [], [], "-", color=PATH_COLOUR, lw=1.4)
+        (self.zoom_tip,) = zoom.plot([], [], [], "o", color=PATH_COLOUR, ms=3.5)
+        (self.zoom_ref_tip,) = zoom.plot([], [], [], "D", color=REF_COLOUR, ms=3)
+        self.zoom = zoom
 
     def _draw_current(self, v_W: np.ndarray) -> None:
         lo, hi = self._lo_d, self._hi_d
