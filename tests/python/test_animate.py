@@ -328,6 +328,88 @@ def test_mp4_reads_back_with_its_frames_size_duration_and_the_vehicle_where_logg
     check_vehicle_motion(frames, scene, size)
 
 
+def test_the_current_arrow_points_along_the_current_and_scales_with_its_speed(
+    model: uvms.ChainModel,
+) -> None:
+    """The cyan pixels of a frame run from the arrow's base to base + the current (scaled to
+    0.3 of the box's width at the largest speed), as the camera projects them; a current that
+    doubles doubles the arrow."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    def current(t: float) -> np.ndarray:
+        return np.array([0.1, -0.2, 0.0]) * (1.0 if t < 1.0 else 2.0)
+
+    scene = Scene(model, moving_vehicle(), fps=2.0, current=current)
+    size = (640, 480)
+    r = raster.Renderer(scene, size)
+    lo, hi = r._lo_d, r._hi_d
+    base = ua.scene.current_arrow_base(lo, hi)
+    span = float(max(hi[0] - lo[0], hi[1] - lo[1]))
+    cyan = np.array([int(raster.CURRENT_COLOUR[i : i + 2], 16) for i in (1, 3, 5)])
+
+    def pixel(d: np.ndarray) -> np.ndarray:  # (row, col) of a point in display coordinates
+        x, y, _ = proj3d.proj_transform(d[0], d[1], d[2], r.ax.get_proj())
+        px, py = r.ax.transData.transform((x, y))
+        return np.array([size[1] - py, px])
+
+    x0, y0, x1, y1 = legend_box(r)  # its "current" line is cyan too
+    lengths = []
+    for k in (0, len(scene) - 1):
+        v = ua.scene.to_display(current(float(scene.times[k])))
+        tip = base + 0.3 * span * v / np.linalg.norm(current(99.0))
+        rgb = r.render(k).astype(int)
+        mask = np.abs(rgb - cyan).sum(axis=2) < 60
+        mask[y0:y1, x0:x1] = False
+        px = np.argwhere(mask)
+        assert len(px) > 20, f"frame {k}: no current arrow"
+        a, b = pixel(base), pixel(tip)
+        u = (b - a) / np.linalg.norm(b - a)
+        along = (px - a) @ u
+        across = np.abs((px - a) @ np.array([-u[1], u[0]]))
+        assert along.min() == pytest.approx(0.0, abs=3.0), k
+        assert along.max() == pytest.approx(np.linalg.norm(b - a), abs=3.0), k
+        assert np.median(across) < 2.0, k  # a line, not a blob
+        lengths.append(along.max() - along.min())
+    assert lengths[1] == pytest.approx(2 * lengths[0], rel=0.1)
+
+
+def test_the_inset_magnifies_the_end_effectors_path_and_reference(
+    model: uvms.ChainModel, log_2s: uvms.CycleLog
+) -> None:
+    """The inset's cube holds the whole reference and path; at a frame the red tip is drawn
+    where the inset's camera puts the end effector's logged position (forward kinematics)."""
+    from mpl_toolkits.mplot3d import proj3d
+
+    scene = Scene(model, ua.motion_from_log(log_2s), fps=5.0)
+    size = (640, 480)
+    r = raster.Renderer(scene, size)
+    pts = np.vstack([ua.scene.to_display(scene.ref_path()), ua.scene.to_display(scene.ee_path())])
+    z = r.zoom
+    lims = np.array([z.get_xlim(), z.get_ylim(), sorted(z.get_zlim())])
+    assert (pts >= lims[:, 0]).all()
+    assert (pts <= lims[:, 1]).all()
+    extent = pts.max(axis=0) - pts.min(axis=0)
+    assert (lims[:, 1] - lims[:, 0]).max() < 1.5 * extent.max()  # magnified, not the scene
+    red = np.array([int(raster.PATH_COLOUR[i : i + 2], 16) for i in (1, 3, 5)])
+    x0, y0, w, h = raster.INSET_BOX
+    box = (
+        int(x0 * size[0]),
+        int((1 - y0 - h) * size[1]),
+        int((x0 + w) * size[0]),
+        int((1 - y0) * size[1]),
+    )
+    for k in (0, len(scene) - 1):
+        rgb = r.render(k).astype(int)
+        d = ua.scene.to_display(scene.frame(k).p_e)
+        x, y, _ = proj3d.proj_transform(d[0], d[1], d[2], z.get_proj())
+        px, py = z.transData.transform((x, y))
+        row, col = size[1] - py, px
+        assert box[0] < col < box[2]
+        assert box[1] < row < box[3]
+        near = rgb[int(row) - 3 : int(row) + 4, int(col) - 3 : int(col) + 4]
+        assert (np.abs(near - red).sum(axis=2) < 80).sum() >= 6, (k, row, col)
+
+
 def test_mp4_without_ffmpeg_says_what_to_install(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path, model: uvms.ChainModel
 ) -> None:
@@ -376,6 +458,14 @@ def test_html_is_self_contained_with_one_frame_per_scene_frame(
         got = np.column_stack([np.asarray(fr.data[0][a], dtype=float) for a in "xyz"])
         np.testing.assert_allclose(got, v, atol=1e-5)  # float32
         assert list(fr.data[5].x) == [scene.times[k]] * 2  # the error plot's cursor
+    # the camera stands off as far as the normalised box is large, so that a near-cubic box
+    # (the BlueROV2's) fits the view as the AUV's long one does; the scene right of the legend
+    sc = fig.layout.scene
+    aspect = np.array([sc.aspectratio.x, sc.aspectratio.y, sc.aspectratio.z])
+    eye = np.array([sc.camera.eye.x, sc.camera.eye.y, sc.camera.eye.z])
+    assert aspect.max() == 1.0
+    assert np.linalg.norm(eye) == pytest.approx(uhtml.EYE_DISTANCE * np.linalg.norm(aspect))
+    assert sc.domain.x[0] >= 0.1
 
 
 def chromium_driver(tmp_path: Path) -> object:
@@ -405,7 +495,7 @@ def chromium_driver(tmp_path: Path) -> object:
         f"--user-data-dir={tmp_path / 'chromium'}",
     ):
         opts.add_argument(a)
-    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL", "performance": "ALL"})
     return webdriver.Chrome(service=Service(driver_exe), options=opts)
 
 
@@ -497,6 +587,21 @@ def test_html_in_a_headless_browser(tmp_path: Path, model: uvms.ChainModel) -> N
 
         errors = [e for e in driver.get_log("browser") if e["level"] == "SEVERE"]
         assert not errors, f"console errors: {errors}"
+        # nothing fetched from the network: the browser's requests (the page's and chromium's
+        # own chrome:// pages) use no network scheme
+        urls = [
+            json.loads(e["message"])["message"]["params"]["request"]["url"]
+            for e in driver.get_log("performance")
+            if '"Network.requestWillBeSent"' in e["message"]
+        ]
+        assert page.as_uri() in urls, "the request log does not hold the page itself"
+        network = ("http", "https", "ws", "wss", "ftp")
+        fetched = [u for u in urls if u.split(":", 1)[0].lower() in network]
+        assert not fetched, f"the page fetched {fetched}"
+        resources = driver.execute_script(
+            "return performance.getEntriesByType('resource').map(e => e.name);"
+        )
+        assert not [u for u in resources if u.startswith(("http:", "https:"))], resources
 
         # Play from the start advances the slider; Pause stops it
         driver.execute_async_script(
@@ -600,6 +705,9 @@ def test_cli_animate_run_paper_and_faults(
         == 0
     )
     assert (paper / "animation.html").stat().st_size > 3_000_000
+    # the log `uvms paper` writes is one `uvms animate` reads, its model found and checked
+    assert main(["animate", str(paper / "paper_log.npz"), "--out", str(paper / "a.html")]) == 0
+    capsys.readouterr()
     faults = tmp_path / "faults"
     assert (
         main(
@@ -621,6 +729,158 @@ def test_cli_animate_run_paper_and_faults(
     )
     assert (faults / "payload.html").is_file()
     assert (faults / "lost_surge.html").is_file()
+
+
+def test_animate_the_log_of_uvms_paper_on_either_platform(tmp_path: Path) -> None:
+    """``uvms paper`` writes ``paper_log.npz`` (ClosedLoop.run columns and ``run_meta``):
+    animate reads it, finds the scenario (the paper's, or the one of ``--scenario``) and
+    checks the model; the frames are the logged rows."""
+    for scenario, n in ((None, 6), ("bluerov2_alpha5", 4)):
+        out = tmp_path / (scenario or "paper")
+        extra = [] if scenario is None else ["--scenario", scenario]
+        args = ["paper", "--duration", "0.5", "--no-comparisons", "--no-figures", "--quiet"]
+        assert main([*args, *extra, "--out", str(out)]) == 0
+        log = out / "paper_log.npz"
+        motion = ua.read_motion(log)
+        with np.load(log) as z:
+            np.testing.assert_array_equal(motion.q, z["q"])
+            np.testing.assert_array_equal(motion.p_ref, z["p_e_d"])
+        assert motion.meta["writer"] == "uvms paper"
+        assert motion.meta["model"]["n_links"] == n
+        info = ua.animate(log, out / "a.gif", fps=10.0, size=(160, 120))
+        assert info["scenario"] == (scenario or "paper")
+        assert info["frames"] == 5
+    # the BlueROV2's log is not the paper's model, and the reverse
+    with pytest.raises(ValueError, match=r"has 6: the log belongs to another model"):
+        ua.animate(
+            tmp_path / "bluerov2_alpha5" / "paper_log.npz", tmp_path / "x.html", scenario="paper"
+        )
+    # a paper_log.npz without its run_meta (an older file): the scenario must be given
+    with np.load(tmp_path / "paper" / "paper_log.npz") as z:
+        raw = {k: z[k] for k in z.files if k != "run_meta"}
+    bare = tmp_path / "bare.npz"
+    np.savez(bare, **raw)
+    with pytest.raises(ValueError, match=r"pass the run's scenario with --scenario FILE"):
+        ua.animate(bare, tmp_path / "x.html")
+    assert ua.animate(bare, tmp_path / "x.html", scenario="paper", fps=5.0)["frames"] == 3
+
+
+def test_animate_a_campaign_replay(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A replayed case's log names its scenario.yaml (the drawn current), also when the
+    directory is moved; the current drawn is the case's, not the base scenario's."""
+    from uvms import campaign as uc
+
+    paper = Path(__file__).resolve().parents[2] / "scenarios" / "paper.yaml"
+    spec = tmp_path / "c.yaml"
+    spec.write_text(
+        f"""uvms_campaign: 1
+name: tiny
+base: {paper}
+overrides: {{run.duration: 0.5}}
+seed: 3
+draws: 1
+parameters:
+  current_speed: {{dist: uniform, low: 0.4, high: 0.5}}
+  current_direction_deg: {{dist: uniform, low: 100, high: 200}}
+derived:
+  plant.environment.current_W: {{horizontal_polar: [current_speed, current_direction_deg]}}
+success: {{ee_position_error_final_m: {{max: 0.03}}}}
+"""
+    )
+    case_id = next(uc.load_campaign(spec).cases()).case_id
+    case = tmp_path / "case"
+    assert main(["campaign", "replay", str(spec), case_id, "--out", str(case), "--json"]) == 0
+    capsys.readouterr()
+    current = uvms.load_scenario_file(str(case / "scenario.yaml")).cs.plant.environment.current_W
+    assert np.linalg.norm(current) > 0.39  # the case's current, not the paper's 0.32 m/s
+    for d in (case, tmp_path / "moved"):
+        if d != case:
+            case.rename(d)
+        log = d / "log.npz"
+        motion = ua.read_motion(log)
+        cs, name, path = ua.scenario_for_log(motion)
+        assert path.resolve() == (d / "scenario.yaml").resolve()
+        np.testing.assert_array_equal(ua.current_of(cs)(0.0), current)
+        fig = uhtml.build_figure(Scene(uvms.ChainModel(cs.plant), motion, fps=4.0))
+        assert ua.animate(log, d / "a.html", fps=4.0)["scenario"] == name
+        cone = fig.data[uhtml.TRACES["current"]]
+        u = np.array([cone.u[0], cone.v[0], cone.w[0]])
+        np.testing.assert_allclose(
+            u / np.linalg.norm(u),
+            ua.scene.to_display(current) / np.linalg.norm(current),
+            atol=1e-12,
+        )
+
+
+def test_an_npz_that_is_no_log_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "other.npz"
+    np.savez(path, t=np.arange(3.0), x=np.zeros(3))
+    with pytest.raises(
+        ValueError,
+        match=r"other\.npz: neither a cycle log \(no member 'meta'\) nor a ClosedLoop\.run log "
+        r"\(no column 'p0_W', 'Q0', 'q'; members: t, x\)",
+    ):
+        ua.animate(path, tmp_path / "a.html")
+    npy = tmp_path / "array.npz"
+    np.save(npy.with_suffix(".npy"), np.zeros(3))
+    npy.with_suffix(".npy").rename(npy)
+    with pytest.raises(ValueError, match=r"array\.npz: not a readable uvms log"):
+        ua.animate(npy, tmp_path / "a.html")
+
+
+def test_the_camera_frames_a_small_rov_as_it_frames_the_auv(tmp_path: Path) -> None:
+    """The axes' box is the bodies' box padded by a fraction of its size: the BlueROV2 (0.4 m)
+    fills the picture as the NPS AUV II (5 m) does, and neither leaves it."""
+    for scenario in ("paper", "bluerov2_alpha5"):
+        sc = uvms.load_scenario_file(
+            str(Path(__file__).resolve().parents[2] / "scenarios" / f"{scenario}.yaml")
+        )
+        cs = sc.cs
+        cs.duration = 0.3
+        log, _ = uvms.run_closed_loop(cs, scenario)
+        model = uvms.ChainModel(cs.plant)
+        scene = Scene(model, ua.motion_from_log(log), fps=10.0)
+        lo, hi = scene.bounds()
+        body_lo, body_hi = scene.bounds(pad=0.0)
+        margin = 0.06 * (body_hi - body_lo).max()
+        np.testing.assert_allclose(body_lo - lo, margin, rtol=1e-12)
+        np.testing.assert_allclose(hi - body_hi, margin, rtol=1e-12)
+        r = raster.Renderer(scene, (320, 240))
+        rgb = r.render(0)
+        box = legend_box(r)
+        px = vehicle_pixels(rgb, box)
+        width = (px[:, 1].max() - px[:, 1].min()) / 320
+        assert width > 0.25, f"{scenario}: the vehicle spans {width:.0%} of the picture"
+        (top, left), (bottom, right) = px.min(axis=0), px.max(axis=0)
+        assert top > 0, f"{scenario}: the vehicle leaves the picture"
+        assert left > 0, f"{scenario}: the vehicle leaves the picture"
+        assert bottom < 239, f"{scenario}: the vehicle leaves the picture"
+        assert right < 319, f"{scenario}: the vehicle leaves the picture"
+
+
+def test_an_html_page_holds_a_bounded_number_of_frames(
+    tmp_path: Path, model: uvms.ChainModel, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """uvms animate refuses a page of more than MAX_FRAMES frames, naming the remedies, before
+    any file is made; paper/faults --animate lower the frame rate of a long run's page."""
+    scene = Scene(model, moving_vehicle(duration=2.0), fps=1600.0)  # 3201 frames
+    assert len(scene) > uhtml.MAX_FRAMES
+    out = tmp_path / "long.html"
+    with pytest.raises(
+        ValueError,
+        match=r"html: 3201 frames \(2\.0 s of log at 1600 fps, speed 1\) exceed the 3000 an "
+        r"HTML page holds .*: lower --fps, raise --speed or choose --start/--end",
+    ):
+        ua.render(scene, out)
+    assert not out.exists()
+    monkeypatch.setattr(uhtml, "MAX_FRAMES", 12)
+    cs = uvms.paper_case_study()
+    cs.duration = 1.0
+    raw = uvms.ClosedLoop(cs).run(1000, 10)
+    info = ua.animate_run(cs, raw, tmp_path / "run.html", fps=25.0)
+    assert info["frames"] == 12  # 0.99 s of log at 11 / 0.99 fps
+    assert info["fps"] == pytest.approx(11 / 0.99)
+    assert ua.animate_run(cs, raw, tmp_path / "run.gif", fps=25.0, size=(96, 72))["frames"] == 25
 
 
 def test_current_step_fault_changes_the_current_at_its_time() -> None:
@@ -701,8 +961,8 @@ def test_a_log_without_a_fingerprint_is_checked_by_its_scenario_name(
     uvms.write_log(path, uvms.CycleLog(log_2s.columns, meta, 6))
     with pytest.raises(
         ValueError,
-        match=r"the log's scenario 'my_tank_test' is not a shipped "
-        r"scenario .* pass the run's scenario with --scenario FILE",
+        match=r"the log's scenario 'my_tank_test' is not a shipped scenario, .* no "
+        r"scenario\.yaml beside the log: pass the run's scenario with --scenario FILE",
     ):
         ua.animate(path, tmp_path / "a.html")
 

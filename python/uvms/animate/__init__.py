@@ -30,6 +30,7 @@ from .scene import (
     check_model,
     motion_from_closed_loop,
     motion_from_log,
+    read_motion,
     scenario_for_log,
     slerp,
 )
@@ -70,6 +71,10 @@ def render(
     """Write the scene to ``out`` (kind from the suffix); returns what was written and the wall
     time."""
     kind = output_kind(out)
+    if kind == "html":
+        from .html import check_frame_count
+
+        check_frame_count(scene)  # before any file is made
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     if kind == "html":
@@ -97,20 +102,20 @@ def animate(
     end: float | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
-    """Animate a log (a path to a ``uvms-rt``/``uvms run`` log, or an :class:`uvms.CycleLog`) into
+    """Animate a log (a path to a log of ``uvms run``, ``uvms-rt --log``, a campaign replay or
+    ``uvms paper``'s ``paper_log.npz``, or an :class:`uvms.CycleLog`) into
     ``out``. The model comes from ``scenario`` or from the log's metadata and is checked against
     the log (ValueError: another model, a truncated or malformed log, an unknown suffix)."""
-    from ..cycle_log import CycleLog, read_log
+    from ..cycle_log import CycleLog
 
     output_kind(out)  # a bad suffix fails before any work
     if isinstance(log, CycleLog):
-        rt, source = log, "log"
+        motion = motion_from_log(log, "log")
     else:
         path = Path(log)
         if not path.is_file():
             raise ValueError(f"LOG: no such file (got {str(log)!r})")
-        rt, source = read_log(path), str(path)
-    motion = motion_from_log(rt, source)
+        motion = read_motion(path)
     cs, name, _ = scenario_for_log(motion, scenario)
     scene = Scene(
         _core.ChainModel(cs.plant),
@@ -139,10 +144,17 @@ def animate_run(
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
     """Animate a ``ClosedLoop.run`` log of the case study ``cs`` (``uvms paper --animate``,
-    ``uvms faults --animate``)."""
-    output_kind(out)
+    ``uvms faults --animate``). An HTML page of a long run gets a lower frame rate, so that it
+    holds at most :data:`uvms.animate.html.MAX_FRAMES` frames."""
+    kind = output_kind(out)
     motion = motion_from_closed_loop(raw, title)
     check_model(motion, cs.plant, title, "the case study")
+    if kind == "html":
+        from . import html
+
+        span = float(motion.t[-1] - motion.t[0])
+        if span * fps / speed >= html.MAX_FRAMES:
+            fps = (html.MAX_FRAMES - 1) * speed / span
     scene = Scene(
         _core.ChainModel(cs.plant),
         motion,
@@ -165,6 +177,7 @@ __all__ = [
     "motion_from_closed_loop",
     "motion_from_log",
     "output_kind",
+    "read_motion",
     "render",
     "scenario_for_log",
     "slerp",
