@@ -3,7 +3,9 @@
 /// harness of timing.hpp (method: bench/README.md). Usage:
 ///
 ///     uvms_bench_controller [--quick] [--json FILE] [--runs N] [--samples N] [--target-us T]
-///                           [--sim-time S]
+///                           [--sim-time S] [--chains N,N,...] [--only PATTERN,...]
+///                           [--samples-out FILE] [--cold CALLS --evict-kb KB]
+///                           [--upper keep|dirty|clean]
 ///     uvms_bench_controller --count-flops N   (under valgrind --tool=flopgrind: flop counts)
 ///
 /// Kernels, per model (the case study and the NPS AUV II with chains of 1..64 links):
@@ -80,15 +82,32 @@ struct Options {
   long count_flops = 0;  // > 0: the flop-count mode (timing.hpp count_flops) with that many calls
   int runs = 5;
   int samples = 31;
-  double target_ns = 5e5;  // 0.5 ms per sample
-  double sim_time = NAN;   // the whole case study [s]; default: its duration
+  double target_ns = 5e5;         // 0.5 ms per sample
+  double sim_time = NAN;          // the whole case study [s]; default: its duration
+  std::vector<int> chains;        // chain lengths; empty: those of the mode (chain_lengths)
+  std::vector<std::string> only;  // kept kernels: "name@model" contains one of these; empty: all
+  std::string samples_out;        // every sample, in the order taken (CSV); empty: none
+  int cold = 0;           // > 0: the cold-call diagnostics (timing.hpp cold_calls), that many calls
+  double evict_kb = 0.0;  // the eviction before them [KiB]
 };
 
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
 [[noreturn]] void usage(const std::string& why) {
-  std::cerr << "uvms_bench_controller: " << why << "\n"
-            << "usage: uvms_bench_controller [--quick] [--json FILE] [--runs N] [--samples N]\n"
-            << "                             [--target-us T] [--sim-time S]\n"
-            << "       valgrind --tool=flopgrind uvms_bench_controller --count-flops N  (run.py)\n";
+  std::cerr
+      << "uvms_bench_controller: " << why << "\n"
+      << "usage: uvms_bench_controller [--quick] [--json FILE] [--runs N] [--samples N]\n"
+      << "                             [--target-us T] [--sim-time S] [--chains N,N,...]\n"
+      << "                             [--only PATTERN,...] [--samples-out FILE]\n"
+      << "                             [--cold CALLS --evict-kb KB] [--upper keep|dirty|clean]\n"
+      << "       valgrind --tool=flopgrind uvms_bench_controller --count-flops N  (run.py)\n";
   std::exit(64);
 }
 
@@ -119,6 +138,31 @@ Options parse_options(int argc, char** argv) {
       target_set = true;
     } else if (a == "--sim-time") {
       o.sim_time = std::stod(value());
+    } else if (a == "--chains") {
+      for (const std::string& c : split_commas(value())) o.chains.push_back(std::stoi(c));
+      for (const int c : o.chains)
+        if (c < 1) usage("--chains needs link counts >= 1");
+    } else if (a == "--only") {
+      o.only = split_commas(value());
+    } else if (a == "--samples-out") {
+      o.samples_out = value();
+    } else if (a == "--upper") {
+      const std::string u = value();
+      if (u == "keep") {
+        uvms_bench::g_upper = uvms_bench::Upper::Keep;
+      } else if (u == "dirty") {
+        uvms_bench::g_upper = uvms_bench::Upper::Dirty;
+      } else if (u == "clean") {
+        uvms_bench::g_upper = uvms_bench::Upper::Clean;
+      } else {
+        usage("--upper needs keep, dirty or clean");
+      }
+    } else if (a == "--cold") {
+      o.cold = std::stoi(value());
+      if (o.cold < 1) usage("--cold needs a call count >= 1");
+    } else if (a == "--evict-kb") {
+      o.evict_kb = std::stod(value());
+      if (!(o.evict_kb >= 0.0)) usage("--evict-kb needs a size >= 0");
     } else if (a == "-h" || a == "--help") {
       usage("help");
     } else {
@@ -772,7 +816,7 @@ std::string jsummary(const Summary& s) {
 
 int main(int argc, char** argv) {
   const Options opt = parse_options(argc, argv);
-  const std::vector<int> lengths = chain_lengths(opt.quick);
+  const std::vector<int> lengths = opt.chains.empty() ? chain_lengths(opt.quick) : opt.chains;
   const bool fma = have_fma();
 
   std::mt19937 rng(20240611u);
@@ -798,6 +842,19 @@ int main(int argc, char** argv) {
   for (auto& m : models) add_kernels(*m, kernels);
   add_case_study_kernels(case_study, kernels);
   add_probe_kernels(kernels, fma);
+  if (!opt.only.empty()) {  // diagnostics: a subset of the kernels (the ratios of the rest: none)
+    std::vector<Kernel> kept;
+    for (Kernel& k : kernels) {
+      const std::string label = k.name + "@" + k.model;
+      for (const std::string& pattern : opt.only)
+        if (label.find(pattern) != std::string::npos) {
+          kept.push_back(std::move(k));
+          break;
+        }
+    }
+    kernels = std::move(kept);
+    if (kernels.empty()) usage("--only matches no kernel");
+  }
   if (opt.count_flops > 0) {  // the probes check the tool: kProbeFlopsPerCall each
     if (!FLOPGRIND_AVAILABLE) {
       std::cerr << "uvms_bench_controller: built without valgrind/valgrind.h: no --count-flops\n";
@@ -807,6 +864,23 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (auto& k : kernels) uvms_bench::calibrate(k, opt.target_ns);
+  if (opt.cold > 0) {  // diagnostics: the first calls after an eviction, then the warm batches
+    const auto cold = uvms_bench::cold_calls(
+        kernels, static_cast<std::size_t>(1024.0 * opt.evict_kb), opt.cold, 15 * opt.samples);
+    const uvms_bench::RunResult warm = uvms_bench::run_once(kernels, opt.samples);
+    std::printf("# clock pair %.0f ns; eviction %.0f KiB; median of %d repeats\n",
+                uvms_bench::clock_overhead_ns(), opt.evict_kb, 15 * opt.samples);
+    std::printf("%-36s %-16s %9s", "kernel", "model", "warm");
+    for (int c = 0; c < opt.cold; ++c) std::printf(" %8s%d", "call", c + 1);
+    std::printf("\n");
+    for (std::size_t i = 0; i < kernels.size(); ++i) {
+      std::printf("%-36s %-16s %9.0f", kernels[i].name.c_str(), kernels[i].model.c_str(),
+                  warm.median_ns[i]);
+      for (const double v : cold[i]) std::printf(" %9.0f", v);
+      std::printf("\n");
+    }
+    return 0;
+  }
 
   auto index_of = [&](const std::string& kernel, const std::string& model) -> int {
     for (std::size_t i = 0; i < kernels.size(); ++i)
@@ -828,14 +902,19 @@ int main(int argc, char** argv) {
   std::vector<double> bound_muladd_runs;  // the case study against the mul + add rate
   std::vector<double> peak_runs, muladd_runs;
   std::vector<CaseStudyRun> cs_runs;
+  std::vector<uvms_bench::SampleRecord> sample_log;  // --samples-out
+  std::vector<int> sample_run;                       // the run of each logged sample
   const auto wall0 = uvms_bench::Clock::now();
   for (int r = 0; r < opt.runs; ++r) {
-    const uvms_bench::RunResult rr = uvms_bench::run_once(kernels, opt.samples);
+    const uvms_bench::RunResult rr =
+        uvms_bench::run_once(kernels, opt.samples, opt.samples_out.empty() ? nullptr : &sample_log);
+    sample_run.resize(sample_log.size(), r);
     for (std::size_t i = 0; i < K; ++i) {
       run_medians[i].push_back(rr.median_ns[i]);
       run_best[i].push_back(rr.best_ns[i]);
     }
-    auto med = [&](int i) { return rr.median_ns[static_cast<std::size_t>(i)]; };
+    // a kernel left out by --only has no median
+    auto med = [&](int i) { return i < 0 ? NAN : rr.median_ns[static_cast<std::size_t>(i)]; };
     for (std::size_t j = 0; j < ratio_defs.size(); ++j) {
       const int a = index_of(ratio_defs[j].num_kernel, ratio_defs[j].num_model);
       const int b = index_of(ratio_defs[j].den_kernel, ratio_defs[j].den_model);
@@ -867,6 +946,20 @@ int main(int argc, char** argv) {
     std::cerr << "run " << (r + 1) << "/" << opt.runs << " done\n";
   }
   const double wall_s = std::chrono::duration<double>(uvms_bench::Clock::now() - wall0).count();
+  if (!opt.samples_out.empty()) {
+    std::ofstream f(opt.samples_out);
+    f << "run,round,slot,kernel,model,start_ns,ns_per_call,calls_per_sample\n";
+    for (std::size_t i = 0; i < sample_log.size(); ++i) {
+      const uvms_bench::SampleRecord& e = sample_log[i];
+      const Kernel& k = kernels[e.kernel];
+      f << sample_run[i] << "," << e.round << "," << e.slot << "," << k.name << "," << k.model
+        << "," << e.start_ns << "," << e.ns_per_call << "," << k.iters << "\n";
+    }
+    if (!f) {
+      std::cerr << "cannot write " << opt.samples_out << "\n";
+      return 1;
+    }
+  }
 
   std::size_t paper_index = 0;
   for (std::size_t mi = 0; mi < models.size(); ++mi)

@@ -69,8 +69,34 @@ inline Summary summarize(const std::vector<double>& v) {
   return s;
 }
 
+/// The state of the upper halves of the ymm registers before every timed batch (the `--upper`
+/// diagnostics): left as it is, set dirty (non-zero) or cleared by vzeroupper. Code compiled
+/// without AVX (SSE2 encoding) runs slower while the upper halves are dirty (Intel: a false
+/// dependency on the upper bits for every SSE instruction that writes an xmm register).
+enum class Upper { Keep, Dirty, Clean };
+inline Upper g_upper = Upper::Keep;
+
+inline void set_upper_state(Upper u) noexcept {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (!avx2) return;
+  if (u == Upper::Dirty) {
+    asm volatile("vpcmpeqd %%ymm15, %%ymm15, %%ymm15" : : : "xmm15");
+  } else if (u == Upper::Clean) {
+    asm volatile("vzeroupper"
+                 :
+                 :
+                 : "xmm0", "xmm1", "xmm2", "xmm3", "xmm4", "xmm5", "xmm6", "xmm7", "xmm8", "xmm9",
+                   "xmm10", "xmm11", "xmm12", "xmm13", "xmm14", "xmm15");
+  }
+#else
+  (void)u;
+#endif
+}
+
 /// Wall time of one batch [ns].
 inline double time_batch(Kernel& k, std::size_t iters) {
+  set_upper_state(g_upper);
   clobber_memory();
   const auto t0 = Clock::now();
   k.batch(iters);
@@ -101,8 +127,20 @@ struct RunResult {
   std::vector<double> best_ns;    ///< per kernel: fastest sample of the run [ns per call]
 };
 
-/// One run: `samples` rounds, each timing one batch of every kernel, round-robin.
-inline RunResult run_once(std::vector<Kernel>& kernels, int samples) {
+/// One sample as it was taken (the `--samples-out` diagnostics of the executables).
+struct SampleRecord {
+  int round = 0;           ///< round within the run
+  std::size_t slot = 0;    ///< position within the round
+  std::size_t kernel = 0;  ///< index into the kernel list
+  double start_ns = 0.0;   ///< start of the batch, from the start of the run
+  double ns_per_call = 0.0;
+};
+
+/// One run: `samples` rounds, each timing one batch of every kernel, round-robin. With `log`,
+/// every sample is also appended there, in the order taken.
+inline RunResult run_once(std::vector<Kernel>& kernels, int samples,
+                          std::vector<SampleRecord>* log = nullptr) {
+  const auto run0 = Clock::now();
   const std::size_t K = kernels.size();
   std::vector<std::vector<double>> per_call(K);
   for (auto& v : per_call) v.reserve(static_cast<std::size_t>(samples));
@@ -110,7 +148,9 @@ inline RunResult run_once(std::vector<Kernel>& kernels, int samples) {
     for (std::size_t j = 0; j < K; ++j) {
       const std::size_t idx = (j + static_cast<std::size_t>(s)) % K;
       Kernel& k = kernels[idx];
+      const double start = std::chrono::duration<double, std::nano>(Clock::now() - run0).count();
       per_call[idx].push_back(time_batch(k, k.iters) / static_cast<double>(k.iters));
+      if (log != nullptr) log->push_back({s, j, idx, start, per_call[idx].back()});
     }
   }
   RunResult r;
@@ -121,6 +161,50 @@ inline RunResult run_once(std::vector<Kernel>& kernels, int samples) {
     r.best_ns[i] = *std::min_element(per_call[i].begin(), per_call[i].end());
   }
   return r;
+}
+
+/// The first calls after an eviction (the `--cold` diagnostics of the executables): `repeats`
+/// times, round-robin over the kernels, write and read `evict_bytes` of a buffer of their own
+/// (an eviction of the caches of that size, as another program on the core would do), then time
+/// the calls 1..`calls` one at a time. Returns per kernel and call index the median over the
+/// repeats [ns, including one clock read, about 20 ns: see clock_overhead_ns()].
+inline std::vector<std::vector<double>> cold_calls(std::vector<Kernel>& kernels,
+                                                   std::size_t evict_bytes, int calls,
+                                                   int repeats) {
+  std::vector<unsigned char> buffer(std::max<std::size_t>(evict_bytes, 64));
+  const std::size_t K = kernels.size(), C = static_cast<std::size_t>(calls);
+  std::vector<std::vector<std::vector<double>>> t(K, std::vector<std::vector<double>>(C));
+  double acc = 0.0;
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t j = 0; j < K; ++j) {
+      Kernel& k = kernels[(j + static_cast<std::size_t>(r)) % K];
+      if (evict_bytes > 0) {
+        std::fill(buffer.begin(), buffer.end(), static_cast<unsigned char>(r));
+        for (std::size_t b = 0; b < buffer.size(); b += 64) acc += buffer[b];
+        do_not_optimize(acc);
+      }
+      for (std::size_t c = 0; c < C; ++c)
+        t[(j + static_cast<std::size_t>(r)) % K][c].push_back(time_batch(k, 1));
+    }
+  }
+  sink(acc);
+  std::vector<std::vector<double>> med(K, std::vector<double>(C));
+  for (std::size_t i = 0; i < K; ++i)
+    for (std::size_t c = 0; c < C; ++c) med[i][c] = median_of(t[i][c]);
+  return med;
+}
+
+/// The median cost of one empty time_batch-like clock pair [ns].
+inline double clock_overhead_ns() {
+  std::vector<double> v;
+  for (int i = 0; i < 1001; ++i) {
+    clobber_memory();
+    const auto t0 = Clock::now();
+    clobber_memory();
+    const auto t1 = Clock::now();
+    v.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  return median_of(v);
 }
 
 /// The flop-count mode (`--count-flops N`, run under `valgrind --tool=flopgrind`, see
