@@ -22,6 +22,7 @@
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/spatial/quaternion.hpp"
+#include "uvms/spatial/skew.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -177,8 +178,9 @@ class InverseKinematics {
       const Matrix3 R0 = quat_to_rotation(desired_.Q0);
       zeta2_.head<3>() = cfg_.K_vehicle_p * (R0.transpose() * (hold_.p - desired_.p0_W));
       zeta2_.segment<3>(3) = cfg_.K_vehicle_o * quat_error(desired_.Q0, hold_.Q).tail<3>();
+      // (ζ₂ moves only the vehicle: J ζ₂ = J_v ζ₂,v, the vehicle's columns)
       Vector6 v_res = v_cmd;
-      v_res.noalias() -= J_W_ * zeta2_;
+      v_res.noalias() -= J_W_.leftCols<6>() * zeta2_.head<6>();
       const Vector6 y = solve(v_res);
       desired_.nu0 = zeta2_.head<6>();
       desired_.nu0.noalias() += J_W_.leftCols<6>().transpose() * y;
@@ -313,9 +315,26 @@ class InverseKinematics {
   /// (ratio (σ₁² + μ²)/(σ₂² + μ²) per iteration). exact_sigma_min = true uses a 6 × 6
   /// eigen-solver every step instead.
   void factor(int first_col) noexcept {
-    // lower triangle of J_c J_cᵀ, mirrored
+    // lower triangle of J_c J_cᵀ, mirrored. With the vehicle's columns (first_col = 0),
+    // J_v = [R₀, −[r×] R₀; 0, R₀] (Eq. (7) in inertial form, jacobian_world; r = p_e − p₀) gives,
+    // as R₀ R₀ᵀ = I,
+    //     J_v J_vᵀ = [I − [r×]², −[r×]; [r×], I],   I − [r×]² = (1 + ‖r‖²) I − r rᵀ,
+    // so only the joint columns are summed.
     double acc[21] = {};
-    for (int c = first_col; c < J_W_.cols(); ++c) {
+    int c0 = first_col;
+    if (first_col == 0) {
+      const Vector3 r = data_.T_W[model_.n_links() + 1].r - data_.T_W[0].r;
+      Matrix6 JvJvt;
+      JvJvt.topLeftCorner<3, 3>() =
+          (1.0 + r.squaredNorm()) * Matrix3::Identity() - r * r.transpose();
+      JvJvt.topRightCorner<3, 3>() = -skew(r);
+      JvJvt.bottomLeftCorner<3, 3>() = skew(r);
+      JvJvt.bottomRightCorner<3, 3>().setIdentity();
+      for (int a = 0, k = 0; a < 6; ++a)
+        for (int b = 0; b <= a; ++b) acc[k++] = JvJvt(a, b);
+      c0 = 6;
+    }
+    for (int c = c0; c < J_W_.cols(); ++c) {
       const double* j = J_W_.col(c).data();
       int k = 0;
       for (int a = 0; a < 6; ++a)
