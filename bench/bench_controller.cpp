@@ -7,6 +7,9 @@
 ///                           [--samples-out FILE] [--cold CALLS --evict-kb KB]
 ///                           [--upper keep|dirty|clean]
 ///     uvms_bench_controller --count-flops N   (under valgrind --tool=flopgrind: flop counts)
+///     uvms_bench_controller --callgrind N [--only PATTERN,...]
+///         (under valgrind --tool=callgrind: one dump per kernel of N calls, after one warm call,
+///          named KERNEL@MODEL; instructions per call = the dump's Ir / N)
 ///
 /// Kernels, per model (the case study and the NPS AUV II with chains of 1..64 links):
 ///  - uvms_control_step: AdaptiveController::step (compute + adapt), paper configuration;
@@ -45,6 +48,16 @@
 #include <utility>
 #include <vector>
 
+#if defined(__has_include)
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define UVMS_BENCH_HAVE_CALLGRIND 1
+#endif
+#endif
+#ifndef UVMS_BENCH_HAVE_CALLGRIND
+#define UVMS_BENCH_HAVE_CALLGRIND 0
+#endif
+
 #include "peers.hpp"
 #include "timing.hpp"
 #include "uvms/control/adaptive_controller.hpp"
@@ -80,6 +93,7 @@ struct Options {
   bool quick = false;
   std::string json;
   long count_flops = 0;  // > 0: the flop-count mode (timing.hpp count_flops) with that many calls
+  long callgrind = 0;    // > 0: the callgrind mode (one dump per kernel) with that many calls
   int runs = 5;
   int samples = 31;
   double target_ns = 5e5;         // 0.5 ms per sample
@@ -107,7 +121,8 @@ std::vector<std::string> split_commas(const std::string& s) {
       << "                             [--target-us T] [--sim-time S] [--chains N,N,...]\n"
       << "                             [--only PATTERN,...] [--samples-out FILE]\n"
       << "                             [--cold CALLS --evict-kb KB] [--upper keep|dirty|clean]\n"
-      << "       valgrind --tool=flopgrind uvms_bench_controller --count-flops N  (run.py)\n";
+      << "       valgrind --tool=flopgrind uvms_bench_controller --count-flops N  (run.py)\n"
+      << "       valgrind --tool=callgrind uvms_bench_controller --callgrind N [--only ...]\n";
   std::exit(64);
 }
 
@@ -125,6 +140,9 @@ Options parse_options(int argc, char** argv) {
     } else if (a == "--count-flops") {
       o.count_flops = std::stol(value());
       if (o.count_flops < 1) usage("--count-flops needs a count >= 1");
+    } else if (a == "--callgrind") {
+      o.callgrind = std::stol(value());
+      if (o.callgrind < 1) usage("--callgrind needs a count >= 1");
     } else if (a == "--json") {
       o.json = value();
     } else if (a == "--runs") {
@@ -394,17 +412,25 @@ std::unique_ptr<Models> build_models(const uvms::ChainParameters& params, std::m
   m->ctrl_compute = std::make_unique<uvms::AdaptiveController>(*m->model, m->config);
   m->ctrl_ik = std::make_unique<uvms::AdaptiveController>(*m->model, m->config);
   // the case study's IK (ArmOnly, K_p = K_o = 20 1/s); the second platform's 4-joint arm cannot
-  // hold a 6-D pose alone, so its scenario (scenarios/bluerov2_alpha5.yaml) uses WholeSystem
+  // hold a 6-D pose alone, so its scenario (scenarios/bluerov2_alpha5.yaml) uses WholeSystem,
+  // with the Alpha's 0.5 rad/s as qdot_max (its other IK entries are the defaults)
   uvms::IkConfig ik_config;
-  if (m->name == "bluerov2_alpha5") ik_config.mode = uvms::IkMode::WholeSystem;
+  const bool bluerov = m->name == "bluerov2_alpha5";
+  if (bluerov) {
+    ik_config.mode = uvms::IkMode::WholeSystem;
+    ik_config.qdot_max = 0.5;
+  }
   m->ik = std::make_unique<uvms::InverseKinematics>(*m->model, ik_config);
   m->ik_alone = std::make_unique<uvms::InverseKinematics>(*m->model, ik_config);
 
-  // base state: the case study's initial posture for the paper model, else a random one; the pool
-  // is that state perturbed, with desired motions and end-effector references near it
+  // base state: the case study's initial posture for the paper model, the scenario's for the
+  // second platform, else a random one; the pool is that state perturbed, with desired motions
+  // and end-effector references near it
   State base(n);
   if (m->name == "paper") {
     base = uvms::paper_scenario().initial;
+  } else if (bluerov) {
+    base.q = Vector4(3.141592653589793, 1.0, 2.0, 1.5);  // the scenario's posture q0
   } else {
     base.q = randomX(rng, n, 1.0);
   }
@@ -862,6 +888,21 @@ int main(int argc, char** argv) {
     }
     uvms_bench::count_flops(kernels, static_cast<std::size_t>(opt.count_flops));
     return 0;
+  }
+  if (opt.callgrind > 0) {  // instruction counts: one callgrind dump per kernel
+#if UVMS_BENCH_HAVE_CALLGRIND
+    for (Kernel& k : kernels) {
+      k.batch(1);  // warm: first-call work (lazy set-up, cold caches) is not counted
+      const std::string label = k.name + "@" + k.model;
+      CALLGRIND_ZERO_STATS;
+      k.batch(static_cast<std::size_t>(opt.callgrind));
+      CALLGRIND_DUMP_STATS_AT(label.c_str());
+    }
+    return 0;
+#else
+    std::cerr << "uvms_bench_controller: built without valgrind/callgrind.h: no --callgrind\n";
+    return 64;
+#endif
   }
   for (auto& k : kernels) uvms_bench::calibrate(k, opt.target_ns);
   if (opt.cold > 0) {  // diagnostics: the first calls after an eviction, then the warm batches
