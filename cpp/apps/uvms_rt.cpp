@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -293,6 +294,15 @@ class Runner {
         args_.log_capacity > 0 ? args_.log_capacity : std::min<std::int64_t>(n_cycles_, 1 << 21),
         1);
     log_ = std::make_unique<CycleLog>(n_, cap, m_);
+    // what the log's reader needs to rebuild the model it ran (uvms animate): the scenario file
+    // given, and the scenario itself as YAML (the file may change or move after the run)
+    scenario_file_ =
+        args_.scenario.empty()
+            ? "null"
+            : json_string(std::filesystem::absolute(args_.scenario).lexically_normal().string());
+#ifdef UVMS_HAVE_YAML
+    scenario_yaml_ = json_string(scenario_to_yaml(cs_));
+#endif
     sleep_latency_.assign(static_cast<std::size_t>(cap), 0);
     if (args_.warm) {
       warm_ik_ = std::make_unique<InverseKinematics>(loop_.inverse_kinematics());
@@ -455,6 +465,7 @@ class Runner {
            ", \"overruns\": " + std::to_string(s.overruns) +
            ", \"rows_dropped\": " + std::to_string(log_->recorded() - log_->size()) +
            ", \"writer\": \"uvms-rt\", \"uvms_version\": " + json_string(UVMS_VERSION) +
+           ", \"scenario_file\": " + scenario_file_ + ", \"scenario_yaml\": " + scenario_yaml_ +
            ", \"summary\": " + summary + "}";
   }
 
@@ -583,6 +594,8 @@ class Runner {
   Args args_;
   Scenario cs_;
   std::string name_;
+  std::string scenario_file_;           // JSON: the --scenario file's absolute path, or null
+  std::string scenario_yaml_ = "null";  // JSON: the scenario run, as YAML (null without yaml-cpp)
   ClosedLoop loop_;
   ChainModel plant_model_;
   ChainData plant_data_;

@@ -658,6 +658,38 @@ def test_animate_a_uvms_rt_log(tmp_path: Path) -> None:
     assert info["frames"] == 5
 
 
+def test_a_uvms_rt_log_carries_its_scenario(tmp_path: Path) -> None:
+    """uvms-rt writes the scenario it ran into the log (its file and its YAML): a log of an
+    edited copy that keeps the name 'paper' is animated with the copy's model, even once the
+    copy is gone, and the shipped paper.yaml is refused for it."""
+    exe = Path(sysconfig.get_paths()["scripts"]) / "uvms-rt"
+    shipped = Path(__file__).resolve().parents[2] / "scenarios" / "paper.yaml"
+    text = shipped.read_text()
+    assert "    mass: 5454.54  # [kg], > 0\n" in text
+    copy = tmp_path / "edited" / "paper.yaml"
+    copy.parent.mkdir()
+    copy.write_text(text.replace("    mass: 5454.54  # [kg], > 0\n", "    mass: 6000  # edited\n"))
+    log = tmp_path / "rt.npz"
+    run = ["--scenario", str(copy), "--mode", "lockstep", "--duration", "0.5", "--log", str(log)]
+    subprocess.run(
+        [str(exe), *run],
+        check=True,
+        capture_output=True,
+    )
+    meta = uvms.read_log(log).meta
+    assert meta["scenario"] == "paper"
+    assert meta["scenario_file"] == str(copy.resolve())
+    carried = uvms.load_scenario_string(meta["scenario_yaml"])
+    edited = uvms.load_scenario_file(copy)
+    fingerprint = uvms.cycle_log.model_fingerprint
+    assert fingerprint(carried.cs.plant) == fingerprint(edited.cs.plant)
+    assert fingerprint(carried.cs.plant) != fingerprint(uvms.load_scenario_file(shipped).cs.plant)
+    copy.unlink()
+    assert ua.animate(log, tmp_path / "rt.html", fps=10.0)["scenario"] == "paper"
+    with pytest.raises(ValueError, match=r"the log belongs to another model"):
+        ua.animate(log, tmp_path / "rt2.html", scenario=shipped)
+
+
 def test_cli_animate_run_paper_and_faults(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

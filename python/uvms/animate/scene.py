@@ -29,14 +29,14 @@ import math
 import os
 import re
 from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from .. import _core
-from ..cycle_log import model_fingerprint
+from ..cycle_log import model_fingerprint, model_meta
 
 #: Frame times closer than this to a logged time [s] take the logged row itself.
 SNAP_S = 1e-9
@@ -249,14 +249,32 @@ def scenario_for_log(
 ) -> tuple[Any, str, Path]:
     """The case study of the scenario the log was written from, checked against the log.
 
-    ``scenario`` (a file or a shipped name) if given, else the log's ``scenario_file`` (written by
-    ``uvms run``, ``uvms paper`` and a campaign replay), else the shipped scenario of the log's
-    scenario name, else the ``scenario.yaml`` beside the log (a replay's directory moved
-    elsewhere). Raises ValueError when
-    none is found or when the log does not belong to it: the joint count, and the model
-    fingerprint when the log stores one (Python writers), else the scenario name (``uvms-rt``)."""
+    ``scenario`` (a file or a shipped name) if given, else the scenario the log carries
+    (``scenario_yaml``, written by ``uvms-rt``: the model it ran, even if its file has changed
+    since), else the log's ``scenario_file`` (written by ``uvms run``, ``uvms paper`` and a
+    campaign replay), else the shipped scenario of the log's scenario name, else the
+    ``scenario.yaml`` beside the log (a replay's directory moved elsewhere). Raises ValueError
+    when none is found or when the log does not belong to it: the joint count, and the model
+    fingerprint when the log stores one (Python writers) or carries its scenario (``uvms-rt``),
+    else the scenario name."""
     src = motion.source
     meta = motion.meta
+    carried = meta.get("scenario_yaml")
+    if carried is not None and not isinstance(carried, str):
+        raise ValueError(
+            f"{src}: meta.scenario_yaml must be a YAML text (got {type(carried).__name__})"
+        )
+    if carried is not None:
+        where = f"{src} (meta.scenario_yaml)"
+        try:
+            logged = _core.load_scenario_string(carried, where)
+        except ValueError as e:
+            raise ValueError(f"{src}: the scenario the log carries does not load: {e}") from e
+        if scenario is None:
+            check_model(motion, logged.cs.plant, logged.name, where)
+            return logged.cs, logged.name, Path(src)
+        # the log carries its model: the scenario given is checked against it by fingerprint
+        motion = replace(motion, meta={**meta, "model": model_meta(logged.cs.plant)})
     if scenario is not None:
         p = Path(scenario)
         path = p if p.exists() else _shipped_scenario(str(scenario).removesuffix(".yaml"))
