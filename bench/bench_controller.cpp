@@ -742,7 +742,7 @@ struct CaseStudyRun {
 CaseStudyRun case_study_once(double sim_time) {
   const uvms::Scenario cs = uvms::paper_scenario();
   uvms::ClosedLoop loop = uvms::make_closed_loop(cs);
-  uvms::ClosedLoopLog log;
+  uvms::CycleLog log;
   const auto steps = static_cast<Eigen::Index>(std::lround(sim_time / cs.dt));
   const auto t0 = uvms_bench::Clock::now();
   loop.run(steps, log, 1);
@@ -750,7 +750,9 @@ CaseStudyRun case_study_once(double sim_time) {
   CaseStudyRun r;
   r.wall_s = std::chrono::duration<double>(t1 - t0).count();
   r.sim_s = loop.time();
-  if (log.rows > 0) r.ee_error_final_m = log.e_p.row(log.rows - 1).norm();
+  uvms::Vector3 e_p, e_o;  // the state after the last period
+  loop.end_effector_error(e_p, e_o);
+  if (log.size() > 0) r.ee_error_final_m = e_p.norm();
   if (!std::isfinite(r.ee_error_final_m))
     throw std::runtime_error("the case study diverged (non-finite end-effector error)");
   return r;

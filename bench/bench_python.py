@@ -381,7 +381,7 @@ def main(argv: list[str] | None = None) -> int:
             return 1
         walls.append(wall)
         rtf.append(whole.time / wall)
-    final_error = float(np.linalg.norm(log["e_p"][-1]))
+    final_error = float(np.linalg.norm(whole.end_effector_error()[0]))  # after the last period
 
     kernel_out: dict[str, Any] = {}
     for name, per_run in medians.items():

@@ -153,7 +153,9 @@ def soak_sim(sim_seconds: float, chunk_seconds: float) -> dict[str, Any]:
     rss: list[tuple[float, int]] = []
     while done < steps_total:
         n = min(steps_chunk, steps_total - done)
-        log = loop.run(n, 1)
+        log = loop.run(n, 1)  # row k: the state read at the start of period done + k
+        e_p_after, _ = loop.end_effector_error()  # the state after the chunk's last period
+        p0_after = loop.state.p0_W
         for name, a in log.items():
             bad = int(np.count_nonzero(~np.isfinite(a)))
             if bad:
@@ -176,9 +178,10 @@ def soak_sim(sim_seconds: float, chunk_seconds: float) -> dict[str, Any]:
             lo_k, hi_k = th[start : end + 1].min(axis=0), th[start : end + 1].max(axis=0)
             th_period_lo = lo_k if th_period_lo is None else np.minimum(th_period_lo, lo_k)
             th_period_hi = hi_k if th_period_hi is None else np.maximum(th_period_hi, hi_k)
-            if end in ends:
-                e_p_end.append(float(np.linalg.norm(log["e_p"][end])))
-                p0_end.append([float(v) for v in log["p0_W"][end]])
+            if end in ends:  # the state after period done + end: the next row's, or the loop's
+                last = end + 1 == n
+                e_p_end.append(float(np.linalg.norm(e_p_after if last else log["e_p"][end + 1])))
+                p0_end.append([float(v) for v in (p0_after if last else log["p0_W"][end + 1])])
                 theta_range_per_period.append(float(np.max(th_period_hi - th_period_lo)))
                 th_period_lo = th_period_hi = None
             start = end + 1

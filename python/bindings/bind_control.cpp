@@ -69,39 +69,6 @@ void check_reference(const PoseReference& r, const std::string& name) {
   detail::require_finite(name + ".omega_dot", r.omega_dot);
 }
 
-/// Doubles per logged period of a closed-loop run, twice: the C++ log and its NumPy copies.
-long long closed_loop_log_width(int n) {
-  return 2LL * (1 + 3 + 4 + 6 + 5 * n + 3 * 4 + 4 * 2 + 6 + 9 * (n + 1));
-}
-
-py::typing::Dict<py::str, py::array> log_to_dict(ClosedLoopLog&& log) {
-  py::typing::Dict<py::str, py::array> out;
-  out["t"] = py::cast(std::move(log.t));
-  out["p0_W"] = py::cast(std::move(log.p0_W));
-  out["Q0"] = py::cast(std::move(log.Q0));
-  out["nu0"] = py::cast(std::move(log.nu0));
-  out["q"] = py::cast(std::move(log.q));
-  out["qdot"] = py::cast(std::move(log.qdot));
-  out["q_d"] = py::cast(std::move(log.q_d));
-  out["qdot_d"] = py::cast(std::move(log.qdot_d));
-  out["p_e"] = py::cast(std::move(log.p_e));
-  out["p_e_d"] = py::cast(std::move(log.p_e_d));
-  out["Q_e"] = py::cast(std::move(log.Q_e));
-  out["Q_e_d"] = py::cast(std::move(log.Q_e_d));
-  out["e_p"] = py::cast(std::move(log.e_p));
-  out["e_o"] = py::cast(std::move(log.e_o));
-  out["h0"] = py::cast(std::move(log.h0));
-  out["tau"] = py::cast(std::move(log.tau));
-  out["theta_hat"] = py::cast(std::move(log.theta_hat));
-  if (log.thrust.cols() > 0) {  // with thrusters (sim/thruster_loop.hpp)
-    out["thrust"] = py::cast(std::move(log.thrust));
-    out["h0_achieved"] = py::cast(std::move(log.h0_achieved));
-    out["dofs_limited"] = py::cast(std::move(log.dofs_limited));
-    out["alloc_iterations"] = py::cast(std::move(log.alloc_iterations));
-  }
-  return out;
-}
-
 /// The per-cycle log (sim/cycle_log.hpp) as a dict of arrays, one per column of kCycleColumns
 /// present in it (the thruster columns with thrusters only): (N,) for a scalar column,
 /// (N, width) otherwise, float64 or int64.
@@ -424,49 +391,36 @@ void bind_control(py::module_& m) {
           [](ClosedLoop& loop, Eigen::Index n_steps, int log_every) {
             if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
             if (log_every < 1) detail::fail("log_every", "must be >= 1", std::to_string(log_every));
-            uvms::bind::check_log_size("n_steps", n_steps / log_every,
-                                       closed_loop_log_width(loop.simulator().model().n_links()));
-            ClosedLoopLog log;
-            try {
-              py::gil_scoped_release release;
-              loop.run(n_steps, log, log_every);
-            } catch (const DivergenceError& e) {
-              uvms::bind::raise_divergence(e, log_to_dict(std::move(log)));
-            }
-            return log_to_dict(std::move(log));
-          },
-          py::arg("n_steps"), py::arg("log_every") = 1,
-          "Run n_steps control periods in C++ without the GIL; returns a dict of arrays. Raises "
-          "DivergenceError at the first period with a non-finite command or plant state (its "
-          "step is that period, counted from 1): its rows are the rows logged before it, all "
-          "finite, and the plant keeps its last finite state.")
-      .def(
-          "run_cycles",
-          [](ClosedLoop& loop, Eigen::Index n_steps) {
-            if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
             const int n = loop.simulator().model().n_links();
             const int nt = loop.thrusters().active() ? loop.thrusters().size() : 0;
             long long width = 0;
             for (const LogColumn& c : kCycleColumns)
               if (c.present(nt)) width += c.width(n, nt);
-            uvms::bind::check_log_size("n_steps", n_steps, 2 * width);
+            const long long rows = n_steps / log_every + (n_steps % log_every != 0 ? 1 : 0);
+            uvms::bind::check_log_size("n_steps", rows, 2 * width);  // the log and its copies
             CycleLog log;
             try {
               py::gil_scoped_release release;
-              loop.run_cycles(n_steps, log);
+              loop.run(n_steps, log, log_every);
             } catch (const DivergenceError& e) {
               uvms::bind::raise_divergence(e, cycle_log_to_dict(log));
             }
             return cycle_log_to_dict(log);
           },
-          py::arg("n_steps"),
+          py::arg("n_steps"), py::arg("log_every") = 1,
           "Run n_steps control periods in C++ without the GIL; returns the per-cycle log (the "
-          "schema of uvms-rt's log, uvms.cycle_log_schema): row k is period k's state read, "
-          "reference, IK output, command and theta_hat after the update, with thrusters the "
-          "allocator's report (thrust, h0_achieved, h0_unallocated, thrusters_limited, "
-          "dofs_limited, alloc_iterations, alloc_converged); timing columns zero. "
-          "Equals uvms-rt --mode lockstep bit for bit. Raises DivergenceError as run() does, its "
-          "rows the rows of the periods before it.")
+          "columns of uvms-rt's log, uvms.cycle_log_schema) of every log_every-th period "
+          "(periods 0, log_every, ...): row k is that period's state read at its start (t, p0_W, "
+          "Q0, nu0, q, qdot), the reference at t (p_ref, Q_ref), the end-effector pose of the "
+          "state and its errors (p_e, Q_e, e_p, e_o), the IK output (q_d, qdot_d), the command "
+          "sent (h0, tau) and theta_hat after the update, with thrusters the allocator's report "
+          "(thrust, h0_achieved, h0_unallocated, thrusters_limited, dofs_limited, "
+          "alloc_iterations, alloc_converged); timing columns zero. With log_every 1 equals "
+          "uvms-rt --mode lockstep bit for bit. The state after the last period is no row: "
+          "end_effector_error() gives its errors. Raises DivergenceError at the first period "
+          "with a non-finite command or plant state (its step is that period, counted from 1): "
+          "its rows are the rows of the periods before it, all finite, and the plant keeps its "
+          "last finite state.")
       .def(
           "end_effector_error",
           [](ClosedLoop& l) {

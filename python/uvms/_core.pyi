@@ -2007,13 +2007,7 @@ class ClosedLoop:
         log_every: typing.SupportsInt | typing.SupportsIndex = 1,
     ) -> dict[str, numpy.ndarray]:
         """
-        Run n_steps control periods in C++ without the GIL; returns a dict of arrays. Raises DivergenceError at the first period with a non-finite command or plant state (its step is that period, counted from 1): its rows are the rows logged before it, all finite, and the plant keeps its last finite state.
-        """
-    def run_cycles(
-        self, n_steps: typing.SupportsInt | typing.SupportsIndex
-    ) -> dict[str, numpy.ndarray]:
-        """
-        Run n_steps control periods in C++ without the GIL; returns the per-cycle log (the schema of uvms-rt's log, uvms.cycle_log_schema): row k is period k's state read, reference, IK output, command and theta_hat after the update, with thrusters the allocator's report (thrust, h0_achieved, h0_unallocated, thrusters_limited, dofs_limited, alloc_iterations, alloc_converged); timing columns zero. Equals uvms-rt --mode lockstep bit for bit. Raises DivergenceError as run() does, its rows the rows of the periods before it.
+        Run n_steps control periods in C++ without the GIL; returns the per-cycle log (the columns of uvms-rt's log, uvms.cycle_log_schema) of every log_every-th period (periods 0, log_every, ...): row k is that period's state read at its start (t, p0_W, Q0, nu0, q, qdot), the reference at t (p_ref, Q_ref), the end-effector pose of the state and its errors (p_e, Q_e, e_p, e_o), the IK output (q_d, qdot_d), the command sent (h0, tau) and theta_hat after the update, with thrusters the allocator's report (thrust, h0_achieved, h0_unallocated, thrusters_limited, dofs_limited, alloc_iterations, alloc_converged); timing columns zero. With log_every 1 equals uvms-rt --mode lockstep bit for bit. The state after the last period is no row: end_effector_error() gives its errors. Raises DivergenceError at the first period with a non-finite command or plant state (its step is that period, counted from 1): its rows are the rows of the periods before it, all finite, and the plant keeps its last finite state.
         """
     def step(self) -> None:
         """

@@ -5,7 +5,9 @@ PNG and ``metrics.json``. The same in a few lines::
 
     import uvms
     cs = uvms.paper_case_study()
-    log = uvms.ClosedLoop(cs).run(int(cs.duration / cs.dt))
+    loop = uvms.ClosedLoop(cs)
+    log = loop.run(int(cs.duration / cs.dt))  # the per-cycle log's columns (uvms.cycle_log)
+    e_p, e_o = loop.end_effector_error()  # after the last period
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from .cycle_log import RunEnd, run_end
 
 #: The comparison runs, each a change of the paper's configuration.
 COMPARISONS = ("adaptation_off", "pd_only", "feedforward", "feedforward_adaptive")
@@ -73,12 +76,16 @@ def configure(name: str, reading: Any = None, base: Any = None) -> Any:
 
 @dataclass
 class Run:
-    """One closed-loop run: its case study, the log (dict of arrays) and the wall time."""
+    """One closed-loop run: its case study, the log (dict of arrays: the per-cycle log's
+    columns, row k the state read at the start of a logged period), the wall time and the plant
+    after the last period (``end``, None when unknown: the final figures are then the last
+    row's)."""
 
     name: str
     case: Any
     log: dict[str, np.ndarray]
     wall_time_s: float
+    end: RunEnd | None = None
 
 
 def run_case(cs: Any, name: str = "paper", log_every: int = 10) -> Run:
@@ -88,7 +95,7 @@ def run_case(cs: Any, name: str = "paper", log_every: int = 10) -> Run:
     t0 = time.perf_counter()
     log = loop.run(n_steps, log_every)
     wall = time.perf_counter() - t0
-    return Run(name, cs, log, wall)
+    return Run(name, cs, log, wall, run_end(loop))
 
 
 def _norms(a: np.ndarray) -> np.ndarray:
@@ -96,21 +103,25 @@ def _norms(a: np.ndarray) -> np.ndarray:
 
 
 def error_metrics(run: Run) -> dict[str, float]:
-    """End-effector errors during the motion and at the end, and effort figures."""
+    """End-effector errors during the motion (the logged states of 0 < t <= the motion's end:
+    the state at t = 0 is the start, on the reference) and at the end (the plant after the last
+    period), and effort figures (the logged commands)."""
     t = run.log["t"]
     motion_end = run.case.n_travels * run.case.travel_time
-    motion = t <= motion_end + 1e-9
+    motion = (t > 0.0) & (t <= motion_end + 1e-9)
     ep = _norms(run.log["e_p"])
     eo = _norms(run.log["e_o"])
+    ep_final = float(np.linalg.norm(run.end.e_p)) if run.end is not None else float(ep[-1])
+    eo_final = float(np.linalg.norm(run.end.e_o)) if run.end is not None else float(eo[-1])
     h0 = run.log["h0"]
     tau = run.log["tau"]
     return {
         "ee_position_error_max_m": float(ep[motion].max()),
         "ee_position_error_rms_m": float(np.sqrt(np.mean(ep[motion] ** 2))),
-        "ee_position_error_final_m": float(ep[-1]),
+        "ee_position_error_final_m": ep_final,
         "ee_orientation_error_max": float(eo[motion].max()),
         "ee_orientation_error_rms": float(np.sqrt(np.mean(eo[motion] ** 2))),
-        "ee_orientation_error_final": float(eo[-1]),
+        "ee_orientation_error_final": eo_final,
         "vehicle_force_peak_N": float(np.abs(h0[:, :3]).max()),
         "vehicle_moment_peak_Nm": float(np.abs(h0[:, 3:]).max()),
         "joint_torque_peak_Nm": float(np.abs(tau).max()),
@@ -151,12 +162,16 @@ def paper_metrics(paper: Run, comparisons: dict[str, Run]) -> dict[str, Any]:
     cfg = cs.controller
     metrics["n_adapted_parameters"] = int(9 * sum(1 for b in cfg.bodies if b.adapt))
     metrics["n_bodies"] = len(cfg.bodies)
-    th_hat = paper.log["theta_hat"][-1].reshape(len(cfg.bodies), 9)
+    th_hat = (paper.end.theta_hat if paper.end is not None else paper.log["theta_hat"][-1]).reshape(
+        len(cfg.bodies), 9
+    )
     th0 = np.array(cfg.theta_hat0)
     final_state = _core.State(len(cfg.bodies) - 1)
-    final_state.p0_W = paper.log["p0_W"][-1]
-    final_state.Q0 = paper.log["Q0"][-1] / np.linalg.norm(paper.log["Q0"][-1])
-    final_state.q = paper.log["q"][-1]
+    last = paper.end.state if paper.end is not None else None  # the plant after the last period
+    final_state.p0_W = last.p0_W if last is not None else paper.log["p0_W"][-1]
+    Q0 = last.Q0 if last is not None else paper.log["Q0"][-1]
+    final_state.Q0 = Q0 / np.linalg.norm(Q0)
+    final_state.q = last.q if last is not None else paper.log["q"][-1]
     th_true = current_parameters(cs, final_state)
     metrics["theta"] = {
         "layout": "rows: bodies 0 (vehicle)..n; columns: W r_G - B r_B (3, body), "

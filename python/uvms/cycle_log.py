@@ -1,13 +1,17 @@
-"""The per-cycle log of ``uvms-rt``, ``uvms run`` and ``ClosedLoop.run_cycles``: one schema, one
-file format (NPZ, what :func:`numpy.load` reads).
+"""The per-cycle log of ``uvms-rt``, ``uvms run`` and ``ClosedLoop.run``: one schema, one file
+format (NPZ, what :func:`numpy.load` reads).
 
 The columns are declared once, in C++ (``cpp/include/uvms/sim/cycle_log.hpp``, the table
 ``kCycleColumns``; :func:`uvms.cycle_log_schema` gives it as JSON): row k is cycle k, what the
-controller saw and did: ``t`` and the state read (``p0_W``, ``Q0``, ``nu0``, ``q``, ``qdot``), the
-end-effector reference at t (``p_ref``, ``Q_ref``), the inverse kinematics' output (``q_d``,
-``qdot_d``), the command sent (``h0``, ``tau``), ``theta_hat`` after the update (body-major,
-9 (n+1)), and the timings ``controller_ns``, ``plant_ns``, ``wakeup_latency_ns``, ``period_ns``
-and ``flags`` (bit 0 safe command, 1 state missing, 2 stale state), int64.
+controller saw and did: ``t`` and the state read at the start of the period (``p0_W``, ``Q0``,
+``nu0``, ``q``, ``qdot``), the end-effector reference at t (``p_ref``, ``Q_ref``), the end
+effector of the state read (``p_e``, ``Q_e``) and its errors (``e_p`` = p_ref - p_e, ``e_o`` = eps
+of Q_e^-1 * Q_ref), the inverse kinematics' output (``q_d``, ``qdot_d``), the command sent
+(``h0``, ``tau``), ``theta_hat`` after the update (body-major, 9 (n+1)), and the timings
+``controller_ns``, ``plant_ns``, ``wakeup_latency_ns``, ``period_ns`` and ``flags`` (bit 0 safe
+command, 1 state missing, 2 stale state), int64. ``ClosedLoop.run(n, log_every)`` keeps the rows
+of periods 0, log_every, 2 log_every, ...; the state after the last period is no row
+(:func:`run_end` reads it from the loop: the final errors of a run).
 
 A run with m thrusters (the scenario's ``thrusters:`` section) adds the allocator's report of
 each cycle: ``thrust`` (m) the thrust command per thruster [N], ``h0_achieved`` (6) the wrench
@@ -254,14 +258,38 @@ class RunInterrupted(KeyboardInterrupt):
         self.wall_time_s = wall_time_s
 
 
-#: Control periods per ``ClosedLoop.run_cycles`` call of :func:`run_closed_loop` by default: 1 s of
+@dataclass(frozen=True)
+class RunEnd:
+    """The plant after the last period of a run (no row of its log: a row is the state read at
+    the start of a period): its time [s], its state, its end-effector errors ``e_p``, ``e_o``
+    against the reference at that time (as the log's columns define them) and the estimates
+    ``theta_hat`` (n+1, 9) after the last update."""
+
+    t: float
+    state: Any
+    e_p: np.ndarray
+    e_o: np.ndarray
+    theta_hat: np.ndarray
+
+
+def run_end(loop: Any) -> RunEnd:
+    """The :class:`RunEnd` of a ``ClosedLoop`` after its run."""
+    if not isinstance(loop, _core.ClosedLoop):
+        raise TypeError(f"loop: must be a ClosedLoop (got {type(loop).__name__})")
+    e_p, e_o = loop.end_effector_error()
+    return RunEnd(
+        float(loop.time), loop.state, np.asarray(e_p), np.asarray(e_o), np.asarray(loop.theta_hat)
+    )
+
+
+#: Control periods per ``ClosedLoop.run`` call of :func:`run_closed_loop` by default: 1 s of
 #: simulated time at 1 kHz (about 10 ms of wall time), so progress and Ctrl-C are seen promptly.
 CHUNK_STEPS = 1000
 
 
 def _check_log_size(n_steps: int, width: int) -> None:
     """ValueError when the log of n_steps rows would not fit in this machine's memory (the
-    chunks are allocated one by one, so ``ClosedLoop.run_cycles`` cannot check the whole run)."""
+    chunks are allocated one by one, so ``ClosedLoop.run`` cannot check the whole run)."""
     try:
         limit = float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
     except (AttributeError, ValueError, OSError):  # not a POSIX system
@@ -281,14 +309,14 @@ def run_closed_loop(
     progress: Callable[[Progress], None] | None = None,
     chunk_steps: int = CHUNK_STEPS,
 ) -> tuple[CycleLog, float]:
-    """Run a case study's closed loop from Python (``ClosedLoop.run_cycles``, the same C++ code
+    """Run a case study's closed loop from Python (``ClosedLoop.run``, the same C++ code
     that ``uvms-rt --mode lockstep`` steps) and return its per-cycle log and the wall time.
 
     The loop runs ``chunk_steps`` periods per call (the rows are the same, bit for bit, as one
     call's); ``progress`` is called after each chunk. Ctrl-C raises :class:`RunInterrupted`
     (a KeyboardInterrupt) holding the log of the periods run so far.
 
-    A run that diverges (a non-finite command or plant state, see ``ClosedLoop.run_cycles``) raises
+    A run that diverges (a non-finite command or plant state, see ``ClosedLoop.run``) raises
     ``DivergenceError``: its ``step`` is the control period of the whole run (counted from 1),
     ``rows`` the rows of every period before it, and two more attributes: ``log``, the CycleLog
     of those periods (all finite; its meta says ``"status": "diverged"`` and where), and
@@ -300,7 +328,7 @@ def run_closed_loop(
         raise ValueError(f"chunk_steps: must be an integer >= 1 (got {chunk_steps!r})")
     loop = _core.ClosedLoop(cs)
     n_steps = round(cs.duration / cs.dt)
-    empty = loop.run_cycles(0)  # no period run: the columns' widths
+    empty = loop.run(0)  # no period run: the columns' widths
     _check_log_size(n_steps, sum(a.shape[1] if a.ndim == 2 else 1 for a in empty.values()))
     chunks: list[dict[str, np.ndarray]] = []
     done = 0
@@ -308,7 +336,7 @@ def run_closed_loop(
     try:
         while done < n_steps:
             k = min(chunk_steps, n_steps - done)
-            chunks.append(loop.run_cycles(k))
+            chunks.append(loop.run(k))
             done += k
             if progress is not None:
                 wall = time.perf_counter() - t0
@@ -351,11 +379,12 @@ def _diverged(e: Any, done: int, log: CycleLog, wall: float) -> None:
 
 
 def _log(cs: Any, name: str, loop: Any, chunks: list[dict[str, np.ndarray]]) -> CycleLog:
-    """The log of the rows of ``ClosedLoop.run_cycles`` calls (in order); the final errors are
-    the plant's state after the last period against the reference at its time."""
+    """The log of the rows of ``ClosedLoop.run`` calls (in order); the final errors are the
+    plant's state after the last period against the reference at its time (:func:`run_end`)."""
     cols = {key: np.concatenate([c[key] for c in chunks]) for key in chunks[0]}
     n_steps = int(cols["t"].shape[0])
-    e_p, e_o = loop.end_effector_error()
+    end = run_end(loop)
+    e_p, e_o = end.e_p, end.e_o
     meta = {
         "scenario": name,
         "mode": "python",

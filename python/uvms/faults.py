@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from .cycle_log import RunEnd, run_end
 
 #: Fault time of the timed faults [s]: after the 16 s of motion, during the hold, so that the
 #: errors before it are those of the fault-free run and the recovery has 40 s to show.
@@ -522,6 +523,8 @@ class FaultRun:
     log: dict[str, np.ndarray]
     wall_time_s: float
     diverged: dict[str, Any] | None = None
+    #: the plant after the last period (None for a diverged run): the final figures
+    end: RunEnd | None = None
 
 
 def run_fault(
@@ -543,7 +546,7 @@ def run_fault(
     except _core.DivergenceError as e:
         where = {"time_s": e.time, "quantity": e.quantity, "message": str(e)}
         return FaultRun(spec, cs, e.rows, time.perf_counter() - t0, where)
-    return FaultRun(spec, cs, log, time.perf_counter() - t0)
+    return FaultRun(spec, cs, log, time.perf_counter() - t0, end=run_end(loop))
 
 
 def theta_bounds(cs: Any) -> np.ndarray:
@@ -583,6 +586,11 @@ def fault_metrics(run: FaultRun) -> dict[str, Any]:
     ep = np.linalg.norm(log["e_p"], axis=1)
     eo = np.linalg.norm(log["e_o"], axis=1)
     th = log["theta_hat"]
+    if run.end is not None:  # the state after the last period ends the run (no row of the log)
+        t = np.append(t, run.end.t)
+        ep = np.append(ep, np.linalg.norm(run.end.e_p))
+        eo = np.append(eo, np.linalg.norm(run.end.e_o))
+        th = np.vstack([th, run.end.theta_hat.reshape(1, -1)])
     finite = all(bool(np.isfinite(v).all()) for v in log.values())
     bounds = theta_bounds(run.case)
     boxed = np.isfinite(bounds)  # no box (no projection bounds): no ratio

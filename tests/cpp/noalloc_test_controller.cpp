@@ -171,10 +171,14 @@ TEST(NoAllocController, ClosedLoopStepDoesNotAllocate) {
           for (int k = 0; k < kSteps; ++k) loop.step();
         });
         EXPECT_TRUE(loop.simulator().state().q.allFinite()) << what;
-        // run() allocates only its log, before the loop: a second run into the same log
-        ClosedLoopLog log;
+        // run() allocates only its log, before the loop: a second run into the same log, every
+        // period or every 7th
+        CycleLog log;
         loop.run(kSteps, log);
         expect_no_allocation(what + " run() into a sized log", [&] { loop.run(kSteps, log); });
+        expect_no_allocation(what + " run(log_every 7) into a sized log",
+                             [&] { loop.run(kSteps, log, 7); });
+        EXPECT_EQ(log.size(), (kSteps + 6) / 7) << what;
       }
     }
   }
@@ -214,6 +218,16 @@ TEST(NoAllocController, FaultedClosedLoopStepDoesNotAllocate) {
   // reset undoes the plant events (allocation allowed: outside the loop)
   loop.reset(cs.initial);
   EXPECT_EQ(loop.faults().plant_events_applied(), 0);
+  // run() with every fault, its rows (the end effector of each state read included) into a log
+  // built before the loop, every period and every 3rd
+  CycleLog log(n, kSteps);
+  expect_no_allocation("faulted ClosedLoop::run", [&] { loop.run(kSteps, log); });
+  EXPECT_EQ(log.size(), kSteps);
+  EXPECT_EQ(loop.faults().plant_events_applied(), 3);
+  loop.reset(cs.initial);
+  expect_no_allocation("faulted ClosedLoop::run, log_every 3", [&] { loop.run(kSteps, log, 3); });
+  EXPECT_EQ(log.size(), (kSteps + 2) / 3);
+  EXPECT_TRUE(log.matrix("e_p").allFinite());
 }
 
 TEST(NoAllocController, WarmDryRunOnScratchCopiesDoesNotAllocate) {

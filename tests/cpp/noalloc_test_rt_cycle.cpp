@@ -1,7 +1,7 @@
 // No heap allocation in the RT cycle (rt/cycle.hpp) run by the fixed-rate loop: on the
 // in-process plant (normal cycles, the log a ring shorter than the run), against a fake plant
 // that loses states (safe commands, the watchdog) and sends a non-finite one (the safe stop);
-// and ClosedLoop::run_cycles into a preallocated log; the same with thrusters (the allocator
+// and ClosedLoop::run into a preallocated log; the same with thrusters (the allocator
 // and the plant's thruster model in the cycle, the allocator's columns in the log).
 //
 // The guards are defined in noalloc_test_simulator.cpp (support/alloc_counter.hpp).
@@ -108,11 +108,11 @@ TEST(NoAlloc, RtCycleSafeCommandsWatchdogAndSafeStop) {
   }
 }
 
-TEST(NoAlloc, ClosedLoopRunCyclesIntoAPreallocatedLog) {
+TEST(NoAlloc, ClosedLoopRunIntoAPreallocatedLog) {
   const Scenario cs = paper_scenario();
   ClosedLoop loop = make_closed_loop(cs);
   CycleLog log(loop.simulator().model().n_links(), 50);
-  expect_no_allocation("ClosedLoop::run_cycles", [&] { loop.run_cycles(50, log); });
+  expect_no_allocation("ClosedLoop::run", [&] { loop.run(50, log); });
   EXPECT_EQ(log.size(), 50);
 }
 
@@ -161,13 +161,16 @@ TEST(NoAlloc, RtCycleWithThrusters) {
   }
 }
 
-TEST(NoAlloc, ClosedLoopRunCyclesWithThrustersIntoAPreallocatedLog) {
+TEST(NoAlloc, ClosedLoopRunWithThrustersIntoAPreallocatedLog) {
   const Scenario cs = thruster_scenario();
   ClosedLoop loop = make_closed_loop(cs);
   CycleLog log(loop.simulator().model().n_links(), 50, 8);
-  expect_no_allocation("ClosedLoop::run_cycles with thrusters", [&] { loop.run_cycles(50, log); });
+  expect_no_allocation("ClosedLoop::run with thrusters", [&] { loop.run(50, log); });
   EXPECT_EQ(log.size(), 50);
   EXPECT_EQ(log.n_thrusters(), 8);
+  expect_no_allocation("ClosedLoop::run with thrusters, log_every 4",
+                       [&] { loop.run(50, log, 4); });
+  EXPECT_EQ(log.size(), 13);
 }
 
 }  // namespace

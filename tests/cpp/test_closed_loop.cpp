@@ -70,8 +70,9 @@ TEST(ClosedLoop, Eq16StationKeepingAtEquilibriumStaysPut) {
   ClosedLoop loop(model, AdaptiveController(model, cs.controller), InverseKinematics(model, cs.ik),
                   hold, cs.dt);
   loop.reset(cs.initial);
-  ClosedLoopLog log;
+  CycleLog log;
   loop.run(2000, log, 10);
+  const MatrixXr theta_hat = log.matrix("theta_hat"), e_p = log.matrix("e_p");
   // forces of ~1e4 N cancel to ~1e-11 N: displacements of ~1e-15 m after 2 s
   constexpr double kStillTol = 1e-10;
   const State& x = loop.simulator().state();
@@ -83,9 +84,10 @@ TEST(ClosedLoop, Eq16StationKeepingAtEquilibriumStaysPut) {
   VectorX theta0(kParamsPerBody * model.n_bodies());
   for (int i = 0; i < model.n_bodies(); ++i)
     theta0.segment<kParamsPerBody>(kParamsPerBody * i) = cs.controller.theta_hat0[i];
-  for (Eigen::Index r = 0; r < log.rows; ++r) {
-    EXPECT_MATRIX_NEAR(log.theta_hat.row(r).transpose(), theta0, 1e-9) << "row " << r;
-    EXPECT_LT(log.e_p.row(r).norm(), kStillTol) << "row " << r;
+  ASSERT_EQ(log.size(), 200);
+  for (Eigen::Index r = 0; r < log.size(); ++r) {
+    EXPECT_MATRIX_NEAR(theta_hat.row(r).transpose(), theta0, 1e-9) << "row " << r;
+    EXPECT_LT(e_p.row(r).norm(), kStillTol) << "row " << r;
   }
 }
 
@@ -106,11 +108,11 @@ TEST(ClosedLoop, Eq13ExactFeedforwardTracksToTheOrderOfTheControlPeriod) {
   for (const double dt : {2e-3, 1e-3}) {
     const Scenario cs = exact_feedforward_case(dt);
     ClosedLoop loop = make_closed_loop(cs);
-    ClosedLoopLog log;
+    CycleLog log;
     loop.run(static_cast<Eigen::Index>(std::lround(4.0 / dt)), log);
-    e_max[j] = max_row_norm(log.e_p);
+    e_max[j] = max_row_norm(log.matrix("e_p"));
     EXPECT_LT(e_max[j], kErrorPerStep * dt) << "dt " << dt;
-    EXPECT_LT(max_row_norm(log.e_o), kOrientationErrorPerStep * dt) << "dt " << dt;
+    EXPECT_LT(max_row_norm(log.matrix("e_o")), kOrientationErrorPerStep * dt) << "dt " << dt;
     RecordProperty("max_e_p_dt_" + std::to_string(static_cast<int>(dt * 1e4)), sci(e_max[j]));
     ++j;
   }
@@ -124,38 +126,40 @@ TEST(ClosedLoop, Sec4CaseStudyConvergesWithBoundedEstimates) {
   // the end of the final hold is well below its maximum during the motion (Figs. 1-2).
   const Scenario cs = paper_scenario();
   ClosedLoop loop = make_closed_loop(cs);
-  ClosedLoopLog log;
+  CycleLog log;
   const int log_every = 10;
   loop.run(static_cast<Eigen::Index>(std::lround(cs.duration / cs.dt)), log, log_every);
-  ASSERT_GT(log.rows, 0);
-  VectorX theta0(log.theta_hat.cols());
+  ASSERT_GT(log.size(), 0);
+  const MatrixXr theta_hat = log.matrix("theta_hat"), e_p = log.matrix("e_p");
+  const std::vector<double> t_log = log.column<double>(0);
+  VectorX theta0(theta_hat.cols());
   for (std::size_t i = 0; i < cs.controller.theta_hat0.size(); ++i)
     theta0.segment<kParamsPerBody>(kParamsPerBody * static_cast<Eigen::Index>(i)) =
         cs.controller.theta_hat0[i];
   const VectorX bound = 10.0 * theta0.cwiseAbs() + VectorX::Constant(theta0.size(), 1e4);
-  for (Eigen::Index r = 0; r < log.rows; ++r) {
-    const VectorX th = log.theta_hat.row(r).transpose();
+  for (Eigen::Index r = 0; r < log.size(); ++r) {
+    const VectorX th = theta_hat.row(r).transpose();
     ASSERT_TRUE(th.allFinite()) << "row " << r;
     ASSERT_TRUE((th.cwiseAbs().array() <= bound.array()).all())
-        << "row " << r << " (t = " << log.t[r] << "): " << th.transpose();
-    ASSERT_TRUE(log.e_p.row(r).allFinite()) << "row " << r;
+        << "row " << r << " (t = " << t_log[static_cast<std::size_t>(r)] << "): " << th.transpose();
+    ASSERT_TRUE(e_p.row(r).allFinite()) << "row " << r;
   }
   const auto row_at = [&](double t) {
     return static_cast<Eigen::Index>(std::lround(t / (cs.dt * log_every)));
   };
   // measured: 0.096 m at most during the motion, 0.064 m at the end of it (16 s), 0.026 m at
   // 30 s (and 0.009 m at 60 s): the estimates converge slowly, but the error decreases steadily
-  const double e_motion = max_row_norm(log.e_p, 0, row_at(16.0));
-  const double e_end_of_motion = log.e_p.row(row_at(16.0)).norm();
-  const double e_final = max_row_norm(log.e_p, row_at(28.0), log.rows);
+  // (row r: the state read at t = r·log_every·dt)
+  const double e_motion = max_row_norm(e_p, 0, row_at(16.0));
+  const double e_end_of_motion = e_p.row(row_at(16.0)).norm();
+  const double e_final = max_row_norm(e_p, row_at(28.0), log.size());
   RecordProperty("max_e_p_motion", sci(e_motion));
   RecordProperty("max_e_p_last_2s", sci(e_final));
   EXPECT_LT(e_final, 0.5 * e_motion) << "motion " << e_motion << ", last 2 s " << e_final;
   EXPECT_LT(e_final, 0.6 * e_end_of_motion)
       << "end of motion " << e_end_of_motion << ", last 2 s " << e_final;
   for (double t = 18.0; t <= 30.0; t += 2.0) {  // monotone over the hold, sampled every 2 s
-    EXPECT_LT(log.e_p.row(row_at(t) - 1).norm(), log.e_p.row(row_at(t - 2.0) - 1).norm())
-        << "t " << t;
+    EXPECT_LT(e_p.row(row_at(t)).norm(), e_p.row(row_at(t - 2.0)).norm()) << "t " << t;
   }
 }
 
@@ -329,30 +333,67 @@ TEST(ClosedLoop, Eq11FullYawTurnAtNinetyDegreesPitchTracksLikeARollThroughLevel)
 }
 
 TEST(ClosedLoop, LogRecordsTheRun) {
-  // A row every log_every periods, the last one at the end of the run; e_p = p_d,e − p_e with
-  // the reference at the logged time; the logged state and estimates are the loop's.
+  // A row for periods 0, log_every, 2 log_every, ...: the state read at the start of the
+  // period and its time; e_p = p_ref − p_e with the reference at that time and p_e, Q_e the
+  // plant's end effector of that state; the last row's estimates are those after its update.
   const Scenario cs = paper_scenario();
   ClosedLoop loop = make_closed_loop(cs);
-  ClosedLoopLog log;
-  loop.run(98, log, 7);
-  ASSERT_EQ(log.rows, 14);
-  EXPECT_NEAR(log.t[0], 7 * cs.dt, 1e-15);
-  EXPECT_NEAR(log.t[13], 98 * cs.dt, 1e-14);
-  EXPECT_NEAR(loop.time(), 98 * cs.dt, 1e-14);
-  for (Eigen::Index r = 0; r < log.rows; ++r) {
-    EXPECT_MATRIX_NEAR(log.e_p.row(r), log.p_e_d.row(r) - log.p_e.row(r), 1e-15) << "row " << r;
-    const PoseReference ref = loop.trajectory().evaluate(log.t[r]);
-    EXPECT_MATRIX_NEAR(log.p_e_d.row(r).transpose(), ref.p, 0.0) << "row " << r;
+  CycleLog log;
+  loop.run(99, log, 7);  // periods 0, 7, ..., 98
+  ASSERT_EQ(log.size(), 15);
+  const std::vector<double> t = log.column<double>(0);
+  const MatrixXr p_ref = log.matrix("p_ref"), Q_ref = log.matrix("Q_ref");
+  const MatrixXr p_e = log.matrix("p_e"), Q_e = log.matrix("Q_e");
+  const MatrixXr e_p = log.matrix("e_p"), e_o = log.matrix("e_o");
+  const MatrixXr p0 = log.matrix("p0_W"), Q0 = log.matrix("Q0"), q = log.matrix("q");
+  EXPECT_EQ(t[0], 0.0);
+  EXPECT_NEAR(t[14], 98 * cs.dt, 1e-14);
+  EXPECT_NEAR(loop.time(), 99 * cs.dt, 1e-14);
+  const ChainModel plant(cs.plant);
+  ChainData data(plant);
+  for (Eigen::Index r = 0; r < log.size(); ++r) {
+    EXPECT_NEAR(t[static_cast<std::size_t>(r)], 7.0 * static_cast<double>(r) * cs.dt, 1e-14);
+    const PoseReference ref = loop.trajectory().evaluate(t[static_cast<std::size_t>(r)]);
+    EXPECT_MATRIX_NEAR(p_ref.row(r).transpose(), ref.p, 0.0) << "row " << r;
+    EXPECT_MATRIX_NEAR(Q_ref.row(r).transpose(), ref.Q, 0.0) << "row " << r;
+    // independently: the tool frame of the logged state by the forward kinematics
+    forward_kinematics(plant, data, p0.row(r).transpose(), Q0.row(r).transpose(),
+                       q.row(r).transpose());
+    const Transform& T = data.T_W[plant.n_links() + 1];
+    EXPECT_MATRIX_NEAR(p_e.row(r).transpose(), T.r, 1e-12) << "row " << r;
+    EXPECT_MATRIX_NEAR(quat_to_rotation(Q_e.row(r).transpose()), T.R, 1e-12) << "row " << r;
+    EXPECT_NEAR(Q_e.row(r).norm(), 1.0, 1e-14) << "row " << r;
+    EXPECT_MATRIX_NEAR(e_p.row(r), p_ref.row(r) - p_e.row(r), 0.0) << "row " << r;
+    // e_o = ε of Q_e⁻¹ ⊗ Q_ref, written out
+    const Vector4 qe = Q_e.row(r).transpose(), qd = Q_ref.row(r).transpose();
+    const double eta = qe[0] * qd[0] + qe.tail<3>().dot(qd.tail<3>());
+    const Vector3 eps =
+        qe[0] * qd.tail<3>() - qd[0] * qe.tail<3>() - qe.tail<3>().cross(qd.tail<3>());
+    EXPECT_MATRIX_NEAR(e_o.row(r).transpose(), eta < 0.0 ? Vector3(-eps) : eps, 1e-15)
+        << "row " << r;
   }
-  const Pose pe = loop.end_effector_pose();
-  EXPECT_MATRIX_NEAR(log.p_e.row(13).transpose(), pe.p, 0.0);
-  EXPECT_MATRIX_NEAR(log.q.row(13).transpose(), loop.simulator().state().q, 0.0);
   const MatrixX th = loop.controller().theta_hat();  // (n+1) × 9, one row per body
+  const MatrixXr theta_hat = log.matrix("theta_hat");
+  CycleLog every;  // the same run, every period: its rows 0, 7, ... are the decimated log's
+  ClosedLoop again = make_closed_loop(cs);
+  again.run(99, every);
+  ASSERT_EQ(every.size(), 99);
+  for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
+    if (kCycleColumns[c].type != LogColumn::kFloat64 || log.width(c) == 0) continue;
+    for (Eigen::Index r = 0; r < log.size(); ++r)
+      for (int j = 0; j < log.width(c); ++j)
+        ASSERT_EQ(log.at(c, r, j), every.at(c, 7 * r, j)) << kCycleColumns[c].name << " row " << r;
+  }
+  // the last row (period 98, the last one) holds θ̂ after its update: the controller's now
   for (Eigen::Index i = 0; i < th.rows(); ++i) {
-    EXPECT_MATRIX_NEAR(log.theta_hat.block(13, kParamsPerBody * i, 1, kParamsPerBody), th.row(i),
-                       0.0)
+    EXPECT_MATRIX_NEAR(theta_hat.block(14, kParamsPerBody * i, 1, kParamsPerBody), th.row(i), 0.0)
         << "body " << i;
   }
+  // the state after the last period is no row: end_effector_error() gives its errors
+  Vector3 ep_end, eo_end;
+  loop.end_effector_error(ep_end, eo_end);
+  const Pose pe = loop.end_effector_pose();
+  EXPECT_MATRIX_NEAR(ep_end, loop.trajectory().evaluate(loop.time()).p - pe.p, 1e-15);
 }
 
 TEST(ClosedLoop, BadArgumentsAreRejectedNamingTheField) {
@@ -367,7 +408,7 @@ TEST(ClosedLoop, BadArgumentsAreRejectedNamingTheField) {
   const ChainModel short_plant(nps_auv2_chain_parameters(5));
   expect_rejects("controller", [&] { const ClosedLoop l(short_plant, ctrl, ik, traj, 1e-3); });
   ClosedLoop loop = make_closed_loop(cs);
-  ClosedLoopLog log;
+  CycleLog log;
   expect_rejects("n_steps", [&] { loop.run(-1, log); });
   expect_rejects("log_every", [&] { loop.run(10, log, 0); });
 }

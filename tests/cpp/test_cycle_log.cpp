@@ -35,8 +35,9 @@ TEST(CycleLog, SchemaWidthsFollowTheChain) {
   int total = 0;
   for (const LogColumn& c : kCycleColumns)
     if (c.present(0)) total += c.width(n);
-  // t, p0_W, Q0, nu0, 5 joint columns, p_ref, Q_ref, h0, theta_hat, 5 timings
-  EXPECT_EQ(total, 1 + 3 + 4 + 6 + 5 * n + 3 + 4 + 6 + 9 * (n + 1) + 5);
+  // t, p0_W, Q0, nu0, 5 joint columns, p_ref, Q_ref, p_e, Q_e, e_p, e_o, h0, theta_hat,
+  // 5 timings
+  EXPECT_EQ(total, 1 + 3 + 4 + 6 + 5 * n + 3 + 4 + 3 + 4 + 3 + 3 + 6 + 9 * (n + 1) + 5);
   EXPECT_EQ(kCycleColumns[static_cast<std::size_t>(cycle_column_index("theta_hat"))].width(n), 63);
   EXPECT_EQ(cycle_column_index("t"), 0);
   EXPECT_EQ(cycle_column_index("nope"), -1);
@@ -90,6 +91,43 @@ TEST(CycleLog, ThrusterColumnsExistOnlyWithThrusters) {
   EXPECT_EQ(log8.n_thrusters(), m);
 }
 
+TEST(CycleLog, CopyingAnEmptyColumnCopiesNothing) {
+  // the thruster columns of the ideal actuator's log have width 0 and no storage, and a log
+  // before its first row has no rows: copying them writes nothing (and reads nothing)
+  const Scenario cs = paper_scenario();
+  ClosedLoop loop = make_closed_loop(cs);
+  CycleLog log;
+  loop.run(3, log);
+  ASSERT_EQ(log.size(), 3);
+  for (const char* name : {"thrust", "h0_achieved", "dofs_limited", "allocation_ns"}) {
+    const auto c = static_cast<std::size_t>(cycle_column_index(name));
+    ASSERT_FALSE(log.present(c)) << name;
+    ASSERT_EQ(log.width(c), 0) << name;
+    double f = -1.0;
+    std::int64_t i = -1;
+    if (kCycleColumns[c].type == LogColumn::kFloat64) {
+      log.copy_column(c, &f);
+      log.copy_column<double>(c, nullptr);
+      EXPECT_TRUE(log.column<double>(c).empty()) << name;
+      EXPECT_EQ(log.matrix(name).rows(), 3) << name;
+      EXPECT_EQ(log.matrix(name).cols(), 0) << name;
+    } else {
+      log.copy_column(c, &i);
+      log.copy_column<std::int64_t>(c, nullptr);
+      EXPECT_TRUE(log.column<std::int64_t>(c).empty()) << name;
+    }
+    EXPECT_EQ(f, -1.0) << name;
+    EXPECT_EQ(i, -1) << name;
+  }
+  const CycleLog empty(6, 4);  // no row yet
+  const auto q = static_cast<std::size_t>(cycle_column_index("q"));
+  double f = -1.0;
+  empty.copy_column(q, &f);
+  empty.copy_column<double>(q, nullptr);
+  EXPECT_EQ(f, -1.0);
+  EXPECT_TRUE(empty.column<double>(q).empty());
+}
+
 TEST(CycleLog, RecordWritesTheAllocationReportOrZeros) {
   const Scenario cs = paper_scenario();
   ClosedLoop loop = make_closed_loop(cs);
@@ -106,9 +144,10 @@ TEST(CycleLog, RecordWritesTheAllocationReportOrZeros) {
   const CycleTiming tm{1, 2, 3, 4, 0, 99};
   CycleLog log(n, 3, 3);
   const auto& ik = loop.inverse_kinematics().desired();
-  log.record(CycleRecord{0.0, cs.initial, loop.reference(), ik, loop.h0_command(),
+  const EndEffectorTracking& ee = loop.track_end_effector(cs.initial);
+  log.record(CycleRecord{0.0, cs.initial, loop.reference(), ee, ik, loop.h0_command(),
                          loop.tau_command(), loop.controller(), tm, &rep});
-  log.record(CycleRecord{0.0, cs.initial, loop.reference(), ik, loop.h0_command(),
+  log.record(CycleRecord{0.0, cs.initial, loop.reference(), ee, ik, loop.h0_command(),
                          loop.tau_command(), loop.controller(), tm, nullptr});
   auto f = [&](const char* name) {
     return log.column<double>(static_cast<std::size_t>(cycle_column_index(name)));
@@ -126,7 +165,7 @@ TEST(CycleLog, RecordWritesTheAllocationReportOrZeros) {
   EXPECT_EQ(i("allocation_ns"), (std::vector<std::int64_t>{99, 0}));  // no report: zeros too
   // a report for another thruster count is not written (zeros), nothing is overrun
   rep.thrust = VectorT::Ones(5);
-  log.record(CycleRecord{0.0, cs.initial, loop.reference(), ik, loop.h0_command(),
+  log.record(CycleRecord{0.0, cs.initial, loop.reference(), ee, ik, loop.h0_command(),
                          loop.tau_command(), loop.controller(), tm, &rep});
   EXPECT_EQ(f("thrust"), (std::vector<double>{1, 2, 3, 0, 0, 0, 0, 0, 0}));
 }
@@ -135,7 +174,7 @@ TEST(CycleLog, RunCyclesRecordsWhatEachPeriodRead) {
   const Scenario cs = paper_scenario();
   ClosedLoop loop = make_closed_loop(cs);
   CycleLog log;
-  loop.run_cycles(5, log);
+  loop.run(5, log);
   ASSERT_EQ(log.size(), 5);
   const auto qi = static_cast<std::size_t>(cycle_column_index("q"));
   const auto hi = static_cast<std::size_t>(cycle_column_index("h0"));
@@ -149,11 +188,11 @@ TEST(CycleLog, RunCyclesRecordsWhatEachPeriodRead) {
   }
   // a larger preallocated log is reused, a smaller one rebuilt
   CycleLog big(cs.initial.q.size(), 100);
-  loop.run_cycles(3, big);
+  loop.run(3, big);
   EXPECT_EQ(big.capacity(), 100);
   EXPECT_EQ(big.size(), 3);
   CycleLog small(cs.initial.q.size(), 2);
-  loop.run_cycles(3, small);
+  loop.run(3, small);
   EXPECT_EQ(small.size(), 3);
 }
 
@@ -199,7 +238,7 @@ TEST(Npz, CycleLogFileHoldsEveryColumnAndTheMeta) {
   const Scenario cs = paper_scenario();
   ClosedLoop loop = make_closed_loop(cs);
   CycleLog log;
-  loop.run_cycles(4, log);
+  loop.run(4, log);
   const std::string path = ::testing::TempDir() + "uvms_cycle_log_test.npz";
   io::write_cycle_log(log, path, "{\"scenario\": \"paper\"}");
   std::ifstream in(path, std::ios::binary);

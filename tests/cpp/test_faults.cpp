@@ -217,14 +217,14 @@ TEST(Faults, FaultedRunsAreDeterministic) {
   cs.faults.payload_mass = 20.0;
   cs.faults.payload_time = 0.002;
   ClosedLoop a = make_closed_loop(cs);
-  ClosedLoopLog la, lb;
+  CycleLog la, lb;
   a.run(6, la);
   const MatrixX first = a.controller().theta_hat();
   // a second loop with the same seed gives the same log, bit for bit
   ClosedLoop b = make_closed_loop(cs);
   b.run(6, lb);
-  EXPECT_MATRIX_NEAR(la.h0, lb.h0, 0.0);
-  EXPECT_MATRIX_NEAR(la.q, lb.q, 0.0);
+  EXPECT_MATRIX_NEAR(la.matrix("h0"), lb.matrix("h0"), 0.0);
+  EXPECT_MATRIX_NEAR(la.matrix("q"), lb.matrix("q"), 0.0);
   EXPECT_MATRIX_NEAR(first, b.controller().theta_hat(), 0.0);
 }
 
@@ -289,18 +289,20 @@ TEST(Faults, ShortCaseStudyWithEveryFaultStaysFiniteAndBounded) {
   f.buoyancy_error_time = 0.0;
   cs.controller.adaptation_scale_when_saturated = 0.1;
   ClosedLoop loop = make_closed_loop(cs);
-  ClosedLoopLog log;
+  CycleLog log;
   loop.run(300, log);
-  EXPECT_TRUE(log.h0.allFinite() && log.tau.allFinite() && log.q.allFinite() &&
-              log.nu0.allFinite() && log.theta_hat.allFinite() && log.e_p.allFinite());
+  const MatrixXr h0 = log.matrix("h0"), tau = log.matrix("tau"),
+                 theta_hat = log.matrix("theta_hat");
+  EXPECT_TRUE(h0.allFinite() && tau.allFinite() && log.matrix("q").allFinite() &&
+              log.matrix("nu0").allFinite() && theta_hat.allFinite() &&
+              log.matrix("e_p").allFinite());
   for (std::size_t i = 0; i < th.size(); ++i) {
     const double b = cs.controller.bodies[i].theta_max[0];
-    EXPECT_LE(log.theta_hat.middleCols(9 * static_cast<Eigen::Index>(i), 9).cwiseAbs().maxCoeff(),
-              b)
+    EXPECT_LE(theta_hat.middleCols(9 * static_cast<Eigen::Index>(i), 9).cwiseAbs().maxCoeff(), b)
         << "body " << i;
   }
-  EXPECT_LE(log.h0.cwiseAbs().maxCoeff(), 3000.0);
-  EXPECT_LE(log.tau.cwiseAbs().maxCoeff(), 400.0);
+  EXPECT_LE(h0.cwiseAbs().maxCoeff(), 3000.0);
+  EXPECT_LE(tau.cwiseAbs().maxCoeff(), 400.0);
   EXPECT_EQ(loop.faults().plant_events_applied(), 3);
 }
 

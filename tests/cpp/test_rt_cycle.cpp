@@ -1,5 +1,5 @@
 // The RT cycle (rt/cycle.hpp) in the fixed-rate loop with a virtual clock: its rows equal
-// ClosedLoop::run_cycles bit for bit on the in-process plant; against a fake plant, the safe
+// ClosedLoop::run bit for bit on the in-process plant; against a fake plant, the safe
 // stop on a non-finite state or command, the watchdog on lost states, the saturation of the
 // command and the timings it logs; with thrusters, the same equality with the allocator's
 // report in every row, the thrusts sent to the plant and the safe command's zero thrusts.
@@ -68,7 +68,7 @@ TEST(RtCycle, InProcessRowsEqualClosedLoopRunCyclesBitForBit) {
 
   ClosedLoop b = make_closed_loop(cs);
   CycleLog ref;
-  b.run_cycles(kN, ref);
+  b.run(kN, ref);
   ASSERT_EQ(rows.size(), kN);
   ASSERT_EQ(ref.size(), kN);
   for (std::size_t c = 0; c < kCycleColumns.size(); ++c) {
@@ -366,7 +366,7 @@ TEST(RtCycle, WithThrustersInProcessRowsEqualClosedLoopRunCyclesBitForBit) {
 
   ClosedLoop b = make_closed_loop(cs);
   CycleLog ref;
-  b.run_cycles(kN, ref);
+  b.run(kN, ref);
   ASSERT_EQ(ref.n_thrusters(), kM);
   ASSERT_EQ(rows.size(), kN);
   ASSERT_EQ(ref.size(), kN);
@@ -434,7 +434,7 @@ TEST(RtCycle, WithThrustersInProcessRowsEqualClosedLoopRunCyclesBitForBit) {
   // the ideal actuator's log of the same cycle code has no allocator columns
   ClosedLoop ideal = make_closed_loop(paper_scenario());
   CycleLog ideal_rows;
-  ideal.run_cycles(3, ideal_rows);
+  ideal.run(3, ideal_rows);
   EXPECT_EQ(ideal_rows.n_thrusters(), 0);
   EXPECT_FALSE(ideal_rows.present(col("thrust")));
   EXPECT_FALSE(ideal_rows.present(col("allocation_ns")));

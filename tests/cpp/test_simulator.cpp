@@ -275,7 +275,7 @@ TEST(ClosedLoop, AnAbsurdGainRaisesDivergenceWithTheRowsBeforeAndAFinitePlant) {
   Scenario cs = paper_scenario();
   for (BodyGains& g : cs.controller.bodies) g.K_v *= 1e12;
   ClosedLoop loop = make_closed_loop(cs);
-  ClosedLoopLog log;
+  CycleLog log;
   Eigen::Index step = 0;
   try {
     loop.run(2000, log, 1);
@@ -288,16 +288,15 @@ TEST(ClosedLoop, AnAbsurdGainRaisesDivergenceWithTheRowsBeforeAndAFinitePlant) {
         << msg;
   }
   ASSERT_GE(step, 1);
-  EXPECT_EQ(log.rows, step - 1);
-  EXPECT_EQ(log.t.size(), step - 1);
-  EXPECT_EQ(log.theta_hat.rows(), step - 1);
-  for (const MatrixXr* m : {&log.p0_W, &log.nu0, &log.q, &log.h0, &log.tau, &log.theta_hat}) {
-    EXPECT_EQ(m->rows(), step - 1);
-    EXPECT_TRUE(m->allFinite());
+  EXPECT_EQ(log.size(), step - 1);  // the periods before the one that diverged
+  for (const LogColumn& c : kCycleColumns) {
+    if (c.type != LogColumn::kFloat64 || c.thrusters) continue;
+    const MatrixXr m = log.matrix(c.name);
+    EXPECT_EQ(m.rows(), step - 1) << c.name;
+    EXPECT_TRUE(m.allFinite()) << c.name;
   }
-  EXPECT_TRUE(log.t.allFinite());
   EXPECT_TRUE(first_non_finite(loop.simulator().state()).ok());
-  EXPECT_LT(all_max_abs(log.p0_W), std::numeric_limits<double>::max());
+  EXPECT_LT(all_max_abs(log.matrix("p0_W")), std::numeric_limits<double>::max());
 }
 
 TEST(ClosedLoop, ANonFiniteCommandIsNotAppliedAndIsNamed) {

@@ -49,16 +49,21 @@ constexpr int kSteps = 3000;  // 3 s
 TEST(ThrusterLoop, AmpleLimitsTrackLikeTheIdealActuator) {
   ClosedLoop ideal = make_closed_loop(paper_scenario());
   ClosedLoop thr = make_closed_loop(with_thrusters(1e5, 0.0));
-  ClosedLoopLog a, b;
+  CycleLog a, b;
   ideal.run(kSteps, a, 100);
   thr.run(kSteps, b, 100);
-  ASSERT_EQ(b.thrust.cols(), 8);
-  ASSERT_EQ(b.thrust.rows(), a.rows);
-  EXPECT_EQ(a.thrust.rows(), 0);  // the ideal log has no thruster columns
+  const MatrixXr thrust = b.matrix("thrust"), h0 = b.matrix("h0");
+  ASSERT_EQ(thrust.cols(), 8);
+  ASSERT_EQ(thrust.rows(), a.size());
+  EXPECT_EQ(a.matrix("thrust").cols(), 0);  // the ideal log has no thruster columns
+  EXPECT_EQ(a.n_thrusters(), 0);
   // B u = h₀ up to the ε-regularisation: the end-effector error stays the ideal one
-  EXPECT_LT((a.e_p - b.e_p).cwiseAbs().maxCoeff(), 1e-4);
-  EXPECT_LT((b.h0 - b.h0_achieved).cwiseAbs().maxCoeff(), 1e-2 * b.h0.cwiseAbs().maxCoeff());
-  EXPECT_EQ(b.dofs_limited.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT((a.matrix("e_p") - b.matrix("e_p")).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT((h0 - b.matrix("h0_achieved")).cwiseAbs().maxCoeff(), 1e-2 * h0.cwiseAbs().maxCoeff());
+  const std::vector<std::int64_t> dofs =
+      b.column<std::int64_t>(static_cast<std::size_t>(cycle_column_index("dofs_limited")));
+  ASSERT_EQ(dofs.size(), static_cast<std::size_t>(a.size()));
+  EXPECT_EQ(*std::max_element(dofs.begin(), dofs.end()), 0);
 }
 
 TEST(ThrusterLoop, SaturatedRunFreezesTheAdaptationOnTheLimitedDofsWhileLimited) {
@@ -130,14 +135,16 @@ TEST(ThrusterLoop, FailedThrusterReconfiguredOrUnknown) {
     f.allocator_informed = informed;
     cs.thrusters.faults.push_back(f);
     ClosedLoop loop = make_closed_loop(cs);
-    ClosedLoopLog log;
+    CycleLog log;
     loop.run(kSteps, log, 10);
-    EXPECT_TRUE(log.e_p.allFinite());
+    EXPECT_TRUE(log.matrix("e_p").allFinite());
     EXPECT_EQ(loop.thrusters().plant().thrust()[4], 0.0);
     // the allocator commands the failed thruster iff it was not told
     EXPECT_EQ(loop.thrusters().report().thrust[4] == 0.0, informed) << informed;
     EXPECT_EQ(loop.thrusters().analysis().rank, 6);
-    EXPECT_LT(log.e_p.bottomRows(1).norm(), 0.2) << informed;
+    Vector3 e_p, e_o;  // after the last period
+    loop.end_effector_error(e_p, e_o);
+    EXPECT_LT(e_p.norm(), 0.2) << informed;
   }
 }
 

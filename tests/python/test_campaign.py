@@ -234,13 +234,16 @@ def test_case_scenario_matches_the_bindings(small: Path) -> None:
     ref.controller = cfg
     assert uvms.same_case_study(cs, ref)
     row = uc.run_case(uc.payload_of(s), case)
-    log = uvms.ClosedLoop(ref).run(500, 1)
+    loop = uvms.ClosedLoop(ref)
+    log = loop.run(500, 1)  # every period: the campaign's rows are periods 0, 10, 20, ...
     ep = np.linalg.norm(log["e_p"], axis=1)
+    ep_end = np.linalg.norm(loop.end_effector_error()[0])  # the state after the last period
     assert row["status"] == "ok"
-    assert row["ee_position_error_final_m"] == ep[-1]
-    assert row["ee_position_error_max_m"] <= ep.max()
-    assert row["ee_position_error_max_m"] == ep[9::10].max()
-    assert row["joint_torque_peak_Nm"] == np.abs(log["tau"][9::10]).max()
+    assert row["ee_position_error_final_m"] == ep_end
+    assert row["ee_position_error_max_m"] <= max(ep.max(), ep_end)
+    assert row["ee_position_error_max_m"] == max(ep[::10].max(), ep_end)
+    assert row["joint_torque_peak_Nm"] == np.abs(log["tau"][::10]).max()
+    assert row["sim_time_s"] == loop.time
     assert row["saturation_time_s"] == 0.0  # no limits in the paper's scenario
     assert row["success"] == (row["ee_position_error_final_m"] <= 0.03)
 

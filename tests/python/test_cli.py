@@ -179,10 +179,10 @@ def test_chunked_run_equals_one_run_bit_for_bit() -> None:
     assert chunked.rows == one.rows == n
     for name, a in one.columns.items():
         assert np.array_equal(chunked[name], a), name
-    # and the RT layout holds ClosedLoop.run's rows: commands as they are, states shifted by one
-    assert np.array_equal(chunked["tau"], whole["tau"])
-    assert np.array_equal(chunked["theta_hat"], whole["theta_hat"])
-    assert np.array_equal(chunked["q"][1:], whole["q"][:-1])
+    # and one ClosedLoop.run call has the same columns and rows (row 0: the initial state)
+    assert whole.keys() == one.columns.keys()
+    for name, a in whole.items():
+        assert np.array_equal(chunked[name], a), name
     assert np.array_equal(chunked["q"][0], cs.initial.q)
 
 

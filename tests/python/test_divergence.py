@@ -118,12 +118,15 @@ def test_closed_loop_with_an_absurd_gain_raises_with_the_rows_before():
     assert all_finite(e.rows)
     x = loop.state
     assert np.isfinite(np.concatenate([x.p0_W, x.Q0, x.nu0, x.q, x.qdot])).all()
-    # logging every 7th period: only the rows logged before the period that diverged
+    # logging every 7th period (periods 0, 7, ...): only the rows of the periods before the one
+    # that diverged (period e.step - 1, counted from 0)
     loop = uvms.ClosedLoop(cs)
     with pytest.raises(uvms.DivergenceError) as err7:
         loop.run(2000, 7)
     assert err7.value.step == e.step
-    assert len(err7.value.rows["t"]) == (e.step - 1) // 7
+    assert len(err7.value.rows["t"]) == len(range(0, e.step - 1, 7))
+    for k in err7.value.rows:
+        assert np.array_equal(err7.value.rows[k], e.rows[k][::7]), k
     # step() likewise
     loop = uvms.ClosedLoop(cs)
     for _ in range(e.step - 1):

@@ -116,7 +116,7 @@ def test_faults_stay_finite_and_bounded(name):
     if len(f.tau_max):
         assert np.all(np.abs(run.log["tau"]) <= f.tau_max)
     if name.startswith("lost_joint"):
-        # rows logged after a period that started at or after the fault time
+        # rows of periods that started after the fault time (a row's t: its period's start)
         after = run.log["t"] > uf.FAULT_TIME + 2 * run.case.dt
         assert np.all(run.log["tau"][after, f.lost_joint - 1] == 0.0)
 
@@ -137,7 +137,7 @@ def test_recoverable_faults_recover(name):
     t = run.log["t"]
     ep = np.linalg.norm(run.log["e_p"], axis=1)
     assert m["ee_position_error_final_m"] < 0.5 * m["ee_position_error_max_after_fault_m"], m
-    assert ep[-1] < ep[np.searchsorted(t, 50.0)], m
+    assert m["ee_position_error_final_m"] < ep[np.searchsorted(t, 50.0)], m  # at 60 s, 50 s
     assert m["ee_position_error_final_m"] < 0.070, m
 
 

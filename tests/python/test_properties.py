@@ -947,7 +947,6 @@ CASES: dict[str, Callable[[st.DrawFn], Call]] = {
     "ClosedLoop.reset": loop_case("reset", STATE(6)),
     "ClosedLoop.step": loop_case("step"),
     "ClosedLoop.run": loop_case("run", N_STEPS, LOG_EVERY),
-    "ClosedLoop.run_cycles": loop_case("run_cycles", N_STEPS),
     "ClosedLoop.end_effector_error": loop_case("end_effector_error"),
     "ClosedLoop.end_effector_pose": loop_case("end_effector_pose"),
     # sim
@@ -1084,7 +1083,6 @@ SLOW = {
     "run_closed_loop",
     "case_study_trajectory",
     "ClosedLoop.run",
-    "ClosedLoop.run_cycles",
 }
 
 

@@ -10,7 +10,7 @@
 - the plant's thrusters: time constant, exact discretisation for dt >> tau, dead band, limits;
 - bad arguments name the field and the value;
 - the per-cycle log with thrusters: the allocator's columns in the schema only with thrusters,
-  ClosedLoop.run_cycles / uvms.run_closed_loop rows against B u and h0 - B u, and the NPZ file
+  ClosedLoop.run / uvms.run_closed_loop rows against B u and h0 - B u, and the NPZ file
   (write_log / read_log) keeping their dtypes and the thruster count.
 """
 
@@ -294,13 +294,13 @@ def saturated_case() -> uvms.Scenario:
     return uvms.load_scenario(str(path))
 
 
-def test_run_cycles_and_read_log_carry_the_allocator_report(tmp_path):
+def test_run_and_read_log_carry_the_allocator_report(tmp_path):
     cs = saturated_case()  # saturated early
     cs.duration = 0.2
     log, _ = uvms.run_closed_loop(cs, "thr", chunk_steps=70)  # chunks: the same rows
     assert log.n_thrusters == 8
     assert set(log.columns) >= ALLOCATOR_COLUMNS
-    rows = uvms.ClosedLoop(cs).run_cycles(200)
+    rows = uvms.ClosedLoop(cs).run(200)
     for name in log.columns:
         assert np.array_equal(log[name], rows[name]), name
     # against the definitions: B u, h0 - B u, the limits
@@ -322,7 +322,7 @@ def test_run_cycles_and_read_log_carry_the_allocator_report(tmp_path):
         assert back[name].dtype == log[name].dtype, name
         assert np.array_equal(back[name], log[name]), name
     # the ideal actuator's run has none of them
-    ideal = uvms.ClosedLoop(uvms.paper_case_study()).run_cycles(2)
+    ideal = uvms.ClosedLoop(uvms.paper_case_study()).run(2)
     assert not ALLOCATOR_COLUMNS & set(ideal)
 
 

@@ -417,7 +417,7 @@ def test_bluerov2_alpha5_through_the_urdf_runs_the_same_closed_loop() -> None:
     steps = round(2.0 / named.dt)
     a, b = uvms.ClosedLoop(urdf).run(steps), uvms.ClosedLoop(named).run(steps)
     assert a.keys() == b.keys()
-    assert len(a["t"]) == steps + 1 or len(a["t"]) == steps
+    assert len(a["t"]) == steps
     assert float(np.max(np.abs(b["e_p"]))) > 1e-4  # the loop does move (an error to follow)
     err, where = max_difference(a, b)
     print(f"\nclosed loop, 2 s: max |URDF path - named model| = {err:.1e} ({where})")
@@ -760,7 +760,8 @@ def test_uvms_rt_reads_the_urdf_arm_through_the_same_loader(tmp_path) -> None:
     assert p.returncode == 0, p.stderr
     summary = json.loads(p.stdout)
     assert summary["cycles"] == 200
-    log = uvms.ClosedLoop(uvms.load_scenario(path)).run(200)
+    loop = uvms.ClosedLoop(uvms.load_scenario(path))
+    loop.run(200)
     assert summary["ee_position_error_final_m"] == pytest.approx(
-        float(np.linalg.norm(log["e_p"][-1])), rel=1e-12
+        float(np.linalg.norm(loop.end_effector_error()[0])), rel=1e-12
     )

@@ -128,15 +128,10 @@ def _col(cols: Mapping[str, np.ndarray], name: str, src: str) -> np.ndarray:
     return a.reshape(-1, 1) if a.ndim == 1 and name != "t" else a
 
 
-def motion_from_log(log: Any, source: str = "log") -> Motion:
-    """The motion of an :class:`uvms.CycleLog` (``uvms-rt --log``, ``uvms run``): row k is the state
-    cycle k read and the reference at its time."""
-    from ..cycle_log import CycleLog
-
-    if not isinstance(log, CycleLog):
-        raise TypeError(f"log: must be an CycleLog (got {type(log).__name__})")
-    cols = log.columns
-    m = Motion(
+def _motion(cols: Mapping[str, np.ndarray], source: str, meta: dict[str, Any]) -> Motion:
+    """The motion of the per-cycle log's columns (row k: the state period k read and the
+    reference at its time)."""
+    return Motion(
         t=_col(cols, "t", source),
         p0_W=_col(cols, "p0_W", source),
         Q0=_col(cols, "Q0", source),
@@ -144,8 +139,18 @@ def motion_from_log(log: Any, source: str = "log") -> Motion:
         p_ref=_col(cols, "p_ref", source) if "p_ref" in cols else None,
         h0=_col(cols, "h0", source) if "h0" in cols else None,
         source=source,
-        meta=dict(log.meta),
+        meta=meta,
     )
+
+
+def motion_from_log(log: Any, source: str = "log") -> Motion:
+    """The motion of an :class:`uvms.CycleLog` (``uvms-rt --log``, ``uvms run``): row k is the state
+    cycle k read and the reference at its time."""
+    from ..cycle_log import CycleLog
+
+    if not isinstance(log, CycleLog):
+        raise TypeError(f"log: must be an CycleLog (got {type(log).__name__})")
+    m = _motion(log.columns, source, dict(log.meta))
     if log.n_links != m.q.shape[1]:
         raise ValueError(
             f"{source}: header says {log.n_links} links but column 'q' has width {m.q.shape[1]}"
@@ -211,18 +216,8 @@ def read_motion(path: str | os.PathLike[str]) -> Motion:
 def motion_from_closed_loop(
     raw: Mapping[str, np.ndarray], source: str = "run", meta: dict[str, Any] | None = None
 ) -> Motion:
-    """The motion of a ``ClosedLoop.run`` dictionary (row k: the state after period k with the
-    reference of that time, ``p_e_d``)."""
-    m = Motion(
-        t=_col(raw, "t", source),
-        p0_W=_col(raw, "p0_W", source),
-        Q0=_col(raw, "Q0", source),
-        q=_col(raw, "q", source),
-        p_ref=_col(raw, "p_e_d", source) if "p_e_d" in raw else None,
-        h0=_col(raw, "h0", source) if "h0" in raw else None,
-        source=source,
-        meta=dict(meta or {}),
-    )
+    """The motion of a ``ClosedLoop.run`` dictionary (the same columns as a log's)."""
+    m = _motion(raw, source, dict(meta or {}))
     m.check()
     return m
 

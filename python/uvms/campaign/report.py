@@ -300,7 +300,7 @@ def replay(
     ``log.npz`` (every control period, the log of ``uvms run``) and ``fig1.png`` ...
     ``fig8.png`` (the figures of ``uvms paper``)."""
     from ..case_study import Run, write_figures
-    from ..cycle_log import run_closed_loop, write_log
+    from ..cycle_log import run_closed_loop, run_end, write_log
     from .runner import build_case, payload_of, run_case, scenario_text
 
     if not isinstance(spec, CampaignSpec):
@@ -324,7 +324,8 @@ def replay(
     write_log(out / "log.npz", log)
     from .. import _core
 
-    raw = _core.ClosedLoop(cs).run(round(cs.duration / cs.dt), 10)
+    loop = _core.ClosedLoop(cs)
+    raw = loop.run(round(cs.duration / cs.dt), 10)
     if all(np.isfinite(np.asarray(a)).all() for a in raw.values()):
-        write_figures(Run(case.case_id, cs, raw, row["wall_time_s"]), out)
+        write_figures(Run(case.case_id, cs, raw, row["wall_time_s"], run_end(loop)), out)
     return row

@@ -3,10 +3,13 @@
 
 A case is its scenario (the base with the parameters set, :meth:`Applier.scenario`) loaded by
 the C++ loader from a string, its closed loop run by ``ClosedLoop.run`` (C++, the GIL released),
-and its metrics computed in NumPy from the logged rows (every ``log_every``-th control period):
+and its metrics computed in NumPy from the logged rows (the per-cycle log's columns of control
+periods 0, ``log_every``, 2 ``log_every``, ...: the state read at the start of each) and the plant
+after the last period (``uvms.cycle_log.run_end``):
 
 - ``ee_position_error_{max,rms,final}_m`` [m], ``ee_orientation_error_{max,rms,final}`` (norm of
-  ε of the error quaternion): over the whole run;
+  ε of the error quaternion): over the logged rows and the state after the last period, the final
+  one that state's;
 - ``vehicle_force_peak_N``, ``vehicle_moment_peak_Nm``, ``joint_torque_peak_Nm``: largest
   absolute entry of the applied h0 and τ;
 - ``saturation_time_s``: time with any applied command at its limit (the tighter of the
@@ -94,8 +97,11 @@ def _limits(cs: Any) -> tuple[np.ndarray, np.ndarray]:
     return h0, tau
 
 
-def case_metrics(cs: Any, log: Mapping[str, np.ndarray], log_every: int) -> dict[str, Any]:
-    """Status and metrics of a run from its logged rows (see the module's docstring)."""
+def case_metrics(
+    cs: Any, log: Mapping[str, np.ndarray], log_every: int, end: Any = None
+) -> dict[str, Any]:
+    """Status and metrics of a run from its logged rows and ``end`` (a ``RunEnd``: the plant
+    after the last period; None: the last row ends the run) (see the module's docstring)."""
     t = np.asarray(log["t"])
     finite = np.ones(t.shape[0], dtype=bool)
     for a in log.values():
@@ -117,6 +123,10 @@ def case_metrics(cs: Any, log: Mapping[str, np.ndarray], log_every: int) -> dict
         return out
     ep = np.linalg.norm(log["e_p"][:n], axis=1)
     eo = np.linalg.norm(log["e_o"][:n], axis=1)
+    if end is not None and not bad.size:  # the state after the last period (no row)
+        out["sim_time_s"] = float(end.t)
+        ep = np.append(ep, np.linalg.norm(end.e_p))
+        eo = np.append(eo, np.linalg.norm(end.e_o))
     h0 = np.asarray(log["h0"][:n])
     tau = np.asarray(log["tau"][:n])
     th = np.asarray(log["theta_hat"][:n])
@@ -214,6 +224,7 @@ def error_row(case: Case, metrics: Sequence[str], message: str) -> dict[str, Any
 def run_case(payload: Payload, case: Case) -> dict[str, Any]:
     """Run one case and return its result row (a bad case gives status error, not a raise)."""
     from .. import _core
+    from ..cycle_log import run_end
 
     t0 = time.perf_counter()
     divergence = getattr(_core, "DivergenceError", None)  # where the loop raises on non-finite
@@ -221,8 +232,9 @@ def run_case(payload: Payload, case: Case) -> dict[str, Any]:
         cs = build_case(payload.applier, case)
         n_steps = round(cs.duration / cs.dt)
         try:
-            log = _core.ClosedLoop(cs).run(n_steps, payload.log_every)  # C++, GIL released
-            m = case_metrics(cs, log, payload.log_every)
+            loop = _core.ClosedLoop(cs)
+            log = loop.run(n_steps, payload.log_every)  # C++, GIL released
+            m = case_metrics(cs, log, payload.log_every, run_end(loop))
         except Exception as e:
             if divergence is None or not isinstance(e, divergence):
                 raise

@@ -154,8 +154,9 @@ class RtCycle {
     tm.plant_ns = plant_.plant_ns();
     const AllocationReport* report = nullptr;
     if (thr_) report = safe ? &safe_report_ : &loop_.thrusters().report();
-    log_.record(CycleRecord{t_, x_, loop_.reference(), loop_.inverse_kinematics().desired(),
-                            h0_cmd_, tau_cmd_, loop_.controller(), tm, report});
+    log_.record(CycleRecord{t_, x_, loop_.reference(), loop_.track_end_effector(x_),
+                            loop_.inverse_kinematics().desired(), h0_cmd_, tau_cmd_,
+                            loop_.controller(), tm, report});
     return go_on;
   }
 

@@ -3,7 +3,9 @@
 /// The closed loop of the paper's Sec. 4: end-effector trajectory → inverse kinematics →
 /// the modular adaptive controller (Eqs. (10)-(18)) → the plant simulator, at a fixed control
 /// period with an integer number of plant steps per period, and a preallocated log; with the
-/// faults of sim/faults.hpp injected between the halves (sensors, actuators, plant).
+/// faults of sim/faults.hpp injected between the halves (sensors, actuators, plant). run()
+/// records the per-cycle log of sim/cycle_log.hpp (one row per logged period: the state read at
+/// its start and what the controller did with it).
 /// A non-finite command or plant state stops a period (step() returns its StepStatus, the plant
 /// keeps its last finite state) and run() with a DivergenceError, the log kept up to it.
 /// With a thruster layout (sim/thruster_loop.hpp) h₀ is allocated to the thrusters and the
@@ -28,59 +30,6 @@
 
 namespace uvms {
 
-/// Everything recorded by a closed-loop run, one row per logged control period (row-major:
-/// recording a period writes contiguous memory).
-struct ClosedLoopLog {
-  VectorX t;             ///< [s]
-  MatrixXr p0_W;         ///< vehicle position (N × 3)
-  MatrixXr Q0;           ///< vehicle attitude [η, ε] (N × 4)
-  MatrixXr nu0;          ///< vehicle twist (N × 6)
-  MatrixXr q, qdot;      ///< joints (N × n)
-  MatrixXr q_d, qdot_d;  ///< desired joints from the inverse kinematics (N × n)
-  MatrixXr p_e, p_e_d;   ///< end-effector position, actual and desired (N × 3)
-  MatrixXr Q_e, Q_e_d;   ///< end-effector attitude, actual and desired (N × 4)
-  MatrixXr e_p;          ///< end-effector position error p_d,e − p_e, inertial (N × 3)
-  MatrixXr e_o;          ///< end-effector orientation error: ε of Q_e⁻¹ ⊗ Q_d,e (N × 3)
-  MatrixXr h0;           ///< vehicle generalized force applied, Eq. (18) and faults (N × 6)
-  MatrixXr tau;          ///< joint torques applied, Eq. (17) and faults (N × n)
-  MatrixXr theta_hat;    ///< θ̂ of every body, body-major (N × 9(n+1))
-  // with thrusters (0 columns / empty for the ideal layout):
-  MatrixXr thrust;           ///< thrust commands of the allocator (N × thrusters) [N]
-  MatrixXr h0_achieved;      ///< B u, the allocated part of h₀ (N × 6)
-  VectorX dofs_limited;      ///< the allocator's limited DOFs, bit k = DOF k (N)
-  VectorX alloc_iterations;  ///< its active-set iterations (N)
-  Eigen::Index rows = 0;
-
-  void resize(Eigen::Index N, int n, int thrusters = 0) {
-    rows = N;
-    t.resize(N);
-    for (MatrixXr* m : {&p0_W, &p_e, &p_e_d, &e_p, &e_o}) m->resize(N, 3);
-    for (MatrixXr* m : {&Q0, &Q_e, &Q_e_d}) m->resize(N, 4);
-    for (MatrixXr* m : {&nu0, &h0}) m->resize(N, 6);
-    for (MatrixXr* m : {&q, &qdot, &q_d, &qdot_d, &tau}) m->resize(N, n);
-    theta_hat.resize(N, kParamsPerBody * (n + 1));
-    const Eigen::Index Nt = thrusters > 0 ? N : 0;
-    thrust.resize(Nt, thrusters);
-    h0_achieved.resize(Nt, 6);
-    dofs_limited.resize(Nt);
-    alloc_iterations.resize(Nt);
-  }
-  /// Keep the first `r` rows (after a divergence). Allocates.
-  void truncate(Eigen::Index r) {
-    rows = r;
-    t.conservativeResize(r);
-    for (MatrixXr* m : {&p0_W, &Q0, &nu0, &q, &qdot, &q_d, &qdot_d, &p_e, &p_e_d, &Q_e, &Q_e_d,
-                        &e_p, &e_o, &h0, &tau, &theta_hat})
-      m->conservativeResize(r, m->cols());
-    if (thrust.rows() > 0) {
-      thrust.conservativeResize(r, thrust.cols());
-      h0_achieved.conservativeResize(r, 6);
-      dofs_limited.conservativeResize(r);
-      alloc_iterations.conservativeResize(r);
-    }
-  }
-};
-
 /// Trajectory, inverse kinematics, controller and plant, stepped together.
 class ClosedLoop {
  public:
@@ -100,8 +49,8 @@ class ClosedLoop {
         traj_(trajectory),
         dt_(dt_control),
         substeps_(plant_substeps),
-        theta_(VectorX::Zero(kParamsPerBody * plant.n_bodies())),
         x_read_(plant.n_links()),
+        ee_data_(plant),
         tau_cmd_(VectorX::Zero(plant.n_links())),
         faults_(faults, plant),
         thr_(thrusters) {
@@ -207,76 +156,67 @@ class ClosedLoop {
 
   [[nodiscard]] int plant_substeps() const noexcept { return substeps_; }
 
-  /// Run n_steps control periods, logging every `log_every`-th one (resizes `log` first).
+  /// Run n_steps control periods, recording period k in `log` when k is a multiple of
+  /// `log_every` (⌈n_steps / log_every⌉ rows; sim/cycle_log.hpp: the state read at the start of
+  /// the period, the reference at its time, the end-effector pose and errors of that state, the
+  /// IK output, the command sent, θ̂ after the update, with thrusters the allocator's report;
+  /// timings zero). `log` is rebuilt when it is too small or for another chain or thruster count
+  /// (allocates then, not in the loop), and cleared. With log_every 1 the rows equal those of
+  /// `uvms-rt --mode lockstep` bit for bit (the same control() and actuate()).
   /// Throws DivergenceError at the first period that is not ok() (its number counted from 1),
-  /// with `log` cut to the rows logged before it and the plant at its last finite state.
-  void run(Eigen::Index n_steps, ClosedLoopLog& log, int log_every = 1) {
+  /// with `log` holding the rows of the periods before it and the plant at its last finite state.
+  void run(Eigen::Index n_steps, CycleLog& log, int log_every = 1) {
     if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
     if (log_every < 1) detail::fail("log_every", "must be >= 1", std::to_string(log_every));
-    const Eigen::Index rows = n_steps / log_every;
-    log.resize(rows, sim_.model().n_links(), thr_.active() ? thr_.size() : 0);
-    Eigen::Index r = 0;
-    for (Eigen::Index k = 0; k < n_steps; ++k) {
-      const StepStatus s = step();
-      if (!s.ok()) {
-        log.truncate(r);
-        throw sim_.divergence_error(s, k + 1, "closed loop", "control period");
-      }
-      if ((k + 1) % log_every == 0 && r < rows) record(log, r++);
-    }
-  }
-
-  /// Run n_steps control periods recording each one's row of the per-cycle log
-  /// (sim/cycle_log.hpp: the state read, the reference at its time, the IK output, the command
-  /// sent, θ̂ after the update, with thrusters the allocator's report; timings zero). `log` is
-  /// rebuilt first when it is too small or for another chain or thruster count (allocates then,
-  /// not in the loop); its rows equal those of `uvms-rt --mode lockstep` bit for bit (the same
-  /// control() and actuate()). Throws DivergenceError as run() does, with `log` holding the
-  /// rows of the periods before it.
-  void run_cycles(Eigen::Index n_steps, CycleLog& log) {
-    if (n_steps < 0) detail::fail("n_steps", "must be >= 0", std::to_string(n_steps));
     const int n = sim_.model().n_links();
     const int m = thr_.active() ? thr_.size() : 0;
-    if (log.n_links() != n || log.n_thrusters() != m || log.capacity() < n_steps)
-      log = CycleLog(n, n_steps, m);
+    const Eigen::Index rows = n_steps / log_every + (n_steps % log_every != 0 ? 1 : 0);
+    if (log.n_links() != n || log.n_thrusters() != m || log.capacity() < rows)
+      log = CycleLog(n, rows, m);
     log.clear();
     const CycleTiming timing;
-    const AllocationReport* report = thr_.active() ? &thr_.report() : nullptr;
     for (Eigen::Index k = 0; k < n_steps; ++k) {
       x_read_ = sim_.state();  // same sizes: no allocation
       const double t = sim_.time();
       control(x_read_, t);
-      if (report != nullptr) report = &thr_.report();  // the stage after the faults due at t
-      log.record(
-          CycleRecord{t, x_read_, ref_, ik_.desired(), h0_cmd_, tau_cmd_, ctrl_, timing, report});
+      const bool logged = k % log_every == 0;
+      if (logged) {
+        // with thrusters, the stage after the faults due at t
+        const AllocationReport* report = thr_.active() ? &thr_.report() : nullptr;
+        log.record(CycleRecord{t, x_read_, ref_, track_end_effector(x_read_), ik_.desired(),
+                               h0_cmd_, tau_cmd_, ctrl_, timing, report});
+      }
       const Vector6 h0 = h0_cmd_;
       const StepStatus s = actuate(h0, tau_cmd_);
       if (!s.ok()) {
-        log.drop_last();  // the period did not complete
+        if (logged) log.drop_last();  // the period did not complete
         throw sim_.divergence_error(s, k + 1, "closed loop", "control period");
       }
     }
   }
 
+  /// The end-effector of state x (the plant's forward kinematics) against the reference of the
+  /// last control(): what a log row records with the state read. No allocation.
+  const EndEffectorTracking& track_end_effector(const State& x) noexcept {
+    ee_.track(sim_.model(), ee_data_, x, ref_);
+    return ee_;
+  }
+
   /// End-effector tracking error of the plant's current state against the reference at the
-  /// current time: e_p = p_d,e − p_e (inertial) and e_o = ε of Q_e⁻¹ ⊗ Q_d,e, as run() logs them.
+  /// current time, as a log row has them (e_p = p_d,e − p_e inertial, e_o = ε of Q_e⁻¹ ⊗ Q_d,e):
+  /// after run(), the final errors (the state after the last period is no row of its log).
   void end_effector_error(Vector3& e_p, Vector3& e_o) {
-    const State& x = sim_.state();
-    ChainData& data = sim_.data();
-    forward_kinematics(sim_.model(), data, x.p0_W, x.Q0, x.q);
-    const Transform& T = data.T_W[sim_.model().n_links() + 1];
-    const PoseReference ref = traj_.evaluate(sim_.time());
-    e_p = ref.p - T.r;
-    e_o = quat_error(rotation_to_quat(T.R), ref.Q).tail<3>();
+    EndEffectorTracking ee;
+    ee.track(sim_.model(), ee_data_, sim_.state(), traj_.evaluate(sim_.time()));
+    e_p = ee.e_p;
+    e_o = ee.e_o;
   }
 
   /// End-effector pose of the plant's current state.
   [[nodiscard]] Pose end_effector_pose() {
-    ChainData& data = sim_.data();
-    const State& x = sim_.state();
-    forward_kinematics(sim_.model(), data, x.p0_W, x.Q0, x.q);
-    const Transform& T = data.T_W[sim_.model().n_links() + 1];
-    return Pose{T.r, rotation_to_quat(T.R)};
+    EndEffectorTracking ee;
+    ee.track(sim_.model(), ee_data_, sim_.state(), ref_);
+    return Pose{ee.p, ee.Q};
   }
 
   [[nodiscard]] Simulator& simulator() noexcept { return sim_; }
@@ -297,42 +237,6 @@ class ClosedLoop {
     return s;
   }
 
-  void record(ClosedLoopLog& log, Eigen::Index r) noexcept {
-    const State& x = sim_.state();
-    const Desired& d = ik_.desired();
-    ChainData& data = sim_.data();
-    forward_kinematics(sim_.model(), data, x.p0_W, x.Q0, x.q);
-    const Transform& T = data.T_W[sim_.model().n_links() + 1];
-    const Vector4 Q_e = rotation_to_quat(T.R);
-    // the reference the controller tracked during this period
-    log.t[r] = sim_.time();
-    log.p0_W.row(r) = x.p0_W.transpose();
-    log.Q0.row(r) = x.Q0.transpose();
-    log.nu0.row(r) = x.nu0.transpose();
-    log.q.row(r) = x.q.transpose();
-    log.qdot.row(r) = x.qdot.transpose();
-    log.q_d.row(r) = d.q.transpose();
-    log.qdot_d.row(r) = d.qdot.transpose();
-    const PoseReference ref = traj_.evaluate(sim_.time());
-    log.p_e.row(r) = T.r.transpose();
-    log.p_e_d.row(r) = ref.p.transpose();
-    log.Q_e.row(r) = Q_e.transpose();
-    log.Q_e_d.row(r) = ref.Q.transpose();
-    log.e_p.row(r) = (ref.p - T.r).transpose();
-    log.e_o.row(r) = quat_error(Q_e, ref.Q).tail<3>().transpose();
-    log.h0.row(r) = h0_cmd_.transpose();
-    log.tau.row(r) = tau_cmd_.transpose();
-    ctrl_.theta_hat_into(theta_);
-    log.theta_hat.row(r) = theta_.transpose();
-    if (thr_.active()) {
-      const AllocationReport& a = thr_.report();
-      log.thrust.row(r) = a.thrust.transpose();
-      log.h0_achieved.row(r) = a.achieved.transpose();
-      log.dofs_limited[r] = a.dofs_limited;
-      log.alloc_iterations[r] = a.iterations;
-    }
-  }
-
   /// The clock of control(x, t): no timing.
   struct NoClock {
     [[nodiscard]] static std::int64_t now() noexcept { return 0; }
@@ -345,8 +249,9 @@ class ClosedLoop {
   PoseReference ref_;
   double dt_;
   int substeps_;
-  VectorX theta_;
-  State x_read_;  // run_cycles(): the state read at the start of a period
+  State x_read_;       // run(): the state read at the start of a period
+  ChainData ee_data_;  // the end-effector's forward kinematics of a logged state
+  EndEffectorTracking ee_;
   Vector6 h0_cmd_ = Vector6::Zero();
   VectorX tau_cmd_;
   FaultInjector faults_;

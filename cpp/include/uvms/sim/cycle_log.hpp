@@ -1,10 +1,17 @@
 #pragma once
 /// @file
 /// The per-cycle log: one row per control cycle, what the controller saw and did in it. One
-/// schema for every writer: `ClosedLoop::run_cycles` (Python `ClosedLoop.run_cycles`, `uvms
-/// run`) and the RT cycle of `uvms-rt` (rt/cycle.hpp) fill the same columns from the same
-/// table, kCycleColumns below, which declares each column once: its name, its width per row, its
-/// unit, its dtype and how it is read from a CycleRecord. Adding a column is one entry there.
+/// schema for every writer: `ClosedLoop::run` (Python `ClosedLoop.run`, `uvms run`, the case
+/// study, the fault table, the campaigns) and the RT cycle of `uvms-rt` (rt/cycle.hpp) fill the
+/// same columns from the same table, kCycleColumns below, which declares each column once: its
+/// name, its width per row, its unit, its dtype and how it is read from a CycleRecord. Adding a
+/// column is one entry there.
+///
+/// Row k is control period k as the controller met it: the state read at the start of the
+/// period (plant time t = k·dt), the reference at t, the end-effector pose of that state and its
+/// error against that reference, the inverse kinematics' output, the command sent for the period
+/// and θ̂ after the period's update. The state after the last period is no row: read it from the
+/// loop after the run (ClosedLoop::end_effector_error(), the final errors of a run).
 ///
 /// Storage is preallocated (STYLE.md §5): record() copies a row into fixed-capacity buffers
 /// without allocation; when a run has more cycles than the capacity, the oldest rows are
@@ -31,7 +38,9 @@
 #include "uvms/control/adaptive_controller.hpp"
 #include "uvms/control/allocation.hpp"
 #include "uvms/control/reference.hpp"
+#include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/chain.hpp"
+#include "uvms/spatial/quaternion.hpp"
 #include "uvms/types.hpp"
 
 namespace uvms {
@@ -53,14 +62,37 @@ struct CycleTiming {
   std::int64_t allocation_ns = 0;  ///< with thrusters: the allocator's compute time
 };
 
+/// The end-effector of a state read against the reference at its time: the pose of frame n+1
+/// (p_e inertial, Q_e = [η, ε]) and the tracking errors e_p = p_d,e − p_e (inertial) and
+/// e_o = ε of Q_e⁻¹ ⊗ Q_d,e, the errors the paper's Figs. 1-2 plot.
+struct EndEffectorTracking {
+  Vector3 p = Vector3::Zero();
+  Vector4 Q = Vector4(1.0, 0.0, 0.0, 0.0);
+  Vector3 e_p = Vector3::Zero();
+  Vector3 e_o = Vector3::Zero();
+
+  /// From the forward kinematics (1) of x on `model` (the plant's), in `data`. No allocation.
+  void track(const ChainModel& model, ChainData& data, const State& x,
+             const PoseReference& ref) noexcept {
+    forward_kinematics(model, data, x.p0_W, x.Q0, x.q);
+    const Transform& T = data.T_W[model.n_links() + 1];
+    p = T.r;
+    Q = rotation_to_quat(T.R);
+    e_p = ref.p - p;
+    e_o = quat_error(Q, ref.Q).tail<3>();
+  }
+};
+
 /// What one cycle saw and did: the state read at plant time t, the end-effector reference at t,
-/// the inverse kinematics' output, the command sent (after saturation and safety), the
-/// controller after its update, the timings, and with thrusters the allocator's report of the
-/// cycle (null for the ideal layout; its thrusts are the ones sent).
+/// the end-effector pose of the state read and its errors, the inverse kinematics' output, the
+/// command sent (after saturation and safety), the controller after its update, the timings, and
+/// with thrusters the allocator's report of the cycle (null for the ideal layout; its thrusts are
+/// the ones sent).
 struct CycleRecord {
   double t;
   const State& x;
   const PoseReference& ref;
+  const EndEffectorTracking& ee;
   const Desired& desired;
   const Vector6& h0;
   const VectorX& tau;
@@ -159,6 +191,15 @@ inline constexpr std::array kCycleColumns{
                       [](const CycleRecord& r, double* p) { detail::put(p, r.ref.p); }),
     detail::f8_column("Q_ref", 4, 0, 0, "1", "end-effector attitude reference at t [eta, eps]",
                       [](const CycleRecord& r, double* p) { detail::put(p, r.ref.Q); }),
+    detail::f8_column("p_e", 3, 0, 0, "m", "end-effector position, inertial (state read)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.ee.p); }),
+    detail::f8_column("Q_e", 4, 0, 0, "1", "end-effector attitude [eta, eps] (state read)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.ee.Q); }),
+    detail::f8_column("e_p", 3, 0, 0, "m", "end-effector position error p_ref - p_e, inertial",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.ee.e_p); }),
+    detail::f8_column("e_o", 3, 0, 0, "1",
+                      "end-effector orientation error: eps of Q_e^-1 * Q_ref (Figs. 1-2)",
+                      [](const CycleRecord& r, double* p) { detail::put(p, r.ee.e_o); }),
     detail::f8_column("q_d", 0, 1, 0, "rad | m", "desired joints (inverse kinematics)",
                       [](const CycleRecord& r, double* p) { detail::put(p, r.desired.q); }),
     detail::f8_column("qdot_d", 0, 1, 0, "rad/s | m/s", "desired joint rates (inverse kinematics)",
@@ -209,7 +250,8 @@ inline constexpr std::array kCycleColumns{
                       "bit 0 safe command sent, 1 state missing, 2 stale state (CycleFlags)",
                       [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.flags; }),
     detail::thruster_i8_column(
-        "allocation_ns", "ns", true, "allocator compute time (within controller_ns)",
+        "allocation_ns", "ns",
+        true, "allocator compute time (within controller_ns)",
         [](const CycleRecord& r, std::int64_t* p) { *p = r.timing.allocation_ns; }),
 };
 
@@ -310,9 +352,10 @@ class CycleLog {
   /// values of the column's type T: double or std::int64_t). No allocation.
   template <typename T>
   void copy_column(std::size_t c, T* out) const noexcept {
-    const T* base = data<T>() + offset_[c];
     const auto w = static_cast<std::size_t>(width_[c]);
     const std::int64_t N = size();
+    if (w == 0 || N == 0) return;  // nothing to copy (an absent column has no storage)
+    const T* base = data<T>() + offset_[c];
     const std::int64_t start = count_ > cap_ ? count_ % cap_ : 0;
     const auto first = static_cast<std::size_t>(std::min(N, cap_ - start));
     std::memcpy(out, base + static_cast<std::size_t>(start) * w, sizeof(T) * first * w);
@@ -324,6 +367,17 @@ class CycleLog {
     std::vector<T> v(static_cast<std::size_t>(size() * width_[c]));
     copy_column(c, v.data());
     return v;
+  }
+  /// The retained rows of float column `name` as a size() × width matrix (allocates: after
+  /// the loop). An absent column gives size() × 0; a name that is no float column, 0 × 0.
+  [[nodiscard]] MatrixXr matrix(const char* name) const {
+    const int c = cycle_column_index(name);
+    if (c < 0 || kCycleColumns[static_cast<std::size_t>(c)].type != LogColumn::kFloat64)
+      return MatrixXr();
+    const auto col = static_cast<std::size_t>(c);
+    MatrixXr m(size(), width_[col]);
+    copy_column(col, m.data());
+    return m;
   }
   /// Value k (chronological row, component j) of float column c.
   [[nodiscard]] double at(std::size_t c, std::int64_t k, int j = 0) const noexcept {
