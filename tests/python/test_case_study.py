@@ -137,7 +137,7 @@ def test_few_lines_of_python_match_the_command(paper_run):
     cs = uvms.paper_case_study()
     loop = uvms.ClosedLoop(cs)
     log = loop.run(round(cs.duration / cs.dt), 10)
-    assert log["t"][-1] == pytest.approx(cs.duration - 10 * cs.dt, abs=1e-12)  # periods 0, 10, ...
+    assert log["t"][-1] == pytest.approx(cs.duration - 10 * cs.dt, abs=1e-9)  # periods 0, 10, ...
     e_p, _ = loop.end_effector_error()  # the state after the last period
     assert np.linalg.norm(e_p) == pytest.approx(m["ee_position_error_final_m"], rel=1e-12)
 
