@@ -103,16 +103,19 @@ def _norms(a: np.ndarray) -> np.ndarray:
 
 
 def error_metrics(run: Run) -> dict[str, float]:
-    """End-effector errors during the motion (the logged states of 0 < t <= the motion's end:
-    the state at t = 0 is the start, on the reference) and at the end (the plant after the last
-    period), and effort figures (the logged commands)."""
+    """End-effector errors during the motion (the states of 0 < t <= the motion's end, logged
+    or the plant after the last period: the state at t = 0 is the start, on the reference) and
+    at the end (the plant after the last period), and effort figures (the logged commands)."""
     t = run.log["t"]
-    motion_end = run.case.n_travels * run.case.travel_time
-    motion = (t > 0.0) & (t <= motion_end + 1e-9)
     ep = _norms(run.log["e_p"])
     eo = _norms(run.log["e_o"])
-    ep_final = float(np.linalg.norm(run.end.e_p)) if run.end is not None else float(ep[-1])
-    eo_final = float(np.linalg.norm(run.end.e_o)) if run.end is not None else float(eo[-1])
+    if run.end is not None:  # the state after the last period (no row of the log)
+        t = np.append(t, run.end.t)
+        ep = np.append(ep, np.linalg.norm(run.end.e_p))
+        eo = np.append(eo, np.linalg.norm(run.end.e_o))
+    motion_end = run.case.n_travels * run.case.travel_time
+    motion = (t > 0.0) & (t <= motion_end + 1e-9)
+    ep_final, eo_final = float(ep[-1]), float(eo[-1])
     h0 = run.log["h0"]
     tau = run.log["tau"]
     return {

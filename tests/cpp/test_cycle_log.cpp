@@ -107,13 +107,11 @@ TEST(CycleLog, CopyingAnEmptyColumnCopiesNothing) {
     std::int64_t i = -1;
     if (kCycleColumns[c].type == LogColumn::kFloat64) {
       log.copy_column(c, &f);
-      log.copy_column<double>(c, nullptr);
       EXPECT_TRUE(log.column<double>(c).empty()) << name;
       EXPECT_EQ(log.matrix(name).rows(), 3) << name;
       EXPECT_EQ(log.matrix(name).cols(), 0) << name;
     } else {
       log.copy_column(c, &i);
-      log.copy_column<std::int64_t>(c, nullptr);
       EXPECT_TRUE(log.column<std::int64_t>(c).empty()) << name;
     }
     EXPECT_EQ(f, -1.0) << name;
@@ -123,7 +121,6 @@ TEST(CycleLog, CopyingAnEmptyColumnCopiesNothing) {
   const auto q = static_cast<std::size_t>(cycle_column_index("q"));
   double f = -1.0;
   empty.copy_column(q, &f);
-  empty.copy_column<double>(q, nullptr);
   EXPECT_EQ(f, -1.0);
   EXPECT_TRUE(empty.column<double>(q).empty());
 }

@@ -744,7 +744,7 @@ def test_animate_the_log_of_uvms_paper_on_either_platform(tmp_path: Path) -> Non
         motion = ua.read_motion(log)
         with np.load(log) as z:
             np.testing.assert_array_equal(motion.q, z["q"])
-            np.testing.assert_array_equal(motion.p_ref, z["p_e_d"])
+            np.testing.assert_array_equal(motion.p_ref, z["p_ref"])
         assert motion.meta["writer"] == "uvms paper"
         assert motion.meta["model"]["n_links"] == n
         info = ua.animate(log, out / "a.gif", fps=10.0, size=(160, 120))

@@ -115,7 +115,7 @@ def test_saturated_run_freezes_the_vehicle_adaptation_on_the_limited_dofs_only()
         assert len(limited_rows) > 2000, len(limited_rows)  # measured 9883 of 20000 frozen
         worst_limited, free_moves, link_moves = 0.0, 0, 0
         for r in limited_rows:
-            R = uvms.quat_to_rotation(log["Q0"][r])  # the state read by period r + 1
+            R = uvms.quat_to_rotation(log["Q0"][r + 1])  # row r + 1: the state period r + 1 read
             mask = lim[r + 1]
             zf = R.T @ d[r, 3:6]
             zm = R.T @ d[r, 6:9]

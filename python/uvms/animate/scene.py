@@ -130,13 +130,15 @@ def _col(cols: Mapping[str, np.ndarray], name: str, src: str) -> np.ndarray:
 
 def _motion(cols: Mapping[str, np.ndarray], source: str, meta: dict[str, Any]) -> Motion:
     """The motion of the per-cycle log's columns (row k: the state period k read and the
-    reference at its time)."""
+    reference at its time; ``p_e_d``, the reference's name in ``paper_log.npz`` files written
+    before the one schema, is read too)."""
+    ref = "p_ref" if "p_ref" in cols else "p_e_d"
     return Motion(
         t=_col(cols, "t", source),
         p0_W=_col(cols, "p0_W", source),
         Q0=_col(cols, "Q0", source),
         q=_col(cols, "q", source),
-        p_ref=_col(cols, "p_ref", source) if "p_ref" in cols else None,
+        p_ref=_col(cols, ref, source) if ref in cols else None,
         h0=_col(cols, "h0", source) if "h0" in cols else None,
         source=source,
         meta=meta,
