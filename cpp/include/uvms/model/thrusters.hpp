@@ -236,7 +236,10 @@ inline void validate_health(const ThrusterLayout& layout, const ThrusterHealthMa
 inline void apply_health(const ThrusterLayout& layout, const ThrusterHealthMask& health,
                          Matrix6T& B, VectorT& lower, VectorT& upper) {
   validate_health(layout, health);
-  B = allocation_matrix(layout);
+  // column by column: GCC 12 warns falsely (-Wstringop-overflow) on a whole-matrix copy here
+  const Matrix6T B_layout = allocation_matrix(layout);
+  B.resize(6, B_layout.cols());
+  for (Eigen::Index j = 0; j < B_layout.cols(); ++j) B.col(j) = B_layout.col(j);
   thrust_limits(layout, lower, upper);
   for (int i = 0; i < layout.size(); ++i) {
     const ThrusterHealth& h = health[i];
