@@ -377,7 +377,8 @@ TEST(RtCycle, WithThrustersInProcessRowsEqualClosedLoopRunCyclesBitForBit) {
     EXPECT_TRUE(same_column(rows, ref, c)) << kCycleColumns[c].name;
     ++compared;
   }
-  EXPECT_EQ(compared, 20);  // the 13 columns of the ideal actuator and 7 of the allocator
+  // the 17 columns of the ideal actuator (the end effector's 4 among them) and 7 of the allocator
+  EXPECT_EQ(compared, 24);
   // the plants moved alike (the in-process plant applied the thrusts through its model)
   EXPECT_EQ(a.simulator().state().p0_W, b.simulator().state().p0_W);
   EXPECT_EQ(a.simulator().state().q, b.simulator().state().q);
