@@ -80,7 +80,15 @@ def interrupt() -> Callable[..., tuple[int, str, str]]:
     def run(
         cmd: Sequence[str], ready: Callable[[subprocess.Popen[str]], object], timeout: float = 60
     ) -> tuple[int, str, str]:
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        # the child gets SIGINT's default action, as from a terminal: a test run started in the
+        # background by a shell without job control inherits SIGINT ignored, which Python keeps
+        proc = subprocess.Popen(
+            cmd,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+        )
         try:
             ready(proc)
             proc.send_signal(signal.SIGINT)
