@@ -67,7 +67,6 @@ install(TARGETS _core LIBRARY DESTINATION uvms COMPONENT python)
 install(FILES "${PROJECT_SOURCE_DIR}/scenarios/paper.yaml"
               "${PROJECT_SOURCE_DIR}/scenarios/bluerov2_alpha5.yaml"
               "${PROJECT_SOURCE_DIR}/scenarios/bluerov2_alpha5_thrusters.yaml"
-              "${PROJECT_SOURCE_DIR}/scenarios/bluerov2_alpha5_urdf.yaml"
         DESTINATION uvms/scenarios COMPONENT python)
 # The shipped robots (URDF and hydrodynamics files), beside the scenarios that use them.
 install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenarios/robots" DESTINATION uvms/scenarios

@@ -1,14 +1,17 @@
-# The second platform: a BlueROV2 Heavy carrying a Reach Alpha 5 (the named model
-# bluerov2_alpha5, cpp/include/uvms/model/bluerov2_alpha5.hpp, where every number's source and
-# every assumption is written), holding an end-effector line in a current. The same controller
-# code as the paper's case study (scenarios/paper.yaml): 9 parameters per body, 45 in all,
-# initial estimates 1.3 x the true restoring entries and 0 for the current ones.
+# The second platform: a BlueROV2 Heavy carrying a Reach Alpha 5, holding an end-effector line
+# in a current. The arm is read from its URDF (robots/alpha5/alpha5.urdf) and hydrodynamics file
+# (robots/alpha5/alpha5_hydrodynamics.yaml, keyed by link name), the vehicle from von Benzon
+# Table A1: the same model as the named one, uvms.model("bluerov2_alpha5")
+# (cpp/include/uvms/model/bluerov2_alpha5.hpp, where every number's source and every assumption
+# is written); tests/python/test_urdf.py checks that both give the same ChainParameters to 1e-12
+# and the same closed-loop run to 1e-9. The same controller code as the paper's case study
+# (scenarios/paper.yaml): 9 parameters per body, 45 in all, initial estimates 1.3 x the true
+# restoring entries and 0 for the current ones.
 # Run: `uvms run scenarios/bluerov2_alpha5.yaml --out DIR --figures`; the adaptation on/off
 # table of the README: `uvms paper --scenario scenarios/bluerov2_alpha5.yaml --out DIR`.
 #
 # Written by uvms.dump_scenario() from the named model and the values below, then commented by
-# hand; the plant equals uvms.parameters_by_name("bluerov2_alpha5") with the current set
-# (tests/python/test_bluerov2_alpha5.py).
+# hand, with the plant's mount, joints, links and tool replaced by the `arm:` entry.
 #
 # Choices for this vehicle (ours; the reason for each is beside it below):
 #  - current 0.25 m/s (0.15 north, 0.2 east): a moderate harbour current, about a quarter of the
@@ -38,125 +41,32 @@ plant:
     rho: 1000  # water density [kg/m^3]
     g: 9.82  # [m/s^2]
     current_W: [0.15, 0.2, 0]  # ocean current, inertial NED [m/s]: 0.25 m/s, see the header
+  # the BlueROV2 Heavy alone (von Benzon Table A1) with the trim float's volume (0.699 L at
+  # (0.19, 0, -0.10) m, the wet weight of the housing and links 1-4); the arm's housing,
+  # m3_inline_link, is folded into it from the URDF (base_links: fold), as the named model does
   vehicle:  # body 0
     name: vehicle
-    mass: 13.734  # [kg], > 0
-    r_G: [0.0023440039318479685, -0.00012131061598951508, 0.002231348623853211]  # centre of gravity, body frame [m]
-    I_G:  # inertia about the CoG [kg m^2], SPD
-      - [0.26400169785905575, 0.00022247365792922677, -0.004140085123509174]
-      - [0.00022247365792922677, 0.23869238808512058, 0.00021448722972477067]
-      - [-0.004140085123509174, 0.00021448722972477067, 0.37476308597888264]
-    volume: 0.014256  # displaced volume [m^3], > 0
-    r_B: [0.010824845679012344, -3.303872053872054e-05, -0.012871071829405164]  # centre of buoyancy [m]
+    mass: 13.5  # [kg], > 0
+    r_G: [0, 0, 0]  # centre of gravity, body frame [m]
+    I_G: {diagonal: [0.26, 0.23, 0.37]}  # inertia about the CoG [kg m^2], SPD
+    volume: 0.014099  # displaced volume [m^3], > 0: 0.0134 + 0.000699
+    r_B: [0.00941981700829846, 0, -0.01446201858287822]  # centre of buoyancy [m]
     M_A: {diagonal: [6.36, 7.12, 18.68, 0.189, 0.135, 0.222]}  # added mass about the origin, symmetric PSD
     damping:
       D_lin: {diagonal: [13.7, 0, 33, 0, 0.8, 0]}  # linear damping [N s/m, N m s]
       D_quad: [141, 217, 190, 1.19, 0.47, 1.5]  # diagonal quadratic damping
       drag_norm: 0  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
       r_D: [0, 0, 0]  # damping reference point [m]
-  mount:  # arm base (DH frame 0) in the vehicle frame
-    R: {diagonal: [1, 1, 1]}
-    r: [0.19, 0, 0.131]  # [m]
-  tool:  # end-effector frame in frame n
-    R:
-      - [6.123233995736766e-17, 1, 0]
-      - [-1, 6.123233995736766e-17, 0]
-      - [0, 0, 1]
-    r: [0, 0, 0]  # [m]
-  joints:  # standard DH: A_i = Rz(theta + q) Tz(d) Tx(a) Rx(alpha) [m, rad]
-    - {type: revolute, a: 0.02, alpha: 1.5707963267948966, d: 0.0462, theta: 3.141592653589793, friction: 0}
-    - {type: revolute, a: 0.1507053084665567, alpha: 3.141592653589793, d: 0, theta: -1.3021582029078473, friction: 0}
-    - {type: revolute, a: 0.02, alpha: -1.5707963267948966, d: 0, theta: -1.3021582029078473, friction: 0}
-    - {type: revolute, a: 0, alpha: 1.5707963267948966, d: -0.18, theta: 1.5707963267948966, friction: 0}
-  links:  # bodies 1..n, each in its DH frame
-    -
-      name: alpha_link1
-      mass: 0.161  # [kg], > 0
-      r_G: [-0.012254000000000001, -0.021161999999999997, -0.0001120000000000013]  # centre of gravity, body frame [m]
-      I_G:  # inertia about the CoG [kg m^2], SPD
-        - [0.00010946899999999999, -2.9828e-05, 8.079999999999982e-07]
-        - [-2.9828e-05, 4.3987e-05, 5.439999999999951e-07]
-        - [8.079999999999982e-07, 5.439999999999951e-07, 0.000122362]
-      volume: 3.2e-05  # displaced volume [m^3], > 0
-      r_B: [-0.018000000000000002, -0.015199999999999998, 0.003999999999999999]  # centre of buoyancy [m]
-      M_A:  # added mass about the origin, symmetric PSD
-        - [0.0502654824574367, 0, 0, 0, 0, 0.0008293804605477056]
-        - [0, 0, 0, 0, 0, 0]
-        - [0, 0, 0.0502654824574367, -0.0008293804605477056, 0.001005309649148734, 0]
-        - [0, 0, -0.0008293804605477056, 2.038684192669537e-05, -1.658760921095411e-05, 0]
-        - [0, 0, 0.001005309649148734, -1.6587609210954113e-05, 2.010619298297468e-05, 0]
-        - [0.0008293804605477056, 0, 0, 0, 0, 2.038684192669537e-05]
-      damping:
-        D_lin: {diagonal: [0, 0, 0, 0, 0, 0]}  # linear damping [N s/m, N m s]
-        D_quad: [0.88, 0, 0.88, 1.76e-06, 0, 1.76e-06]  # diagonal quadratic damping
-        drag_norm: 0  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
-        r_D: [-0.02, -0.0165, 0]  # damping reference point [m]
-    -
-      name: alpha_link2
-      mass: 0.38  # [kg], > 0
-      r_G: [-0.07714230846655669, 9.099999999999991e-05, 0.000734]  # centre of gravity, body frame [m]
-      I_G:  # inertia about the CoG [kg m^2], SPD
-        - [8.2697e-05, -7.4836e-05, -1.8660000000000091e-06]
-        - [-7.4836e-05, 0.0008471479999999999, -3.170000000000026e-07]
-        - [-1.8660000000000091e-06, -3.170000000000026e-07, 0.0008684829999999999]
-      volume: 0.000218  # displaced volume [m^3], > 0
-      r_B: [-0.0747053084665567, -1.2246467991473531e-19, 0.001]  # centre of buoyancy [m]
-      M_A:  # added mass about the origin, symmetric PSD
-        - [0.013278958244028615, -0.04823581582143399, 0, 0, 0, 0.0036418040945182663]
-        - [-0.04823581582143399, 0.17521660097135897, 0, 0, 0, -0.013228853373337601]
-        - [0, 0, 0.1884955592153876, 0, 0.014231414720761764, 0]
-        - [0, 0, 0, 2.4898046707553655e-05, -9.044215466518874e-05, 0]
-        - [0, 0, 0.014231414720761764, -9.044215466518874e-05, 0.001403002938238811, 0]
-        - [0.0036418040945182663, -0.013228853373337601, 0, 0, 0, 0.0013522076032158406]
-      damping:
-        D_lin: {diagonal: [0, 0, 0, 0, 0, 0]}  # linear damping [N s/m, N m s]
-        D_quad: [0, 3.3, 3.3, 0, 0.000348046875, 0.000348046875]  # diagonal quadratic damping
-        drag_norm: 0  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
-        r_D: [-0.0755, 0, 0]  # damping reference point [m]
-    -
-      name: alpha_link3
-      mass: 0.142  # [kg], > 0
-      r_G: [-0.008812, -0.00014800000000000102, -0.01666]  # centre of gravity, body frame [m]
-      I_G:  # inertia about the CoG [kg m^2], SPD
-        - [6.359599999999999e-05, -8.019999999999987e-07, 2.1363e-05]
-        - [-8.019999999999987e-07, 7.5158e-05, 3.369999999999979e-07]
-        - [2.1363e-05, 3.369999999999979e-07, 4.0651e-05]
-      volume: 3.2e-05  # displaced volume [m^3], > 0
-      r_B: [-0.018000000000000002, -0.029, -0.003999999999999998]  # centre of buoyancy [m]
-      M_A:  # added mass about the origin, symmetric PSD
-        - [0.0502654824574367, 0, 0, 0, -0.0008293804605477056, 0]
-        - [0, 0.0502654824574367, 0, 0.0008293804605477056, 0, 0]
-        - [0, 0, 0, 0, 0, 0]
-        - [0, 0.0008293804605477056, 0, 2.038684192669537e-05, 0, 0]
-        - [-0.0008293804605477056, 0, 0, 0, 2.038684192669537e-05, 0]
-        - [0, 0, 0, 0, 0, 0]
-      damping:
-        D_lin: {diagonal: [0, 0, 0, 0, 0, 0]}  # linear damping [N s/m, N m s]
-        D_quad: [0.88, 0.88, 0, 1.76e-06, 1.76e-06, 0]  # diagonal quadratic damping
-        drag_norm: 0  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
-        r_D: [0, 0, -0.0165]  # damping reference point [m]
-    -
-      name: alpha_link4
-      mass: 0.355  # [kg], > 0
-      r_G: [-3e-05, 0.079119, 0.0014820000000000048]  # centre of gravity, body frame [m]
-      I_G:  # inertia about the CoG [kg m^2], SPD
-        - [0.0006159210000000001, 7.916e-06, 6.70000000000005e-08]
-        - [7.916e-06, 6.2574e-05, -4.2800000000003443e-07]
-        - [6.70000000000005e-08, -4.2800000000003443e-07, 0.000625307]
-      volume: 0.000134  # displaced volume [m^3], > 0
-      r_B: [0, 0.08299999999999999, 5.082284216461515e-18]  # centre of buoyancy [m]
-      M_A:  # added mass about the origin, symmetric PSD
-        - [0.26823007675795096, 0, 0, 0, 0, -0.012717167061731486]
-        - [0, 0, 0, 0, 0, 0]
-        - [0, 0, 0.26823007675795096, 0.012717167061731486, 0, 0]
-        - [0, 0, 0.012717167061731486, 0.001309361363743564, 0, 0]
-        - [0, 0, 0, 0, 0, 0]
-        - [-0.012717167061731486, 0, 0, 0, 0, 0.001309361363743564]
-      damping:
-        D_lin: {diagonal: [0, 0, 0, 0, 0, 0]}  # linear damping [N s/m, N m s]
-        D_quad: [5.66, 0.5026548245743669, 5.66, 0.0006513359295039491, 0, 0.0006513359295039491]  # diagonal quadratic damping
-        drag_norm: 0  # isotropic drag 1/2 rho C_D A [N s^2/m^2]
-        r_D: [0, 0.039335689045936394, 0]  # damping reference point [m]
+  arm:  # bodies 1..n: the chain between base_link and tip_link, converted to standard DH
+    urdf: robots/alpha5/alpha5.urdf
+    base_link: m3_inline_link  # the housing: DH frame 0
+    tip_link: alpha5_tcp  # the data sheet's tool frame
+    hydrodynamics: robots/alpha5/alpha5_hydrodynamics.yaml  # per link, keyed by link name
+    beyond_tip: ignore  # the jaw mechanism: massless (the jaws are in m1_link's inertial)
+    base_links: fold
+    # the housing in the vehicle's FLU frame: 0.19 m forward, 0.131 m below the CoG, rolled by
+    # pi (z down), i.e. the named model's mount (0.19, 0, 0.131) m NED with the NED axes
+    mount: {xyz: [0.19, 0, -0.131], rpy: [3.141592653589793, 0, 0]}
 
 # --- the controller's model (kinematics and feed-forward dynamics) -------------------
 nominal:  # the plant's parameters, with this environment

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -188,6 +190,48 @@ TEST(Urdf, TheIndustrialArmImportsAndReports) {
   ChainParameters c;
   attach_urdf_arm(c, arm, Transform{}, true);
   EXPECT_NO_THROW(ChainModel{c});
+}
+
+TEST(Urdf, ABasesFilesStayRelativeToTheBase) {
+  // a scenario in another directory on a base whose arm is a URDF: the base's `urdf` and
+  // `hydrodynamics` are relative to the base, the top file's own to the top file
+  namespace fs = std::filesystem;
+  const fs::path shipped = fs::path(UVMS_SCENARIO_DIR) / "bluerov2_alpha5.yaml";
+  const fs::path dir = fs::temp_directory_path() / "uvms_urdf_test_base" / "elsewhere";
+  fs::remove_all(dir.parent_path());
+  fs::create_directories(dir);
+  const std::string rel = fs::relative(shipped, dir).generic_string();
+  ASSERT_EQ(rel.rfind("../", 0), 0u) << rel;  // a relative base in another directory
+  { std::ofstream(dir / "child.yaml") << "base: " << rel << "\nname: child\n"; }
+  const Scenario want = load_scenario_file(shipped.string());
+  Scenario child = load_scenario_file((dir / "child.yaml").string());
+  EXPECT_EQ(child.name, "child");
+  child.name = want.name;
+  EXPECT_TRUE(same_scenario(child, want));
+  // a base of a base (the thruster scenario on the shipped one), from the other directory
+  {
+    std::ofstream(dir / "grandchild.yaml")
+        << "base: "
+        << fs::relative(shipped.parent_path() / "bluerov2_alpha5_thrusters.yaml", dir)
+               .generic_string()
+        << "\nname: grandchild\n";
+  }
+  EXPECT_NO_THROW((void)load_scenario_file((dir / "grandchild.yaml").string()));
+  // a file the top file names is relative to the top file: the base's URDF is still found, the
+  // top file's hydrodynamics file is looked for beside it
+  {
+    std::ofstream(dir / "own.yaml")
+        << "base: " << rel << "\nplant:\n  arm:\n    hydrodynamics: mine.yaml\n";
+  }
+  try {
+    (void)load_scenario_file((dir / "own.yaml").string());
+    ADD_FAILURE() << "a missing hydrodynamics file loaded";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find((dir / "mine.yaml").string() + ": cannot open the hydrodynamics file"),
+              std::string::npos)
+        << what;
+  }
 }
 
 }  // namespace

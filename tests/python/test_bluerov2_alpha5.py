@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 import uvms
 from uvms.case_study import configure, error_metrics, run_case
-from uvms.cycle_log import model_fingerprint
 
 SCENARIO = Path(__file__).parents[2] / "scenarios" / "bluerov2_alpha5.yaml"
 G = 9.82  # von Benzon's g
@@ -197,14 +196,25 @@ def scenario():
     return uvms.load_scenario_file(SCENARIO)
 
 
-def test_scenario_plant_is_the_named_model_in_a_current(scenario, params):
+def test_scenario_plant_is_the_named_model_in_a_current(scenario, params, rng, make_state):
+    """The scenario reads its arm from the URDF (tests/python/test_urdf.py compares every number
+    with the named model's to 1e-12): its plant's dynamics are the named model's in the current,
+    M(q) and the inverse dynamics (with the current's relative velocity) to 1e-12 relative."""
     plant = scenario.cs.plant
     expected = params.copy()
     expected.environment.current_W = plant.environment.current_W
     assert np.linalg.norm(plant.environment.current_W) > 0.1
-    assert model_fingerprint(plant) == model_fingerprint(expected)  # every number, exactly
     assert plant.name == "bluerov2_alpha5"
     assert not np.any(scenario.cs.nominal.environment.current_W)  # the controller does not know it
+    ours, ref = uvms.ChainModel(plant), uvms.ChainModel(expected)
+    for k in range(10):
+        x = make_state(ref, rng)
+        a = rng.normal(size=ref.nv)
+        M, M_ref = uvms.mass_matrix(ours, x), uvms.mass_matrix(ref, x)
+        assert np.linalg.norm(M - M_ref) <= 1e-12 * np.linalg.norm(M_ref), k
+        h = uvms.inverse_dynamics(ours, x, a[:6], a[6:])
+        h_ref = uvms.inverse_dynamics(ref, x, a[:6], a[6:])
+        assert np.linalg.norm(h - h_ref) <= 1e-12 * np.linalg.norm(h_ref), k
 
 
 @pytest.fixture(scope="module")

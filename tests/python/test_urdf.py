@@ -385,35 +385,47 @@ def max_difference(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> tuple[
     return max((float(np.max(np.abs(a[k] - b[k]), initial=0.0)), k) for k in a)
 
 
+def named_model_scenario(urdf: uvms.Scenario) -> uvms.Scenario:
+    """The study of scenarios/bluerov2_alpha5.yaml on the named model bluerov2_alpha5 (the
+    scenario's current in the plant, the nominal model's environment in the nominal)."""
+    named = urdf.copy()
+    named.plant = uvms.parameters_by_name("bluerov2_alpha5")
+    named.plant.environment.current_W = urdf.plant.environment.current_W
+    named.nominal = uvms.parameters_by_name("bluerov2_alpha5")
+    named.nominal.environment.current_W = urdf.nominal.environment.current_W
+    return named
+
+
 def test_bluerov2_alpha5_through_the_urdf_is_the_named_model() -> None:
-    """scenarios/bluerov2_alpha5_urdf.yaml (the arm from alpha5.urdf and its hydrodynamics file,
+    """scenarios/bluerov2_alpha5.yaml (the arm from alpha5.urdf and its hydrodynamics file,
     the vehicle without the housing, which the URDF's base link brings) gives the named model
     bluerov2_alpha5: DH table, masses, CoMs, inertias, volumes, CoBs, added masses and damping of
-    every body, mount and tool, to 1e-12; and the rest of the study is the base file's."""
-    named = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5.yaml")
-    urdf = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5_urdf.yaml")
-    model = uvms.parameters_by_name("bluerov2_alpha5")
-    model.environment.current_W = named.plant.environment.current_W
+    every body, mount and tool, to 1e-12, in the plant (in the current) and in the nominal model
+    (the controller's, from the plant, without the current)."""
+    urdf = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5.yaml")
+    named = named_model_scenario(urdf)
+    assert np.linalg.norm(urdf.plant.environment.current_W) > 0.1
+    assert not np.any(urdf.nominal.environment.current_W)
+    assert urdf.plant.name == "bluerov2_alpha5"
     assert len(urdf.plant.joints) == 4
-    assert [j.type for j in urdf.plant.joints] == [j.type for j in model.joints]
+    assert [j.type for j in urdf.plant.joints] == [j.type for j in named.plant.joints]
     for label, ours, ref in (
-        ("plant", urdf.plant, model),
+        ("plant", urdf.plant, named.plant),
         ("nominal", urdf.nominal, named.nominal),
     ):
         err, where = max_difference(chain_numbers(ours), chain_numbers(ref))
         print(f"\n{label}: max |URDF path - named model| = {err:.1e} ({where})")
         assert err <= 1e-12, (label, where, err)
-    # everything else (controller, task, IK, initial state, run) is the base file's
-    same = urdf.copy()
-    same.name, same.plant, same.nominal = named.name, named.plant, named.nominal
-    assert uvms.same_case_study(same, named)
+        # not the same numbers bit for bit: the comparison above is not between a file and itself
+        assert err > 0.0, label
 
 
 def test_bluerov2_alpha5_through_the_urdf_runs_the_same_closed_loop() -> None:
-    """2 s of the closed loop (adaptive controller, CLIK, RK4 plant in the current) on the two
-    scenarios: every logged signal the same to 1e-9."""
-    named = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5.yaml")
-    urdf = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5_urdf.yaml")
+    """2 s of the closed loop (adaptive controller, CLIK, RK4 plant in the current) on the
+    scenario and on the same study with the named model: every logged signal the same to
+    1e-9."""
+    urdf = uvms.load_scenario(SCENARIOS / "bluerov2_alpha5.yaml")
+    named = named_model_scenario(urdf)
     steps = round(2.0 / named.dt)
     a, b = uvms.ClosedLoop(urdf).run(steps), uvms.ClosedLoop(named).run(steps)
     assert a.keys() == b.keys()

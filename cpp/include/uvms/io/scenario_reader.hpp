@@ -20,7 +20,8 @@
 /// string, a list (joints, links, controller.bodies, a vector) — replaces the base's value
 /// whole. A key cannot be removed, with one exception: a chain's `arm` (a URDF arm,
 /// io/urdf_scenario.hpp) and its `mount`, `joints`, `links`, `tool` are alternatives, so giving
-/// one form over a base drops the other form of the base's chain. Bases may have bases; a cycle
+/// one form over a base drops the other form of the base's chain. A file a base names (a URDF
+/// arm's `urdf` and `hydrodynamics`) stays relative to the base. Bases may have bases; a cycle
 /// or a base that cannot be read is an error naming the files.
 ///
 /// Every bad value throws std::invalid_argument whose message names the file, the key path and
@@ -537,6 +538,32 @@ inline bool same_file(const std::string& a, const std::string& b) {
   return (ea || eb) ? a == b : ca == cb;
 }
 
+/// The file names a scenario may hold: a chain's URDF arm and its hydrodynamics file.
+inline constexpr const char* kScenarioFileKeys[] = {"urdf", "hydrodynamics"};
+
+/// A relative file name in `root` (read from the file `file`) made absolute, so that it names the
+/// same file after `root` is merged into a scenario from another directory: every file name is
+/// relative to the file that writes it, whichever file loads it.
+inline void anchor_file_paths(YAML::Node& root, const std::string& file) {
+  if (!root.IsMap()) return;
+  for (const char* chain : {"plant", "nominal"}) {
+    YAML::Node c = root[chain];
+    if (!c.IsMap()) continue;
+    YAML::Node arm = c["arm"];
+    if (!arm.IsMap()) continue;
+    for (const char* key : kScenarioFileKeys) {
+      YAML::Node f = arm[key];
+      if (!f.IsScalar() || f.Scalar().empty()) continue;  // the reader names a bad value
+      const std::filesystem::path given(f.Scalar());
+      if (given.is_absolute()) continue;
+      const std::filesystem::path beside = std::filesystem::path(file).parent_path() / given;
+      std::error_code ec;
+      const std::filesystem::path abs = std::filesystem::absolute(beside, ec);
+      arm[key] = (ec ? beside : abs).lexically_normal().string();
+    }
+  }
+}
+
 /// The root of `text` (from `source`) with its `base:` chain merged in; `chain` is the files
 /// above it, for the cycle check.
 inline YAML::Node resolve_bases(const std::string& text, const std::string& source,
@@ -569,7 +596,8 @@ inline YAML::Node resolve_bases(const std::string& text, const std::string& sour
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source + ": base: " + e.what());
   }
-  const YAML::Node base = resolve_bases(base_text, path, chain);
+  YAML::Node base = resolve_bases(base_text, path, chain);
+  anchor_file_paths(base, path);
   YAML::Node over = YAML::Clone(root);
   over.remove("base");
   return merge_scenario(base, over);

@@ -7,13 +7,13 @@
 ///            hydrodynamics?: FILE, beyond_tip?: ignore|fold, base_links?: fold|ignore,
 ///            mount?: {xyz[3], rpy[3]}}
 ///
-/// Files are relative to the scenario file's directory. `mount` is base_link's pose in the
-/// vehicle's FLU frame, as a URDF joint from the vehicle's base_link writes it (R = Rz Ry Rx of
-/// rpy; default: coincident); the engine's mount is Rx(π) times it (io/urdf.hpp, mount_from_flu).
-/// `beyond_tip: fold` folds the links below tip_link into the last body (default: ignored);
-/// `base_links: fold` (default) adds the links rigid with base_link to the vehicle.
-/// The scenario writer writes the resolved DH model, so a written scenario is self-contained and
-/// reads back exactly; the URDF is read once, here, at load time.
+/// Files are relative to the directory of the scenario file that names them (a base's too). `mount`
+/// is base_link's pose in the vehicle's FLU frame, as a URDF joint from the vehicle's base_link
+/// writes it (R = Rz Ry Rx of rpy; default: coincident); the engine's mount is Rx(π) times it
+/// (io/urdf.hpp, mount_from_flu). `beyond_tip: fold` folds the links below tip_link into the last
+/// body (default: ignored); `base_links: fold` (default) adds the links rigid with base_link to the
+/// vehicle. The scenario writer writes the resolved DH model, so a written scenario is
+/// self-contained and reads back exactly; the URDF is read once, here, at load time.
 ///
 /// Hydrodynamics file (YAML), per URDF link, in the link's own frame, about its origin, in the
 /// engine's signs (magnitudes: M_A and D_lin PSD, D_quad ≥ 0):
