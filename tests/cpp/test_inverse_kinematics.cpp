@@ -151,7 +151,7 @@ IkRun run(InverseKinematics& ik, const WaypointTrajectory& traj, int steps) {
 }
 
 TEST(SmallLdlt, InvertsLikeEigenFromWellToBadlyConditioned) {
-  // detail::SmallLdlt<6> (the IK's factorisation of J Jᵀ + μ² I and its inverse) against
+  // detail::SmallLdlt<6> (the IK's factorisation of J Jᵀ + μ² I and its inverse factors) against
   // Eigen's inverse and LLT solve, for A = G Gᵀ + δ I with G of rank 6, 4 and 1 (the rank of an
   // arm Jacobian away from, at and far past a singularity) and δ from 1 down to the IK's 1e-12
   std::mt19937 rng(test::kSeed);
@@ -168,16 +168,26 @@ TEST(SmallLdlt, InvertsLikeEigenFromWellToBadlyConditioned) {
         for (int c = 0; c < 6; ++c) b[c] = gauss(rng);
         detail::SmallLdlt<6> ldlt;
         ASSERT_TRUE(ldlt.compute(A)) << "rank " << rank << " delta " << delta;
-        Matrix6 inv;
-        ldlt.inverse(inv);
-        // symmetric, and A⁻¹ (and A⁻¹ b) to ε κ(A) relative, κ ≤ ‖A‖ / δ
+        Matrix6 L_inv, Lt_D_inv;
+        ldlt.inverse_factors(L_inv, Lt_D_inv);
+        // L⁻¹ is unit lower and L⁻ᵀ D⁻¹ its transpose scaled by columns (both with exact zeros),
+        // and their product is A⁻¹ (and A⁻¹ b, the IK's solve) to ε κ(A) relative, κ ≤ ‖A‖ / δ
+        for (int i = 0; i < 6; ++i) {
+          EXPECT_EQ(L_inv(i, i), 1.0);
+          for (int j = i + 1; j < 6; ++j) {
+            EXPECT_EQ(L_inv(i, j), 0.0);
+            EXPECT_EQ(Lt_D_inv(j, i), 0.0);
+          }
+        }
         const double kappa = A.norm() / delta;
+        const Matrix6 inv = Lt_D_inv * L_inv;
         const Matrix6 inv_eigen = A.inverse();
         const Vector6 x_eigen = Eigen::LLT<Matrix6>(A).solve(b);
-        EXPECT_MATRIX_NEAR(inv, inv.transpose(), 0.0);
+        const Vector6 x_factors = Lt_D_inv * (L_inv * b);
+        EXPECT_LE((inv - inv.transpose()).norm(), 1e-14 * kappa * inv_eigen.norm());
         EXPECT_LE((inv - inv_eigen).norm(), 1e-14 * kappa * inv_eigen.norm())
             << "rank " << rank << " delta " << delta << " sample " << k;
-        EXPECT_LE((inv * b - x_eigen).norm(), 1e-14 * kappa * x_eigen.norm())
+        EXPECT_LE((x_factors - x_eigen).norm(), 1e-14 * kappa * x_eigen.norm())
             << "rank " << rank << " delta " << delta << " sample " << k;
         EXPECT_LE((A * inv - Matrix6::Identity()).norm(), 1e-14 * kappa)
             << "rank " << rank << " delta " << delta << " sample " << k;
@@ -191,18 +201,20 @@ TEST(SmallLdlt, InvertsLikeEigenFromWellToBadlyConditioned) {
         // the damping as a diagonal shift (the IK's form) is the same factorisation
         detail::SmallLdlt<6> shifted;
         ASSERT_TRUE(shifted.compute(GGt, delta));
-        Matrix6 inv_shifted;
-        shifted.inverse(inv_shifted);
-        EXPECT_MATRIX_NEAR(inv_shifted, inv, 0.0) << "rank " << rank << " delta " << delta;
+        Matrix6 L_inv_shifted, Lt_D_inv_shifted;
+        shifted.inverse_factors(L_inv_shifted, Lt_D_inv_shifted);
+        EXPECT_MATRIX_NEAR(L_inv_shifted, L_inv, 0.0) << "rank " << rank << " delta " << delta;
+        EXPECT_MATRIX_NEAR(Lt_D_inv_shifted, Lt_D_inv, 0.0)
+            << "rank " << rank << " delta " << delta;
       }
     }
   }
 }
 
 TEST(SmallLdlt, ReportsAMatrixThatIsNotPositiveDefinite) {
-  // an indefinite matrix, a singular one and a NaN: compute() is false, the inverse and solve()
-  // are NaN
-  // (no silent finite garbage); a later good matrix factors again
+  // an indefinite matrix, a singular one and a NaN: compute() is false, the solves by the
+  // inverse factors and by substitution are NaN (no silent finite garbage); a later good matrix
+  // factors again
   Matrix6 indefinite = Matrix6::Identity();
   indefinite(3, 3) = -1.0;
   Matrix6 singular = Matrix6::Identity();
@@ -210,16 +222,17 @@ TEST(SmallLdlt, ReportsAMatrixThatIsNotPositiveDefinite) {
   Matrix6 nan = Matrix6::Identity();
   nan(2, 1) = nan(1, 2) = std::numeric_limits<double>::quiet_NaN();
   detail::SmallLdlt<6> ldlt;
-  Matrix6 inv;
+  Matrix6 L_inv, Lt_D_inv;
   for (const Matrix6* A : {&indefinite, &singular, &nan}) {
     EXPECT_FALSE(ldlt.compute(*A));
-    ldlt.inverse(inv);
-    EXPECT_TRUE(inv.array().isNaN().any());
+    ldlt.inverse_factors(L_inv, Lt_D_inv);
+    EXPECT_TRUE((Lt_D_inv * (L_inv * Vector6::Ones())).array().isNaN().any());
     EXPECT_TRUE(ldlt.solve(Vector6::Ones()).array().isNaN().any());
   }
   EXPECT_TRUE(ldlt.compute(2.0 * Matrix6::Identity()));
-  ldlt.inverse(inv);
-  EXPECT_MATRIX_NEAR(inv, 0.5 * Matrix6::Identity(), 1e-15);
+  ldlt.inverse_factors(L_inv, Lt_D_inv);
+  EXPECT_MATRIX_NEAR(L_inv, Matrix6::Identity(), 0.0);
+  EXPECT_MATRIX_NEAR(Lt_D_inv, 0.5 * Matrix6::Identity(), 0.0);
 }
 
 TEST(InverseKinematics, ResetStartsFromTheActualConfiguration) {

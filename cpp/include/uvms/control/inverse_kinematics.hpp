@@ -175,7 +175,7 @@ class InverseKinematics {
       // ζ_d = J^# v_cmd + (I − J^# J) ζ₂ = ζ₂ + J^# (v_cmd − J ζ₂), J^# = Jᵀ (J Jᵀ + μ² I)⁻¹,
       // ζ₂ = the vehicle's pose regulation (secondary task)
       zeta2_.setZero();
-      const Matrix3 R0 = quat_to_rotation(desired_.Q0);
+      const Matrix3& R0 = data_.T_W[0].R;  // R(Q_d,0), from forward_kinematics
       zeta2_.head<3>() = cfg_.K_vehicle_p * (R0.transpose() * (hold_.p - desired_.p0_W));
       zeta2_.segment<3>(3) = cfg_.K_vehicle_o * quat_error(desired_.Q0, hold_.Q).tail<3>();
       // (ζ₂ moves only the vehicle: J ζ₂ = J_v ζ₂,v, the vehicle's columns)
@@ -216,7 +216,7 @@ class InverseKinematics {
     // integrate the desired configuration for the next step (2nd order in dt)
     desired_.q += dt * desired_.qdot + (0.5 * dt * dt) * desired_.qddot;
     if (whole) {
-      const Matrix3 R0 = quat_to_rotation(desired_.Q0);
+      const Matrix3& R0 = data_.T_W[0].R;  // R(Q_d,0) of this step
       desired_.p0_W += dt * (R0 * desired_.nu0.head<3>());
       desired_.Q0 = quat_multiply(desired_.Q0, quat_exp(dt * desired_.nu0.tail<3>()));
       desired_.Q0 /= desired_.Q0.norm();
@@ -301,9 +301,9 @@ class InverseKinematics {
     }
   }
 
-  /// Factor A = J_c J_cᵀ + μ² I into ldlt_ and A_inv_, J_c = the columns of J_W_ from `first_col`
-  /// on, with the damping μ² = μ_max² (1 − (σ_min/σ₀)²) when σ_min(J_c) < σ₀ (damped least
-  /// squares).
+  /// Factor A = J_c J_cᵀ + μ² I into ldlt_, L_inv_ and Lt_D_inv_, J_c = the columns of J_W_ from
+  /// `first_col` on, with the damping μ² = μ_max² (1 − (σ_min/σ₀)²) when σ_min(J_c) < σ₀ (damped
+  /// least squares).
   ///
   /// σ_min comes from the smallest eigenpair of J_c J_cᵀ. By default it is tracked across steps
   /// (J moves little in one control period) by inverse iteration with the factorization itself:
@@ -315,7 +315,7 @@ class InverseKinematics {
   /// (ratio (σ₁² + μ²)/(σ₂² + μ²) per iteration). exact_sigma_min = true uses a 6 × 6
   /// eigen-solver every step instead.
   void factor(int first_col) noexcept {
-    // lower triangle of J_c J_cᵀ, mirrored. With the vehicle's columns (first_col = 0),
+    // lower triangle of J_c J_cᵀ. With the vehicle's columns (first_col = 0),
     // J_v = [R₀, −[r×] R₀; 0, R₀] (Eq. (7) in inertial form, jacobian_world; r = p_e − p₀) gives,
     // as R₀ R₀ᵀ = I,
     //     J_v J_vᵀ = [I − [r×]², −[r×]; [r×], I],   I − [r×]² = (1 + ‖r‖²) I − r rᵀ,
@@ -340,9 +340,10 @@ class InverseKinematics {
       for (int a = 0; a < 6; ++a)
         for (int b = 0; b <= a; ++b) acc[k++] += j[a] * j[b];
     }
+    // only the lower triangle: the factorisation and the eigen-solvers read no other
     Matrix6 JJt;
     for (int a = 0, k = 0; a < 6; ++a)
-      for (int b = 0; b <= a; ++b, ++k) JJt(a, b) = JJt(b, a) = acc[k];
+      for (int b = 0; b <= a; ++b, ++k) JJt(a, b) = acc[k];
     const double s0 = cfg_.sigma_threshold;
     if (cfg_.exact_sigma_min) {
       const Eigen::SelfAdjointEigenSolver<Matrix6> es(JJt, Eigen::EigenvaluesOnly);
@@ -373,7 +374,7 @@ class InverseKinematics {
     if (mu_ != mu_prev) refactor(JJt);
   }
 
-  /// `k` steps of inverse iteration on A (A_inv_) from direction_; lambda_ is the
+  /// `k` steps of inverse iteration on A (solve()) from direction_; lambda_ is the
   /// Rayleigh quotient of the last iterate, an upper bound of λ_min(A).
   void iterate(int k) noexcept {
     for (int it = 0; it < k; ++it) {
@@ -422,13 +423,15 @@ class InverseKinematics {
 
   void refactor(const Matrix6& JJt) noexcept {
     ldlt_.compute(JJt, mu_ * mu_ + kRegularization);
-    ldlt_.inverse(A_inv_);
+    ldlt_.inverse_factors(L_inv_, Lt_D_inv_);
   }
 
-  /// A⁻¹ b with the inverse of the last refactor() (see detail::SmallLdlt::inverse).
+  /// A⁻¹ b = (L⁻ᵀ D⁻¹) (L⁻¹ b) with the factors of the last refactor() (two products with no
+  /// serial chain: the solves are on the step's critical path).
   [[nodiscard]] Vector6 solve(const Vector6& b) const noexcept {
-    Vector6 y;
-    y.noalias() = A_inv_ * b;
+    Vector6 z, y;
+    z.noalias() = L_inv_ * b;
+    y.noalias() = Lt_D_inv_ * z;
     return y;
   }
 
@@ -444,10 +447,11 @@ class InverseKinematics {
   Pose hold_;
   Matrix6X J_W_;
   VectorX zeta2_;
-  detail::SmallLdlt<6> ldlt_;            // workspace of refactor()
-  std::vector<Vector3> omega_;           // Ω_i of end_effector_rates(), i = 0..n
-  Matrix6 A_inv_ = Matrix6::Identity();  // (J Jᵀ + μ² I)⁻¹ of the last refactor()
-  Vector6 direction_ = Vector6::Zero();  // smallest singular direction (left) of J, tracked
+  detail::SmallLdlt<6> ldlt_;               // J Jᵀ + μ² I = L D Lᵀ of the last refactor()
+  std::vector<Vector3> omega_;              // Ω_i of end_effector_rates(), i = 0..n
+  Matrix6 L_inv_ = Matrix6::Identity();     // L⁻¹ of the last refactor()
+  Matrix6 Lt_D_inv_ = Matrix6::Identity();  // L⁻ᵀ D⁻¹
+  Vector6 direction_ = Vector6::Zero();     // smallest singular direction (left) of J, tracked
   bool have_direction_ = false;
   bool limited_ = false;
   double lambda_ = 0.0;

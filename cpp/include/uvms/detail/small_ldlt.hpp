@@ -7,9 +7,10 @@
 ///
 /// Why not Eigen::LLT: for a fixed 6 × 6 its solve goes through the general triangular-solve
 /// kernels (about 80 ns per solve on the benchmark machine, 28 % of an IK step); here the pivot
-/// chain has no square roots, and inverse() gives A⁻¹ so that each later solve is one 6 × 6
-/// matrix-vector product with no serial dependency. The results equal Eigen's to rounding
-/// (tests/cpp/test_inverse_kinematics.cpp).
+/// chain has no square roots, and inverse_factors() gives L⁻¹ and L⁻ᵀ D⁻¹ so that each later
+/// solve is two 6 × 6 matrix-vector products with no serial dependency (substitution, solve(),
+/// is a chain of 12 dependent steps: slower where the solves are on the critical path, as in
+/// the IK). The results equal Eigen's to rounding (tests/cpp/test_inverse_kinematics.cpp).
 
 #include <Eigen/Core>
 #include <cmath>
@@ -27,8 +28,8 @@ class SmallLdlt {
   SmallLdlt() = default;
 
   /// Factor A + diagonal_shift · I = L D Lᵀ, reading A's lower triangle. Returns false if a pivot
-  /// is not > 0, i.e. A is not numerically positive definite or holds a NaN; inverse() then gives
-  /// NaN. No allocation, no exception.
+  /// is not > 0, i.e. A is not numerically positive definite or holds a NaN; solve() and
+  /// inverse_factors() then give NaN. No allocation, no exception.
   bool compute(const Matrix& A, double diagonal_shift = 0.0) noexcept {
     // A = L D Lᵀ with unit lower L (no square roots on the pivot chain): d_j = A_jj − Σ L_jk² d_k,
     // L_ij = (A_ij − Σ L_ik d_k L_jk) / d_j
@@ -72,26 +73,22 @@ class SmallLdlt {
     return x;
   }
 
-  /// A⁻¹ = L⁻ᵀ D⁻¹ L⁻¹ into `inv` (symmetric, both triangles written). A solve as inv · b has
-  /// the forward error of forward and back substitution (≲ κ(A) ε) but not their small residual;
-  /// the IK's A = J Jᵀ + μ² I is conditioned by its damping. NaN if the factorisation failed.
-  void inverse(Matrix& inv) const noexcept {
+  /// The factors of A⁻¹ = (L⁻ᵀ D⁻¹) L⁻¹: `Linv` = L⁻¹ (unit lower) and `LinvT_Dinv` = L⁻ᵀ D⁻¹
+  /// (upper), zeros included, so that A⁻¹ b = LinvT_Dinv (Linv b) is two matrix-vector products
+  /// (about a third of the work of forming A⁻¹ itself). Such a solve has the forward error of
+  /// substitution (≲ κ(A) ε) but not its small residual; the IK's A = J Jᵀ + μ² I is
+  /// conditioned by its damping. NaN if the factorisation failed.
+  void inverse_factors(Matrix& Linv, Matrix& LinvT_Dinv) const noexcept {
     // X = L⁻¹ (unit lower): X_ij = −Σ_{k=j}^{i−1} L_ik X_kj
-    Matrix X = Matrix::Identity();
+    Linv.setIdentity();
     for (int j = 0; j < N; ++j)
       for (int i = j + 1; i < N; ++i) {
         double s = -L_(i, j);
-        for (int k = j + 1; k < i; ++k) s -= L_(i, k) * X(k, j);
-        X(i, j) = s;
+        for (int k = j + 1; k < i; ++k) s -= L_(i, k) * Linv(k, j);
+        Linv(i, j) = s;
       }
-    // (A⁻¹)_ab = Σ_{k ≥ max(a, b)} X_ka X_kb / d_k
     for (int b = 0; b < N; ++b)
-      for (int a = b; a < N; ++a) {
-        double s = 0.0;
-        for (int k = a; k < N; ++k) s += X(k, a) * X(k, b) * inv_d_[k];
-        inv(a, b) = s;
-        inv(b, a) = s;
-      }
+      for (int a = 0; a < N; ++a) LinvT_Dinv(a, b) = Linv(b, a) * inv_d_[b];
   }
 
  private:
