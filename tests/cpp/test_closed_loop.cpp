@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -394,6 +395,100 @@ TEST(ClosedLoop, LogRecordsTheRun) {
   loop.end_effector_error(ep_end, eo_end);
   const Pose pe = loop.end_effector_pose();
   EXPECT_MATRIX_NEAR(ep_end, loop.trajectory().evaluate(loop.time()).p - pe.p, 1e-15);
+}
+
+/// The end-effector tracking of state x on `plant` by the forward kinematics (1).
+EndEffectorTracking tracked_by_forward_kinematics(const ChainModel& plant, const State& x,
+                                                  const PoseReference& ref) {
+  ChainData data(plant);
+  EndEffectorTracking ee;
+  ee.track(plant, data, x, ref);
+  return ee;
+}
+
+void expect_same_tracking(const EndEffectorTracking& a, const EndEffectorTracking& b,
+                          const std::string& what) {
+  EXPECT_MATRIX_NEAR(a.p, b.p, 0.0) << what;
+  EXPECT_MATRIX_NEAR(a.Q, b.Q, 0.0) << what;
+  EXPECT_MATRIX_NEAR(a.e_p, b.e_p, 0.0) << what;
+  EXPECT_MATRIX_NEAR(a.e_o, b.e_o, 0.0) << what;
+}
+
+TEST(ClosedLoop, EndEffectorOfTheStateReadReusesTheControllersJointTransforms) {
+  // With the plant's kinematics in the controller (the case study: only the water and the
+  // hydrodynamic estimates differ), the end effector of the state read is composed from the
+  // controller's joint transforms of that state: bit for bit the forward kinematics (1) of it.
+  // A state other than the controller's (changed after control(), or seen through sensor noise)
+  // and a nominal model with other kinematics take the forward kinematics.
+  const Scenario cs = paper_scenario();
+  const ChainModel plant(cs.plant);
+  ClosedLoop loop = make_closed_loop(cs);
+  EXPECT_TRUE(loop.same_kinematics());
+  for (int k = 0; k < 50; ++k) {
+    const State x = loop.simulator().state();
+    loop.control(x, loop.time());
+    const EndEffectorTracking fk = tracked_by_forward_kinematics(plant, x, loop.reference());
+    expect_same_tracking(loop.track_end_effector(x), fk, "period " + std::to_string(k));
+    // the controller's own overload, called directly
+    ChainData data(plant);
+    EndEffectorTracking composed;
+    composed.track(plant, data, x, loop.controller(), loop.reference());
+    expect_same_tracking(composed, fk, "composed, period " + std::to_string(k));
+    ASSERT_TRUE(loop.actuate(loop.h0_command(), loop.tau_command()).ok());
+  }
+  // a state the controller did not see: not its joint transforms
+  {
+    State x = loop.simulator().state();
+    loop.control(x, loop.time());
+    x.q[2] += 1e-3;
+    const EndEffectorTracking fk = tracked_by_forward_kinematics(plant, x, loop.reference());
+    expect_same_tracking(loop.track_end_effector(x), fk, "changed q");
+    x.q[2] -= 1e-3;
+    x.Q0 = quat_multiply(x.Q0, quat_exp(Vector3(1e-3, 0.0, 0.0)));
+    expect_same_tracking(loop.track_end_effector(x),
+                         tracked_by_forward_kinematics(plant, x, loop.reference()), "changed Q0");
+  }
+  // sensor noise: the controller sees another q than the state read
+  {
+    Scenario noisy = cs;
+    noisy.faults.noise_q = VectorX::Constant(plant.n_links(), 1e-3);
+    ClosedLoop nl = make_closed_loop(noisy);
+    EXPECT_TRUE(nl.same_kinematics());
+    for (int k = 0; k < 5; ++k) {
+      const State x = nl.simulator().state();
+      nl.control(x, nl.time());
+      expect_same_tracking(nl.track_end_effector(x),
+                           tracked_by_forward_kinematics(plant, x, nl.reference()),
+                           "noisy, period " + std::to_string(k));
+      ASSERT_TRUE(nl.actuate(nl.h0_command(), nl.tau_command()).ok());
+    }
+  }
+  // other kinematics in the nominal model: each field counts
+  const auto differs = [&](const std::function<void(ChainParameters&)>& change) {
+    ChainParameters nominal = cs.nominal;
+    change(nominal);
+    return !ClosedLoop::same_kinematics(cs.plant, nominal);
+  };
+  EXPECT_TRUE(ClosedLoop::same_kinematics(cs.plant, cs.nominal));
+  EXPECT_TRUE(differs([](ChainParameters& p) { p.joints[1].a += 1e-9; }));
+  EXPECT_TRUE(differs([](ChainParameters& p) { p.joints[2].alpha += 1e-9; }));
+  EXPECT_TRUE(differs([](ChainParameters& p) { p.joints[3].d += 1e-9; }));
+  EXPECT_TRUE(differs([](ChainParameters& p) { p.joints[4].theta += 1e-9; }));
+  EXPECT_TRUE(differs([](ChainParameters& p) { p.joints[5].type = JointType::Prismatic; }));
+  EXPECT_TRUE(differs([](ChainParameters& p) { p.mount.r[0] += 1e-9; }));
+  EXPECT_TRUE(differs([](ChainParameters& p) { p.tool.r[2] += 1e-9; }));
+  EXPECT_FALSE(differs([](ChainParameters& p) { p.joints[0].friction += 1.0; }));  // dynamics
+  {
+    Scenario other = cs;
+    other.nominal.joints[1].a += 1e-3;
+    ClosedLoop ol = make_closed_loop(other);
+    EXPECT_FALSE(ol.same_kinematics());
+    const State x = ol.simulator().state();
+    ol.control(x, ol.time());
+    expect_same_tracking(ol.track_end_effector(x),
+                         tracked_by_forward_kinematics(plant, x, ol.reference()),
+                         "other kinematics");
+  }
 }
 
 TEST(ClosedLoop, BadArgumentsAreRejectedNamingTheField) {

@@ -334,6 +334,9 @@ class AdaptiveController {
   [[nodiscard]] const std::vector<Vector6>& h_c() const noexcept { return h_c_; }
   /// Orientation R_i of each body at the last compute() (for the regressor of Eq. (14)).
   [[nodiscard]] const Matrix3& body_rotation(int i) const noexcept { return data_.T_W[i].R; }
+  /// The joint transform X^{i−1}_i(q_i) of the state of the last compute() (i = 1..n; i = 1
+  /// includes the mount), as ChainModel::joint_transform gives it.
+  [[nodiscard]] const Transform& joint_transform(int i) const noexcept { return data_.X[i]; }
   /// The body controllers (θ̂_i, gains).
   [[nodiscard]] const BodyController& body(int i) const noexcept { return bodies_[i]; }
   [[nodiscard]] BodyController& body(int i) noexcept { return bodies_[i]; }

@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "uvms/control/adaptive_controller.hpp"
@@ -51,6 +52,8 @@ class ClosedLoop {
         substeps_(plant_substeps),
         x_read_(plant.n_links()),
         ee_data_(plant),
+        same_kinematics_(same_kinematics(plant.parameters(), controller.model().parameters())),
+        ctrl_q_(VectorX::Zero(plant.n_links())),
         tau_cmd_(VectorX::Zero(plant.n_links())),
         faults_(faults, plant),
         thr_(thrusters) {
@@ -110,6 +113,10 @@ class ClosedLoop {
     const State& x_meas = faults_.measure(x);
     ref_ = traj_.evaluate(t);
     const Desired& d = ik_.step(ref_, dt_);
+    if (same_kinematics_) {  // the state whose joint transforms the controller now holds
+      ctrl_q_ = x_meas.q;
+      ctrl_Q0_ = x_meas.Q0;
+    }
     if (!thr_.active()) {
       ctrl_.step(x_meas, d, dt_);
       faults_.command(t, ctrl_.h0(), ctrl_.tau(), h0_cmd_, tau_cmd_);
@@ -196,11 +203,36 @@ class ClosedLoop {
   }
 
   /// The end-effector of state x (the plant's forward kinematics) against the reference of the
-  /// last control(): what a log row records with the state read. No allocation.
+  /// last control(): what a log row records with the state read. When the plant's kinematics
+  /// are the controller's (decided at construction) and x is the state the last control()
+  /// gave the controller (same q and Q₀: no sensor fault), the controller's joint transforms
+  /// are composed instead of recomputed (the same numbers, bit for bit). No allocation.
   const EndEffectorTracking& track_end_effector(const State& x) noexcept {
-    ee_.track(sim_.model(), ee_data_, x, ref_);
+    if (same_kinematics_ && x.q == ctrl_q_ && x.Q0 == ctrl_Q0_)
+      ee_.track(sim_.model(), ee_data_, x, ctrl_, ref_);
+    else
+      ee_.track(sim_.model(), ee_data_, x, ref_);
     return ee_;
   }
+
+  /// Whether the plant's and the controller's models have the same kinematics (joints' DH
+  /// parameters and types, mount, tool), exactly: then the controller's joint transforms are
+  /// the plant's.
+  [[nodiscard]] static bool same_kinematics(const ChainParameters& a, const ChainParameters& b) {
+    const auto same = [](const Transform& x, const Transform& y) {
+      return x.R == y.R && x.r == y.r;
+    };
+    if (a.joints.size() != b.joints.size() || !same(a.mount, b.mount) || !same(a.tool, b.tool))
+      return false;
+    for (std::size_t i = 0; i < a.joints.size(); ++i) {
+      const JointParameters& p = a.joints[i];
+      const JointParameters& q = b.joints[i];
+      if (p.type != q.type || p.a != q.a || p.alpha != q.alpha || p.d != q.d || p.theta != q.theta)
+        return false;
+    }
+    return true;
+  }
+  [[nodiscard]] bool same_kinematics() const noexcept { return same_kinematics_; }
 
   /// End-effector tracking error of the plant's current state against the reference at the
   /// current time, as a log row has them (e_p = p_d,e − p_e inertial, e_o = ε of Q_e⁻¹ ⊗ Q_d,e):
@@ -249,8 +281,11 @@ class ClosedLoop {
   PoseReference ref_;
   double dt_;
   int substeps_;
-  State x_read_;       // run(): the state read at the start of a period
-  ChainData ee_data_;  // the end-effector's forward kinematics of a logged state
+  State x_read_;          // run(): the state read at the start of a period
+  ChainData ee_data_;     // the end-effector's forward kinematics of a logged state
+  bool same_kinematics_;  // plant's kinematics = controller's
+  VectorX ctrl_q_;        // q and Q₀ of the controller's last state
+  Vector4 ctrl_Q0_ = Vector4::Constant(std::numeric_limits<double>::quiet_NaN());
   EndEffectorTracking ee_;
   Vector6 h0_cmd_ = Vector6::Zero();
   VectorX tau_cmd_;

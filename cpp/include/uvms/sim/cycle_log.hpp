@@ -75,7 +75,27 @@ struct EndEffectorTracking {
   void track(const ChainModel& model, ChainData& data, const State& x,
              const PoseReference& ref) noexcept {
     forward_kinematics(model, data, x.p0_W, x.Q0, x.q);
-    const Transform& T = data.T_W[model.n_links() + 1];
+    errors(data.T_W[model.n_links() + 1], ref);
+  }
+
+  /// The same from the rotation R₀ and joint transforms X^{i−1}_i that `ctrl` computed for the
+  /// state x (its last compute() was at x.q and x.Q0), when `ctrl`'s model has the kinematics of
+  /// `model` (same joints' DH parameters, mount and tool): the frames composed as
+  /// forward_kinematics composes them, so equal to track() bit for bit, without the joint
+  /// transforms' sines and cosines. No allocation.
+  void track(const ChainModel& model, ChainData& data, const State& x,
+             const AdaptiveController& ctrl, const PoseReference& ref) noexcept {
+    const int n = model.n_links();
+    data.T_W[0].R = ctrl.body_rotation(0);
+    data.T_W[0].r = x.p0_W;
+    for (int i = 1; i <= n; ++i)
+      detail::compose(data.T_W[i - 1], ctrl.joint_transform(i), data.T_W[i]);
+    detail::compose(data.T_W[n], model.parameters().tool, data.T_W[n + 1]);
+    errors(data.T_W[n + 1], ref);
+  }
+
+ private:
+  void errors(const Transform& T, const PoseReference& ref) noexcept {
     p = T.r;
     Q = rotation_to_quat(T.R);
     e_p = ref.p - p;
