@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -66,14 +67,15 @@ double clock_overhead_ns() {
   return quantile(ns, 0.5);
 }
 
-std::string run_case(const char* name, bool warm, const std::vector<Vector6>& hs) {
+std::string run_case(const char* name, bool warm, const std::vector<Vector6>& hs, int cap = 0) {
   uvms::AllocatorConfig c;
   c.warm_start = warm;
+  c.max_iterations = cap;
   uvms::Allocator al(uvms::bluerov2_heavy_thrusters(), c);
   for (int rep = 0; rep < 2; ++rep)  // warm the caches
     for (const Vector6& h : hs) g_sink = g_sink + al.allocate(h).thrust[0];
   al.reset();
-  std::vector<double> ns, per_it;
+  std::vector<double> ns, per_it, at_cap;
   ns.reserve(hs.size());
   double it_sum = 0.0;
   int it_max = 0, saturated = 0, unconverged = 0;
@@ -89,6 +91,7 @@ std::string run_case(const char* name, bool warm, const std::vector<Vector6>& hs
     if (r.iterations > 0) per_it.push_back(d / r.iterations);
     saturated += r.thrusters_limited != 0;
     unconverged += !r.converged;
+    if (!r.converged) at_cap.push_back(d);
   }
   const double per_it_p99 = per_it.empty() ? 0.0 : quantile(per_it, 0.99);
   // the same sequence again, timed kBatch calls at a time (the same warm/cold state sequence)
@@ -100,17 +103,20 @@ std::string run_case(const char* name, bool warm, const std::vector<Vector6>& hs
     const auto t1 = Clock::now();
     batch.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / kBatch);
   }
-  char buf[800];
+  char buf[1200];
   std::snprintf(buf, sizeof buf,
                 "\"%s\": {\"calls\": %zu, \"saturated\": %d, \"unconverged\": %d, "
                 "\"p50_ns\": %.1f, \"p99_ns\": %.1f, \"max_ns\": %.1f, \"mean_iterations\": %.3f, "
                 "\"max_iterations\": %d, \"iteration_cap\": %d, \"per_iteration_p99_ns\": %.1f, "
                 "\"cap_bound_ns\": %.1f, \"batch\": %zu, \"batch_p50_ns\": %.1f, "
-                "\"batch_p99_ns\": %.1f}",
+                "\"batch_p99_ns\": %.1f, \"at_cap_calls\": %zu, \"at_cap_p50_ns\": %.1f, "
+                "\"at_cap_p99_ns\": %.1f}",
                 name, hs.size(), saturated, unconverged, quantile(ns, 0.5), quantile(ns, 0.99),
                 *std::max_element(ns.begin(), ns.end()), it_sum / hs.size(), it_max,
                 al.max_iterations(), per_it_p99, per_it_p99 * al.max_iterations(), kBatch,
-                quantile(batch, 0.5), quantile(batch, 0.99));
+                quantile(batch, 0.5), quantile(batch, 0.99), at_cap.size(),
+                at_cap.empty() ? 0.0 : quantile(at_cap, 0.5),
+                at_cap.empty() ? 0.0 : quantile(at_cap, 0.99));
   return buf;
 }
 
@@ -135,17 +141,50 @@ double control_step_ns() {
   return quantile(ns, 0.5);
 }
 
+// `--instructions K`: no timing, for `valgrind --tool=callgrind`: the saturated demands once
+// cold and once warm, the allocator called K times per demand (K = 0: the same program without
+// the calls); prints the calls and the iterations. (Ir(K = 1) − Ir(K = 0)) / iterations is the
+// instruction count per iteration, call overhead included.
+int instructions(int k) {
+  const std::vector<Vector6> large = demands(150.0, 30.0, 20000, 2);
+  long calls = 0, iterations = 0;
+  for (bool warm : {false, true}) {
+    uvms::AllocatorConfig c;
+    c.warm_start = warm;
+    uvms::Allocator al(uvms::bluerov2_heavy_thrusters(), c);
+    for (const Vector6& h : large) {
+      g_sink = g_sink + h[0];
+      for (int j = 0; j < k; ++j) {
+        const uvms::AllocationReport& r = al.allocate(h);
+        g_sink = g_sink + r.thrust[0];
+        ++calls;
+        iterations += r.iterations;
+      }
+    }
+  }
+  std::printf("{\"calls\": %ld, \"iterations\": %ld}\n", calls, iterations);
+  return g_sink == 12345.0;
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--instructions")
+    return instructions(std::atoi(argv[2]));
   const int count = 20000;
   const std::vector<Vector6> small = demands(8.0, 1.5, count, 1);
   const std::vector<Vector6> large = demands(150.0, 30.0, count, 2);
-  std::printf("{\"control_step_ns\": %.1f, \"clock_overhead_ns\": %.1f, %s, %s, %s, %s}\n",
+  // the hardest demands (cold, oversized) with the cap forced low, so that many calls run to
+  // it: the time of a call that stops at the cap (at_cap_p99_ns), besides cap × the p99 per
+  // iteration
+  const std::vector<Vector6> huge = demands(400.0, 80.0, count, 3);
+  std::printf("{\"control_step_ns\": %.1f, \"clock_overhead_ns\": %.1f, %s, %s, %s, %s, %s, %s}\n",
               control_step_ns(), clock_overhead_ns(),
               run_case("unsaturated_warm", true, small).c_str(),
               run_case("saturated_warm", true, large).c_str(),
               run_case("saturated_cold", false, large).c_str(),
-              run_case("unsaturated_cold", false, small).c_str());
+              run_case("unsaturated_cold", false, small).c_str(),
+              run_case("capped_cold_3", false, huge, 3).c_str(),
+              run_case("capped_cold_6", false, huge, 6).c_str());
   return g_sink == 12345.0;
 }

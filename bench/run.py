@@ -1270,6 +1270,11 @@ ALLOCATION_EXE = BUILD_DIR / "bench" / "uvms_bench_allocation"
 ALLOCATION_CASES = ["unsaturated_warm", "unsaturated_cold", "saturated_warm", "saturated_cold"]
 OTHER_SECTION_RATIOS.update(f"allocation_{c}_p99_over_control_step" for c in ALLOCATION_CASES)
 OTHER_SECTION_RATIOS.add("allocation_cap_bound_over_control_step")
+# the hardest demands (cold, oversized) with the cap forced to 3 and 6: calls that stop at it
+ALLOCATION_CAPPED = ["capped_cold_3", "capped_cold_6"]
+OTHER_SECTION_RATIOS.update(
+    f"allocation_{c}_at_cap_p99_over_control_step" for c in ALLOCATION_CAPPED
+)
 
 
 def render_allocation(result: Result) -> list[str]:
@@ -1305,7 +1310,28 @@ def render_allocation(result: Result) -> list[str]:
         )
     head = ["case", "saturated", "p50 [ns]", "p99 [ns]", "batched p50 [ns]", "batched p99 [ns]"]
     head += ["iterations mean / max", "cap bound [ns]", "batched p99 / control step"]
-    return lines + table(head, rows) + [""]
+    capped = [
+        [
+            name.replace("_", " "),
+            f"{sec[name]['iteration_cap']}",
+            f"{sec[name]['at_cap_calls']}/{sec[name]['calls']}",
+            f"{sec[name]['at_cap_p50_ns']:.0f}",
+            f"{sec[name]['at_cap_p99_ns']:.0f}",
+            f"{sec[name]['at_cap_p99_ns'] / step:.3f}",
+        ]
+        for name in ALLOCATION_CAPPED
+        if name in sec
+    ]
+    out = lines + table(head, rows) + [""]
+    if capped:
+        out += [
+            "Calls forced to stop at a low cap (the hardest demands, cold; timed alone, clock "
+            "included):",
+            "",
+        ]
+        head2 = ["case", "cap", "calls at the cap", "p50 [ns]", "p99 [ns]", "p99 / control step"]
+        out += [*table(head2, capped), ""]
+    return out
 
 
 @section("allocation", render_allocation)
@@ -1333,6 +1359,15 @@ def run_allocation(ctx: Context) -> Result:
         "numerator": "iteration cap x p99 time per iteration (worst case)",
         "denominator": "control step median",
     }
+    for name in ALLOCATION_CAPPED:
+        r = raw[name]["at_cap_p99_ns"] / step
+        ratios[f"allocation_{name}_at_cap_p99_over_control_step"] = {
+            "median": r,
+            "min": r,
+            "max": r,
+            "numerator": f"p99 of the calls stopped at the cap {raw[name]['iteration_cap']}",
+            "denominator": "control step median",
+        }
     return {
         "ratios": ratios,
         "sections": {"allocation": {"executable": "bench/bench_allocation.cpp", **raw}},

@@ -307,6 +307,8 @@ class Runner {
     if (args_.warm) {
       warm_ik_ = std::make_unique<InverseKinematics>(loop_.inverse_kinematics());
       warm_ctrl_ = std::make_unique<AdaptiveController>(loop_.controller());
+      if (loop_.thrusters().active())
+        warm_alloc_ = std::make_unique<Allocator>(loop_.thrusters().allocator());
     }
     rt::CycleOptions o;
     o.h0_max = cs_.controller.h0_max;
@@ -374,6 +376,7 @@ class Runner {
       spin_ns_ = 0;  // virtual time: nothing to wait for, no spin and no warm-up
       warm_ik_.reset();
       warm_ctrl_.reset();
+      warm_alloc_.reset();
       rt::VirtualClock clock;
       rt::FixedRateLoop<rt::VirtualClock> fr(clock, period_ns_);
       stats = fr.run(n_cycles_, g_stop, body);
@@ -434,12 +437,18 @@ class Runner {
   /// scratch copies. Copy-assigning the live IK and controller onto same-size copies reads their
   /// whole state (their working set back in the caches) and allocates nothing; the computation
   /// runs the same code on the same numbers (instruction cache, branch predictors). The live
-  /// objects, and so the log, are not changed.
+  /// objects, and so the log, are not changed. With thrusters the allocator too: a scratch
+  /// copy of the live stage (its warm start included; same sizes, so the copy allocates
+  /// nothing) allocates the dry h₀; the live allocator's warm start is not touched.
   void warm() noexcept {
     *warm_ik_ = loop_.inverse_kinematics();
     *warm_ctrl_ = loop_.controller();
     const PoseReference ref = loop_.trajectory().evaluate(cycle_->time() + cs_.dt);
     warm_ctrl_->compute(cycle_->state(), warm_ik_->step(ref, cs_.dt));
+    if (warm_alloc_ != nullptr) {
+      *warm_alloc_ = loop_.thrusters().allocator();
+      (void)warm_alloc_->allocate(warm_ctrl_->h0());
+    }
   }
 
   std::string stopped() const {
@@ -608,6 +617,7 @@ class Runner {
   std::vector<std::int64_t> sleep_latency_;     // CycleInfo::sleep_latency, indexed like the log
   std::unique_ptr<InverseKinematics> warm_ik_;  // --warm: the scratch copies
   std::unique_ptr<AdaptiveController> warm_ctrl_;
+  std::unique_ptr<Allocator> warm_alloc_;  // --warm with thrusters
   std::unique_ptr<rt::PlantInterface> plant_;
   rt::UdpPlant* udp_ = nullptr;
   rt::RtSetupResult rt_;

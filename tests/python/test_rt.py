@@ -291,6 +291,22 @@ def test_realtime_log_equals_lockstep_bit_for_bit(realtime_2s, lockstep_2s):
     assert_logs_bit_identical(realtime_2s[1], lockstep_2s[1])
 
 
+def test_warm_with_thrusters_keeps_the_allocation_bit_for_bit(tmp_path):
+    # the saturated thruster scenario: --warm also allocates the dry h0 on a scratch copy of the
+    # allocator (its warm start copied, the live one untouched), so the thrust commands, the
+    # allocator's report and every other column equal the lockstep run's bit for bit
+    log = tmp_path / "warm.npz"
+    args = ("--scenario", str(THRUSTERS_SATURATED), "--duration", "0.5")
+    s = rt_json(*args, "--spin-us", "200", "--warm", "--log", str(log))
+    assert s["warm"] is True
+    ls = tmp_path / "ls.npz"
+    rt_json(*args, "--mode", "lockstep", "--log", str(ls))
+    a, b = uvms.read_log(log), uvms.read_log(ls)
+    assert a.rows == b.rows > 0
+    assert np.any(a["alloc_iterations"] > 0)  # saturated: the warm-up ran the active set
+    assert_logs_bit_identical(a, b)
+
+
 def test_spin_and_warm_keep_the_numbers_and_the_rate(tmp_path):
     # 0.5 s at 1 kHz, waking 200 µs early and warming the controller in the window: the same
     # log as the lockstep run (the warm-up runs on scratch copies), the loop's accounting holds,

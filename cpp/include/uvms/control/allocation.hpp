@@ -56,7 +56,7 @@ struct AllocatorConfig {
   double regularization = 1e-5;
   VectorX thrust_weights;    ///< W_u diagonal (N entries > 0; empty = ones)
   VectorX preferred_thrust;  ///< u_p (N entries; empty = zeros) [N]
-  int max_iterations = 0;    ///< active-set iteration cap (≤ 0: 3 N + 6)
+  int max_iterations = 0;    ///< active-set iteration cap (≤ 0: 2 N + 4)
   bool warm_start = true;    ///< start from the previous period's working set
   /// A degree of freedom k is reported limited when the limits cost it more than
   /// limit_tolerance (1 + |h₀_k|): |(h₀ − B u)_k − (h₀ − B u_pinv)_k|, u_pinv the unconstrained
@@ -98,7 +98,7 @@ constexpr auto fields(Tag<AllocatorConfig>) {
           .optional(),
       field("preferred_thrust", &A::preferred_thrust, "u_p [N] (N entries; empty = zeros)")
           .optional(),
-      field("max_iterations", &A::max_iterations, "active-set iteration cap (<= 0: 3 N + 6)")
+      field("max_iterations", &A::max_iterations, "active-set iteration cap (<= 0: 2 N + 4)")
           .range(0, 100000)
           .optional(),
       field("warm_start", &A::warm_start, "start from the previous period's working set")
@@ -179,7 +179,7 @@ class Allocator {
     cfg_.validate(n_);
     if (cfg_.thrust_weights.size() == 0) cfg_.thrust_weights = VectorX::Ones(n_);
     if (cfg_.preferred_thrust.size() == 0) cfg_.preferred_thrust = VectorX::Zero(n_);
-    max_iter_ = cfg_.max_iterations > 0 ? cfg_.max_iterations : 3 * n_ + 6;
+    max_iter_ = cfg_.max_iterations > 0 ? cfg_.max_iterations : 2 * n_ + 4;
     set_health(ThrusterHealthMask(n_));
   }
 
@@ -210,8 +210,23 @@ class Allocator {
     status_.fill(0);
   }
 
-  /// Allocate h₀: fills and returns report(). No allocation.
-  const AllocationReport& allocate(const Vector6& h0) noexcept {
+  /// Allocate h₀: fills and returns report(). No allocation. The iterations run in the
+  /// kernel detail::active_set_schur() (detail/allocation_kernels.hpp), which computes what
+  /// allocate_reference() computes.
+  const AllocationReport& allocate(const Vector6& h0) noexcept { return solve(h0, true); }
+
+  /// The readable form of allocate(), the reference its kernel is tested against: the same
+  /// start, steps and multiplier tests, each subspace minimum by a Householder QR of the free
+  /// columns of A. Shares the warm start with allocate(). No allocation.
+  const AllocationReport& allocate_reference(const Vector6& h0) noexcept {
+    return solve(h0, false);
+  }
+
+ private:
+  static constexpr std::int8_t kFree = detail::kThrusterFree, kLower = detail::kThrusterLower,
+                               kUpper = detail::kThrusterUpper, kFixed = detail::kThrusterFixed;
+
+  const AllocationReport& solve(const Vector6& h0, bool kernel) noexcept {
     rep_.demand = h0;
     // the unconstrained optimum: the precomputed pseudo-inverse, u = K h₀ + c, B u = G h₀ + g
     const bool inside = n_ <= 8 ? detail::pinv_allocate<8>(K_, c_, lo_pad_, hi_pad_, G_, g_, h0,
@@ -259,6 +274,28 @@ class Allocator {
         1e-11 * (1.0 + a_scale_ * (a_scale_ * u_scale_ + b_.head(m_).cwiseAbs().maxCoeff()));
     int it = 0;
     bool converged = false;
+    if (kernel) {
+      // u_pad_ holds the unconstrained optimum u₀; the iterate in it_pad_
+      for (int i = 0; i < n_; ++i) it_pad_[i] = u_[i];
+      const detail::ActiveSetResult res =
+          n_ <= 8
+              ? detail::active_set_schur<8>(nf_, h0, u_pad_, lo_pad_, hi_pad_, n_, max_iter_, gtol,
+                                            status_.data(), it_pad_)
+              : detail::active_set_schur<kMaxThrusters>(nf_, h0, u_pad_, lo_pad_, hi_pad_, n_,
+                                                        max_iter_, gtol, status_.data(), it_pad_);
+      for (int i = 0; i < n_; ++i) u_[i] = it_pad_[i];
+      it = res.iterations;
+      converged = res.converged;
+    } else {
+      reference_iterations(gtol, it, converged);
+    }
+    have_warm_ = true;
+    finish(it, converged, true);
+    return rep_;
+  }
+
+  /// The iterations of allocate_reference() (see the file comment), from u_ and status_.
+  void reference_iterations(double gtol, int& it, bool& converged) noexcept {
     while (it < max_iter_) {
       ++it;
       // the minimum over the free thrusters, the others held: min ‖A_F x − (b − A_W u_W)‖
@@ -313,17 +350,27 @@ class Allocator {
       }
       if (worst < 0) {
         converged = true;
+        // one step of iterative refinement on the final working set: the correction
+        // d = argmin ‖A_F d − (b − A u)‖ (a QR's solution carries a κ(A)² ‖r‖ term, about
+        // 1e-10 relative on saturated demands; the step takes it to about 1e-14)
+        int nf = 0;
+        for (int i = 0; i < n_; ++i)
+          if (status_[i] == kFree) sub_idx_[nf++] = i;
+        if (nf > 0) {
+          Af_.resize(m_, nf);
+          for (int a = 0; a < nf; ++a) Af_.col(a) = A_.col(sub_idx_[a]);
+          rhs_ = -r_;
+          detail::householder_least_squares(Af_, rhs_, x_);
+          for (int a = 0; a < nf; ++a) {
+            const int i = sub_idx_[a];
+            u_[i] = std::clamp(u_[i] + x_[a], lo_[i], hi_[i]);
+          }
+        }
         break;
       }
       status_[worst] = kFree;
     }
-    have_warm_ = true;
-    finish(it, converged, true);
-    return rep_;
   }
-
- private:
-  static constexpr std::int8_t kFree = 0, kLower = -1, kUpper = 1, kFixed = 2;
 
   void build_rhs(const Vector6& h0) noexcept {
     for (int k = 0; k < 6; ++k) b_[k] = cfg_.dof_weights[k] * h0[k];
@@ -388,6 +435,33 @@ class Allocator {
           c_free_ = x_;
       }
     }
+    // P = H⁻¹ = (A_Fᵀ A_F)⁻¹ on the free thrusters (the kernel's Schur complements), from the
+    // QR A_F = Q R: P = R⁻¹ R⁻ᵀ; in thruster order, padded
+    nf_ = detail::NormalForm{};
+    nf_.B.leftCols(n_) = B_;
+    nf_.wv2 = cfg_.dof_weights.cwiseAbs2();
+    for (int i = 0; i < n_; ++i) {
+      nf_.ew2[i] = cfg_.regularization * cfg_.thrust_weights[i] * cfg_.thrust_weights[i];
+      nf_.up[i] = up_[i];
+    }
+    if (n_free_ > 0) {
+      Af_.resize(m_, n_free_);
+      for (int a = 0; a < n_free_; ++a) Af_.col(a) = A_.col(free_idx_[a]);
+      rhs_.setZero(m_);
+      detail::householder_least_squares(Af_, rhs_, x_);  // R: Af_'s upper triangle
+      using MatrixF =
+          Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxThrusters, kMaxThrusters>;
+      MatrixF Rinv = MatrixF::Zero(n_free_, n_free_);  // R X = I by back substitution
+      for (int j = 0; j < n_free_; ++j)
+        for (int k = j; k >= 0; --k) {
+          double v = k == j ? 1.0 : 0.0;
+          for (int l = k + 1; l <= j; ++l) v -= Af_(k, l) * Rinv(l, j);
+          Rinv(k, j) = v / Af_(k, k);
+        }
+      const MatrixF Pf = Rinv * Rinv.transpose();
+      for (int a = 0; a < n_free_; ++a)
+        for (int b = 0; b < n_free_; ++b) nf_.P(free_idx_[a], free_idx_[b]) = Pf(a, b);
+    }
     // the same in thruster order, padded (detail/allocation_kernels.hpp): K's rows of the
     // thrusters held are zero and c holds their thrust; G = B K, g = B c
     K_.setZero();
@@ -426,7 +500,9 @@ class Allocator {
   Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxThrusters, 6> Kf_;  // free thrusters' rows
   detail::MatrixK K_ = detail::MatrixK::Zero();  // u = K h₀ + c, thruster order, padded
   detail::VectorK c_ = detail::VectorK::Zero(), lo_pad_ = detail::VectorK::Zero(),
-                  hi_pad_ = detail::VectorK::Zero(), u_pad_ = detail::VectorK::Zero();
+                  hi_pad_ = detail::VectorK::Zero(), u_pad_ = detail::VectorK::Zero(),
+                  it_pad_ = detail::VectorK::Zero();
+  detail::NormalForm nf_;        // H⁻¹ of the free thrusters and the residual's pieces, padded
   Matrix6 G_ = Matrix6::Zero();  // B K
   Vector6 g_ = Vector6::Zero();  // B c
   detail::VectorA b_, rhs_, r_;
