@@ -1267,14 +1267,16 @@ def run_campaign_section(ctx: Context) -> Result:
 # thrusters against the controller's control step, timed in the same process)
 
 ALLOCATION_EXE = BUILD_DIR / "bench" / "uvms_bench_allocation"
-ALLOCATION_CASES = ["unsaturated_warm", "unsaturated_cold", "saturated_warm", "saturated_cold"]
+ALLOCATION_CASES = [
+    "unsaturated_warm",
+    "unsaturated_cold",
+    "saturated_warm",
+    "saturated_cold",
+    "ramp_warm",
+]
 OTHER_SECTION_RATIOS.update(f"allocation_{c}_p99_over_control_step" for c in ALLOCATION_CASES)
 OTHER_SECTION_RATIOS.add("allocation_cap_bound_over_control_step")
-# the hardest demands (cold, oversized) with the cap forced to 3 and 6: calls that stop at it
-ALLOCATION_CAPPED = ["capped_cold_3", "capped_cold_6"]
-OTHER_SECTION_RATIOS.update(
-    f"allocation_{c}_at_cap_p99_over_control_step" for c in ALLOCATION_CAPPED
-)
+OTHER_SECTION_RATIOS.add("allocation_cap_x_per_iteration_over_control_step")
 
 
 def render_allocation(result: Result) -> list[str]:
@@ -1288,8 +1290,10 @@ def render_allocation(result: Result) -> list[str]:
         f"Every call timed alone (steady_clock overhead of about "
         f"{sec.get('clock_overhead_ns', float('nan')):.0f} ns included), and in batches of "
         f"{sec[ALLOCATION_CASES[0]].get('batch', 0)} consecutive calls (ns per call, as the "
-        f"control step is timed; the ratio uses the batches' p99); control step (Eqs. "
-        f"(10)-(18), paper case study) {step:.0f} ns median in the same run.",
+        f"control step is timed; the ratio uses the batches' p99). Control step (Eqs. "
+        f"(10)-(18)) in the same run, median: {sec.get('control_step_paper_ns', step):.0f} ns "
+        f"for the paper's case study, {sec.get('control_step_bluerov2_alpha5_ns', step):.0f} ns "
+        f"for the BlueROV2 + Alpha 5; the ratios use the smaller, {step:.0f} ns.",
         "",
     ]
     rows = []
@@ -1304,33 +1308,69 @@ def render_allocation(result: Result) -> list[str]:
                 f"{c['batch_p50_ns']:.1f}",
                 f"{c['batch_p99_ns']:.1f}",
                 f"{c['mean_iterations']:.2f} / {c['max_iterations']}",
-                f"{c['cap_bound_ns']:.0f}" if c["cap_bound_ns"] else "-",
                 f"{c['batch_p99_ns'] / step:.3f}",
             ]
         )
     head = ["case", "saturated", "p50 [ns]", "p99 [ns]", "batched p50 [ns]", "batched p99 [ns]"]
-    head += ["iterations mean / max", "cap bound [ns]", "batched p99 / control step"]
-    capped = [
-        [
-            name.replace("_", " "),
-            f"{sec[name]['iteration_cap']}",
-            f"{sec[name]['at_cap_calls']}/{sec[name]['calls']}",
-            f"{sec[name]['at_cap_p50_ns']:.0f}",
-            f"{sec[name]['at_cap_p99_ns']:.0f}",
-            f"{sec[name]['at_cap_p99_ns'] / step:.3f}",
-        ]
-        for name in ALLOCATION_CAPPED
-        if name in sec
-    ]
+    head += ["iterations mean / max", "batched p99 / control step"]
     out = lines + table(head, rows) + [""]
-    if capped:
+    cap = sec["capped_cold"]["iteration_cap"]
+    cost = []
+    for name in [*ALLOCATION_CASES, "capped_cold"]:
+        c = sec[name]
+        cost.append(
+            [
+                name.replace("_", " "),
+                f"{c['at_cap_calls']}/{c['calls']} ({100 * c['at_cap_fraction']:.2f} %)",
+                f"{c['at_cap_gap_p50']:.2g} / {c['at_cap_gap_p99']:.2g} / {c['at_cap_gap_max']:.2g}"
+                if c["at_cap_calls"]
+                else "-",
+                f"{c['capped_run_max']}" if c["at_cap_calls"] else "-",
+                f"{c['uncapped_max_iterations']}",
+                f"{c['at_cap_p99_ns']:.0f}" if c["at_cap_calls"] else "-",
+            ]
+        )
+    out += [
+        f"What the iteration cap ({cap}) costs (an untimed pass beside an allocator without a cap "
+        "on the same demands): the calls stopped at the cap, the relative objective gap of their "
+        "answers to the optimum, the longest run of consecutive capped calls (periods until the "
+        "warm start reaches the optimum again), the iterations the uncapped allocator needed, "
+        "and the p99 time of the capped calls (timed alone, clock included):",
+        "",
+        *table(
+            [
+                "case",
+                "calls at the cap",
+                "objective gap p50 / p99 / max",
+                "longest capped run",
+                "uncapped max iterations",
+                "at-cap p99 [ns]",
+            ],
+            cost,
+        ),
+        "",
+    ]
+    sweep = sec.get("cap_sweep", {})
+    if sweep:
         out += [
-            "Calls forced to stop at a low cap (the hardest demands, cold; timed alone, clock "
-            "included):",
+            "Calls stopped at each cap (the hardest demands, cold; timed alone, clock included):",
+            "",
+            *table(
+                ["cap", "calls at the cap", "p50 [ns]", "p99 [ns]", "p99 / control step"],
+                [
+                    [
+                        k,
+                        f"{v['calls']}",
+                        f"{v['p50_ns']:.0f}",
+                        f"{v['p99_ns']:.0f}",
+                        f"{v['p99_ns'] / step:.2f}",
+                    ]
+                    for k, v in sweep.items()
+                    if v["calls"]
+                ],
+            ),
             "",
         ]
-        head2 = ["case", "cap", "calls at the cap", "p50 [ns]", "p99 [ns]", "p99 / control step"]
-        out += [*table(head2, capped), ""]
     return out
 
 
@@ -1341,33 +1381,34 @@ def run_allocation(ctx: Context) -> Result:
     out = subprocess.run([str(ALLOCATION_EXE)], check=True, capture_output=True, text=True)
     raw = json.loads(out.stdout)
     step = raw["control_step_ns"]
-    ratios = {}
-    for name in ALLOCATION_CASES:
-        r = raw[name]["batch_p99_ns"] / step
-        ratios[f"allocation_{name}_p99_over_control_step"] = {
-            "median": r,
-            "min": r,
-            "max": r,
-            "numerator": f"allocation {name} p99 (batches of {raw[name]['batch']} calls)",
-            "denominator": "control step median",
+    which = "smaller of the paper's and the BlueROV2 + Alpha 5's control step medians"
+
+    def ratio(value: float, numerator: str) -> dict[str, Any]:
+        return {
+            "median": value,
+            "min": value,
+            "max": value,
+            "numerator": numerator,
+            "denominator": which,
         }
-    bound = max(raw[c]["cap_bound_ns"] for c in ALLOCATION_CASES) / step
-    ratios["allocation_cap_bound_over_control_step"] = {
-        "median": bound,
-        "min": bound,
-        "max": bound,
-        "numerator": "iteration cap x p99 time per iteration (worst case)",
-        "denominator": "control step median",
+
+    ratios = {
+        f"allocation_{name}_p99_over_control_step": ratio(
+            raw[name]["batch_p99_ns"] / step,
+            f"allocation {name} p99 (batches of {raw[name]['batch']} calls)",
+        )
+        for name in ALLOCATION_CASES
     }
-    for name in ALLOCATION_CAPPED:
-        r = raw[name]["at_cap_p99_ns"] / step
-        ratios[f"allocation_{name}_at_cap_p99_over_control_step"] = {
-            "median": r,
-            "min": r,
-            "max": r,
-            "numerator": f"p99 of the calls stopped at the cap {raw[name]['iteration_cap']}",
-            "denominator": "control step median",
-        }
+    capped = raw["capped_cold"]
+    ratios["allocation_cap_bound_over_control_step"] = ratio(
+        capped["at_cap_p99_ns"] / step,
+        f"p99 of the calls stopped at the default cap {capped['iteration_cap']} "
+        "(the hardest demands, cold; timed alone, clock included)",
+    )
+    ratios["allocation_cap_x_per_iteration_over_control_step"] = ratio(
+        max(raw[c]["cap_bound_ns"] for c in ALLOCATION_CASES) / step,
+        "iteration cap x p99 time per iteration (worst case)",
+    )
     return {
         "ratios": ratios,
         "sections": {"allocation": {"executable": "bench/bench_allocation.cpp", **raw}},

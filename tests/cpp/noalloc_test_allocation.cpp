@@ -51,6 +51,11 @@ TEST(NoAllocation, AllocatorStep) {
         for (const Vector6& h : hs) iterations += al.allocate(h).iterations;
       });
       EXPECT_GT(iterations, 0);  // the active set ran
+      // the readable form, and the two alternating (the kernel then rebuilds its factor)
+      expect_no_allocation("Allocator::allocate_reference", [&] {
+        for (std::size_t k = 0; k < hs.size(); ++k)
+          (void)(k % 2 ? al.allocate(hs[k]) : al.allocate_reference(hs[k]));
+      });
       ThrusterHealthMask h(8);
       h[1] = ThrusterHealth::failed();
       h[4] = ThrusterHealth::stuck(-10.0);

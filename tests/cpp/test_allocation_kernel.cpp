@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -156,6 +157,7 @@ TEST(AllocationKernel, EqualsTheReadableFormWarmAndColdUnderEveryHealthMask) {
   for (bool warm : {true, false}) {
     AllocatorConfig c;
     c.warm_start = warm;
+    c.max_iterations = 50;  // to the optimum (the cap: the last test)
     const std::pair<const char*, const ThrusterHealthMask*> masks[] = {{"healthy", &healthy},
                                                                        {"failed", &failed},
                                                                        {"stuck", &stuck},
@@ -187,6 +189,7 @@ TEST(AllocationKernel, EqualsTheReadableFormWithWeightsAPreferredThrustAndTwelve
   const ThrusterLayout L = bluerov2_heavy_thrusters();
   for (double eps : {1e-3, 1e-5, 1e-8}) {
     AllocatorConfig c;
+    c.max_iterations = 50;
     c.regularization = eps;
     c.thrust_weights = VectorX::NullaryExpr(8, [&] { return W(rng); });
     c.preferred_thrust = VectorX::NullaryExpr(8, [&] { return 10.0 * U(rng); });
@@ -213,6 +216,7 @@ TEST(AllocationKernel, EqualsTheReadableFormWithWeightsAPreferredThrustAndTwelve
   for (bool warm : {true, false}) {
     AllocatorConfig c;
     c.warm_start = warm;
+    c.max_iterations = 50;
     const Stats s = compare(L12, c, h12, demands(rng, 1500, 150.0, 30.0), "12 thrusters");
     ASSERT_FALSE(HasFailure());
     EXPECT_GT(s.saturated, 500);
@@ -222,9 +226,9 @@ TEST(AllocationKernel, EqualsTheReadableFormWithWeightsAPreferredThrustAndTwelve
 TEST(AllocationKernel, AtTheIterationCapTheSameFeasibleIterateAndNotConverged) {
   const ThrusterLayout L = bluerov2_heavy_thrusters();
   std::mt19937_64 rng(7);
-  for (int cap : {1, 2, 3}) {
+  for (int cap : {1, 2, 3, 4}) {
     AllocatorConfig c;
-    c.warm_start = false;
+    c.warm_start = cap == 4;  // warm: the factor kept across capped calls
     c.max_iterations = cap;
     Allocator fast(L, c), ref(L, c);
     int capped = 0;
@@ -243,6 +247,108 @@ TEST(AllocationKernel, AtTheIterationCapTheSameFeasibleIterateAndNotConverged) {
       capped += !a.converged;
     }
     EXPECT_GT(capped, 0) << "cap " << cap;
+  }
+}
+
+// The factor the kernel keeps (detail::SchurFactor): after any sequence of appends and Givens
+// deletions, L = Z_{W,:} is lower triangular with L Lᵀ = P_WW (W in the factor's order),
+// Z Lᵀ = P_{:,W}, λ = L⁻ᵀ y solves P_WW λ = v_W − u₀_W and x = u₀ + P_{:,W} λ, against
+// Eigen's LLT of the same block; P = H⁻¹ built here, healthy and under a rank-losing double
+// failure (κ(P) ≈ ‖A‖² / ε).
+TEST(AllocationKernel, SchurFactorAppendAndGivensDeletionKeepTheCholeskyFactorOfPww) {
+  const ThrusterLayout L = bluerov2_heavy_thrusters();
+  AllocatorConfig c;
+  for (bool rank_loss : {false, true}) {
+    ThrusterHealthMask h(8);
+    if (rank_loss) h[4] = h[5] = ThrusterHealth::failed();
+    Allocator al(L, c);
+    al.set_health(h);
+    Eigen::Matrix<double, 8, 8> H = Eigen::Matrix<double, 8, 8>::Zero();
+    std::vector<int> free;
+    for (int i = 0; i < 8; ++i)
+      if (al.lower()[i] < al.upper()[i]) free.push_back(i);
+    const Matrix6T& B = al.allocation_matrix();
+    for (int i : free)
+      for (int j : free)
+        H(i, j) = B.col(i).dot(c.dof_weights.cwiseAbs2().asDiagonal() * B.col(j)) +
+                  (i == j ? c.regularization : 0.0);
+    detail::MatrixP P = detail::MatrixP::Zero();
+    const int f = static_cast<int>(free.size());
+    {
+      Eigen::MatrixXd Hf(f, f);
+      for (int a = 0; a < f; ++a)
+        for (int b = 0; b < f; ++b) Hf(a, b) = H(free[a], free[b]);
+      const Eigen::MatrixXd Pf = Hf.inverse();
+      for (int a = 0; a < f; ++a)
+        for (int b = 0; b < f; ++b) P(free[a], free[b]) = Pf(a, b);
+    }
+    std::mt19937_64 rng(rank_loss ? 5 : 3);
+    std::uniform_real_distribution<double> U(-40.0, 40.0);
+    detail::VectorK u0 = detail::VectorK::Zero(), v = detail::VectorK::Zero();
+    for (int i : free) u0[i] = U(rng), v[i] = U(rng);
+    detail::SchurFactor F;
+    Eigen::Matrix<double, 8, 1> x = u0.head<8>();
+    std::vector<int> W;
+    double worst = 0.0, worst_z = 0.0, worst_upper = 0.0, worst_lam = 0.0, worst_x = 0.0;
+    int removes = 0;
+    for (int step = 0; step < 4000; ++step) {
+      const bool add = W.empty() || (static_cast<int>(W.size()) < f && rng() % 2 == 0);
+      if (add) {
+        std::vector<int> out;
+        for (int i : free)
+          if (std::find(W.begin(), W.end(), i) == W.end()) out.push_back(i);
+        const int j = out[rng() % out.size()];
+        F.append<8>(P, j, v[j] - u0[j], x);
+        W.push_back(j);
+      } else {
+        const int a = static_cast<int>(rng() % W.size());
+        F.remove<8>(a, x);
+        W.erase(W.begin() + a);
+        ++removes;
+      }
+      ASSERT_EQ(F.w, static_cast<int>(W.size()));
+      const int w = F.w;
+      Eigen::MatrixXd Pw(w, w), PcolW(8, w), Lw(w, w), Zw(8, w);
+      Eigen::VectorXd r(w);
+      for (int a = 0; a < w; ++a) {
+        ASSERT_EQ(F.W[a], W[a]);
+        r[a] = v[W[a]] - u0[W[a]];
+        for (int b = 0; b < w; ++b) Pw(a, b) = P(W[a], W[b]);
+        for (int i = 0; i < 8; ++i) PcolW(i, a) = P(i, W[a]), Zw(i, a) = F.Z(i, a);
+        for (int b = 0; b < w; ++b) Lw(a, b) = F.Z(W[a], b);
+      }
+      if (w == 0) continue;
+      const double scale = Pw.cwiseAbs().maxCoeff();
+      for (int a = 0; a < w; ++a)
+        for (int b = a + 1; b < w; ++b)
+          worst_upper = std::max(worst_upper, std::abs(Lw(a, b)) / std::sqrt(scale));
+      const Eigen::MatrixXd Ll = Lw.triangularView<Eigen::Lower>();
+      worst = std::max(worst, (Ll * Ll.transpose() - Pw).cwiseAbs().maxCoeff() / scale);
+      worst_z = std::max(
+          worst_z, (Zw * Ll.transpose() - PcolW).cwiseAbs().maxCoeff() / P.cwiseAbs().maxCoeff());
+      const Eigen::VectorXd ref = Pw.llt().solve(r);
+      // y = L⁻¹ r: the multipliers L⁻ᵀ y (backward error; the forward error is κ(P_WW) times
+      // it, as LLT's)
+      const Eigen::VectorXd yv = Eigen::Map<const Eigen::VectorXd>(F.y, w);
+      const Eigen::VectorXd lamv = Ll.transpose().triangularView<Eigen::Upper>().solve(yv);
+      worst_lam = std::max(worst_lam, (Pw * lamv - r).norm() / (scale * lamv.norm()));
+      const Eigen::VectorXd xr = u0.head<8>() + PcolW * ref;
+      worst_x = std::max(worst_x, (x - xr).cwiseAbs().maxCoeff() /
+                                      (P.cwiseAbs().maxCoeff() * ref.cwiseAbs().maxCoeff()));
+    }
+    EXPECT_GT(removes, 1000);
+    const char* what = rank_loss ? "rank loss" : "healthy";
+    EXPECT_LE(worst, 1e-13) << what;
+    EXPECT_LE(worst_z, 1e-13) << what;
+    // L's upper triangle: the rounding the rotations leave (never read), 4e-13 observed
+    EXPECT_LE(worst_upper, 1e-11) << what;
+    EXPECT_LE(worst_lam, 1e-13) << what;
+    // x updated in place over the 4000 steps (the kernel recomputes it every call), 1e-12
+    EXPECT_LE(worst_x, 1e-10) << what;
+    std::printf(
+        "%s: L Lt - P_WW %.2g, Z Lt - P_:W %.2g, upper %.2g, lambda %.2g, x %.2g (relative), %d "
+        "deletions\n",
+        what, worst, worst_z, worst_upper, worst_lam, worst_x, removes);
   }
 }
 

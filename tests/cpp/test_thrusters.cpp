@@ -11,7 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -175,8 +177,12 @@ Vector6 random_demand(std::mt19937_64& rng, double force, double moment) {
 
 TEST(Allocation, KktOnRandomAndSaturatedDemands) {
   const ThrusterLayout L = bluerov2_heavy_thrusters();
-  Allocator warm(L), cold(L, [] {
+  // the optimum of every call, not the real-time budget: a cap far above the iterations needed
+  AllocatorConfig wc;
+  wc.max_iterations = 50;
+  Allocator warm(L, wc), cold(L, [] {
     AllocatorConfig c;
+    c.max_iterations = 50;
     c.warm_start = false;
     return c;
   }());
@@ -249,9 +255,58 @@ TEST(Allocation, IterationCapKeepsThrustsFeasible) {
   EXPECT_GT(capped, 0);
 }
 
-TEST(Allocation, HealthFailedStuckDegraded) {
+// The default budget, one iteration per call, warm-started on a slowly varying saturated
+// demand (a 1 kHz loop's h₀ turning and growing past the limits): every call feasible, the
+// calls stopped at the cap few and isolated (the next call reaches the optimum), and every
+// converged call the optimum of an allocator without the cap (KKT, and equal to 1e-9).
+TEST(Allocation, DefaultOneIterationBudgetWarmStartedReachesTheOptimumNextPeriod) {
   const ThrusterLayout L = bluerov2_heavy_thrusters();
   Allocator al(L);
+  ASSERT_EQ(al.max_iterations(), kDefaultAllocatorIterations);
+  ASSERT_EQ(al.max_iterations(), 1);
+  AllocatorConfig c50;
+  c50.max_iterations = 50;
+  Allocator opt(L, c50);
+  int capped = 0, run = 0, longest = 0, saturated = 0;
+  for (int t = 0; t < 20000; ++t) {
+    const double a = 2e-3 * t, size = std::min(1.0, t / 10000.0);
+    Vector6 h;
+    h << std::cos(a), std::sin(a), 0.5 * std::cos(0.7 * a), 0.3 * std::sin(1.3 * a),
+        0.4 * std::cos(0.9 * a), std::sin(0.5 * a);
+    h.head<3>() *= 300.0 * size;
+    h.tail<3>() *= 60.0 * size;
+    const AllocationReport& r = al.allocate(h);
+    const AllocationReport& o = opt.allocate(h);
+    ASSERT_TRUE(o.converged);
+    for (int i = 0; i < 8; ++i) {
+      ASSERT_GE(r.thrust[i], al.lower()[i]);
+      ASSERT_LE(r.thrust[i], al.upper()[i]);
+    }
+    saturated += r.iterations > 0;
+    if (!r.converged) {
+      ++capped;
+      longest = std::max(longest, ++run);
+      continue;
+    }
+    run = 0;
+    expect_kkt(al, h, r);
+    ASSERT_LE((r.thrust - o.thrust).cwiseAbs().maxCoeff(),
+              1e-9 * std::max(1.0, o.thrust.cwiseAbs().maxCoeff()))
+        << t;
+  }
+  EXPECT_GT(saturated, 8000);
+  EXPECT_GT(capped, 0);    // the budget binds sometimes
+  EXPECT_LT(capped, 200);  // 1 %
+  EXPECT_LE(longest, 2);   // and the next period or the one after converges
+  std::printf("one-iteration budget on the ramp: %d of %d saturated calls capped, longest run %d\n",
+              capped, saturated, longest);
+}
+
+TEST(Allocation, HealthFailedStuckDegraded) {
+  const ThrusterLayout L = bluerov2_heavy_thrusters();
+  AllocatorConfig c50;
+  c50.max_iterations = 50;  // the optimum of every call
+  Allocator al(L, c50);
   ThrusterHealthMask h(8);
   h[0] = ThrusterHealth::failed();
   h[5] = ThrusterHealth::stuck(12.5);

@@ -114,6 +114,7 @@ def random_demands(rng, count, scale):
 )
 def test_allocator_matches_scipy_bvls(layout, rng, eps, weights, preferred):
     cfg = uvms.AllocatorConfig()
+    cfg.max_iterations = 50  # the optimum of every call, not the default one-iteration budget
     if eps is not None:
         cfg.regularization = eps
     if weights is not None:
@@ -142,7 +143,9 @@ def test_allocator_matches_scipy_bvls(layout, rng, eps, weights, preferred):
 
 
 def test_allocator_with_faults_matches_scipy_bvls(layout, rng):
-    al = uvms.Allocator(layout)
+    c50 = uvms.AllocatorConfig()
+    c50.max_iterations = 50  # the optimum of every call
+    al = uvms.Allocator(layout, c50)
     cfg = al.config
     H = uvms.ThrusterHealth
     masks = [

@@ -13,13 +13,18 @@
 /// A = [W_v B; √ε W_u] has full column rank).
 ///
 /// Solved by a primal active-set method (Björck, Numerical Methods for Least Squares Problems,
-/// SIAM 1996, §5.2), warm-started from the previous period's working set: each iteration solves
-/// the least squares on the free thrusters by Householder QR, then either steps to the first
-/// bound met (adding it to the working set) or, at the subspace minimum, frees the thruster
-/// whose multiplier has the wrong sign. Every iterate is feasible, so stopping at the iteration
-/// cap still returns thrusts within the limits. An unsaturated demand takes the precomputed
-/// weighted pseudo-inverse (no iteration). All storage is fixed-size (kMaxThrusters): the
-/// allocate() step allocates nothing, throws nothing, prints nothing.
+/// SIAM 1996, §5.2), warm-started from the previous period's working set and iterate: each
+/// iteration finds the minimum on the free thrusters with the others held, then either steps to
+/// the first bound met (adding it to the working set) or, at the subspace minimum, frees the
+/// thruster whose multiplier has the wrong sign. allocate() runs the iterations in a fixed-size
+/// kernel on the precomputed H⁻¹ (detail/allocation_kernels.hpp: an updated Cholesky factor of
+/// its working-set block); allocate_reference(), its readable form, solves each subspace
+/// minimum by a Householder QR of the free columns. Every iterate is feasible, so a call that
+/// stops at the iteration cap (a fixed budget per control period, as in real-time QP practice)
+/// still returns thrusts within the limits, reports converged = false, and the next period
+/// continues from its working set. An unsaturated demand takes the precomputed weighted
+/// pseudo-inverse (no iteration). All storage is fixed-size (kMaxThrusters): the allocate()
+/// step allocates nothing, throws nothing, prints nothing.
 ///
 /// Thruster health (model/thrusters.hpp) enters as bounds (failed [0, 0], stuck [s, s]) and
 /// columns (degraded η B_i); a change rebuilds the pseudo-inverse and, through
@@ -46,6 +51,15 @@ namespace uvms {
 /// Rows of the stacked least-squares matrix A = [W_v B; √ε W_u]: 6 + N.
 inline constexpr int kMaxAllocationRows = 6 + kMaxThrusters;
 
+/// The default iteration cap: one active-set iteration per call, the budget of a control
+/// period. Measured on the BlueROV2 Heavy (8 thrusters, bench/bench_allocation.cpp): a call
+/// stopped at one iteration takes about 0.6 control steps at the median, one stopped at two
+/// already more than one; warm-started, the closed loops of the fault table and of the
+/// BlueROV2 + Alpha 5 scenario reach the optimum again in the next period and their errors do
+/// not change (README, "Thrusters and allocation"). An analysis that needs the optimum of
+/// every call sets max_iterations (e.g. 50).
+inline constexpr int kDefaultAllocatorIterations = 1;
+
 /// Options of the allocator.
 struct AllocatorConfig {
   /// W_v: the weight of each degree of freedom of h₀ ([force; moment]); by default attitude
@@ -56,7 +70,7 @@ struct AllocatorConfig {
   double regularization = 1e-5;
   VectorX thrust_weights;    ///< W_u diagonal (N entries > 0; empty = ones)
   VectorX preferred_thrust;  ///< u_p (N entries; empty = zeros) [N]
-  int max_iterations = 0;    ///< active-set iteration cap (≤ 0: 2 N + 4)
+  int max_iterations = 0;    ///< active-set iteration cap (≤ 0: kDefaultAllocatorIterations)
   bool warm_start = true;    ///< start from the previous period's working set
   /// A degree of freedom k is reported limited when the limits cost it more than
   /// limit_tolerance (1 + |h₀_k|): |(h₀ − B u)_k − (h₀ − B u_pinv)_k|, u_pinv the unconstrained
@@ -98,7 +112,7 @@ constexpr auto fields(Tag<AllocatorConfig>) {
           .optional(),
       field("preferred_thrust", &A::preferred_thrust, "u_p [N] (N entries; empty = zeros)")
           .optional(),
-      field("max_iterations", &A::max_iterations, "active-set iteration cap (<= 0: 2 N + 4)")
+      field("max_iterations", &A::max_iterations, "active-set iteration cap per call (<= 0: 1)")
           .range(0, 100000)
           .optional(),
       field("warm_start", &A::warm_start, "start from the previous period's working set")
@@ -179,7 +193,7 @@ class Allocator {
     cfg_.validate(n_);
     if (cfg_.thrust_weights.size() == 0) cfg_.thrust_weights = VectorX::Ones(n_);
     if (cfg_.preferred_thrust.size() == 0) cfg_.preferred_thrust = VectorX::Zero(n_);
-    max_iter_ = cfg_.max_iterations > 0 ? cfg_.max_iterations : 2 * n_ + 4;
+    max_iter_ = cfg_.max_iterations > 0 ? cfg_.max_iterations : kDefaultAllocatorIterations;
     set_health(ThrusterHealthMask(n_));
   }
 
@@ -207,6 +221,7 @@ class Allocator {
   void reset() noexcept {
     have_warm_ = false;
     last_pinv_ = false;
+    factor_valid_ = false;
     status_.fill(0);
   }
 
@@ -244,8 +259,14 @@ class Allocator {
       last_pinv_ = true;
       return rep_;
     }
-    if (last_pinv_) status_ = status_pinv_;  // every thruster free but the held ones
+    if (last_pinv_) {  // every thruster free but the held ones: an empty working set
+      status_ = status_pinv_;
+      factor_.w = 0;
+      factor_valid_ = true;
+    }
     last_pinv_ = false;
+    if (kernel) return n_ <= 8 ? solve_kernel<8>(h0) : solve_kernel<kMaxThrusters>(h0);
+    factor_valid_ = false;  // the reference moves status_ without the factor
     u_ = u_pad_.head(n_);
     build_rhs(h0);
     r_pinv_.noalias() = B_ * u_;
@@ -274,23 +295,64 @@ class Allocator {
         1e-11 * (1.0 + a_scale_ * (a_scale_ * u_scale_ + b_.head(m_).cwiseAbs().maxCoeff()));
     int it = 0;
     bool converged = false;
-    if (kernel) {
-      // u_pad_ holds the unconstrained optimum u₀; the iterate in it_pad_
-      for (int i = 0; i < n_; ++i) it_pad_[i] = u_[i];
-      const detail::ActiveSetResult res =
-          n_ <= 8
-              ? detail::active_set_schur<8>(nf_, h0, u_pad_, lo_pad_, hi_pad_, n_, max_iter_, gtol,
-                                            status_.data(), it_pad_)
-              : detail::active_set_schur<kMaxThrusters>(nf_, h0, u_pad_, lo_pad_, hi_pad_, n_,
-                                                        max_iter_, gtol, status_.data(), it_pad_);
-      for (int i = 0; i < n_; ++i) u_[i] = it_pad_[i];
-      it = res.iterations;
-      converged = res.converged;
-    } else {
-      reference_iterations(gtol, it, converged);
-    }
+    reference_iterations(gtol, it, converged);
     have_warm_ = true;
     finish(it, converged, true);
+    return rep_;
+  }
+
+  /// allocate() past the pseudo-inverse, on the first R rows of the padded storage (n ≤ R):
+  /// the same start and tolerance as allocate_reference(), the iterations in
+  /// detail::active_set_schur() with the factor of the working set kept from the previous call.
+  template <int R>
+  const AllocationReport& solve_kernel(const Vector6& h0) noexcept {
+    const int m = n_ < R ? n_ : R;
+    // h₀ − B u₀ with B u₀ = G h₀ + g (the unconstrained optimum's residual)
+    r_pinv_ = h0 - g_;
+    r_pinv_.noalias() -= G_ * h0;
+    // starting point: the previous working set (warm) or the clipped pseudo-inverse (cold)
+    if (!(cfg_.warm_start && have_warm_)) {
+      for (int i = 0; i < m; ++i) {
+        if (fixed_[i]) {
+          status_[i] = kFixed;
+        } else if (u_pad_[i] <= lo_pad_[i]) {
+          status_[i] = kLower;
+        } else if (u_pad_[i] >= hi_pad_[i]) {
+          status_[i] = kUpper;
+        } else {
+          status_[i] = kFree;
+        }
+      }
+      factor_valid_ = false;
+    }
+    for (int i = 0; i < m; ++i) {
+      const std::int8_t st = status_[i];
+      it_pad_[i] = st == kUpper  ? hi_pad_[i]
+                   : st == kFree ? std::clamp(rep_.thrust[i], lo_pad_[i], hi_pad_[i])  // previous
+                                 : lo_pad_[i];  // lower, or held by its health (lo = hi)
+    }
+    // the multipliers' tolerance of allocate_reference(), max |b| without forming b
+    double bmax = b_up_max_;
+    for (int k = 0; k < 6; ++k) bmax = std::max(bmax, std::abs(cfg_.dof_weights[k] * h0[k]));
+    const double gtol = 1e-11 * (1.0 + a_scale_ * (a_scale_ * u_scale_ + bmax));
+    const detail::ActiveSetResult res =
+        detail::active_set_schur<R>(nf_, h0, u_pad_, lo_pad_, hi_pad_, m, max_iter_, gtol,
+                                    status_.data(), factor_, factor_valid_, it_pad_);
+    factor_valid_ = true;
+    have_warm_ = true;
+    rep_.thrust = it_pad_.head(n_);
+    rep_.achieved.noalias() = nf_.B.template leftCols<R>() * it_pad_.template head<R>();
+    rep_.unallocated = h0 - rep_.achieved;
+    rep_.thrusters_limited = 0;
+    for (int i = 0; i < m; ++i)
+      if (status_[i] == kLower || status_[i] == kUpper) rep_.thrusters_limited |= 1u << i;
+    rep_.dofs_limited = 0;
+    for (int k = 0; k < 6; ++k)
+      if (std::abs(rep_.unallocated[k] - r_pinv_[k]) >
+          cfg_.limit_tolerance * (1.0 + std::abs(h0[k])))
+        rep_.dofs_limited |= static_cast<std::uint8_t>(1u << k);
+    rep_.iterations = res.iterations;
+    rep_.converged = res.converged;
     return rep_;
   }
 
@@ -402,6 +464,9 @@ class Allocator {
     for (int k = 0; k < 6; ++k) A_.row(k) = cfg_.dof_weights[k] * B_.row(k);
     for (int i = 0; i < n_; ++i) A_(6 + i, i) = sqrt_eps_ * cfg_.thrust_weights[i];
     a_scale_ = A_.cwiseAbs().maxCoeff();
+    b_up_max_ = 0.0;  // max |√ε W_u u_p|, the constant rows of b
+    for (int i = 0; i < n_; ++i)
+      b_up_max_ = std::max(b_up_max_, std::abs(sqrt_eps_ * cfg_.thrust_weights[i] * up_[i]));
     u_scale_ = std::max(hi_.cwiseAbs().maxCoeff(), lo_.cwiseAbs().maxCoeff());
     fixed_u_.setZero(n_);
     n_free_ = 0;
@@ -481,6 +546,7 @@ class Allocator {
     status_.fill(0);
     have_warm_ = false;
     last_pinv_ = false;
+    factor_valid_ = false;
     r_.setZero(m_);
     b_.setZero(m_);
     u_ = fixed_u_;
@@ -492,7 +558,7 @@ class Allocator {
   AllocatorConfig cfg_;
   ThrusterHealthMask health_;
   int n_ = 0, m_ = 6, max_iter_ = 0, n_free_ = 0;
-  double sqrt_eps_ = 0.0, a_scale_ = 1.0, u_scale_ = 1.0;
+  double sqrt_eps_ = 0.0, a_scale_ = 1.0, u_scale_ = 1.0, b_up_max_ = 0.0;
   Matrix6T B_;
   Vector6 r_pinv_ = Vector6::Zero();  // h₀ − B u_pinv of the last clipped call
   VectorT lo_, hi_, up_, fixed_u_, u_, x_, c_free_;
@@ -509,6 +575,8 @@ class Allocator {
   std::array<std::int8_t, kMaxThrusters> status_{}, status_pinv_{};
   std::array<bool, kMaxThrusters> fixed_{};
   std::array<int, kMaxThrusters> free_idx_{}, sub_idx_{};
+  detail::SchurFactor factor_;  // P_WW's factor, W the working set in status_
+  bool factor_valid_ = false;   // factor_ factors status_'s working set
   bool have_warm_ = false;
   bool last_pinv_ = false;  // the last call took the pseudo-inverse (status_ not yet set)
   AllocationReport rep_;

@@ -17,11 +17,13 @@
 ///
 ///     x = u₀ + P_{:,W} λ,   P_WW λ = v_W − u₀_W,   ∇ = H x − Aᵀb = λ on W, 0 on the free set
 ///
-/// (u₀ = P Aᵀb the unconstrained optimum, the pseudo-inverse's thrust), so an iteration costs a
-/// |W| × |W| solve by the Cholesky factor of P_WW, extended by one row when a thruster enters
-/// the working set and refactored (|W|³/6) when one leaves, and one 8-vector update per held
-/// thruster, instead of a Householder QR of the (6 + N) × |F| free block. The iterates, steps and
-/// multiplier tests are those of the readable form (Allocator::allocate_reference(), QR); the
+/// (u₀ = P Aᵀb the unconstrained optimum, the pseudo-inverse's thrust). The iterations keep the
+/// Cholesky factor L of P_WW in Z = P_{:,W} L⁻ᵀ (SchurFactor), updated as W changes by one
+/// thruster, never refactored: an iteration costs the ratio test over the free thrusters and
+/// O(8 |W|) to add or drop one bound, instead of a Householder QR of the (6 + N) × |F| free
+/// block; the factor is kept from one call to the next with the warm start. The iterates,
+/// steps and multiplier tests are those of the readable form (Allocator::allocate_reference(),
+/// QR); the
 /// two agree to rounding (tests/cpp/test_allocation_kernel.cpp).
 
 #include <algorithm>
@@ -102,140 +104,185 @@ struct ActiveSetResult {
   bool converged = false;
 };
 
-/// The Cholesky factor (lower) of P_WW, the working set W held in entry order; fixed storage.
+/// The working set's factor, kept in the columns of Z = P_{:,W} L⁻ᵀ, where P_WW = L Lᵀ
+/// (Cholesky, lower): Z's rows on W are L itself (Z_{W,:} = P_WW L⁻ᵀ = L), so that with
+/// y = L⁻¹ (v_W − u₀_W) the subspace minimum is x = u₀ + Z y (the multipliers are λ = L⁻ᵀ y).
+/// W changes by one thruster per iteration and Z, y and x follow it, never refactored:
+/// - j enters W: L's new row is Z's row j (L⁻¹ P_{W,j}), its diagonal
+///   δ = √(P_jj − ‖Z_{j,:}‖²), the new column z = (P_{:,j} − Z Z_{j,:}ᵀ) / δ, y's new entry
+///   (v_j − u₀_j − Z_{j,:} y) / δ, and x += z y_new: O(R |W|);
+/// - the entry at position a leaves: L without its row a has one entry right of the diagonal
+///   in each later row; Givens rotations G of the columns (k, k + 1), k = a, …, |W| − 2, zero
+///   them, applied to all of Z's rows (Z G) and to y (Gᵀ y), which keeps Z y; the last column
+///   and entry then drop out, x −= z_last y_last: O(R (|W| − a)).
+/// Fixed storage, column-major (each column of Z an R-vector).
 struct SchurFactor {
-  double L[kMaxThrusters][kMaxThrusters];
-  int W[kMaxThrusters];
+  MatrixP Z = MatrixP::Zero();
+  double y[kMaxThrusters] = {};
+  int W[kMaxThrusters] = {};
   int w = 0;
 
-  /// Append thruster j to W: one new row of L (O(w²)). P_WW stays positive definite (a
-  /// principal block of the positive definite P); the guard only keeps rounding from a NaN.
-  void append(const MatrixP& P, int j) noexcept {
-    double d = P(j, j);
+  /// Append thruster j (not in W, with v_j − u₀_j = r) and update x = u₀ + Z y. P_WW stays
+  /// positive definite (a principal block of the positive definite P); the guard only keeps
+  /// rounding from a NaN.
+  template <int R>
+  void append(const MatrixP& P, int j, double r, Eigen::Matrix<double, R, 1>& x) noexcept {
+    if (w >= R) return;  // W never holds more thrusters than there are
+    double d = P(j, j), yr = r;
+    Eigen::Matrix<double, R, 1> z = P.col(j).template head<R>();
     for (int a = 0; a < w; ++a) {
-      double s = P(W[a], j);
-      for (int b = 0; b < a; ++b) s -= L[a][b] * L[w][b];
-      L[w][a] = s / L[a][a];
-      d -= L[w][a] * L[w][a];
+      const double l = Z(j, a);
+      d -= l * l;
+      yr -= l * y[a];
+      z.noalias() -= Z.col(a).template head<R>() * l;
     }
-    L[w][w] = std::sqrt(std::max(d, std::numeric_limits<double>::min()));
+    const double delta = std::sqrt(std::max(d, std::numeric_limits<double>::min()));
+    const double inv = 1.0 / delta;
+    z *= inv;
+    z[j] = delta;
+    Z.col(w).template head<R>() = z;
+    y[w] = yr * inv;
+    x.noalias() += z * y[w];
     W[w++] = j;
   }
 
-  /// Remove the entry at position a of W and refactor (O(w³/6)); w is small.
-  void remove(const MatrixP& P, int a) noexcept {
-    int keep[kMaxThrusters];
-    const int old = w;
-    int k = 0;
-    for (int b = 0; b < old; ++b)
-      if (b != a) keep[k++] = W[b];
-    w = 0;
-    for (int b = 0; b < k; ++b) append(P, keep[b]);
+  /// Remove the entry at position a of W (see above) and update x.
+  template <int R>
+  void remove(int a, Eigen::Matrix<double, R, 1>& x) noexcept {
+    if (a < 0 || a >= w) return;
+    for (int k = a; k + 1 < w; ++k) {
+      const int row = W[k] = W[k + 1];  // L's row k (the former k + 1): entries at k, k + 1
+      const double p = Z(row, k), q = Z(row, k + 1);
+      const double h = std::sqrt(p * p + q * q);  // ‖L's row‖ ≤ √‖P‖: no overflow
+      const double c = p / h, s = q / h;
+      const Eigen::Matrix<double, R, 1> zk = Z.col(k).template head<R>();
+      const Eigen::Matrix<double, R, 1> zk1 = Z.col(k + 1).template head<R>();
+      Z.col(k).template head<R>() = c * zk + s * zk1;
+      Z.col(k + 1).template head<R>() = c * zk1 - s * zk;
+      Z(row, k) = h;
+      Z(row, k + 1) = 0.0;
+      const double yk = y[k], yk1 = y[k + 1];
+      y[k] = c * yk + s * yk1;
+      y[k + 1] = c * yk1 - s * yk;
+    }
+    --w;
+    x.noalias() -= Z.col(w).template head<R>() * y[w];
   }
 
-  /// λ = P_WW⁻¹ r (r: w entries), in place.
-  void solve(double* r) const noexcept {
+  /// Factor the working set of `status` (the thrusters at a bound) from scratch, in thruster
+  /// order, with x = u₀ + Z y for the iterate u (held entries v_W): the cold start.
+  template <int R>
+  void rebuild(const MatrixP& P, const std::int8_t* status, int n, const VectorK& u0,
+               const VectorK& u, Eigen::Matrix<double, R, 1>& x) noexcept {
+    w = 0;
+    x = u0.template head<R>();
+    for (int i = 0; i < n && i < R; ++i)
+      if (status[i] == kThrusterLower || status[i] == kThrusterUpper)
+        append<R>(P, i, u[i] - u0[i], x);
+  }
+
+  /// The same W, a new u₀ (the next call, warm): y = L⁻¹ (v_W − u₀_W), x = u₀ + Z y.
+  template <int R>
+  void resolve(const VectorK& u0, const VectorK& u, Eigen::Matrix<double, R, 1>& x) noexcept {
+    x = u0.template head<R>();
     for (int a = 0; a < w; ++a) {
-      double s = r[a];
-      for (int b = 0; b < a; ++b) s -= L[a][b] * r[b];
-      r[a] = s / L[a][a];
-    }
-    for (int a = w - 1; a >= 0; --a) {
-      double s = r[a];
-      for (int b = a + 1; b < w; ++b) s -= L[b][a] * r[b];
-      r[a] = s / L[a][a];
+      double s = u[W[a]] - u0[W[a]];
+      for (int b = 0; b < a; ++b) s -= Z(W[a], b) * y[b];
+      y[a] = s / Z(W[a], a);
+      x.noalias() += Z.col(a).template head<R>() * y[a];
     }
   }
 };
 
 /// The allocator's active-set iterations (control/allocation.hpp, see @file) on the first R
-/// rows of the padded storage (R ≥ n): from the feasible u with the working set `status`
-/// (kThrusterLower / kThrusterUpper held at lo / hi, kThrusterFixed excluded), at most
-/// max_iterations iterations; u and status are updated in place. u₀ is the unconstrained
-/// optimum (the pseudo-inverse's thrust, thruster order, padded), gtol the multipliers'
-/// tolerance. Every iterate stays within [lo, hi]. No allocation.
+/// rows of the padded storage (n ≤ R thrusters): from the feasible u with the working set
+/// `status` (kThrusterLower / kThrusterUpper held at lo / hi, kThrusterFixed excluded), at most
+/// max_iterations iterations; u, status and F are updated in place. F factors status's working
+/// set on entry when `factor_valid`, else it is rebuilt (the cold start). u₀ is the
+/// unconstrained optimum (the pseudo-inverse's thrust, thruster order, padded), gtol the
+/// multipliers' tolerance. Every iterate stays within [lo, hi]. An iteration costs the ratio
+/// test over the free thrusters and one update of F (O(R |W|), above); one that meets no bound
+/// also the multipliers, from the residual (O(6 R)). No allocation.
 template <int R>
 inline ActiveSetResult active_set_schur(const NormalForm& S, const Vector6& h0, const VectorK& u0,
                                         const VectorK& lo, const VectorK& hi, int n,
                                         int max_iterations, double gtol, std::int8_t* status,
-                                        VectorK& u) noexcept {
+                                        SchurFactor& F, bool factor_valid, VectorK& u) noexcept {
   static_assert(R >= 1 && R <= kMaxThrusters, "R rows of the padded storage");
+  const int m = n < R ? n : R;  // every loop over the thrusters within the R rows
   const MatrixP& P = S.P;
-  SchurFactor F;
-  for (int i = 0; i < n; ++i)
-    if (status[i] == kThrusterLower || status[i] == kThrusterUpper) F.append(P, i);
   ActiveSetResult res;
-  Eigen::Matrix<double, R, 1> x;
-  double lam[kMaxThrusters];
+  Eigen::Matrix<double, R, 1> x;  // the subspace minimum with W held: x = u₀ + Z y
+  if (factor_valid)
+    F.resolve<R>(u0, u, x);
+  else
+    F.rebuild<R>(P, status, m, u0, u, x);
   while (res.iterations < max_iterations) {
     ++res.iterations;
-    // the subspace minimum with W held: x = u₀ + P_{:,W} λ, P_WW λ = u_W − u₀_W
-    for (int a = 0; a < F.w; ++a) lam[a] = u[F.W[a]] - u0[F.W[a]];
-    F.solve(lam);
-    x = u0.template head<R>();
-    for (int a = 0; a < F.w; ++a) x.noalias() += P.col(F.W[a]).template head<R>() * lam[a];
     // step towards x; stop at the first bound met
     double alpha = 1.0;
     int block = -1;
-    for (int i = 0; i < n; ++i) {
+    bool block_low = false;
+    for (int i = 0; i < m; ++i) {
       if (status[i] != kThrusterFree) continue;
       const double p = x[i] - u[i];
       if (x[i] < lo[i] && p < 0.0) {
         const double t = (lo[i] - u[i]) / p;
-        if (t < alpha) alpha = t, block = i;
+        if (t < alpha) alpha = t, block = i, block_low = true;
       } else if (x[i] > hi[i] && p > 0.0) {
         const double t = (hi[i] - u[i]) / p;
-        if (t < alpha) alpha = t, block = i;
+        if (t < alpha) alpha = t, block = i, block_low = false;
       }
     }
     if (block >= 0) {
       alpha = std::max(alpha, 0.0);
-      for (int i = 0; i < n; ++i)
+      for (int i = 0; i < m; ++i)
         if (status[i] == kThrusterFree)
           u[i] = std::clamp(u[i] + alpha * (x[i] - u[i]), lo[i], hi[i]);
-      const bool low = x[block] < lo[block];
-      u[block] = low ? lo[block] : hi[block];
-      status[block] = low ? kThrusterLower : kThrusterUpper;
-      F.append(P, block);
+      u[block] = block_low ? lo[block] : hi[block];
+      status[block] = block_low ? kThrusterLower : kThrusterUpper;
+      F.append<R>(P, block, u[block] - u0[block], x);
       continue;
     }
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < m; ++i)
       if (status[i] == kThrusterFree) u[i] = x[i];
-    // at the subspace minimum: the multipliers of the bounds held are λ
+    // at the subspace minimum: the multipliers of the bounds held are the gradient of the
+    // stacked least squares, g = Aᵀ(A u − b) = Bᵀ W_v² (B u − h₀) + ε W_u² (u − u_p), on W
+    // (= λ; from the residual, as allocate_reference() computes them: accurate to about
+    // ‖A‖² ‖u‖ 1e-16, far below gtol, where L⁻ᵀ y would carry κ(L))
+    Vector6 e = S.B.template leftCols<R>() * u.template head<R>() - h0;
+    e = e.cwiseProduct(S.wv2);
+    Eigen::Matrix<double, R, 1> g =
+        S.ew2.template head<R>().cwiseProduct(u.template head<R>() - S.up.template head<R>());
+    g.noalias() += S.B.template leftCols<R>().transpose() * e;
     int worst = -1;
     double worst_v = gtol;
-    for (int a = 0; a < F.w; ++a) {
-      const double v = status[F.W[a]] == kThrusterLower ? -lam[a] : lam[a];
-      if (v > worst_v) worst_v = v, worst = a;
+    for (int i = 0; i < m; ++i) {
+      if (status[i] != kThrusterLower && status[i] != kThrusterUpper) continue;
+      const double v = status[i] == kThrusterLower ? -g[i] : g[i];  // > 0: inward lowers J
+      if (v > worst_v) worst_v = v, worst = i;
     }
     if (worst < 0) {
       res.converged = true;
       // one step of refinement on the final working set, the residual from A itself (the
-      // corrected semi-normal equations, Björck §2.5): s = Aᵀ(b − A u) on the free thrusters,
-      // d_F = H_FF⁻¹ s_F = (P s̃ − P_{:,W} P_WW⁻¹ (P s̃)_W)_F with s̃ = s_F and 0 on W. The
-      // iterations' x = u₀ + P_{:,W} λ cancels terms of size ‖P‖ ‖λ‖ (‖P‖ ≈ 1/ε along the
-      // null space of B) down to ‖x‖, about 1e-10 relative; the step brings it to the QR's
+      // corrected semi-normal equations, Björck §2.5): s = −g on the free thrusters,
+      // d_F = H_FF⁻¹ s_F = (P s̃ − P_{:,W} P_WW⁻¹ (P s̃)_W)_F = (P s̃ − Z Zᵀ s̃)_F with s̃ = s_F
+      // and 0 on W. The iterations' x = u₀ + Z y cancels terms of size ‖P‖ ‖λ‖ (‖P‖ ≈ 1/ε along
+      // the null space of B) down to ‖x‖, about 1e-10 relative; the step brings it to the QR's
       // accuracy (about 1e-14)
-      Vector6 e = h0;
-      e.noalias() -= S.B.template leftCols<R>() * u.template head<R>();
-      e = e.cwiseProduct(S.wv2);
-      Eigen::Matrix<double, R, 1> sr =
-          S.ew2.template head<R>().cwiseProduct(S.up.template head<R>() - u.template head<R>());
-      sr.noalias() += S.B.template leftCols<R>().transpose() * e;
-      for (int a = 0; a < F.w; ++a) sr[F.W[a]] = 0.0;  // s_F only: no cancellation in P s
-      x.noalias() = P.template topLeftCorner<R, R>() * sr;
-      for (int a = 0; a < F.w; ++a) lam[a] = x[F.W[a]];
-      F.solve(lam);
-      for (int a = 0; a < F.w; ++a) x.noalias() -= P.col(F.W[a]).template head<R>() * lam[a];
-      for (int i = 0; i < n; ++i)
+      for (int i = 0; i < m; ++i)  // s_F only: no cancellation in P s
+        g[i] = status[i] == kThrusterFree ? -g[i] : 0.0;
+      x.noalias() = P.template topLeftCorner<R, R>() * g;
+      for (int a = 0; a < F.w; ++a)
+        x.noalias() -= F.Z.col(a).template head<R>() * F.Z.col(a).template head<R>().dot(g);
+      for (int i = 0; i < m; ++i)
         if (status[i] == kThrusterFree) u[i] = std::clamp(u[i] + x[i], lo[i], hi[i]);
-#ifdef UVMS_DBG
-      std::printf("s %g d %g\n", sr.norm(), x.norm());
-#endif
       break;
     }
-    status[F.W[worst]] = kThrusterFree;
-    F.remove(P, worst);
+    int pos = 0;  // worst's position in W
+    while (pos + 1 < F.w && F.W[pos] != worst) ++pos;
+    status[worst] = kThrusterFree;
+    F.remove<R>(pos, x);
   }
   return res;
 }
