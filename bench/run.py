@@ -1316,7 +1316,7 @@ def render_allocation(result: Result) -> list[str]:
     out = lines + table(head, rows) + [""]
     cap = sec["capped_cold"]["iteration_cap"]
     cost = []
-    for name in [*ALLOCATION_CASES, "capped_cold"]:
+    for name in [*ALLOCATION_CASES, "capped_warm", "capped_cold"]:
         c = sec[name]
         cost.append(
             [
@@ -1327,7 +1327,9 @@ def render_allocation(result: Result) -> list[str]:
                 else "-",
                 f"{c['capped_run_max']}" if c["at_cap_calls"] else "-",
                 f"{c['uncapped_max_iterations']}",
-                f"{c['at_cap_p99_ns']:.0f}" if c["at_cap_calls"] else "-",
+                f"{c['at_cap_p50_ns']:.0f} / {c['at_cap_p99_ns']:.0f}"
+                if c["at_cap_calls"]
+                else "-",
             ]
         )
     out += [
@@ -1335,7 +1337,8 @@ def render_allocation(result: Result) -> list[str]:
         "on the same demands): the calls stopped at the cap, the relative objective gap of their "
         "answers to the optimum, the longest run of consecutive capped calls (periods until the "
         "warm start reaches the optimum again), the iterations the uncapped allocator needed, "
-        "and the p99 time of the capped calls (timed alone, clock included):",
+        "and the p50 / p99 time of the capped calls (timed alone, clock included; capped warm / "
+        "cold: the hardest demands):",
         "",
         *table(
             [
@@ -1344,26 +1347,28 @@ def render_allocation(result: Result) -> list[str]:
                 "objective gap p50 / p99 / max",
                 "longest capped run",
                 "uncapped max iterations",
-                "at-cap p99 [ns]",
+                "at-cap p50 / p99 [ns]",
             ],
             cost,
         ),
         "",
     ]
-    sweep = sec.get("cap_sweep", {})
-    if sweep:
+    for key, how in (("cap_sweep_warm", "warm"), ("cap_sweep_cold", "cold")):
+        sweep = sec.get(key, {})
+        if not sweep:
+            continue
         out += [
-            "Calls stopped at each cap (the hardest demands, cold; timed alone, clock included):",
+            f"Calls stopped at each cap (the hardest demands, {how}; timed alone, clock included):",
             "",
             *table(
-                ["cap", "calls at the cap", "p50 [ns]", "p99 [ns]", "p99 / control step"],
+                ["cap", "calls at the cap", "p50 [ns]", "p99 [ns]", "p50 / p99 ÷ control step"],
                 [
                     [
                         k,
                         f"{v['calls']}",
                         f"{v['p50_ns']:.0f}",
                         f"{v['p99_ns']:.0f}",
-                        f"{v['p99_ns'] / step:.2f}",
+                        f"{v['p50_ns'] / step:.2f} / {v['p99_ns'] / step:.2f}",
                     ]
                     for k, v in sweep.items()
                     if v["calls"]
