@@ -345,7 +345,7 @@ class Allocator {
     rep_.unallocated = h0 - rep_.achieved;
     rep_.thrusters_limited = 0;
     for (int i = 0; i < m; ++i)
-      if (status_[i] == kLower || status_[i] == kUpper) rep_.thrusters_limited |= 1u << i;
+      if (at_limit(i, it_pad_[i], res.converged)) rep_.thrusters_limited |= 1u << i;
     rep_.dofs_limited = 0;
     for (int k = 0; k < 6; ++k)
       if (std::abs(rep_.unallocated[k] - r_pinv_[k]) >
@@ -434,6 +434,13 @@ class Allocator {
     }
   }
 
+  /// Thruster i at a limit (not by health): held by the working set; a call stopped at the cap
+  /// may also leave a thruster just freed from a bound still on it (its next step moves it).
+  [[nodiscard]] bool at_limit(int i, double u, bool converged) const noexcept {
+    if (status_[i] == kLower || status_[i] == kUpper) return true;
+    return !converged && status_[i] == kFree && (u <= lo_[i] || u >= hi_[i]);
+  }
+
   void build_rhs(const Vector6& h0) noexcept {
     for (int k = 0; k < 6; ++k) b_[k] = cfg_.dof_weights[k] * h0[k];
     for (int i = 0; i < n_; ++i) b_[6 + i] = sqrt_eps_ * cfg_.thrust_weights[i] * up_[i];
@@ -445,7 +452,7 @@ class Allocator {
     rep_.unallocated = rep_.demand - rep_.achieved;
     rep_.thrusters_limited = 0;
     for (int i = 0; i < n_; ++i)
-      if (status_[i] == kLower || status_[i] == kUpper) rep_.thrusters_limited |= 1u << i;
+      if (at_limit(i, u_[i], converged)) rep_.thrusters_limited |= 1u << i;
     rep_.dofs_limited = 0;
     for (int k = 0; clipped && k < 6; ++k)
       if (std::abs(rep_.unallocated[k] - r_pinv_[k]) >
