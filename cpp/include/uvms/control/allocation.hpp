@@ -13,13 +13,18 @@
 /// A = [W_v B; √ε W_u] has full column rank).
 ///
 /// Solved by a primal active-set method (Björck, Numerical Methods for Least Squares Problems,
-/// SIAM 1996, §5.2), warm-started from the previous period's working set: each iteration solves
-/// the least squares on the free thrusters by Householder QR, then either steps to the first
-/// bound met (adding it to the working set) or, at the subspace minimum, frees the thruster
-/// whose multiplier has the wrong sign. Every iterate is feasible, so stopping at the iteration
-/// cap still returns thrusts within the limits. An unsaturated demand takes the precomputed
-/// weighted pseudo-inverse (no iteration). All storage is fixed-size (kMaxThrusters): the
-/// allocate() step allocates nothing, throws nothing, prints nothing.
+/// SIAM 1996, §5.2), warm-started from the previous period's working set and iterate: each
+/// iteration finds the minimum on the free thrusters with the others held, then either steps to
+/// the first bound met (adding it to the working set) or, at the subspace minimum, frees the
+/// thruster whose multiplier has the wrong sign. allocate() runs the iterations in a fixed-size
+/// kernel on the precomputed H⁻¹ (detail/allocation_kernels.hpp: an updated Cholesky factor of
+/// its working-set block); allocate_reference(), its readable form, solves each subspace
+/// minimum by a Householder QR of the free columns. Every iterate is feasible, so a call that
+/// stops at the iteration cap (a fixed budget per control period, as in real-time QP practice)
+/// still returns thrusts within the limits, reports converged = false, and the next period
+/// continues from its working set. An unsaturated demand takes the precomputed weighted
+/// pseudo-inverse (no iteration). All storage is fixed-size (kMaxThrusters): the allocate()
+/// step allocates nothing, throws nothing, prints nothing.
 ///
 /// Thruster health (model/thrusters.hpp) enters as bounds (failed [0, 0], stuck [s, s]) and
 /// columns (degraded η B_i); a change rebuilds the pseudo-inverse and, through
@@ -46,6 +51,15 @@ namespace uvms {
 /// Rows of the stacked least-squares matrix A = [W_v B; √ε W_u]: 6 + N.
 inline constexpr int kMaxAllocationRows = 6 + kMaxThrusters;
 
+/// The default iteration cap: one active-set iteration per call, the budget of a control
+/// period. Measured on the BlueROV2 Heavy (8 thrusters, bench/bench_allocation.cpp): a call
+/// stopped at one iteration takes about 0.6 control steps at the median, one stopped at two
+/// already more than one; warm-started, the closed loops of the fault table and of the
+/// BlueROV2 + Alpha 5 scenario reach the optimum again in the next period and their errors do
+/// not change (README, "Thrusters and allocation"). An analysis that needs the optimum of
+/// every call sets max_iterations (e.g. 50).
+inline constexpr int kDefaultAllocatorIterations = 1;
+
 /// Options of the allocator.
 struct AllocatorConfig {
   /// W_v: the weight of each degree of freedom of h₀ ([force; moment]); by default attitude
@@ -56,7 +70,7 @@ struct AllocatorConfig {
   double regularization = 1e-5;
   VectorX thrust_weights;    ///< W_u diagonal (N entries > 0; empty = ones)
   VectorX preferred_thrust;  ///< u_p (N entries; empty = zeros) [N]
-  int max_iterations = 0;    ///< active-set iteration cap (≤ 0: 3 N + 6)
+  int max_iterations = 0;    ///< active-set iteration cap (≤ 0: kDefaultAllocatorIterations)
   bool warm_start = true;    ///< start from the previous period's working set
   /// A degree of freedom k is reported limited when the limits cost it more than
   /// limit_tolerance (1 + |h₀_k|): |(h₀ − B u)_k − (h₀ − B u_pinv)_k|, u_pinv the unconstrained
@@ -98,7 +112,7 @@ constexpr auto fields(Tag<AllocatorConfig>) {
           .optional(),
       field("preferred_thrust", &A::preferred_thrust, "u_p [N] (N entries; empty = zeros)")
           .optional(),
-      field("max_iterations", &A::max_iterations, "active-set iteration cap (<= 0: 3 N + 6)")
+      field("max_iterations", &A::max_iterations, "active-set iteration cap per call (<= 0: 1)")
           .range(0, 100000)
           .optional(),
       field("warm_start", &A::warm_start, "start from the previous period's working set")
@@ -179,7 +193,7 @@ class Allocator {
     cfg_.validate(n_);
     if (cfg_.thrust_weights.size() == 0) cfg_.thrust_weights = VectorX::Ones(n_);
     if (cfg_.preferred_thrust.size() == 0) cfg_.preferred_thrust = VectorX::Zero(n_);
-    max_iter_ = cfg_.max_iterations > 0 ? cfg_.max_iterations : 3 * n_ + 6;
+    max_iter_ = cfg_.max_iterations > 0 ? cfg_.max_iterations : kDefaultAllocatorIterations;
     set_health(ThrusterHealthMask(n_));
   }
 
@@ -207,11 +221,27 @@ class Allocator {
   void reset() noexcept {
     have_warm_ = false;
     last_pinv_ = false;
+    factor_valid_ = false;
     status_.fill(0);
   }
 
-  /// Allocate h₀: fills and returns report(). No allocation.
-  const AllocationReport& allocate(const Vector6& h0) noexcept {
+  /// Allocate h₀: fills and returns report(). No allocation. The iterations run in the
+  /// kernel detail::active_set_schur() (detail/allocation_kernels.hpp), which computes what
+  /// allocate_reference() computes.
+  const AllocationReport& allocate(const Vector6& h0) noexcept { return solve(h0, true); }
+
+  /// The readable form of allocate(), the reference its kernel is tested against: the same
+  /// start, steps and multiplier tests, each subspace minimum by a Householder QR of the free
+  /// columns of A. Shares the warm start with allocate(). No allocation.
+  const AllocationReport& allocate_reference(const Vector6& h0) noexcept {
+    return solve(h0, false);
+  }
+
+ private:
+  static constexpr std::int8_t kFree = detail::kThrusterFree, kLower = detail::kThrusterLower,
+                               kUpper = detail::kThrusterUpper, kFixed = detail::kThrusterFixed;
+
+  const AllocationReport& solve(const Vector6& h0, bool kernel) noexcept {
     rep_.demand = h0;
     // the unconstrained optimum: the precomputed pseudo-inverse, u = K h₀ + c, B u = G h₀ + g
     const bool inside = n_ <= 8 ? detail::pinv_allocate<8>(K_, c_, lo_pad_, hi_pad_, G_, g_, h0,
@@ -229,8 +259,14 @@ class Allocator {
       last_pinv_ = true;
       return rep_;
     }
-    if (last_pinv_) status_ = status_pinv_;  // every thruster free but the held ones
+    if (last_pinv_) {  // every thruster free but the held ones: an empty working set
+      status_ = status_pinv_;
+      factor_.w = 0;
+      factor_valid_ = true;
+    }
     last_pinv_ = false;
+    if (kernel) return n_ <= 8 ? solve_kernel<8>(h0) : solve_kernel<kMaxThrusters>(h0);
+    factor_valid_ = false;  // the reference moves status_ without the factor
     u_ = u_pad_.head(n_);
     build_rhs(h0);
     r_pinv_.noalias() = B_ * u_;
@@ -259,6 +295,69 @@ class Allocator {
         1e-11 * (1.0 + a_scale_ * (a_scale_ * u_scale_ + b_.head(m_).cwiseAbs().maxCoeff()));
     int it = 0;
     bool converged = false;
+    reference_iterations(gtol, it, converged);
+    have_warm_ = true;
+    finish(it, converged, true);
+    return rep_;
+  }
+
+  /// allocate() past the pseudo-inverse, on the first R rows of the padded storage (n ≤ R):
+  /// the same start and tolerance as allocate_reference(), the iterations in
+  /// detail::active_set_schur() with the factor of the working set kept from the previous call.
+  template <int R>
+  const AllocationReport& solve_kernel(const Vector6& h0) noexcept {
+    const int m = n_ < R ? n_ : R;
+    // h₀ − B u₀ with B u₀ = G h₀ + g (the unconstrained optimum's residual)
+    r_pinv_ = h0 - g_;
+    r_pinv_.noalias() -= G_ * h0;
+    // starting point: the previous working set (warm) or the clipped pseudo-inverse (cold)
+    if (!(cfg_.warm_start && have_warm_)) {
+      for (int i = 0; i < m; ++i) {
+        if (fixed_[i]) {
+          status_[i] = kFixed;
+        } else if (u_pad_[i] <= lo_pad_[i]) {
+          status_[i] = kLower;
+        } else if (u_pad_[i] >= hi_pad_[i]) {
+          status_[i] = kUpper;
+        } else {
+          status_[i] = kFree;
+        }
+      }
+      factor_valid_ = false;
+    }
+    for (int i = 0; i < m; ++i) {
+      const std::int8_t st = status_[i];
+      it_pad_[i] = st == kUpper  ? hi_pad_[i]
+                   : st == kFree ? std::clamp(rep_.thrust[i], lo_pad_[i], hi_pad_[i])  // previous
+                                 : lo_pad_[i];  // lower, or held by its health (lo = hi)
+    }
+    // the multipliers' tolerance of allocate_reference(), max |b| without forming b
+    double bmax = b_up_max_;
+    for (int k = 0; k < 6; ++k) bmax = std::max(bmax, std::abs(cfg_.dof_weights[k] * h0[k]));
+    const double gtol = 1e-11 * (1.0 + a_scale_ * (a_scale_ * u_scale_ + bmax));
+    const detail::ActiveSetResult res =
+        detail::active_set_schur<R>(nf_, h0, u_pad_, lo_pad_, hi_pad_, m, max_iter_, gtol,
+                                    status_.data(), factor_, factor_valid_, it_pad_);
+    factor_valid_ = true;
+    have_warm_ = true;
+    rep_.thrust = it_pad_.head(n_);
+    rep_.achieved.noalias() = nf_.B.template leftCols<R>() * it_pad_.template head<R>();
+    rep_.unallocated = h0 - rep_.achieved;
+    rep_.thrusters_limited = 0;
+    for (int i = 0; i < m; ++i)
+      if (at_limit(i, it_pad_[i], res.converged)) rep_.thrusters_limited |= 1u << i;
+    rep_.dofs_limited = 0;
+    for (int k = 0; k < 6; ++k)
+      if (std::abs(rep_.unallocated[k] - r_pinv_[k]) >
+          cfg_.limit_tolerance * (1.0 + std::abs(h0[k])))
+        rep_.dofs_limited |= static_cast<std::uint8_t>(1u << k);
+    rep_.iterations = res.iterations;
+    rep_.converged = res.converged;
+    return rep_;
+  }
+
+  /// The iterations of allocate_reference() (see the file comment), from u_ and status_.
+  void reference_iterations(double gtol, int& it, bool& converged) noexcept {
     while (it < max_iter_) {
       ++it;
       // the minimum over the free thrusters, the others held: min ‖A_F x − (b − A_W u_W)‖
@@ -313,17 +412,34 @@ class Allocator {
       }
       if (worst < 0) {
         converged = true;
+        // one step of iterative refinement on the final working set: the correction
+        // d = argmin ‖A_F d − (b − A u)‖ (a QR's solution carries a κ(A)² ‖r‖ term, about
+        // 1e-10 relative on saturated demands; the step takes it to about 1e-14)
+        int nf = 0;
+        for (int i = 0; i < n_; ++i)
+          if (status_[i] == kFree) sub_idx_[nf++] = i;
+        if (nf > 0) {
+          Af_.resize(m_, nf);
+          for (int a = 0; a < nf; ++a) Af_.col(a) = A_.col(sub_idx_[a]);
+          rhs_ = -r_;
+          detail::householder_least_squares(Af_, rhs_, x_);
+          for (int a = 0; a < nf; ++a) {
+            const int i = sub_idx_[a];
+            u_[i] = std::clamp(u_[i] + x_[a], lo_[i], hi_[i]);
+          }
+        }
         break;
       }
       status_[worst] = kFree;
     }
-    have_warm_ = true;
-    finish(it, converged, true);
-    return rep_;
   }
 
- private:
-  static constexpr std::int8_t kFree = 0, kLower = -1, kUpper = 1, kFixed = 2;
+  /// Thruster i at a limit (not by health): held by the working set; a call stopped at the cap
+  /// may also leave a thruster just freed from a bound still on it (its next step moves it).
+  [[nodiscard]] bool at_limit(int i, double u, bool converged) const noexcept {
+    if (status_[i] == kLower || status_[i] == kUpper) return true;
+    return !converged && status_[i] == kFree && (u <= lo_[i] || u >= hi_[i]);
+  }
 
   void build_rhs(const Vector6& h0) noexcept {
     for (int k = 0; k < 6; ++k) b_[k] = cfg_.dof_weights[k] * h0[k];
@@ -336,7 +452,7 @@ class Allocator {
     rep_.unallocated = rep_.demand - rep_.achieved;
     rep_.thrusters_limited = 0;
     for (int i = 0; i < n_; ++i)
-      if (status_[i] == kLower || status_[i] == kUpper) rep_.thrusters_limited |= 1u << i;
+      if (at_limit(i, u_[i], converged)) rep_.thrusters_limited |= 1u << i;
     rep_.dofs_limited = 0;
     for (int k = 0; clipped && k < 6; ++k)
       if (std::abs(rep_.unallocated[k] - r_pinv_[k]) >
@@ -355,6 +471,9 @@ class Allocator {
     for (int k = 0; k < 6; ++k) A_.row(k) = cfg_.dof_weights[k] * B_.row(k);
     for (int i = 0; i < n_; ++i) A_(6 + i, i) = sqrt_eps_ * cfg_.thrust_weights[i];
     a_scale_ = A_.cwiseAbs().maxCoeff();
+    b_up_max_ = 0.0;  // max |√ε W_u u_p|, the constant rows of b
+    for (int i = 0; i < n_; ++i)
+      b_up_max_ = std::max(b_up_max_, std::abs(sqrt_eps_ * cfg_.thrust_weights[i] * up_[i]));
     u_scale_ = std::max(hi_.cwiseAbs().maxCoeff(), lo_.cwiseAbs().maxCoeff());
     fixed_u_.setZero(n_);
     n_free_ = 0;
@@ -388,6 +507,33 @@ class Allocator {
           c_free_ = x_;
       }
     }
+    // P = H⁻¹ = (A_Fᵀ A_F)⁻¹ on the free thrusters (the kernel's Schur complements), from the
+    // QR A_F = Q R: P = R⁻¹ R⁻ᵀ; in thruster order, padded
+    nf_ = detail::NormalForm{};
+    nf_.B.leftCols(n_) = B_;
+    nf_.wv2 = cfg_.dof_weights.cwiseAbs2();
+    for (int i = 0; i < n_; ++i) {
+      nf_.ew2[i] = cfg_.regularization * cfg_.thrust_weights[i] * cfg_.thrust_weights[i];
+      nf_.up[i] = up_[i];
+    }
+    if (n_free_ > 0) {
+      Af_.resize(m_, n_free_);
+      for (int a = 0; a < n_free_; ++a) Af_.col(a) = A_.col(free_idx_[a]);
+      rhs_.setZero(m_);
+      detail::householder_least_squares(Af_, rhs_, x_);  // R: Af_'s upper triangle
+      using MatrixF =
+          Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxThrusters, kMaxThrusters>;
+      MatrixF Rinv = MatrixF::Zero(n_free_, n_free_);  // R X = I by back substitution
+      for (int j = 0; j < n_free_; ++j)
+        for (int k = j; k >= 0; --k) {
+          double v = k == j ? 1.0 : 0.0;
+          for (int l = k + 1; l <= j; ++l) v -= Af_(k, l) * Rinv(l, j);
+          Rinv(k, j) = v / Af_(k, k);
+        }
+      const MatrixF Pf = Rinv * Rinv.transpose();
+      for (int a = 0; a < n_free_; ++a)
+        for (int b = 0; b < n_free_; ++b) nf_.P(free_idx_[a], free_idx_[b]) = Pf(a, b);
+    }
     // the same in thruster order, padded (detail/allocation_kernels.hpp): K's rows of the
     // thrusters held are zero and c holds their thrust; G = B K, g = B c
     K_.setZero();
@@ -407,6 +553,7 @@ class Allocator {
     status_.fill(0);
     have_warm_ = false;
     last_pinv_ = false;
+    factor_valid_ = false;
     r_.setZero(m_);
     b_.setZero(m_);
     u_ = fixed_u_;
@@ -418,7 +565,7 @@ class Allocator {
   AllocatorConfig cfg_;
   ThrusterHealthMask health_;
   int n_ = 0, m_ = 6, max_iter_ = 0, n_free_ = 0;
-  double sqrt_eps_ = 0.0, a_scale_ = 1.0, u_scale_ = 1.0;
+  double sqrt_eps_ = 0.0, a_scale_ = 1.0, u_scale_ = 1.0, b_up_max_ = 0.0;
   Matrix6T B_;
   Vector6 r_pinv_ = Vector6::Zero();  // h₀ − B u_pinv of the last clipped call
   VectorT lo_, hi_, up_, fixed_u_, u_, x_, c_free_;
@@ -426,13 +573,17 @@ class Allocator {
   Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMaxThrusters, 6> Kf_;  // free thrusters' rows
   detail::MatrixK K_ = detail::MatrixK::Zero();  // u = K h₀ + c, thruster order, padded
   detail::VectorK c_ = detail::VectorK::Zero(), lo_pad_ = detail::VectorK::Zero(),
-                  hi_pad_ = detail::VectorK::Zero(), u_pad_ = detail::VectorK::Zero();
+                  hi_pad_ = detail::VectorK::Zero(), u_pad_ = detail::VectorK::Zero(),
+                  it_pad_ = detail::VectorK::Zero();
+  detail::NormalForm nf_;        // H⁻¹ of the free thrusters and the residual's pieces, padded
   Matrix6 G_ = Matrix6::Zero();  // B K
   Vector6 g_ = Vector6::Zero();  // B c
   detail::VectorA b_, rhs_, r_;
   std::array<std::int8_t, kMaxThrusters> status_{}, status_pinv_{};
   std::array<bool, kMaxThrusters> fixed_{};
   std::array<int, kMaxThrusters> free_idx_{}, sub_idx_{};
+  detail::SchurFactor factor_;  // P_WW's factor, W the working set in status_
+  bool factor_valid_ = false;   // factor_ factors status_'s working set
   bool have_warm_ = false;
   bool last_pinv_ = false;  // the last call took the pseudo-inverse (status_ not yet set)
   AllocationReport rep_;
