@@ -1,17 +1,18 @@
 // Timing of the thruster allocator (control/allocation.hpp) on the BlueROV2 Heavy layout
 // (8 thrusters), against the controller's control step (Eqs. (10)-(18)) timed in the same
-// process for the paper's case study and for the BlueROV2 + Alpha 5 (the smaller of the two is
-// the reference of the ratios). Every call is timed alone with steady_clock (its ~20-30 ns
-// overhead included, and measured: clock_overhead_ns, the median of an empty pair of clock
-// reads); and the same calls are timed in batches of kBatch consecutive calls (ns per call of
-// each batch: batch_p50_ns, batch_p99_ns), as the control step is, so that the two compare
-// without the clock's overhead. Demands: a smooth random wrench sequence with a jump every 500
-// calls, scaled so that it stays unsaturated, and scaled so that most calls saturate; warm and
-// cold starts; a slow ramp into saturation (warm, as the control loop's h₀ moves). What the
-// iteration cap costs, per case, from an untimed second pass beside an allocator without a cap
-// on the same demands: the calls stopped at the cap, the relative objective gap of their
-// answers to the optimum, and the longest run of consecutive capped calls (the periods the
-// warm-started iteration needs to reach the optimum again). Calls forced to stop at the cap
+// process, in the same harness, for the paper's case study and for the BlueROV2 + Alpha 5 (the
+// one with the smaller median is the reference of the ratios). Every call, of the allocator and
+// of the control step alike, is timed alone with steady_clock (its ~20 ns overhead included, and
+// measured: clock_overhead_ns, the median of an empty pair of clock reads), and the same calls
+// are timed in batches of kBatch consecutive calls (ns per call of each batch: batch_p50_ns,
+// batch_p99_ns), so that a percentile of the allocator compares with the same percentile of the
+// control step timed the same way (p50 with p50, p99 with p99). Demands: a smooth random wrench
+// sequence with a jump every 500 calls, scaled so that it stays unsaturated, and scaled so that
+// most calls saturate; warm and cold starts; a slow ramp into saturation (warm, as the control
+// loop's h₀ moves). What the iteration cap costs, per case, from an untimed second pass beside an
+// allocator without a cap on the same demands: the calls stopped at the cap, the relative objective
+// gap of their answers to the optimum, and the longest run of consecutive capped calls (the periods
+// the warm-started iteration needs to reach the optimum again). Calls forced to stop at the cap
 // (the hardest demands, cold) are timed for real, at the default cap and over a sweep of caps.
 // Prints one JSON object.
 
@@ -205,13 +206,18 @@ std::string cap_sweep(const std::vector<Vector6>& hs, bool warm) {
   return out + "}";
 }
 
-double control_step_ns() {
-  const uvms::Scenario cs = uvms::paper_scenario();
-  uvms::ClosedLoop loop = uvms::make_closed_loop(cs);
-  for (int k = 0; k < 200; ++k) (void)loop.step();  // a state away from the start
-  uvms::AdaptiveController ctrl = loop.controller();
-  const uvms::State x = loop.simulator().state();
-  const uvms::Desired d = loop.inverse_kinematics().desired();
+// The control step timed in the allocator's harness, so that the ratios compare like with like:
+// `median_ns`, the median of 31 loops of 2000 calls (the figure of earlier runs, kept for
+// continuity); `p50_ns`/`p99_ns`, each of `kCalls` calls timed alone with the same clock as an
+// allocate() call (its overhead included); `batch_p50_ns`/`batch_p99_ns`, the same calls in
+// batches of kBatch (ns per call), as the allocator's batched figures.
+struct StepTiming {
+  double median_ns, p50_ns, p99_ns, batch_p50_ns, batch_p99_ns;
+};
+
+StepTiming time_control_step(uvms::AdaptiveController ctrl, const uvms::State& x,
+                             const uvms::Desired& d) {
+  StepTiming t{};
   std::vector<double> ns;
   for (int s = 0; s < 31; ++s) {
     const int iters = 2000;
@@ -223,15 +229,47 @@ double control_step_ns() {
     const auto t1 = Clock::now();
     ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / iters);
   }
-  return quantile(ns, 0.5);
+  t.median_ns = quantile(ns, 0.5);
+  const int calls = 20000;  // as many as the allocator's cases
+  ns.clear();
+  for (int k = 0; k < calls; ++k) {
+    const auto t0 = Clock::now();
+    ctrl.step(x, d, 0.0);
+    const auto t1 = Clock::now();
+    g_sink = g_sink + ctrl.h0()[0];
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count());
+  }
+  t.p50_ns = quantile(ns, 0.5);
+  t.p99_ns = quantile(ns, 0.99);
+  ns.clear();
+  for (int b = 0; b + static_cast<int>(kBatch) <= calls; b += static_cast<int>(kBatch)) {
+    const auto t0 = Clock::now();
+    for (std::size_t k = 0; k < kBatch; ++k) {
+      ctrl.step(x, d, 0.0);
+      g_sink = g_sink + ctrl.h0()[0];
+    }
+    const auto t1 = Clock::now();
+    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / kBatch);
+  }
+  t.batch_p50_ns = quantile(ns, 0.5);
+  t.batch_p99_ns = quantile(ns, 0.99);
+  return t;
+}
+
+// The paper's case study, 200 steps into its closed loop.
+StepTiming control_step_paper() {
+  const uvms::Scenario cs = uvms::paper_scenario();
+  uvms::ClosedLoop loop = uvms::make_closed_loop(cs);
+  for (int k = 0; k < 200; ++k) (void)loop.step();  // a state away from the start
+  return time_control_step(loop.controller(), loop.simulator().state(),
+                           loop.inverse_kinematics().desired());
 }
 
 // The control step of the BlueROV2 Heavy + Reach Alpha 5 (as bench_controller.cpp's
 // uvms_control_step@bluerov2_alpha5: the case study's gains on that model, its scenario's
 // posture, a desired state near it).
-double control_step_bluerov2_ns() {
+StepTiming control_step_bluerov2() {
   const uvms::ChainModel model(uvms::bluerov2_alpha5_parameters());
-  uvms::AdaptiveController ctrl(model, uvms::paper_controller_config(model));
   const int n = model.n_links();
   uvms::State x(n);
   x.q = uvms::Vector4(3.141592653589793, 1.0, 2.0, 1.5);
@@ -241,18 +279,17 @@ double control_step_bluerov2_ns() {
   uvms::Desired d(n);
   d.p0_W = x.p0_W + uvms::Vector3(0.01, 0.0, -0.01);
   d.q = x.q.array() + 0.01;
-  std::vector<double> ns;
-  for (int s = 0; s < 31; ++s) {
-    const int iters = 2000;
-    const auto t0 = Clock::now();
-    for (int k = 0; k < iters; ++k) {
-      ctrl.step(x, d, 0.0);
-      g_sink = g_sink + ctrl.h0()[0];
-    }
-    const auto t1 = Clock::now();
-    ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / iters);
-  }
-  return quantile(ns, 0.5);
+  return time_control_step(uvms::AdaptiveController(model, uvms::paper_controller_config(model)), x,
+                           d);
+}
+
+std::string step_json(const char* name, const StepTiming& t) {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "\"%s\": {\"median_ns\": %.1f, \"p50_ns\": %.1f, \"p99_ns\": %.1f, "
+                "\"batch\": %zu, \"batch_p50_ns\": %.1f, \"batch_p99_ns\": %.1f}",
+                name, t.median_ns, t.p50_ns, t.p99_ns, kBatch, t.batch_p50_ns, t.batch_p99_ns);
+  return buf;
 }
 
 // `--instructions K [CAP]`: no timing, for `valgrind --tool=callgrind`: the saturated demands
@@ -261,13 +298,16 @@ double control_step_bluerov2_ns() {
 // / iterations is the instruction count per iteration, call overhead included. With CAP: the
 // hardest demands, cold, the cap CAP (most calls stop at it): the difference of Ir between two caps
 // over the difference of their iterations is the cost of one more iteration, call overhead
-// excluded.
-int instructions(int k, int cap) {
-  const std::vector<Vector6> hs =
-      cap > 0 ? demands(400.0, 80.0, 20000, 3) : demands(150.0, 30.0, 20000, 2);
+// excluded; with CAP = 1 (the default), (Ir(K = 1) − Ir(K = 0)) / calls is the cost of a call at
+// the cap, all included. `--instructions-unsaturated K`: the unsaturated demands, warm, K calls
+// each (the pseudo-inverse's path: (Ir(K = 1) − Ir(K = 0)) / calls per call).
+int instructions(int k, int cap, bool unsaturated = false) {
+  const std::vector<Vector6> hs = unsaturated ? demands(8.0, 1.5, 20000, 1)
+                                  : cap > 0   ? demands(400.0, 80.0, 20000, 3)
+                                              : demands(150.0, 30.0, 20000, 2);
   long calls = 0, iterations = 0, unconverged = 0;
   for (bool warm : {false, true}) {
-    if (cap > 0 && warm) continue;
+    if ((cap > 0 && warm) || (unsaturated && !warm)) continue;
     uvms::AllocatorConfig c;
     c.warm_start = warm;
     c.max_iterations = cap > 0 ? cap : 50;  // without CAP: to the optimum
@@ -293,6 +333,8 @@ int instructions(int k, int cap) {
 int main(int argc, char** argv) {
   if ((argc == 3 || argc == 4) && std::string(argv[1]) == "--instructions")
     return instructions(std::atoi(argv[2]), argc == 4 ? std::atoi(argv[3]) : 0);
+  if (argc == 3 && std::string(argv[1]) == "--instructions-unsaturated")
+    return instructions(std::atoi(argv[2]), 0, true);
   const int count = 20000;
   const std::vector<Vector6> small = demands(8.0, 1.5, count, 1);
   const std::vector<Vector6> large = demands(150.0, 30.0, count, 2);
@@ -300,12 +342,16 @@ int main(int argc, char** argv) {
   // call that stops at it (at_cap_p99_ns), besides cap × the p99 per iteration
   const std::vector<Vector6> huge = demands(400.0, 80.0, count, 3);
   const std::vector<Vector6> slow = ramp(300.0, 60.0, count);
-  const double step_paper = control_step_ns(), step_bluerov2 = control_step_bluerov2_ns();
+  const StepTiming paper = control_step_paper(), bluerov2 = control_step_bluerov2();
+  // the reference of the ratios: the model with the smaller control step (its median)
+  const bool ref_bluerov2 = bluerov2.median_ns <= paper.median_ns;
   std::printf(
       "{\"control_step_ns\": %.1f, \"control_step_paper_ns\": %.1f, "
-      "\"control_step_bluerov2_alpha5_ns\": %.1f, \"clock_overhead_ns\": %.1f, %s, %s, %s, %s, "
-      "%s, %s, %s, %s, %s}\n",
-      std::min(step_paper, step_bluerov2), step_paper, step_bluerov2, clock_overhead_ns(),
+      "\"control_step_bluerov2_alpha5_ns\": %.1f, \"control_step_reference\": \"%s\", %s, %s, "
+      "\"clock_overhead_ns\": %.1f, %s, %s, %s, %s, %s, %s, %s, %s, %s}\n",
+      std::min(paper.median_ns, bluerov2.median_ns), paper.median_ns, bluerov2.median_ns,
+      ref_bluerov2 ? "bluerov2_alpha5" : "paper", step_json("control_step_paper", paper).c_str(),
+      step_json("control_step_bluerov2_alpha5", bluerov2).c_str(), clock_overhead_ns(),
       run_case("unsaturated_warm", true, small).c_str(),
       run_case("saturated_warm", true, large).c_str(),
       run_case("saturated_cold", false, large).c_str(),

@@ -1277,6 +1277,84 @@ ALLOCATION_CASES = [
 OTHER_SECTION_RATIOS.update(f"allocation_{c}_p99_over_control_step" for c in ALLOCATION_CASES)
 OTHER_SECTION_RATIOS.add("allocation_cap_bound_over_control_step")
 OTHER_SECTION_RATIOS.add("allocation_cap_x_per_iteration_over_control_step")
+# like for like: a percentile of the allocator over the same percentile of the control step,
+# timed in the same harness (per call with the same clock, or in the same batches), same run
+ALLOCATION_LIKE_FOR_LIKE = [
+    # (ratio, allocator case, allocator key, control step key, target bound, what)
+    (
+        "allocation_unsaturated_warm_p50_over_control_step_p50",
+        "unsaturated_warm",
+        "batch_p50_ns",
+        "batch_p50_ns",
+        0.1,
+        "unsaturated warm, batched p50 / control step batched p50",
+    ),
+    (
+        "allocation_unsaturated_warm_p99_over_control_step_p99",
+        "unsaturated_warm",
+        "batch_p99_ns",
+        "batch_p99_ns",
+        0.1,
+        "unsaturated warm, batched p99 / control step batched p99",
+    ),
+    (
+        "allocation_unsaturated_warm_call_p50_over_control_step_call_p50",
+        "unsaturated_warm",
+        "p50_ns",
+        "p50_ns",
+        None,
+        "unsaturated warm, per call p50 / control step per call p50",
+    ),
+    (
+        "allocation_unsaturated_warm_call_p99_over_control_step_call_p99",
+        "unsaturated_warm",
+        "p99_ns",
+        "p99_ns",
+        None,
+        "unsaturated warm, per call p99 / control step per call p99",
+    ),
+    (
+        "allocation_cap_p50_over_control_step_p50",
+        "capped_cold",
+        "at_cap_p50_ns",
+        "p50_ns",
+        1.0,
+        "calls at the cap (hardest demands, cold), per call p50 / control step per call p50",
+    ),
+    (
+        "allocation_cap_p99_over_control_step_p99",
+        "capped_cold",
+        "at_cap_p99_ns",
+        "p99_ns",
+        1.0,
+        "calls at the cap (hardest demands, cold), per call p99 / control step per call p99",
+    ),
+    (
+        "allocation_cap_warm_p50_over_control_step_p50",
+        "capped_warm",
+        "at_cap_p50_ns",
+        "p50_ns",
+        None,
+        "calls at the cap (hardest demands, warm), per call p50 / control step per call p50",
+    ),
+    (
+        "allocation_cap_warm_p99_over_control_step_p99",
+        "capped_warm",
+        "at_cap_p99_ns",
+        "p99_ns",
+        None,
+        "calls at the cap (hardest demands, warm), per call p99 / control step per call p99",
+    ),
+]
+OTHER_SECTION_RATIOS.update(r[0] for r in ALLOCATION_LIKE_FOR_LIKE)
+
+
+def allocation_reference_step(sec: dict[str, Any]) -> tuple[str, dict[str, Any]] | None:
+    """The control step the allocator's ratios divide by, timed in the same harness: the model
+    with the smaller median (``control_step_reference``), or None for an older result."""
+    name = sec.get("control_step_reference")
+    step = sec.get(f"control_step_{name}") if name else None
+    return (name, step) if isinstance(step, dict) else None
 
 
 def render_allocation(result: Result) -> list[str]:
@@ -1289,11 +1367,12 @@ def render_allocation(result: Result) -> list[str]:
         "",
         f"Every call timed alone (steady_clock overhead of about "
         f"{sec.get('clock_overhead_ns', float('nan')):.0f} ns included), and in batches of "
-        f"{sec[ALLOCATION_CASES[0]].get('batch', 0)} consecutive calls (ns per call, as the "
-        f"control step is timed; the ratio uses the batches' p99). Control step (Eqs. "
-        f"(10)-(18)) in the same run, median: {sec.get('control_step_paper_ns', step):.0f} ns "
-        f"for the paper's case study, {sec.get('control_step_bluerov2_alpha5_ns', step):.0f} ns "
-        f"for the BlueROV2 + Alpha 5; the ratios use the smaller, {step:.0f} ns.",
+        f"{sec[ALLOCATION_CASES[0]].get('batch', 0)} consecutive calls (ns per call). Control "
+        f"step (Eqs. (10)-(18)) in the same run, median of 2000-call loops: "
+        f"{sec.get('control_step_paper_ns', step):.0f} ns for the paper's case study, "
+        f"{sec.get('control_step_bluerov2_alpha5_ns', step):.0f} ns for the BlueROV2 + Alpha 5; "
+        f"the last column divides by the smaller, {step:.0f} ns (earlier runs' figure; the "
+        "like-for-like ratios below divide by the control step timed the same way).",
         "",
     ]
     rows = []
@@ -1312,8 +1391,72 @@ def render_allocation(result: Result) -> list[str]:
             ]
         )
     head = ["case", "saturated", "p50 [ns]", "p99 [ns]", "batched p50 [ns]", "batched p99 [ns]"]
-    head += ["iterations mean / max", "batched p99 / control step"]
+    head += ["iterations mean / max", "batched p99 / control step median"]
     out = lines + table(head, rows) + [""]
+    ref = allocation_reference_step(sec)
+    if ref:
+        name, st = ref
+        steps = [
+            [
+                label,
+                f"{t['p50_ns']:.0f}",
+                f"{t['p99_ns']:.0f}",
+                f"{t['batch_p50_ns']:.1f}",
+                f"{t['batch_p99_ns']:.1f}",
+                f"{t['median_ns']:.0f}",
+            ]
+            for key, label in (("paper", "paper's case study"), ("bluerov2_alpha5", "BlueROV2"))
+            if isinstance(t := sec.get(f"control_step_{key}"), dict)
+        ]
+        out += [
+            "The control step in the same harness (each call timed alone with the same clock, "
+            f"and in the same batches of {st['batch']}), the reference of the like-for-like "
+            f"ratios: the {'BlueROV2 + Alpha 5' if name == 'bluerov2_alpha5' else 'paper'}'s "
+            "(the smaller median):",
+            "",
+            *table(
+                [
+                    "control step",
+                    "per call p50 [ns]",
+                    "per call p99 [ns]",
+                    "batched p50 [ns]",
+                    "batched p99 [ns]",
+                    "median of 2000-call loops [ns]",
+                ],
+                steps,
+            ),
+            "",
+            "Like for like (a percentile over the same percentile, timed the same way; the "
+            "targets on the p50s and the p99s alike):",
+            "",
+        ]
+        lfl = []
+        for key, case, akey, skey, bound, what in ALLOCATION_LIKE_FOR_LIKE:
+            a, b = sec[case][akey], st[skey]
+            lfl.append(
+                [
+                    what,
+                    f"`{key}`",
+                    f"{a:.1f} / {b:.1f}",
+                    f"{a / b:.3f}" if b else "-",
+                    f"<= {bound:g}" if bound is not None else "info",
+                ]
+            )
+        for key, what, value in (
+            (
+                "allocation_unsaturated_warm_p99_over_control_step",
+                "unsaturated warm, batched p99 / control step median (earlier runs' figure)",
+                sec["unsaturated_warm"]["batch_p99_ns"] / step,
+            ),
+            (
+                "allocation_cap_bound_over_control_step",
+                "at the cap, cold, per call p99 / control step median (earlier runs' figure)",
+                sec["capped_cold"]["at_cap_p99_ns"] / step,
+            ),
+        ):
+            lfl.append([what, f"`{key}`", "", f"{value:.3f}", "info"])
+        out += table(["ratio", "key", "allocation / control step [ns]", "value", "target"], lfl)
+        out += [""]
     cap = sec["capped_cold"]["iteration_cap"]
     cost = []
     for name in [*ALLOCATION_CASES, "capped_warm", "capped_cold"]:
@@ -1414,6 +1557,14 @@ def run_allocation(ctx: Context) -> Result:
         max(raw[c]["cap_bound_ns"] for c in ALLOCATION_CASES) / step,
         "iteration cap x p99 time per iteration (worst case)",
     )
+    ref = allocation_reference_step(raw)
+    if ref:
+        name, st = ref
+        for key, case, akey, skey, _bound, what in ALLOCATION_LIKE_FOR_LIKE:
+            ratios[key] = {
+                **ratio(raw[case][akey] / st[skey], f"allocation: {what.split(' / ')[0]}"),
+                "denominator": f"control step of {name}, {skey} (same harness, same run)",
+            }
     return {
         "ratios": ratios,
         "sections": {"allocation": {"executable": "bench/bench_allocation.cpp", **raw}},
@@ -1469,17 +1620,30 @@ TARGETS = [
         "campaign on 1 worker ÷ direct loop",
         "campaign",
     ),
+    # the allocator against the control step timed in the same harness: p50 ÷ p50, p99 ÷ p99
     Target(
-        "allocation_unsaturated_warm_p99_over_control_step",
+        "allocation_unsaturated_warm_p50_over_control_step_p50",
         "<=",
         0.1,
-        "allocation, 8 thrusters unsaturated, p99 ÷ control step",
+        "allocation, 8 thrusters unsaturated, p50 ÷ control step p50",
     ),
     Target(
-        "allocation_cap_bound_over_control_step",
+        "allocation_unsaturated_warm_p99_over_control_step_p99",
+        "<=",
+        0.1,
+        "allocation, 8 thrusters unsaturated, p99 ÷ control step p99",
+    ),
+    Target(
+        "allocation_cap_p50_over_control_step_p50",
         "<=",
         1.0,
-        "allocation at the iteration cap ÷ control step",
+        "allocation at the iteration cap, p50 ÷ control step p50",
+    ),
+    Target(
+        "allocation_cap_p99_over_control_step_p99",
+        "<=",
+        1.0,
+        "allocation at the iteration cap, p99 ÷ control step p99",
     ),
 ]
 

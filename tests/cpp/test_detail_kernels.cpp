@@ -225,17 +225,47 @@ TEST(DetailKernels, UnsaturatedAllocationEqualsTheReadableForm) {
     if (in) {
       EXPECT_MATRIX_NEAR(w, w_readable, tol(w_readable)) << "sample " << k;
     }
+    // the kernel writes B u whatever the verdict (the allocator's saturated path reads it):
+    // G h₀ + g written out by components
+    Vector6 w_expected;
+    for (int r = 0; r < 6; ++r) {
+      w_expected[r] = g[r];
+      for (int j = 0; j < 6; ++j) w_expected[r] += G(r, j) * h0[j];
+    }
+    EXPECT_MATRIX_NEAR(w, w_expected, tol(w_expected)) << "sample " << k;
     (in ? inside : outside)++;
   }
   EXPECT_GT(inside, kSamples);  // both verdicts are exercised
   EXPECT_GT(outside, kSamples);
-  // a NaN demand is never inside
+  // a NaN demand is never inside, nor a NaN in one entry, nor an infinite demand
   VectorK u;
   Vector6 w;
-  const Vector6 nan = Vector6::Constant(std::numeric_limits<double>::quiet_NaN());
-  EXPECT_FALSE(detail::pinv_allocate<8>(MatrixK::Ones(), VectorK::Zero(), VectorK::Constant(-1.0),
-                                        VectorK::Constant(1.0), Matrix6::Zero(), Vector6::Zero(),
-                                        nan, u, w));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int j = -1; j < 6; ++j) {
+    Vector6 h = Vector6::Constant(nan);
+    if (j >= 0) h = Vector6::Zero(), h[j] = nan;
+    EXPECT_FALSE(detail::pinv_allocate<8>(MatrixK::Ones(), VectorK::Zero(), VectorK::Constant(-1.0),
+                                          VectorK::Constant(1.0), Matrix6::Zero(), Vector6::Zero(),
+                                          h, u, w))
+        << "NaN in entry " << j;
+    if (j >= 0) {
+      h = Vector6::Zero(), h[j] = inf;
+      EXPECT_FALSE(detail::pinv_allocate<8>(MatrixK::Ones(), VectorK::Zero(),
+                                            VectorK::Constant(-1.0), VectorK::Constant(1.0),
+                                            Matrix6::Zero(), Vector6::Zero(), h, u, w))
+          << "inf in entry " << j;
+    }
+  }
+  // a NaN in one thruster's thrust only (through c; the others 0, inside): still outside
+  for (int i = 0; i < 8; ++i) {
+    VectorK c = VectorK::Zero();
+    c[i] = nan;
+    EXPECT_FALSE(detail::pinv_allocate<8>(MatrixK::Zero(), c, VectorK::Constant(-1.0),
+                                          VectorK::Constant(1.0), Matrix6::Zero(), Vector6::Zero(),
+                                          Vector6::Zero(), u, w))
+        << "NaN thrust " << i;
+  }
 }
 
 }  // namespace

@@ -243,14 +243,20 @@ class Allocator {
 
   const AllocationReport& solve(const Vector6& h0, bool kernel) noexcept {
     rep_.demand = h0;
-    // the unconstrained optimum: the precomputed pseudo-inverse, u = K h₀ + c, B u = G h₀ + g
+    // the unconstrained optimum: the precomputed pseudo-inverse, u = K h₀ + c, and beside it
+    // B u = G h₀ + g (G = B K, g = B c precomputed), written to the report whatever the verdict
     const bool inside = n_ <= 8 ? detail::pinv_allocate<8>(K_, c_, lo_pad_, hi_pad_, G_, g_, h0,
                                                            u_pad_, rep_.achieved)
                                 : detail::pinv_allocate<kMaxThrusters>(
                                       K_, c_, lo_pad_, hi_pad_, G_, g_, h0, u_pad_, rep_.achieved);
-    if (inside) {  // the working set of the next call, if warm: status_pinv_ (see below)
-      rep_.thrust = u_pad_.head(n_);
-      rep_.unallocated = h0 - rep_.achieved;
+    if (inside) {
+      // the working set of the next call, if warm: status_pinv_ (see below); rep_.thrust has n_
+      // entries (rebuild()), copied at a fixed size for 8
+      if (n_ == 8)
+        rep_.thrust.head<8>() = u_pad_.head<8>();
+      else
+        rep_.thrust = u_pad_.head(n_);
+      for (int k = 0; k < 6; ++k) rep_.unallocated[k] = h0[k] - rep_.achieved[k];
       rep_.thrusters_limited = 0;
       rep_.dofs_limited = 0;
       rep_.iterations = 0;
@@ -266,25 +272,18 @@ class Allocator {
     }
     last_pinv_ = false;
     if (kernel) return n_ <= 8 ? solve_kernel<8>(h0) : solve_kernel<kMaxThrusters>(h0);
+    return solve_reference(h0);
+  }
+
+  /// allocate_reference() past the pseudo-inverse (u_pad_ its thrust).
+  const AllocationReport& solve_reference(const Vector6& h0) noexcept {
     factor_valid_ = false;  // the reference moves status_ without the factor
     u_ = u_pad_.head(n_);
     build_rhs(h0);
     r_pinv_.noalias() = B_ * u_;
     r_pinv_ = h0 - r_pinv_;
     // starting point: the previous working set (warm) or the clipped pseudo-inverse (cold)
-    if (!(cfg_.warm_start && have_warm_)) {
-      for (int i = 0; i < n_; ++i) {
-        if (fixed_[i]) {
-          status_[i] = kFixed;
-        } else if (u_[i] <= lo_[i]) {
-          status_[i] = kLower;
-        } else if (u_[i] >= hi_[i]) {
-          status_[i] = kUpper;
-        } else {
-          status_[i] = kFree;
-        }
-      }
-    }
+    if (!(cfg_.warm_start && have_warm_)) start_status(u_.data(), lo_.data(), hi_.data(), n_);
     for (int i = 0; i < n_; ++i) {
       if (status_[i] == kLower) u_[i] = lo_[i];
       if (status_[i] == kUpper) u_[i] = hi_[i];
@@ -307,22 +306,11 @@ class Allocator {
   template <int R>
   const AllocationReport& solve_kernel(const Vector6& h0) noexcept {
     const int m = n_ < R ? n_ : R;
-    // h₀ − B u₀ with B u₀ = G h₀ + g (the unconstrained optimum's residual)
-    r_pinv_ = h0 - g_;
-    r_pinv_.noalias() -= G_ * h0;
+    // h₀ − B u₀, the unconstrained optimum's residual (B u₀ from pinv_allocate())
+    for (int k = 0; k < 6; ++k) r_pinv_[k] = h0[k] - rep_.achieved[k];
     // starting point: the previous working set (warm) or the clipped pseudo-inverse (cold)
     if (!(cfg_.warm_start && have_warm_)) {
-      for (int i = 0; i < m; ++i) {
-        if (fixed_[i]) {
-          status_[i] = kFixed;
-        } else if (u_pad_[i] <= lo_pad_[i]) {
-          status_[i] = kLower;
-        } else if (u_pad_[i] >= hi_pad_[i]) {
-          status_[i] = kUpper;
-        } else {
-          status_[i] = kFree;
-        }
-      }
+      start_status(u_pad_.data(), lo_pad_.data(), hi_pad_.data(), m);
       factor_valid_ = false;
     }
     for (int i = 0; i < m; ++i) {
@@ -340,20 +328,43 @@ class Allocator {
                                     status_.data(), factor_, factor_valid_, it_pad_);
     factor_valid_ = true;
     have_warm_ = true;
-    rep_.thrust = it_pad_.head(n_);
+    if (n_ == R)  // rep_.thrust has n_ entries (rebuild()): a fixed-size copy
+      rep_.thrust.template head<R>() = it_pad_.template head<R>();
+    else
+      rep_.thrust = it_pad_.head(n_);
     rep_.achieved.noalias() = nf_.B.template leftCols<R>() * it_pad_.template head<R>();
-    rep_.unallocated = h0 - rep_.achieved;
-    rep_.thrusters_limited = 0;
-    for (int i = 0; i < m; ++i)
-      if (at_limit(i, it_pad_[i], res.converged)) rep_.thrusters_limited |= 1u << i;
-    rep_.dofs_limited = 0;
-    for (int k = 0; k < 6; ++k)
-      if (std::abs(rep_.unallocated[k] - r_pinv_[k]) >
-          cfg_.limit_tolerance * (1.0 + std::abs(h0[k])))
-        rep_.dofs_limited |= static_cast<std::uint8_t>(1u << k);
+    std::uint32_t limited = 0;  // at_limit() for every thruster, without branches
+    for (int i = 0; i < m; ++i) {
+      const std::int8_t st = status_[i];
+      const double u = it_pad_[i];
+      const bool held = st == kLower || st == kUpper;
+      const bool on_bound = st == kFree && (u <= lo_pad_[i] || u >= hi_pad_[i]);
+      limited |= static_cast<std::uint32_t>(held || (!res.converged && on_bound)) << i;
+    }
+    rep_.thrusters_limited = limited;
+    std::uint8_t dofs = 0;
+    for (int k = 0; k < 6; ++k) {
+      rep_.unallocated[k] = h0[k] - rep_.achieved[k];
+      const bool short_k = std::abs(rep_.unallocated[k] - r_pinv_[k]) >
+                           cfg_.limit_tolerance * (1.0 + std::abs(h0[k]));
+      dofs |= static_cast<std::uint8_t>(static_cast<unsigned>(short_k) << k);
+    }
+    rep_.dofs_limited = dofs;
     rep_.iterations = res.iterations;
     rep_.converged = res.converged;
     return rep_;
+  }
+
+  /// The cold start's working set from the unconstrained optimum u (n thrusters, lo and hi
+  /// their bounds): held by its health (fixed), at or beyond a bound (lower, upper), else free.
+  /// Without branches: a thruster not fixed has lo < hi, so at most one of its two tests holds
+  /// (neither for a NaN: free).
+  void start_status(const double* u, const double* lo, const double* hi, int n) noexcept {
+    static_assert(kLower == -1 && kUpper == 1 && kFree == 0, "the sum of the two tests");
+    for (int i = 0; i < n; ++i) {
+      const int side = static_cast<int>(u[i] >= hi[i]) - static_cast<int>(u[i] <= lo[i]);
+      status_[i] = fixed_[i] ? kFixed : static_cast<std::int8_t>(side);
+    }
   }
 
   /// The iterations of allocate_reference() (see the file comment), from u_ and status_.

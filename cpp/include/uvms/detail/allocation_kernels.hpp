@@ -43,7 +43,8 @@ using MatrixK = Eigen::Matrix<double, kMaxThrusters, 6>;
 using VectorK = Eigen::Matrix<double, kMaxThrusters, 1>;
 
 /// Readable form: u = K h₀ + c; inside = lo ≤ u ≤ hi (every entry); B u = G h₀ + g with
-/// G = B K, g = B c. Returns inside; `achieved` is written only when inside.
+/// G = B K, g = B c (the precomputed M = B B^#). Returns inside; `achieved` is written only
+/// when inside.
 inline bool pinv_allocate_readable(const MatrixK& K, const VectorK& c, const VectorK& lo,
                                    const VectorK& hi, const Matrix6& G, const Vector6& g,
                                    const Vector6& h0, VectorK& u, Vector6& achieved) noexcept {
@@ -59,8 +60,11 @@ inline bool pinv_allocate_readable(const MatrixK& K, const VectorK& c, const Vec
 
 /// The same on the first R rows only (R ≤ kMaxThrusters; the rows from R on must be zero in K,
 /// c, lo and hi, as the allocator's padding is, so that they would pass the check): a fixed-size
-/// product of R rows instead of kMaxThrusters (R = 8 for the BlueROV2 Heavy), the bound check
-/// fused into one pass. u's rows from R on are left as they are.
+/// product of R rows instead of kMaxThrusters (R = 8 for the BlueROV2 Heavy). The achieved
+/// wrench G h₀ + g is computed beside u, not after the check (it does not depend on u), and
+/// written whatever the verdict; the check is one branch-free pass, u − lo and hi − u both ≥ 0
+/// (their minimum is NaN exactly where u is, and a NaN anywhere makes their sum NaN: never
+/// inside). u's rows from R on are left as they are.
 template <int R>
 inline bool pinv_allocate(const MatrixK& K, const VectorK& c, const VectorK& lo, const VectorK& hi,
                           const Matrix6& G, const Vector6& g, const Vector6& h0, VectorK& u,
@@ -68,15 +72,14 @@ inline bool pinv_allocate(const MatrixK& K, const VectorK& c, const VectorK& lo,
   static_assert(R >= 1 && R <= kMaxThrusters, "R rows of the padded storage");
   Eigen::Matrix<double, R, 1> a = c.template head<R>();
   a.noalias() += K.template topRows<R>() * h0;
+  Vector6 w = g;
+  w.noalias() += G * h0;
   u.template head<R>() = a;
-  // NaN fails both comparisons: never inside
-  if (!((a.array() >= lo.template head<R>().array()) &&
-        (a.array() <= hi.template head<R>().array()))
-           .all())
-    return false;
-  achieved = g;
-  achieved.noalias() += G * h0;
-  return true;
+  achieved = w;
+  const Eigen::Array<double, R, 1> margin =
+      (a.array() - lo.template head<R>().array())
+          .cwiseMin(hi.template head<R>().array() - a.array());
+  return margin.minCoeff() >= 0.0 && !std::isnan(margin.sum());
 }
 
 /// P = H⁻¹ (see @file) in thruster order, padded: zero rows and columns for the thrusters held
@@ -154,7 +157,8 @@ struct SchurFactor {
       const int row = W[k] = W[k + 1];  // L's row k (the former k + 1): entries at k, k + 1
       const double p = Z(row, k), q = Z(row, k + 1);
       const double h = std::sqrt(p * p + q * q);  // ‖L's row‖ ≤ √‖P‖: no overflow
-      const double c = p / h, s = q / h;
+      const double inv = 1.0 / h;                 // one division, not two
+      const double c = p * inv, s = q * inv;
       const Eigen::Matrix<double, R, 1> zk = Z.col(k).template head<R>();
       const Eigen::Matrix<double, R, 1> zk1 = Z.col(k + 1).template head<R>();
       Z.col(k).template head<R>() = c * zk + s * zk1;
