@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -13,11 +14,13 @@
 #include "uvms/control/regressor.hpp"
 #include "uvms/detail/allocation_kernels.hpp"
 #include "uvms/detail/body_kernels.hpp"
+#include "uvms/detail/quaternion_kernels.hpp"
 #include "uvms/detail/regressor_kernels.hpp"
 #include "uvms/detail/spatial_kernels.hpp"
 #include "uvms/model/body.hpp"
 #include "uvms/model/hydrodynamics.hpp"
 #include "uvms/spatial/cross.hpp"
+#include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/transform.hpp"
 
 namespace uvms::detail_kernels_test {
@@ -265,6 +268,27 @@ TEST(DetailKernels, UnsaturatedAllocationEqualsTheReadableForm) {
                                           VectorK::Constant(1.0), Matrix6::Zero(), Vector6::Zero(),
                                           Vector6::Zero(), u, w))
         << "NaN thrust " << i;
+  }
+}
+
+TEST(DetailKernels, SmallAngleQuatExpEqualsQuatExp) {
+  // the series against libm's cos and sin in quat_exp, to a few units in the last place
+  // (the components are at most 1), from 1e-15 rad to the series' limit, and quat_exp itself
+  // beyond it
+  std::mt19937 rng(test::kSeed);
+  std::uniform_real_distribution<double> log_angle(std::log(1e-15),
+                                                   std::log(detail::kSmallAngleExpMax));
+  for (int k = 0; k < 20 * kSamples; ++k) {
+    const Vector3 axis = test::random_vector3(rng).normalized();
+    const double angle = k == 0 ? detail::kSmallAngleExpMax : std::exp(log_angle(rng));
+    const Vector3 phi = angle * axis;
+    EXPECT_MATRIX_NEAR(detail::quat_exp_small_angle(phi), quat_exp(phi), 1e-15)
+        << "angle " << angle;
+  }
+  EXPECT_EQ(detail::quat_exp_small_angle(Vector3::Zero()), quat_exp(Vector3::Zero()));
+  for (const double angle : {std::nextafter(detail::kSmallAngleExpMax, 1.0), 0.5, 3.0}) {
+    const Vector3 phi = angle * test::random_vector3(rng).normalized();
+    EXPECT_EQ(detail::quat_exp_small_angle(phi), quat_exp(phi)) << "angle " << angle;
   }
 }
 

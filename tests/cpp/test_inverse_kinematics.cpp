@@ -477,6 +477,81 @@ TEST(InverseKinematics, TrackedSigmaMinFollowsTheExactOneThroughTheWristSingular
   }
 }
 
+TEST(InverseKinematics, VehicleColumnsBoundSigmaMinOfTheWholeSystemJacobianFromBelow) {
+  // J Jᵀ ≥ J_v J_vᵀ, and the singular values of J_v = [R₀, −[r×] R₀; 0, R₀] are
+  // (√(‖r‖² + 4) ± ‖r‖)/2 (and 1), r = p_e − p₀: the bound the WholeSystem IK uses to skip
+  // the damping. Against a JacobiSVD of J_v (equal) and of J (bounded) at random postures,
+  // arms stretched up to 40 m.
+  std::mt19937 rng(test::kSeed);
+  for (const double scale : {1.0, 10.0, 40.0}) {
+    ChainParameters p = paper_parameters();
+    for (JointParameters& j : p.joints) {
+      j.a *= scale;
+      j.d *= scale;
+    }
+    const ChainModel model(p);
+    ChainData data(model);
+    for (int k = 0; k < 50; ++k) {
+      const Vector3 p0 = test::random_vector3(rng, -3.0, 3.0);
+      const Vector4 Q0 = quat_to_wxyz(test::random_unit_quaternion(rng));
+      const VectorX q = test::random_vector(rng, 6, -kPi, kPi);
+      forward_kinematics(model, data, p0, Q0, q);
+      const MatrixX J = world_jacobian(model, p0, Q0, q);
+      const double rn = (data.T_W[model.n_links() + 1].r - p0).norm();
+      const double sigma_v = 2.0 / (std::sqrt(rn * rn + 4.0) + rn);
+      const Eigen::JacobiSVD<MatrixX> svd_v(MatrixX(J.leftCols(6)));
+      EXPECT_NEAR(svd_v.singularValues()[5], sigma_v, 1e-12 * (1.0 + rn)) << "sample " << k;
+      EXPECT_NEAR(svd_v.singularValues()[0], 1.0 / sigma_v, 1e-12 * (1.0 + rn) * (1.0 + rn));
+      EXPECT_GE(Eigen::JacobiSVD<MatrixX>(J).singularValues()[5], sigma_v * (1.0 - 1e-12))
+          << "scale " << scale << " sample " << k;
+    }
+  }
+}
+
+TEST(InverseKinematics, WholeSystemSigmaMinAskedRarelyIsExactAndChangesNoOutput) {
+  // WholeSystem with σ_min(J) ≥ σ_v ≥ σ₀ (the arm's reach keeps σ_v near 0.5): the step skips
+  // σ_min's inverse iteration and sigma_min() does it when asked. Asked every step it gives
+  // what the step would have (an upper bound of the exact IK's, within 1e-6 far from
+  // singularities); asked every 7th step
+  // the exact value (the direction was stale); the commanded motion is the same bit for bit
+  // whether and when it is asked.
+  const Scenario cs = paper_scenario();
+  const ChainModel model(cs.nominal);
+  const WaypointTrajectory traj = scenario_trajectory(cs);
+  IkConfig cfg = cs.ik, exact = cs.ik;
+  cfg.mode = exact.mode = IkMode::WholeSystem;
+  exact.exact_sigma_min = true;
+  InverseKinematics every(model, cfg), rarely(model, cfg), never(model, cfg), ik_e(model, exact);
+  for (InverseKinematics* ik : {&every, &rarely, &never, &ik_e})
+    ik->reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+  int asked = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const PoseReference r = traj.evaluate(k * kDt);
+    const Desired d = every.step(r, kDt);
+    const Desired d_r = rarely.step(r, kDt);
+    const Desired d_n = never.step(r, kDt);
+    const Desired d_e = ik_e.step(r, kDt);
+    for (const Desired* o : {&d_r, &d_n}) {
+      ASSERT_EQ(o->qdot, d.qdot) << "step " << k;
+      ASSERT_EQ(o->qddot, d.qddot) << "step " << k;
+      ASSERT_EQ(o->nu0, d.nu0) << "step " << k;
+      ASSERT_EQ(o->nu0_dot, d.nu0_dot) << "step " << k;
+    }
+    ASSERT_EQ(every.damping(), 0.0) << "step " << k;
+    ASSERT_GE(every.sigma_min(), cfg.sigma_threshold) << "step " << k;
+    ASSERT_NEAR(every.sigma_min(), ik_e.sigma_min(), 1e-6) << "step " << k;
+    ASSERT_GT(every.sigma_min() - ik_e.sigma_min(), -1e-12) << "step " << k << ": upper bound";
+    if (k % 7 == 6) {
+      // σ_min at the configuration the step linearised at
+      const MatrixX J = world_jacobian(model, d_r.p0_W, d_r.Q0, d_r.q);
+      ASSERT_NEAR(rarely.sigma_min(), Eigen::JacobiSVD<MatrixX>(J).singularValues()[5], 1e-12)
+          << "step " << k;
+      ++asked;
+    }
+  }
+  EXPECT_EQ(asked, 428);
+}
+
 TEST(InverseKinematics, DampedLeastSquaresBoundsJointRatesAtTheWristSingularity) {
   // q5 → 0 aligns the axes of joints 4 and 6: σ_min(J_m) ∝ q5. A reference velocity of 0.1
   // (m/s, rad/s) along the lost direction u_min (left singular vector) at the current pose:

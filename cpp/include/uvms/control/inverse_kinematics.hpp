@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "uvms/control/reference.hpp"
+#include "uvms/detail/quaternion_kernels.hpp"
 #include "uvms/detail/small_ldlt.hpp"
 #include "uvms/detail/validate.hpp"
 #include "uvms/dynamics/kinematics.hpp"
@@ -131,6 +132,7 @@ class InverseKinematics {
     desired_.qddot.setZero();
     hold_ = Pose{p0_W, desired_.Q0};
     have_direction_ = false;
+    sigma_pending_ = 0;
   }
 
   /// End-effector pose of the desired configuration (forward kinematics of q_d).
@@ -218,7 +220,10 @@ class InverseKinematics {
     if (whole) {
       const Matrix3& R0 = data_.T_W[0].R;  // R(Q_d,0) of this step
       desired_.p0_W += dt * (R0 * desired_.nu0.head<3>());
-      desired_.Q0 = quat_multiply(desired_.Q0, quat_exp(dt * desired_.nu0.tail<3>()));
+      // Q_d,0 ⊗ quat_exp(dt ω_d,0), its series for the small rotation of one step (equal to
+      // rounding, no sin and cos)
+      desired_.Q0 =
+          quat_multiply(desired_.Q0, detail::quat_exp_small_angle(dt * desired_.nu0.tail<3>()));
       desired_.Q0 /= desired_.Q0.norm();
     }
     return out_;
@@ -229,7 +234,13 @@ class InverseKinematics {
   /// The IK's task error of the last step: [p_d − p_e; ε of Q_d ⊗ Q_e⁻¹] (inertial).
   [[nodiscard]] const Vector6& task_error() const noexcept { return error_; }
   /// The smallest singular value of the inverted Jacobian at the last step, and the DLS damping.
-  [[nodiscard]] double sigma_min() const noexcept { return sigma_min_; }
+  /// (WholeSystem: on a step whose damping the vehicle's columns prove zero, see factor(), the
+  /// tracking's inverse iteration runs here, on that step's factors, when asked; asked every
+  /// step, it gives what the step would have. Not safe to call from two threads at once.)
+  [[nodiscard]] double sigma_min() const noexcept {
+    if (sigma_pending_ > 0) update_sigma_min();
+    return sigma_min_;
+  }
   [[nodiscard]] double damping() const noexcept { return mu_; }
   [[nodiscard]] const IkConfig& config() const noexcept { return cfg_; }
   /// Whether the last step scaled q̇_d or q̈_d down to IkConfig::qdot_max / qddot_max.
@@ -314,6 +325,12 @@ class InverseKinematics {
   /// The estimate is an upper bound; it converges fastest where it matters, near a singularity
   /// (ratio (σ₁² + μ²)/(σ₂² + μ²) per iteration). exact_sigma_min = true uses a 6 × 6
   /// eigen-solver every step instead.
+  ///
+  /// WholeSystem: J Jᵀ = J_v J_vᵀ + J_m J_mᵀ ≥ J_v J_vᵀ, whose smallest singular value is known in
+  /// closed form (below), so σ_min(J) ≥ σ_v = (√(‖r‖² + 4) − ‖r‖)/2, r = p_e − p₀. When σ_v ≥ σ₀
+  /// the damping is zero whatever σ_min is (the estimate above is an upper bound of σ_min), and
+  /// the step needs no inverse iteration: it is deferred to sigma_min() (the same iteration on
+  /// the same factors when asked every step; the exact eigenpair when steps were skipped).
   void factor(int first_col) noexcept {
     // lower triangle of J_c J_cᵀ. With the vehicle's columns (first_col = 0),
     // J_v = [R₀, −[r×] R₀; 0, R₀] (Eq. (7) in inertial form, jacobian_world; r = p_e − p₀) gives,
@@ -341,10 +358,29 @@ class InverseKinematics {
         for (int b = 0; b <= a; ++b) acc[k++] += j[a] * j[b];
     }
     // only the lower triangle: the factorisation and the eigen-solvers read no other
-    Matrix6 JJt;
+    Matrix6& JJt = JJt_;
     for (int a = 0, k = 0; a < 6; ++a)
       for (int b = 0; b <= a; ++b, ++k) JJt(a, b) = acc[k];
     const double s0 = cfg_.sigma_threshold;
+    // σ_v ≥ σ₀ (with a margin for the rounding of the estimate): no damping, σ_min deferred
+    if (first_col == 0 && !cfg_.exact_sigma_min && have_direction_) {
+      const Vector3 r = data_.T_W[model_.n_links() + 1].r - data_.T_W[0].r;
+      const double rn = r.norm();
+      const double sigma_v = 2.0 / (std::sqrt(rn * rn + 4.0) + rn);  // (√(‖r‖² + 4) − ‖r‖)/2
+      if (sigma_v >= (1.0 + kBoundMargin) * s0) {
+        mu_ = 0.0;
+        refactor(JJt);
+        // deferred: one step's iteration from the previous direction; after a step nobody
+        // asked about, the direction is stale and sigma_min() takes the exact eigenpair
+        sigma_pending_ = sigma_pending_ == 0 ? 1 : 2;
+        return;
+      }
+    }
+    if (sigma_pending_ > 0) {
+      // the previous step deferred its iteration and nobody asked: the exact eigenpair below
+      have_direction_ = false;
+      sigma_pending_ = 0;
+    }
     if (cfg_.exact_sigma_min) {
       const Eigen::SelfAdjointEigenSolver<Matrix6> es(JJt, Eigen::EigenvaluesOnly);
       sigma_min_ = std::sqrt(std::max(0.0, es.eigenvalues()[0]));
@@ -374,9 +410,23 @@ class InverseKinematics {
     if (mu_ != mu_prev) refactor(JJt);
   }
 
+  /// The deferred σ_min of the last step (see factor()): its inverse iteration on its factors
+  /// (μ = 0), or, when the direction is stale, the exact smallest eigenpair of its J Jᵀ.
+  void update_sigma_min() const noexcept {
+    if (sigma_pending_ == 1) {
+      iterate(sigma_min_ < kNearFactor * cfg_.sigma_threshold ? kWarmIterations : 1);
+      sigma_min_ = std::sqrt(std::max(0.0, lambda_ - (mu_ * mu_ + kRegularization)));
+    } else {
+      const Eigen::SelfAdjointEigenSolver<Matrix6> es(JJt_);
+      direction_ = es.eigenvectors().col(0);
+      sigma_min_ = std::sqrt(std::max(0.0, es.eigenvalues()[0]));
+    }
+    sigma_pending_ = 0;
+  }
+
   /// `k` steps of inverse iteration on A (solve()) from direction_; lambda_ is the
   /// Rayleigh quotient of the last iterate, an upper bound of λ_min(A).
-  void iterate(int k) noexcept {
+  void iterate(int k) const noexcept {
     for (int it = 0; it < k; ++it) {
       const Vector6 w = solve(direction_);
       const double ww = w.squaredNorm();
@@ -438,6 +488,7 @@ class InverseKinematics {
   static constexpr double kRegularization = 1e-12;  // keeps A > 0 at an exact singularity
   static constexpr int kWarmIterations = 2;         // inverse iterations per step near σ₀ ...
   static constexpr double kNearFactor = 3.0;        // ... i.e. while σ_min < kNearFactor σ₀
+  static constexpr double kBoundMargin = 1e-6;      // σ_v ≥ (1 + this) σ₀: no damping, surely
 
   ChainModel model_;
   IkConfig cfg_;
@@ -451,12 +502,15 @@ class InverseKinematics {
   std::vector<Vector3> omega_;              // Ω_i of end_effector_rates(), i = 0..n
   Matrix6 L_inv_ = Matrix6::Identity();     // L⁻¹ of the last refactor()
   Matrix6 Lt_D_inv_ = Matrix6::Identity();  // L⁻ᵀ D⁻¹
-  Vector6 direction_ = Vector6::Zero();     // smallest singular direction (left) of J, tracked
+  Matrix6 JJt_ = Matrix6::Identity();       // J Jᵀ of the last step (lower triangle)
+  // σ_min's tracking (mutable: a deferred iteration runs in sigma_min())
+  mutable Vector6 direction_ = Vector6::Zero();  // smallest singular direction (left) of J
+  mutable double lambda_ = 0.0;
+  mutable double sigma_min_ = 0.0;
+  mutable int sigma_pending_ = 0;  // 0: current; 1: the last step's iteration deferred; 2: stale
   bool have_direction_ = false;
   bool limited_ = false;
-  double lambda_ = 0.0;
   Vector6 error_ = Vector6::Zero();
-  double sigma_min_ = 0.0;
   double mu_ = 0.0;
 };
 
