@@ -26,9 +26,17 @@ python3 -m pip install ".[test]" -Ccmake.define.CMAKE_COMPILE_WARNING_AS_ERROR=O
 section "C++ build (Release, build/ctest)"
 build=build/ctest
 generator=()
-# The generator of an existing build directory cannot change: only choose one the first time.
-if [[ ! -f "$build/CMakeCache.txt" ]] && command -v ninja >/dev/null 2>&1; then
-  generator=(-G Ninja)
+# The generator and compiler of an existing build directory cannot change: only choose them the
+# first time. The suite is compiled with clang++ (installed by scripts/setup.sh): g++ 12 spends
+# about three times longer instantiating these templates (test_adaptive_controller.cpp at -O3:
+# 189 s of CPU against 64 s), and g++ has compiled the engine already above, in the module and
+# uvms-rt, warnings as errors; so every run builds the engine with both compilers.
+# UVMS_TEST_CXX chooses another compiler for a new build directory (e.g. UVMS_TEST_CXX=g++).
+if [[ ! -f "$build/CMakeCache.txt" ]]; then
+  command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
+  test_cxx="${UVMS_TEST_CXX:-clang++}"
+  command -v "$test_cxx" >/dev/null 2>&1 || test_cxx=c++
+  generator+=("-DCMAKE_CXX_COMPILER=$test_cxx")
 fi
 cmake -S . -B "$build" "${generator[@]}" \
   -DCMAKE_BUILD_TYPE=Release \

@@ -13,6 +13,11 @@ target_include_directories(uvms_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(uvms_tests PRIVATE GTest::gtest_main uvms::uvms uvms_warnings
                                          uvms_debug_checks)
 gtest_discover_tests(uvms_tests DISCOVERY_TIMEOUT 60)
+# The tests find scenarios/ and tests/data/ through this file (support/source_tree.hpp), not
+# through a compiled-in path: the objects then do not depend on where the checkout is, and
+# ccache reuses them from another clone.
+file(GENERATE OUTPUT "$<TARGET_FILE_DIR:uvms_tests>/uvms_source_dir.txt"
+  CONTENT "${PROJECT_SOURCE_DIR}\n")
 
 # Unity build: the engine is header-only, so every test file compiles (and optimises) the same
 # inline code again; two unity translation units, files dealt alternately for balance, halve the
@@ -34,12 +39,10 @@ elseif(TARGET yaml-cpp)
 endif()
 if(UVMS_TEST_YAML)
   target_link_libraries(uvms_tests PRIVATE ${UVMS_TEST_YAML})
-  target_compile_definitions(uvms_tests PRIVATE UVMS_HAVE_YAML=1
-    UVMS_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  target_compile_definitions(uvms_tests PRIVATE UVMS_HAVE_YAML=1)
   # URDF import (tinyxml2): test_urdf.cpp is compiled out without it
   if(UVMS_HAVE_TINYXML2)
     target_link_libraries(uvms_tests PRIVATE uvms_urdf)
-    target_compile_definitions(uvms_tests PRIVATE UVMS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   endif()
 endif()
 
@@ -103,18 +106,35 @@ if(UVMS_HEADER_CHECK)
       list(APPEND _uvms_system_includes
         "$<TARGET_PROPERTY:${UVMS_TINYXML2_TARGET},INTERFACE_INCLUDE_DIRECTORIES>")
     endif()
+    # Checks that passed are remembered by the hash of the preprocessed header (see
+    # cmake/UvmsHeaderCheck.cmake), so a rebuild or another clone checks only what changed;
+    # an empty UVMS_HEADER_CHECK_CACHE checks every header every time.
+    if(DEFINED ENV{XDG_CACHE_HOME})
+      set(_uvms_default_cache "$ENV{XDG_CACHE_HOME}/uvms/header-check")
+    elseif(DEFINED ENV{HOME})
+      set(_uvms_default_cache "$ENV{HOME}/.cache/uvms/header-check")
+    else()
+      set(_uvms_default_cache "")
+    endif()
+    set(UVMS_HEADER_CHECK_CACHE "${_uvms_default_cache}" CACHE PATH
+      "Directory remembering the header checks that passed (empty: check every time)")
+    set(_uvms_cache "${UVMS_HEADER_CHECK_CACHE}")
+    if(_uvms_cache STREQUAL "")
+      set(_uvms_cache "-")
+    endif()
     set(_uvms_stamps "")
     foreach(_uvms_tu IN LISTS UVMS_HEADER_CHECK_SOURCES)
       get_filename_component(_uvms_stem "${_uvms_tu}" NAME_WE)
       set(_uvms_stamp "${CMAKE_CURRENT_BINARY_DIR}/header_check/${_uvms_stem}.ok")
       add_custom_command(
         OUTPUT "${_uvms_stamp}"
-        COMMAND "${UVMS_HEADER_CHECK_CLANG}" -std=c++17 -fsyntax-only -Werror ${UVMS_WARNINGS}
+        COMMAND "${CMAKE_COMMAND}" -P "${PROJECT_SOURCE_DIR}/cmake/UvmsHeaderCheck.cmake" --
+                "${_uvms_stamp}" "${_uvms_cache}" "${PROJECT_SOURCE_DIR}"
+                "${UVMS_HEADER_CHECK_CLANG}" -std=c++17 -Werror ${UVMS_WARNINGS}
                 "-I${_uvms_include_dir}"
                 -isystem "$<JOIN:${_uvms_system_includes},;-isystem;>"
                 "${_uvms_tu}"
-        COMMAND "${CMAKE_COMMAND}" -E touch "${_uvms_stamp}"
-        DEPENDS "${_uvms_tu}" ${UVMS_ALL_HEADERS}
+        DEPENDS "${_uvms_tu}" ${UVMS_ALL_HEADERS} "${PROJECT_SOURCE_DIR}/cmake/UvmsHeaderCheck.cmake"
         COMMENT "Header check: ${_uvms_stem}"
         COMMAND_EXPAND_LISTS
         VERBATIM)

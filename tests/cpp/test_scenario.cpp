@@ -18,6 +18,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "support/source_tree.hpp"
 #include "uvms/io/scenario.hpp"
 #include "uvms/sim/faults.hpp"
 #include "uvms/sim/paper.hpp"
@@ -64,7 +65,7 @@ TEST(Scenario, LiteralKThetaReadingRoundTripsExactly) {
 }
 
 TEST(Scenario, CommittedPaperFileReproducesTheCaseStudy) {
-  const std::string path = std::string(UVMS_SCENARIO_DIR) + "/paper.yaml";
+  const std::string path = (uvms::test::scenario_dir() / "paper.yaml").string();
   const uvms::Scenario sc = uvms::load_scenario_file(path);
   EXPECT_TRUE(uvms::same_scenario(sc, uvms::paper_scenario()));
   // the committed file is the writer's output under a comment header

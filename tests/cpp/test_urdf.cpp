@@ -13,6 +13,7 @@
 #include <string>
 
 #include "support/expect.hpp"
+#include "support/source_tree.hpp"
 #include "uvms/io/scenario.hpp"
 #include "uvms/io/urdf.hpp"
 
@@ -179,7 +180,7 @@ TEST(Urdf, EveryErrorNamesTheFileTheElementAndTheValue) {
 }
 
 TEST(Urdf, TheIndustrialArmImportsAndReports) {
-  const UrdfArm arm = import_urdf_file(std::string(UVMS_TEST_DATA_DIR) + "/industrial7.urdf",
+  const UrdfArm arm = import_urdf_file((test::test_data_dir() / "industrial7.urdf").string(),
                                        options("base_link", "tool0"));
   EXPECT_EQ(arm.joints.size(), 7u);
   const std::string r = arm.report();
@@ -196,7 +197,7 @@ TEST(Urdf, ABasesFilesStayRelativeToTheBase) {
   // a scenario in another directory on a base whose arm is a URDF: the base's `urdf` and
   // `hydrodynamics` are relative to the base, the top file's own to the top file
   namespace fs = std::filesystem;
-  const fs::path shipped = fs::path(UVMS_SCENARIO_DIR) / "bluerov2_alpha5.yaml";
+  const fs::path shipped = test::scenario_dir() / "bluerov2_alpha5.yaml";
   const fs::path dir = fs::temp_directory_path() / "uvms_urdf_test_base" / "elsewhere";
   fs::remove_all(dir.parent_path());
   fs::create_directories(dir);
