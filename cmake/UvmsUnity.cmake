@@ -4,7 +4,11 @@
 # roughly halves the build's CPU time (tests/cpp and python/ use it; each has an option to opt
 # out, e.g. while editing one file).
 function(uvms_unity_groups target prefix)
-  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  # relocatable (CMake >= 4.0; ignored before): the unity files include the sources by paths
+  # relative to the checkout, so that ccache reuses their objects from another clone also in the
+  # builds with debug information, where it hashes the preprocessor's line markers
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP
+                                             UNITY_BUILD_RELOCATABLE ON)
   set(_index 0)
   foreach(_src IN LISTS ARGN)
     math(EXPR _group "${_index} % 2")
