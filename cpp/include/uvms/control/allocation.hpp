@@ -333,21 +333,16 @@ class Allocator {
     else
       rep_.thrust = it_pad_.head(n_);
     rep_.achieved.noalias() = nf_.B.template leftCols<R>() * it_pad_.template head<R>();
-    std::uint32_t limited = 0;  // at_limit() for every thruster, without branches
-    for (int i = 0; i < m; ++i) {
-      const std::int8_t st = status_[i];
-      const double u = it_pad_[i];
-      const bool held = st == kLower || st == kUpper;
-      const bool on_bound = st == kFree && (u <= lo_pad_[i] || u >= hi_pad_[i]);
-      limited |= static_cast<std::uint32_t>(held || (!res.converged && on_bound)) << i;
-    }
+    std::uint32_t limited = 0;
+    for (int i = 0; i < m; ++i)
+      limited |= static_cast<std::uint32_t>(
+                     at_limit(status_[i], it_pad_[i], lo_pad_[i], hi_pad_[i], res.converged))
+                 << i;
     rep_.thrusters_limited = limited;
     std::uint8_t dofs = 0;
     for (int k = 0; k < 6; ++k) {
       rep_.unallocated[k] = h0[k] - rep_.achieved[k];
-      const bool short_k = std::abs(rep_.unallocated[k] - r_pinv_[k]) >
-                           cfg_.limit_tolerance * (1.0 + std::abs(h0[k]));
-      dofs |= static_cast<std::uint8_t>(static_cast<unsigned>(short_k) << k);
+      dofs |= static_cast<std::uint8_t>(static_cast<unsigned>(dof_short(k, h0)) << k);
     }
     rep_.dofs_limited = dofs;
     rep_.iterations = res.iterations;
@@ -447,9 +442,19 @@ class Allocator {
 
   /// Thruster i at a limit (not by health): held by the working set; a call stopped at the cap
   /// may also leave a thruster just freed from a bound still on it (its next step moves it).
-  [[nodiscard]] bool at_limit(int i, double u, bool converged) const noexcept {
-    if (status_[i] == kLower || status_[i] == kUpper) return true;
-    return !converged && status_[i] == kFree && (u <= lo_[i] || u >= hi_[i]);
+  /// (Status st, thrust u, bounds lo and hi; both forms, without branches.)
+  [[nodiscard]] static bool at_limit(std::int8_t st, double u, double lo, double hi,
+                                     bool converged) noexcept {
+    const bool held = st == kLower || st == kUpper;
+    const bool on_bound = st == kFree && (u <= lo || u >= hi);
+    return held || (!converged && on_bound);
+  }
+
+  /// DOF k short by the limits: the unallocated part (rep_.unallocated) differs from the
+  /// unconstrained optimum's residual r_pinv_ by more than the tolerance.
+  [[nodiscard]] bool dof_short(int k, const Vector6& h0) const noexcept {
+    return std::abs(rep_.unallocated[k] - r_pinv_[k]) >
+           cfg_.limit_tolerance * (1.0 + std::abs(h0[k]));
   }
 
   void build_rhs(const Vector6& h0) noexcept {
@@ -463,12 +468,10 @@ class Allocator {
     rep_.unallocated = rep_.demand - rep_.achieved;
     rep_.thrusters_limited = 0;
     for (int i = 0; i < n_; ++i)
-      if (at_limit(i, u_[i], converged)) rep_.thrusters_limited |= 1u << i;
+      if (at_limit(status_[i], u_[i], lo_[i], hi_[i], converged)) rep_.thrusters_limited |= 1u << i;
     rep_.dofs_limited = 0;
     for (int k = 0; clipped && k < 6; ++k)
-      if (std::abs(rep_.unallocated[k] - r_pinv_[k]) >
-          cfg_.limit_tolerance * (1.0 + std::abs(rep_.demand[k])))
-        rep_.dofs_limited |= static_cast<std::uint8_t>(1u << k);
+      if (dof_short(k, rep_.demand)) rep_.dofs_limited |= static_cast<std::uint8_t>(1u << k);
     rep_.iterations = iterations;
     rep_.converged = converged;
   }
