@@ -39,17 +39,27 @@ REPO = Path(__file__).resolve().parent.parent
 BUILD_DIR = REPO / "build" / "bench"
 BENCH_EXE = BUILD_DIR / "bench" / "uvms_bench_dynamics"
 CONTROLLER_EXE = BUILD_DIR / "bench" / "uvms_bench_controller"
+ALLOCATION_EXE = BUILD_DIR / "bench" / "uvms_bench_allocation"
 NATIVE_FLAGS: list[str] = []  # --native: -march=native for the library and the peers alike
+COMPILER_FLAGS: list[str] = []  # --cxx: the C++ compiler of the library and the peers alike
 
 
-def use_native_build() -> None:
-    """--native: a separate build directory compiled with -march=native (uvms and the peers'
-    headers alike; the generic x86-64 build stays what the wheel ships and the default here)."""
-    global BUILD_DIR, BENCH_EXE, CONTROLLER_EXE
-    BUILD_DIR = REPO / "build" / "bench-native"
+def use_build(native: bool, cxx: str | None) -> None:
+    """A separate build directory per choice: --native compiles with -march=native, --cxx with
+    another compiler (uvms and the peers' headers alike, so the ratios stay like for like). The
+    default (generic x86-64, CMake's default compiler) is what the wheel ships."""
+    global BUILD_DIR, BENCH_EXE, CONTROLLER_EXE, ALLOCATION_EXE
+    name = "bench" + ("-native" if native else "")
+    if cxx:
+        if shutil.which(cxx) is None:
+            raise SystemExit(f"bench/run.py: --cxx {cxx}: no such compiler on PATH")
+        name += "-" + Path(cxx).name
+        COMPILER_FLAGS[:] = [f"-DCMAKE_CXX_COMPILER={cxx}"]
+    BUILD_DIR = REPO / "build" / name
     BENCH_EXE = BUILD_DIR / "bench" / "uvms_bench_dynamics"
     CONTROLLER_EXE = BUILD_DIR / "bench" / "uvms_bench_controller"
-    NATIVE_FLAGS[:] = ["-DCMAKE_CXX_FLAGS=-march=native"]
+    ALLOCATION_EXE = BUILD_DIR / "bench" / "uvms_bench_allocation"
+    NATIVE_FLAGS[:] = ["-DCMAKE_CXX_FLAGS=-march=native"] if native else []
 
 
 Result = dict[str, Any]
@@ -200,6 +210,7 @@ def cmake_build(target: str = "uvms_bench_dynamics", apps: bool = False, both: b
         "-DCMAKE_BUILD_TYPE=Release",
         f"-DPython_EXECUTABLE={sys.executable}",
         *NATIVE_FLAGS,
+        *COMPILER_FLAGS,
     ]
     print("+ " + " ".join(cmd), file=sys.stderr)
     subprocess.run(cmd, check=True, stdout=sys.stderr)
@@ -1266,7 +1277,6 @@ def run_campaign_section(ctx: Context) -> Result:
 # Section "allocation": bench_allocation.cpp (the thruster allocator on the BlueROV2 Heavy's 8
 # thrusters against the controller's control step, timed in the same process)
 
-ALLOCATION_EXE = BUILD_DIR / "bench" / "uvms_bench_allocation"
 ALLOCATION_CASES = [
     "unsaturated_warm",
     "unsaturated_cold",
@@ -1735,12 +1745,20 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="give met/missed for figures measured on a loaded machine (section campaign)",
     )
+    parser.add_argument(
+        "--cxx",
+        metavar="COMPILER",
+        help="build the C++ benchmarks with this compiler, in build/bench[-native]-COMPILER",
+    )
     args = parser.parse_args(argv)
-    if args.native:
-        use_native_build()
+    if args.native or args.cxx:
+        use_build(args.native, args.cxx)
 
     result: Result = json.loads(args.json.read_text()) if args.json.exists() else {}
-    merge(result, {"machine": {**cpu_flags(), "native_build": args.native}})
+    merge(
+        result,
+        {"machine": {**cpu_flags(), "native_build": args.native, "bench_cxx": args.cxx or ""}},
+    )
     chosen = args.section or names
     with tempfile.TemporaryDirectory(prefix="uvms_bench_") as tmp:
         ctx = Context(

@@ -151,3 +151,34 @@ def test_campaign_section_reports_spreads_ceiling_and_load(run: ModuleType) -> N
     forced = run.render_campaign({"sections": {"campaign": _campaign_section(None, forced=True)}})
     assert "(verdict forced)" in "\n".join(forced)
     assert "(verdict forced)" not in text
+
+
+def fresh_run_module() -> ModuleType:
+    """A private copy of bench/run.py (use_build() sets its module-level paths)."""
+    spec = importlib.util.spec_from_file_location("bench_run_private", REPO / "bench" / "run.py")
+    assert spec is not None
+    assert spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["bench_run_private"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_each_compiler_and_native_choice_builds_in_its_own_directory() -> None:
+    run = fresh_run_module()
+    assert run.BUILD_DIR == REPO / "build" / "bench"
+    assert run.ALLOCATION_EXE.parent.parent == run.BUILD_DIR
+    run.use_build(native=True, cxx=sys.executable)  # any executable on PATH stands for one
+    expected = REPO / "build" / ("bench-native-" + Path(sys.executable).name)
+    assert expected == run.BUILD_DIR
+    for exe in (run.BENCH_EXE, run.CONTROLLER_EXE, run.ALLOCATION_EXE):
+        assert exe.parent.parent == run.BUILD_DIR
+    flags = [f"-DCMAKE_CXX_COMPILER={sys.executable}"]
+    assert flags == run.COMPILER_FLAGS
+    assert run.NATIVE_FLAGS == ["-DCMAKE_CXX_FLAGS=-march=native"]
+
+
+def test_an_unknown_compiler_is_named_in_the_error() -> None:
+    run = fresh_run_module()
+    with pytest.raises(SystemExit, match=r"--cxx no-such-c\+\+: no such compiler"):
+        run.use_build(native=False, cxx="no-such-c++")
