@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,6 +18,7 @@
 #include "uvms/detail/quaternion_kernels.hpp"
 #include "uvms/detail/regressor_kernels.hpp"
 #include "uvms/detail/spatial_kernels.hpp"
+#include "uvms/detail/whole_system_kernels.hpp"
 #include "uvms/model/body.hpp"
 #include "uvms/model/hydrodynamics.hpp"
 #include "uvms/spatial/cross.hpp"
@@ -289,6 +291,54 @@ TEST(DetailKernels, SmallAngleQuatExpEqualsQuatExp) {
   for (const double angle : {std::nextafter(detail::kSmallAngleExpMax, 1.0), 0.5, 3.0}) {
     const Vector3 phi = angle * test::random_vector3(rng).normalized();
     EXPECT_EQ(detail::quat_exp_small_angle(phi), quat_exp(phi)) << "angle " << angle;
+  }
+}
+
+TEST(DetailKernels, WholeSystemMinNormEqualsTheReadableFormAndThePseudoInverse) {
+  // J = [J_v J_m], J_v = [R₀, −[r×] R₀; 0, R₀], random R₀, r (up to 3 m), J_m (1..6 columns):
+  // the kernel against the readable form (1e-14 of the result's size), and the readable form
+  // against ν + J⁺ (v − J_v ν) from Jᵀ (J Jᵀ)⁻¹ and from a complete orthogonal decomposition
+  // (condition of J Jᵀ ≲ 1e3 here: 1e-12)
+  std::mt19937 rng(test::kSeed);
+  for (int k = 0; k < 6 * kSamples; ++k) {
+    const int n = 1 + k % 6;
+    const Matrix3 R0 = test::random_rotation(rng);
+    const Vector3 r = test::random_vector3(rng, -3.0, 3.0) * (k % 3 == 0 ? 0.1 : 1.0);
+    MatrixX Jm(6, n);
+    for (int c = 0; c < n; ++c) Jm.col(c) = test::random_vector6(rng, -1.5, 1.5);
+    const Vector6 v = test::random_vector6(rng, -1.0, 1.0);
+    const Vector6 nu = k % 2 == 0 ? Vector6::Zero() : test::random_vector6(rng, -1.0, 1.0);
+    Vector6 zv_readable;
+    VectorX zm_readable;
+    detail::whole_system_min_norm_readable(R0, r, Jm, v, nu, zv_readable, zm_readable);
+
+    detail::WholeSystemMinNorm<6> kernel;
+    kernel.compute(R0, r, Jm.data(), n);
+    ASSERT_EQ(kernel.size(), n);
+    Vector6 zv;
+    VectorX zm = VectorX::Constant(n, 7.0);
+    if (k % 2 == 0)
+      kernel.solve(v, zv, zm.data());
+    else
+      kernel.solve(v, nu, zv, zm.data());
+    VectorX z(6 + n), z_readable(6 + n);
+    z << zv, zm;
+    z_readable << zv_readable, zm_readable;
+    EXPECT_MATRIX_NEAR(z, z_readable, tol(z_readable)) << "sample " << k;
+
+    MatrixX J(6, 6 + n);
+    J.leftCols<6>() << R0, -skew(r) * R0, Matrix3::Zero(), R0;
+    J.rightCols(n) = Jm;
+    VectorX z0 = VectorX::Zero(6 + n);
+    z0.head<6>() = nu;
+    const Vector6 v_res = v - J * z0;
+    const MatrixX JJt = J * J.transpose();
+    const VectorX z_normal = z0 + J.transpose() * JJt.llt().solve(v_res);
+    const VectorX z_cod = z0 + Eigen::CompleteOrthogonalDecomposition<MatrixX>(J).solve(v_res);
+    const double scale = std::max(1.0, z_cod.cwiseAbs().maxCoeff());
+    EXPECT_MATRIX_NEAR(z_readable, z_normal, 1e-12 * scale) << "sample " << k;
+    EXPECT_MATRIX_NEAR(z_readable, z_cod, 1e-12 * scale) << "sample " << k;
+    EXPECT_MATRIX_NEAR(J * z_readable, v, 1e-12 * scale) << "sample " << k;
   }
 }
 
