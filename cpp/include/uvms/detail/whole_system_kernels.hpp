@@ -144,7 +144,7 @@ class WholeSystemMinNorm {
     // S = I + Gᵀ G = L D Lᵀ (unit lower L): d_j = S_jj − Σ L_jk² d_k,
     // L_ij = (S_ij − Σ L_ik d_k L_jk) / d_j; d_j ≥ 1
     for (int j = 0; j < N; ++j) {
-      double ld[N];  // L_jk d_k
+      double ld[N] = {};  // L_jk d_k
       double d = 1.0 + dot6(G_[j], G_[j]);
       for (int k = 0; k < j; ++k) {
         ld[k] = L_[j][k] * d_[k];
@@ -163,13 +163,13 @@ class WholeSystemMinNorm {
   /// ζ_m = S⁻¹ Gᵀ h, ζ_v = B (g − G ζ_m)
   template <int N>
   void solve_n(const double* g, const double* h, Vector6& zeta_v, double* zeta_m) const noexcept {
-    double y[N];
+    double y[N] = {};
     for (int i = 0; i < N; ++i) {  // forward substitution on Gᵀ h
       double s = dot6(G_[i], h);
       for (int k = 0; k < i; ++k) s -= L_[i][k] * y[k];
       y[i] = s;
     }
-    double z[N];
+    double z[N] = {};
     for (int i = N - 1; i >= 0; --i) {  // the diagonal and back substitution
       double s = y[i] * inv_d_[i];
       for (int k = i + 1; k < N; ++k) s -= L_[k][i] * z[k];
