@@ -26,6 +26,7 @@
 #include "uvms/control/trajectory.hpp"
 #include "uvms/detail/small_ldlt.hpp"
 #include "uvms/dynamics/kinematics.hpp"
+#include "uvms/model/bluerov2_alpha5.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/model/paper.hpp"
 #include "uvms/sim/paper.hpp"
@@ -550,6 +551,78 @@ TEST(InverseKinematics, WholeSystemSigmaMinAskedRarelyIsExactAndChangesNoOutput)
     }
   }
   EXPECT_EQ(asked, 428);
+}
+
+TEST(InverseKinematics, WholeSystemUndampedStepEqualsTheSixBySixFormToRounding) {
+  // WholeSystem with σ_v ≥ σ₀ solves J ζ = v by J_v⁻¹ and I_n + Mᵀ M (n ≤ 6) instead of the
+  // 6 × 6 J Jᵀ; exact_sigma_min = true keeps the 6 × 6 form (zero damping here too). From
+  // random configurations and references (the first step after reset() is the 6 × 6 form in
+  // both), the second and third steps' ζ_d = [ν_d,0; q̇_d] agree to 1e-12 of its size plus
+  // what the 6 × 6 form's regularisation J Jᵀ + 1e-12 I adds (each singular component of ζ
+  // scaled by σ²/(σ² + 1e-12): at most 1e-12/σ_min² relative; measured up to 1.1e-11 at
+  // σ_min ≈ 0.3); ζ̇_d to the same relative size of ζ̇_d + K_p κ(J) ζ_d (the CLIK feedback
+  // K_p (ṗ_d − ṗ_e) carries J Δζ into the acceleration command, and J⁺ amplifies it by
+  // 1/σ_min); and σ_min asked after the n × n path is the tracking's.
+  std::mt19937 rng(test::kSeed);
+  int compared = 0;
+  for (const int which : {0, 1, 2, 3}) {
+    const ChainParameters p = which == 0   ? bluerov2_alpha5_parameters()
+                              : which == 1 ? paper_parameters()
+                              : which == 2 ? nps_auv2_chain_parameters(1)
+                                           : nps_auv2_chain_parameters(3);
+    const ChainModel model(p);
+    const int n = model.n_links();
+    IkConfig cfg;
+    cfg.mode = IkMode::WholeSystem;
+    cfg.qdot_max = which == 0 ? 0.5 : 2.0;  // the scenario's, and the default
+    IkConfig six = cfg;
+    six.exact_sigma_min = true;
+    for (int k = 0; k < 100; ++k) {
+      const Vector3 p0 = test::random_vector3(rng, -3.0, 3.0);
+      const Vector4 Q0 = quat_to_wxyz(test::random_unit_quaternion(rng));
+      const VectorX q = test::random_vector(rng, n, -kPi, kPi);
+      InverseKinematics ik(model, cfg), ik6(model, six);
+      ik.reset(p0, Q0, q);
+      ik6.reset(p0, Q0, q);
+      const Pose pe = ik.end_effector_pose();
+      PoseReference r;
+      r.p = pe.p + test::random_vector3(rng, -0.05, 0.05);
+      r.Q = quat_multiply(pe.Q, quat_exp(test::random_vector3(rng, -0.1, 0.1)));
+      r.v = test::random_vector3(rng, -0.3, 0.3);
+      r.omega = test::random_vector3(rng, -0.3, 0.3);
+      r.a = test::random_vector3(rng, -1.0, 1.0);
+      r.omega_dot = test::random_vector3(rng, -1.0, 1.0);
+      for (int s = 0; s < 3; ++s) {
+        const Desired d = ik.step(r, kDt);
+        const Desired d6 = ik6.step(r, kDt);
+        const double sigma = ik6.sigma_min();  // exact, of this step's J
+        const double rel = 1e-12 * (1.0 + 1.0 / (sigma * sigma));
+        const auto tol = [&](const VectorX& x) { return rel * std::max(1.0, x.norm()); };
+        VectorX zeta_dot(6 + n), zeta_dot6(6 + n);
+        zeta_dot << d.nu0_dot, d.qddot;
+        zeta_dot6 << d6.nu0_dot, d6.qddot;
+        const VectorX zeta6 = zeta_of(d6);
+        // κ(J) at the configuration the step linearised at (the output's)
+        const Eigen::JacobiSVD<MatrixX> svd(world_jacobian(model, d6.p0_W, d6.Q0, d6.q));
+        const double kappa = svd.singularValues()[0] / svd.singularValues()[5];
+        ASSERT_MATRIX_NEAR(zeta_of(d), zeta6, tol(zeta6)) << "model " << which << " sample " << k;
+        ASSERT_MATRIX_NEAR(zeta_dot, zeta_dot6,
+                           rel * std::max(1.0, zeta_dot6.norm() + cfg.K_p * kappa * zeta6.norm()))
+            << "sample " << k << " step " << s;
+        ASSERT_MATRIX_NEAR(d.q, d6.q, tol(d6.q)) << "sample " << k << " step " << s;
+        ASSERT_MATRIX_NEAR(d.p0_W, d6.p0_W, tol(d6.p0_W)) << "sample " << k << " step " << s;
+        ASSERT_MATRIX_NEAR(d.Q0, d6.Q0, rel) << "sample " << k << " step " << s;
+        ASSERT_EQ(ik.damping(), 0.0);
+        ASSERT_EQ(ik6.damping(), 0.0);
+        ASSERT_EQ(ik.rate_limited(), ik6.rate_limited()) << "sample " << k << " step " << s;
+        if (s > 0) ++compared;
+      }
+      // σ_min of the last step, built from its J when asked: the tracking's upper bound
+      ASSERT_GE(ik.sigma_min() - ik6.sigma_min(), -1e-12) << "sample " << k;
+      ASSERT_NEAR(ik.sigma_min(), ik6.sigma_min(), 1e-6 + 0.05 * ik6.sigma_min()) << "sample " << k;
+    }
+  }
+  EXPECT_EQ(compared, 800);
 }
 
 TEST(InverseKinematics, DampedLeastSquaresBoundsJointRatesAtTheWristSingularity) {

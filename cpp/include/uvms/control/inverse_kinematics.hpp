@@ -14,12 +14,12 @@
 #include <array>
 #include <cmath>
 #include <utility>
-#include <vector>
 
 #include "uvms/control/reference.hpp"
 #include "uvms/detail/quaternion_kernels.hpp"
 #include "uvms/detail/small_ldlt.hpp"
 #include "uvms/detail/validate.hpp"
+#include "uvms/detail/whole_system_kernels.hpp"
 #include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/chain.hpp"
 #include "uvms/spatial/quaternion.hpp"
@@ -110,8 +110,6 @@ class InverseKinematics {
     cfg_.validate();
     const int nv = model_.nv();
     J_W_ = Matrix6X::Zero(6, nv);
-    omega_.assign(model_.n_links() + 1, Vector3::Zero());
-    zeta2_ = VectorX::Zero(nv);
   }
 
   /// Start from the actual configuration: the desired state is set to it, and the vehicle's
@@ -149,8 +147,11 @@ class InverseKinematics {
     const int n = model_.n_links();
     const bool whole = cfg_.mode == IkMode::WholeSystem;
     forward_kinematics(model_, data_, desired_.p0_W, desired_.Q0, desired_.q);
-    // ArmOnly reads only the joint columns (the vehicle's stay zero)
-    if (whole)
+    // ArmOnly reads only the joint columns (the vehicle's stay zero), and so does the
+    // WholeSystem's n × n path (J_v in closed form, see factor())
+    const bool undamped = whole && undamped_whole_system();
+    schur_ = undamped && n <= kMaxSchurJoints;
+    if (whole && !schur_)
       jacobian_world(model_, data_, J_W_);
     else
       jacobian_world_joints(model_, data_, J_W_);
@@ -165,9 +166,10 @@ class InverseKinematics {
     v_cmd.head<3>() = r.v + cfg_.K_p * clamp_norm(error_.head<3>(), cfg_.max_error_p);
     v_cmd.tail<3>() = r.omega + cfg_.K_o * clamp_norm(error_.tail<3>(), cfg_.max_error_o);
 
-    // One damped factorization of J Jᵀ + μ² I serves the velocity and the acceleration solves.
+    // One damped factorization of J Jᵀ + μ² I serves the velocity and the acceleration solves
+    // (WholeSystem undamped, n ≤ 6: one of I_n + Mᵀ M, see factor()).
     // ArmOnly inverts J_m (the joint columns); WholeSystem inverts all of J.
-    factor(whole ? 0 : 6);
+    factor(whole ? 0 : 6, undamped);
     if (!whole) {
       // q̇_d = J_m^# (v_cmd − J_v ν_d,0), vehicle holding its pose (ν_d,0 = 0)
       const Vector6 y = solve(v_cmd);
@@ -176,18 +178,22 @@ class InverseKinematics {
     } else {
       // ζ_d = J^# v_cmd + (I − J^# J) ζ₂ = ζ₂ + J^# (v_cmd − J ζ₂), J^# = Jᵀ (J Jᵀ + μ² I)⁻¹,
       // ζ₂ = the vehicle's pose regulation (secondary task)
-      zeta2_.setZero();
       const Matrix3& R0 = data_.T_W[0].R;  // R(Q_d,0), from forward_kinematics
-      zeta2_.head<3>() = cfg_.K_vehicle_p * (R0.transpose() * (hold_.p - desired_.p0_W));
-      zeta2_.segment<3>(3) = cfg_.K_vehicle_o * quat_error(desired_.Q0, hold_.Q).tail<3>();
+      Vector6 zeta2;                       // (its joint part is zero)
+      zeta2.head<3>() = cfg_.K_vehicle_p * (R0.transpose() * (hold_.p - desired_.p0_W));
+      zeta2.tail<3>() = cfg_.K_vehicle_o * quat_error(desired_.Q0, hold_.Q).tail<3>();
       // (ζ₂ moves only the vehicle: J ζ₂ = J_v ζ₂,v, the vehicle's columns)
-      Vector6 v_res = v_cmd;
-      v_res.noalias() -= J_W_.leftCols<6>() * zeta2_.head<6>();
-      const Vector6 y = solve(v_res);
-      desired_.nu0 = zeta2_.head<6>();
-      desired_.nu0.noalias() += J_W_.leftCols<6>().transpose() * y;
-      desired_.qdot = zeta2_.tail(n);
-      desired_.qdot.noalias() += J_W_.rightCols(n).transpose() * y;
+      if (schur_) {
+        // undamped: J_v⁻¹ in closed form and the arm's n × n system (factor())
+        whole_.solve(v_cmd, zeta2, desired_.nu0, desired_.qdot.data());
+      } else {
+        Vector6 v_res = v_cmd;
+        v_res.noalias() -= J_W_.leftCols<6>() * zeta2;
+        const Vector6 y = solve(v_res);
+        desired_.nu0 = zeta2;
+        desired_.nu0.noalias() += J_W_.leftCols<6>().transpose() * y;
+        joint_columns_transpose_times(y, desired_.qdot);
+      }
     }
     limited_ = limit(desired_.qdot, desired_.nu0, whole, cfg_.qdot_max);
     // accelerations: a_cmd − J̇ ζ_d, with J̇ ζ_d the end-effector acceleration at q̈ = 0
@@ -195,15 +201,18 @@ class InverseKinematics {
     end_effector_rates(v_e_W, w_e_W, a_lin, a_ang);
     Vector6 a_bias_W;
     a_bias_W << a_lin, a_ang;
-    // Q̃ = Q_d ⊗ Q_e⁻¹:  Q̃̇ = ½ {0, ω_d} ⊗ Q̃ − ½ Q̃ ⊗ {0, ω_e}
-    Vector4 wd, we;
-    wd << 0.0, r.omega;
-    we << 0.0, w_e_W;
-    const Vector4 Q_err_dot = 0.5 * quat_multiply(wd, Q_err) - 0.5 * quat_multiply(Q_err, we);
+    // Q̃ = Q_d ⊗ Q_e⁻¹ = {η̃, ε̃}:  Q̃̇ = ½ {0, ω_d} ⊗ Q̃ − ½ Q̃ ⊗ {0, ω_e}, whose vector part
+    // is ε̃̇ = ½ (η̃ (ω_d − ω_e) + (ω_d + ω_e) × ε̃)  ({0, a} ⊗ {η, ε} = {−a·ε, η a + a × ε})
+    const Vector3 eps_err = Q_err.tail<3>();
+    const Vector3 eps_err_dot =
+        0.5 * (Q_err[0] * (r.omega - w_e_W) + (r.omega + w_e_W).cross(eps_err));
     Vector6 a_cmd;
     a_cmd.head<3>() = r.a + cfg_.K_p * (r.v - v_e_W) - a_bias_W.head<3>();
-    a_cmd.tail<3>() = r.omega_dot + cfg_.K_o * Q_err_dot.tail<3>() - a_bias_W.tail<3>();
-    {
+    a_cmd.tail<3>() = r.omega_dot + cfg_.K_o * eps_err_dot - a_bias_W.tail<3>();
+    if (schur_) {
+      // (WholeSystem, undamped) null-space term's derivative neglected, as below
+      whole_.solve(a_cmd, desired_.nu0_dot, desired_.qddot.data());
+    } else {
       const Vector6 y = solve(a_cmd);
       joint_columns_transpose_times(y, desired_.qddot);
       if (whole) {
@@ -249,8 +258,8 @@ class InverseKinematics {
  private:
   /// The end-effector velocity [ṗ_e; ω_e] = J_W ζ_d (Eq. (7), inertial form) and the bias
   /// acceleration J̇_W ζ_d (the classical acceleration at ζ̇_d = 0: q̈ = 0 and ν̇₀ = 0 in the body
-  /// frame), all inertial, from the columns of J_W (after jacobian_world) with no second
-  /// recursion over the twists.
+  /// frame), all inertial, from the joint columns of J_W (after jacobian_world_joints) with no
+  /// second recursion over the twists.
   ///
   /// With Ω_i = R₀ω₀ + Σ_{k≤i} q̇_k w_k the angular velocity of body i, [u_i; w_i] the column of
   /// joint i (jacobian_world_joints: u_i = w_i × (p_e − o_{i-1}) revolute, w_i = 0 prismatic)
@@ -268,30 +277,37 @@ class InverseKinematics {
       out[1] = x[2] * y[0] - x[0] * y[2];
       out[2] = x[0] * y[1] - x[1] * y[0];
     };
-    // ṗ_e, ω_e = J_W ζ_d (ArmOnly: ν_d,0 = 0, the vehicle's columns add nothing)
+    // ṗ_e, ω_e = J_W ζ_d: the vehicle's columns [R₀, −[r×] R₀; 0, R₀] (jacobian_world,
+    // r = p_e − p₀) give [R₀ v₀ + Ω₀ × r; Ω₀] (ArmOnly: ν_d,0 = 0, they add nothing)
+    const Matrix3& R0 = data_.T_W[0].R;
+    const double* nu0 = desired_.nu0.data();
+    double omega0[3] = {0.0, 0.0, 0.0};
     double v[3] = {0.0, 0.0, 0.0}, w[3] = {0.0, 0.0, 0.0};
-    for (int c = cfg_.mode == IkMode::WholeSystem ? 0 : 6; c < J_W_.cols(); ++c) {
-      const double zc = c < 6 ? desired_.nu0[c] : desired_.qdot[c - 6];
-      const double* col = J_W_.col(c).data();
+    if (cfg_.mode == IkMode::WholeSystem) {
+      const Vector3 r = data_.T_W[n + 1].r - data_.T_W[0].r;
+      for (int k = 0; k < 3; ++k)
+        omega0[k] = R0(k, 0) * nu0[3] + R0(k, 1) * nu0[4] + R0(k, 2) * nu0[5];
+      cross(omega0, r.data(), v);
+      for (int k = 0; k < 3; ++k) {
+        v[k] += R0(k, 0) * nu0[0] + R0(k, 1) * nu0[1] + R0(k, 2) * nu0[2];
+        w[k] = omega0[k];
+      }
+    }
+    for (int c = 0; c < n; ++c) {
+      const double zc = desired_.qdot[c];
+      const double* col = J_W_.col(6 + c).data();
       for (int k = 0; k < 3; ++k) {
         v[k] += col[k] * zc;
         w[k] += col[3 + k] * zc;
       }
     }
-    // Ω_i, i = 0..n (prefix sums)
-    const Matrix3& R0 = data_.T_W[0].R;
-    for (int k = 0; k < 3; ++k)
-      omega_[0][k] =
-          R0(k, 0) * desired_.nu0[3] + R0(k, 1) * desired_.nu0[4] + R0(k, 2) * desired_.nu0[5];
-    for (int i = 1; i <= n; ++i)
-      for (int k = 0; k < 3; ++k)
-        omega_[i][k] = omega_[i - 1][k] + desired_.qdot[i - 1] * J_W_(3 + k, 5 + i);
-    // the sums, tip to base (S_{i+1} accumulates on the way)
+    // the sums, tip to base (S_{i+1} accumulates on the way, and Ω_i from Ω_n = ω_e down:
+    // Ω_{i−1} = Ω_i − q̇_i w_i)
     double lin[3], ang[3] = {0.0, 0.0, 0.0}, S[3] = {0.0, 0.0, 0.0};
-    cross(omega_[0].data(), v, lin);
+    double Om[3] = {w[0], w[1], w[2]};
+    cross(omega0, v, lin);
     for (int i = n; i >= 1; --i) {
       const double qd = desired_.qdot[i - 1];
-      const double* Om = omega_[i].data();
       const double* u = J_W_.col(5 + i).data();
       const double* wi = u + 3;
       double Ow[3], Ou[3], wS[3];
@@ -302,6 +318,7 @@ class InverseKinematics {
         lin[k] += qd * (Ou[k] + wS[k]);
         ang[k] += qd * Ow[k];
         S[k] += qd * u[k];
+        Om[k] -= qd * wi[k];
       }
     }
     for (int k = 0; k < 3; ++k) {
@@ -327,55 +344,39 @@ class InverseKinematics {
   /// eigen-solver every step instead.
   ///
   /// WholeSystem: J Jᵀ = J_v J_vᵀ + J_m J_mᵀ ≥ J_v J_vᵀ, whose smallest singular value is known in
-  /// closed form (below), so σ_min(J) ≥ σ_v = (√(‖r‖² + 4) − ‖r‖)/2, r = p_e − p₀. When σ_v ≥ σ₀
-  /// the damping is zero whatever σ_min is (the estimate above is an upper bound of σ_min), and
-  /// the step needs no inverse iteration: it is deferred to sigma_min() (the same iteration on
-  /// the same factors when asked every step; the exact eigenpair when steps were skipped).
-  void factor(int first_col) noexcept {
-    // lower triangle of J_c J_cᵀ. With the vehicle's columns (first_col = 0),
-    // J_v = [R₀, −[r×] R₀; 0, R₀] (Eq. (7) in inertial form, jacobian_world; r = p_e − p₀) gives,
-    // as R₀ R₀ᵀ = I,
-    //     J_v J_vᵀ = [I − [r×]², −[r×]; [r×], I],   I − [r×]² = (1 + ‖r‖²) I − r rᵀ,
-    // so only the joint columns are summed.
-    double acc[21] = {};
-    int c0 = first_col;
-    if (first_col == 0) {
-      const Vector3 r = data_.T_W[model_.n_links() + 1].r - data_.T_W[0].r;
-      Matrix6 JvJvt;
-      JvJvt.topLeftCorner<3, 3>() =
-          (1.0 + r.squaredNorm()) * Matrix3::Identity() - r * r.transpose();
-      JvJvt.topRightCorner<3, 3>() = -skew(r);
-      JvJvt.bottomLeftCorner<3, 3>() = skew(r);
-      JvJvt.bottomRightCorner<3, 3>().setIdentity();
-      for (int a = 0, k = 0; a < 6; ++a)
-        for (int b = 0; b <= a; ++b) acc[k++] = JvJvt(a, b);
-      c0 = 6;
-    }
-    for (int c = c0; c < J_W_.cols(); ++c) {
-      const double* j = J_W_.col(c).data();
-      int k = 0;
-      for (int a = 0; a < 6; ++a)
-        for (int b = 0; b <= a; ++b) acc[k++] += j[a] * j[b];
-    }
-    // only the lower triangle: the factorisation and the eigen-solvers read no other
-    Matrix6& JJt = JJt_;
-    for (int a = 0, k = 0; a < 6; ++a)
-      for (int b = 0; b <= a; ++b, ++k) JJt(a, b) = acc[k];
+  /// closed form (build_jjt()), so σ_min(J) ≥ σ_v = (√(‖r‖² + 4) − ‖r‖)/2, r = p_e − p₀. When
+  /// σ_v ≥ σ₀ the damping is zero whatever σ_min is (the estimate above is an upper bound of
+  /// σ_min), and the step needs no inverse iteration: it is deferred to sigma_min() (the same
+  /// iteration on the same factors when asked every step; the exact eigenpair when steps were
+  /// skipped). Nor does it need J Jᵀ: with μ = 0, J^# = J⁺ = Jᵀ (J Jᵀ)⁻¹ is also
+  ///     ζ_m = (I_n + Mᵀ M)⁻¹ Mᵀ x,  ζ_v = x − M ζ_m,  M = J_v⁻¹ J_m,  x = J_v⁻¹ v,
+  /// with J_v⁻¹ = [R₀ᵀ, R₀ᵀ [r×]; 0, R₀ᵀ] in closed form (the least-norm ζ among the solutions
+  /// ζ_v = J_v⁻¹ (v − J_m ζ_m) of J ζ = v; derivation and kernel in
+  /// detail/whole_system_kernels.hpp). For n ≤ 6 that n × n system (eigenvalues ≥ 1: no
+  /// pivoting, no damping) replaces the 6 × 6 J Jᵀ, its L D Lᵀ and its inverse factors, and
+  /// sigma_min() builds and factors J Jᵀ itself when asked (the same values as when the step
+  /// built them).
+  void factor(int first_col, bool undamped) noexcept {
     const double s0 = cfg_.sigma_threshold;
-    // σ_v ≥ σ₀ (with a margin for the rounding of the estimate): no damping, σ_min deferred
-    if (first_col == 0 && !cfg_.exact_sigma_min && have_direction_) {
-      const Vector3 r = data_.T_W[model_.n_links() + 1].r - data_.T_W[0].r;
-      const double rn = r.norm();
-      const double sigma_v = 2.0 / (std::sqrt(rn * rn + 4.0) + rn);  // (√(‖r‖² + 4) − ‖r‖)/2
-      if (sigma_v >= (1.0 + kBoundMargin) * s0) {
-        mu_ = 0.0;
-        refactor(JJt);
-        // deferred: one step's iteration from the previous direction; after a step nobody
-        // asked about, the direction is stale and sigma_min() takes the exact eigenpair
-        sigma_pending_ = sigma_pending_ == 0 ? 1 : 2;
-        return;
+    if (undamped) {
+      mu_ = 0.0;
+      // deferred: one step's iteration from the previous direction; after a step nobody
+      // asked about, the direction is stale and sigma_min() takes the exact eigenpair
+      sigma_pending_ = sigma_pending_ == 0 ? 1 : 2;
+      if (schur_) {
+        // J⁺ = Jᵀ (J Jᵀ)⁻¹ through J_v⁻¹ and I_n + Mᵀ M (detail/whole_system_kernels.hpp):
+        // fewer pivots than the 6 × 6 J Jᵀ, which sigma_min() builds and factors if asked
+        const int n = model_.n_links();
+        whole_.compute(data_.T_W[0].R, data_.T_W[n + 1].r - data_.T_W[0].r, J_W_.col(6).data(), n);
+        factors_pending_ = true;
+      } else {
+        build_jjt(0);
+        refactor(JJt_);
       }
+      return;
     }
+    build_jjt(first_col);
+    const Matrix6& JJt = JJt_;
     if (sigma_pending_ > 0) {
       // the previous step deferred its iteration and nobody asked: the exact eigenpair below
       have_direction_ = false;
@@ -410,9 +411,57 @@ class InverseKinematics {
     if (mu_ != mu_prev) refactor(JJt);
   }
 
+  /// WholeSystem: whether σ_v ≥ σ₀ (with a margin for the rounding of the estimate) proves the
+  /// damping zero this step, σ_min's iteration then deferred (see factor()). Needs
+  /// forward_kinematics().
+  [[nodiscard]] bool undamped_whole_system() const noexcept {
+    if (cfg_.exact_sigma_min || !have_direction_) return false;
+    const Vector3 r = data_.T_W[model_.n_links() + 1].r - data_.T_W[0].r;
+    const double rn = r.norm();
+    const double sigma_v = 2.0 / (std::sqrt(rn * rn + 4.0) + rn);  // (√(‖r‖² + 4) − ‖r‖)/2
+    return sigma_v >= (1.0 + kBoundMargin) * cfg_.sigma_threshold;
+  }
+
+  /// The lower triangle of J_c J_cᵀ into JJt_, J_c = the columns of J_W_ from `first_col` on.
+  /// With the vehicle's columns (first_col = 0), J_v = [R₀, −[r×] R₀; 0, R₀] (Eq. (7) in
+  /// inertial form, jacobian_world; r = p_e − p₀) gives, as R₀ R₀ᵀ = I,
+  ///     J_v J_vᵀ = [I − [r×]², −[r×]; [r×], I],   I − [r×]² = (1 + ‖r‖²) I − r rᵀ,
+  /// so only the joint columns are summed.
+  void build_jjt(int first_col) const noexcept {
+    double acc[21] = {};
+    int c0 = first_col;
+    if (first_col == 0) {
+      const Vector3 r = data_.T_W[model_.n_links() + 1].r - data_.T_W[0].r;
+      Matrix6 JvJvt;
+      JvJvt.topLeftCorner<3, 3>() =
+          (1.0 + r.squaredNorm()) * Matrix3::Identity() - r * r.transpose();
+      JvJvt.topRightCorner<3, 3>() = -skew(r);
+      JvJvt.bottomLeftCorner<3, 3>() = skew(r);
+      JvJvt.bottomRightCorner<3, 3>().setIdentity();
+      for (int a = 0, k = 0; a < 6; ++a)
+        for (int b = 0; b <= a; ++b) acc[k++] = JvJvt(a, b);
+      c0 = 6;
+    }
+    for (int c = c0; c < J_W_.cols(); ++c) {
+      const double* j = J_W_.col(c).data();
+      int k = 0;
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b <= a; ++b) acc[k++] += j[a] * j[b];
+    }
+    // only the lower triangle: the factorisation and the eigen-solvers read no other
+    for (int a = 0, k = 0; a < 6; ++a)
+      for (int b = 0; b <= a; ++b, ++k) JJt_(a, b) = acc[k];
+    factors_pending_ = false;
+  }
+
   /// The deferred σ_min of the last step (see factor()): its inverse iteration on its factors
-  /// (μ = 0), or, when the direction is stale, the exact smallest eigenpair of its J Jᵀ.
+  /// (μ = 0), or, when the direction is stale, the exact smallest eigenpair of its J Jᵀ (both
+  /// built here first if the step took the n × n path).
   void update_sigma_min() const noexcept {
+    if (factors_pending_) {
+      build_jjt(0);
+      if (sigma_pending_ == 1) refactor(JJt_);
+    }
     if (sigma_pending_ == 1) {
       iterate(sigma_min_ < kNearFactor * cfg_.sigma_threshold ? kWarmIterations : 1);
       sigma_min_ = std::sqrt(std::max(0.0, lambda_ - (mu_ * mu_ + kRegularization)));
@@ -471,7 +520,7 @@ class InverseKinematics {
     mu_ = ratio < 1.0 ? cfg_.damping_max * std::sqrt(1.0 - ratio * ratio) : 0.0;
   }
 
-  void refactor(const Matrix6& JJt) noexcept {
+  void refactor(const Matrix6& JJt) const noexcept {
     ldlt_.compute(JJt, mu_ * mu_ + kRegularization);
     ldlt_.inverse_factors(L_inv_, Lt_D_inv_);
   }
@@ -489,6 +538,7 @@ class InverseKinematics {
   static constexpr int kWarmIterations = 2;         // inverse iterations per step near σ₀ ...
   static constexpr double kNearFactor = 3.0;        // ... i.e. while σ_min < kNearFactor σ₀
   static constexpr double kBoundMargin = 1e-6;      // σ_v ≥ (1 + this) σ₀: no damping, surely
+  static constexpr int kMaxSchurJoints = 6;         // the n × n path up to this n (6 × 6 above)
 
   ChainModel model_;
   IkConfig cfg_;
@@ -497,12 +547,15 @@ class InverseKinematics {
   Desired out_;
   Pose hold_;
   Matrix6X J_W_;
-  VectorX zeta2_;
-  detail::SmallLdlt<6> ldlt_;               // J Jᵀ + μ² I = L D Lᵀ of the last refactor()
-  std::vector<Vector3> omega_;              // Ω_i of end_effector_rates(), i = 0..n
-  Matrix6 L_inv_ = Matrix6::Identity();     // L⁻¹ of the last refactor()
-  Matrix6 Lt_D_inv_ = Matrix6::Identity();  // L⁻ᵀ D⁻¹
-  Matrix6 JJt_ = Matrix6::Identity();       // J Jᵀ of the last step (lower triangle)
+  // WholeSystem, undamped: I_n + Mᵀ M of the last step, if schur_
+  detail::WholeSystemMinNorm<kMaxSchurJoints> whole_;
+  bool schur_ = false;
+  // (mutable: sigma_min() builds and factors J Jᵀ of a step that took the n × n path)
+  mutable detail::SmallLdlt<6> ldlt_;  // J Jᵀ + μ² I = L D Lᵀ of the last refactor()
+  mutable Matrix6 L_inv_ = Matrix6::Identity();     // L⁻¹ of the last refactor()
+  mutable Matrix6 Lt_D_inv_ = Matrix6::Identity();  // L⁻ᵀ D⁻¹
+  mutable Matrix6 JJt_ = Matrix6::Identity();       // J Jᵀ of the last step (lower triangle)
+  mutable bool factors_pending_ = false;  // JJt_ and its factors not built for the last step
   // σ_min's tracking (mutable: a deferred iteration runs in sigma_min())
   mutable Vector6 direction_ = Vector6::Zero();  // smallest singular direction (left) of J
   mutable double lambda_ = 0.0;
