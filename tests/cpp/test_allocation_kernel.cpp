@@ -352,5 +352,81 @@ TEST(AllocationKernel, SchurFactorAppendAndGivensDeletionKeepTheCholeskyFactorOf
   }
 }
 
+// The free side (detail::FreeBlock, the kernel's subspace minimum when at most three thrusters
+// are free): for every free set F of one to three of the thrusters with a range, the others
+// held at random values, x_F against the long-double solve of
+// H_FF (x_F − u₀_F) = −H_FW (v_W − u₀_W), and solve() against H_FF⁻¹ s; H = Bᵀ W_v² B + ε
+// built here, healthy and under the rank-losing double failure.
+TEST(AllocationKernel, FreeBlockSolvesTheFreeSideOfTheSubspaceMinimum) {
+  using LD = long double;
+  using MX = Eigen::Matrix<LD, Eigen::Dynamic, Eigen::Dynamic>;
+  using VX = Eigen::Matrix<LD, Eigen::Dynamic, 1>;
+  const ThrusterLayout L = bluerov2_heavy_thrusters();
+  AllocatorConfig c;
+  for (bool rank_loss : {false, true}) {
+    ThrusterHealthMask h(8);
+    if (rank_loss) h[4] = h[5] = ThrusterHealth::failed();
+    Allocator al(L, c);
+    al.set_health(h);
+    std::vector<int> movable;
+    for (int i = 0; i < 8; ++i)
+      if (al.lower()[i] < al.upper()[i]) movable.push_back(i);
+    const Matrix6T& B = al.allocation_matrix();
+    detail::MatrixP H = detail::MatrixP::Zero();
+    for (int i : movable)
+      for (int j : movable)
+        H(i, j) = B.col(i).dot(c.dof_weights.cwiseAbs2().asDiagonal() * B.col(j)) +
+                  (i == j ? c.regularization : 0.0);
+    std::mt19937_64 rng(rank_loss ? 11 : 13);
+    std::uniform_real_distribution<double> U(-40.0, 40.0);
+    double worst_x = 0.0, worst_solve = 0.0;
+    int sets = 0;
+    const int nm = static_cast<int>(movable.size());
+    for (unsigned mask = 1; mask < (1u << nm); ++mask) {
+      std::vector<int> F, W;
+      for (int a = 0; a < nm; ++a) ((mask >> a) & 1u ? F : W).push_back(movable[a]);
+      const int f = static_cast<int>(F.size());
+      if (f > detail::FreeBlock<8>::kMaxFree) continue;
+      detail::VectorK u0 = detail::VectorK::Zero(), u = detail::VectorK::Zero();
+      for (int i : movable) u0[i] = U(rng), u[i] = U(rng);  // u on F: never read
+      detail::FreeBlock<8> fb;
+      fb.factor(H, F.data(), f);
+      Eigen::Matrix<double, 8, 1> x;
+      fb.minimum(H, u0, u, x);
+      MX Hff(f, f);
+      VX rhs(f), s(f);
+      for (int a = 0; a < f; ++a) {
+        rhs[a] = 0.0;
+        for (int j : W) rhs[a] -= static_cast<LD>(H(F[a], j)) * (static_cast<LD>(u[j]) - u0[j]);
+        for (int b = 0; b < f; ++b) Hff(a, b) = H(F[a], F[b]);
+        s[a] = U(rng);
+      }
+      const VX d = Hff.llt().solve(rhs), t_ref = Hff.llt().solve(s);
+      double t[8];
+      for (int a = 0; a < f; ++a) t[a] = static_cast<double>(s[a]);
+      fb.solve(t);
+      for (int i = 0; i < 8; ++i) {
+        if (std::find(F.begin(), F.end(), i) == F.end()) {
+          ASSERT_EQ(x[i], u0[i]) << i;
+        }
+      }
+      const LD xs = std::max<LD>(1.0, d.cwiseAbs().maxCoeff());
+      const LD ts = std::max<LD>(1e-300L, t_ref.cwiseAbs().maxCoeff());
+      for (int a = 0; a < f; ++a) {
+        worst_x = std::max(worst_x, static_cast<double>(std::abs(x[F[a]] - (u0[F[a]] + d[a])) /
+                                                        std::max<LD>(xs, std::abs(u0[F[a]]))));
+        worst_solve = std::max(worst_solve, static_cast<double>(std::abs(t[a] - t_ref[a]) / ts));
+      }
+      ++sets;
+    }
+    const char* what = rank_loss ? "rank loss" : "healthy";
+    EXPECT_EQ(sets, rank_loss ? 6 + 15 + 20 : 8 + 28 + 56) << what;
+    EXPECT_LE(worst_x, 1e-10) << what;
+    EXPECT_LE(worst_solve, 1e-10) << what;
+    std::printf("%s: %d free sets, x_F %.2g, H_FF^-1 s %.2g (relative)\n", what, sets, worst_x,
+                worst_solve);
+  }
+}
+
 }  // namespace
 }  // namespace uvms::allocation_kernel_test

@@ -18,7 +18,8 @@
 /// the first bound met (adding it to the working set) or, at the subspace minimum, frees the
 /// thruster whose multiplier has the wrong sign. allocate() runs the iterations in a fixed-size
 /// kernel on the precomputed H⁻¹ (detail/allocation_kernels.hpp: an updated Cholesky factor of
-/// its working-set block); allocate_reference(), its readable form, solves each subspace
+/// its working-set block, or, with at most three thrusters free, the free block of H);
+/// allocate_reference(), its readable form, solves each subspace
 /// minimum by a Householder QR of the free columns. Every iterate is feasible, so a call that
 /// stops at the iteration cap (a fixed budget per control period, as in real-time QP practice)
 /// still returns thrusts within the limits, reports converged = false, and the next period
@@ -53,11 +54,11 @@ inline constexpr int kMaxAllocationRows = 6 + kMaxThrusters;
 
 /// The default iteration cap: one active-set iteration per call, the budget of a control
 /// period. Measured on the BlueROV2 Heavy (8 thrusters, bench/bench_allocation.cpp): a call
-/// stopped at one iteration takes about 0.6 control steps at the median, one stopped at two
-/// already more than one; warm-started, the closed loops of the fault table and of the
-/// BlueROV2 + Alpha 5 scenario reach the optimum again in the next period and their errors do
-/// not change (README, "Thrusters and allocation"). An analysis that needs the optimum of
-/// every call sets max_iterations (e.g. 50).
+/// stopped at one iteration, cold on the hardest demands, takes well under one control step
+/// (p50 and p99 alike; README, "Thrusters and allocation"); warm-started, the closed loops of the
+/// fault table and of the BlueROV2 + Alpha 5 scenario reach the optimum again in the next period
+/// and their errors do not change (README, "Thrusters and allocation"). An analysis that needs the
+/// optimum of every call sets max_iterations (e.g. 50).
 inline constexpr int kDefaultAllocatorIterations = 1;
 
 /// Options of the allocator.
@@ -326,7 +327,7 @@ class Allocator {
     const detail::ActiveSetResult res =
         detail::active_set_schur<R>(nf_, h0, u_pad_, lo_pad_, hi_pad_, m, max_iter_, gtol,
                                     status_.data(), factor_, factor_valid_, it_pad_);
-    factor_valid_ = true;
+    factor_valid_ = res.factor_valid;
     have_warm_ = true;
     if (n_ == R)  // rep_.thrust has n_ entries (rebuild()): a fixed-size copy
       rep_.thrust.template head<R>() = it_pad_.template head<R>();
@@ -530,6 +531,10 @@ class Allocator {
       nf_.ew2[i] = cfg_.regularization * cfg_.thrust_weights[i] * cfg_.thrust_weights[i];
       nf_.up[i] = up_[i];
     }
+    // H = A_Fᵀ A_F = Bᵀ W_v² B + ε W_u² on the free thrusters (the kernel's free side)
+    for (int a = 0; a < n_free_; ++a)
+      for (int b = 0; b < n_free_; ++b)
+        nf_.H(free_idx_[a], free_idx_[b]) = A_.col(free_idx_[a]).dot(A_.col(free_idx_[b]));
     if (n_free_ > 0) {
       Af_.resize(m_, n_free_);
       for (int a = 0; a < n_free_; ++a) Af_.col(a) = A_.col(free_idx_[a]);

@@ -21,10 +21,13 @@
 /// Cholesky factor L of P_WW in Z = P_{:,W} L⁻ᵀ (SchurFactor), updated as W changes by one
 /// thruster, never refactored: an iteration costs the ratio test over the free thrusters and
 /// O(8 |W|) to add or drop one bound, instead of a Householder QR of the (6 + N) × |F| free
-/// block; the factor is kept from one call to the next with the warm start. The iterates,
-/// steps and multiplier tests are those of the readable form (Allocator::allocate_reference(),
-/// QR); the
-/// two agree to rounding (tests/cpp/test_allocation_kernel.cpp).
+/// block; the factor is kept from one call to the next with the warm start. While at most
+/// three thrusters are free, the subspace minimum is solved from the free side instead (FreeBlock:
+/// the |F| × |F| block H_FF of H itself, afresh every iteration), not by building the factor of the
+/// 6-7 bounds of a saturated cold start, a serial chain of a square root and a division per bound.
+/// The iterates, steps and multiplier tests are those of the readable form
+/// (Allocator::allocate_reference(), QR); the two agree to rounding
+/// (tests/cpp/test_allocation_kernel.cpp).
 
 #include <algorithm>
 #include <cmath>
@@ -87,11 +90,12 @@ inline bool pinv_allocate(const MatrixK& K, const VectorK& c, const VectorK& lo,
 using MatrixP = Eigen::Matrix<double, kMaxThrusters, kMaxThrusters>;
 
 /// The normal form of the allocator's least squares (see @file), in thruster order, padded:
-/// P = H⁻¹ on the thrusters not held by their health, and for the residual of the refinement
+/// P = H⁻¹ and H on the thrusters not held by their health, and for the residual of the refinement
 /// the pieces of A = [W_v B; √ε W_u] and b = [W_v h₀; √ε W_u u_p]: B (with health), W_v²,
 /// ε W_u², u_p. Built outside the step (Allocator::set_health).
 struct NormalForm {
   MatrixP P = MatrixP::Zero();
+  MatrixP H = MatrixP::Zero();  ///< H itself, on the same thrusters (zero elsewhere)
   Eigen::Matrix<double, 6, kMaxThrusters> B = Eigen::Matrix<double, 6, kMaxThrusters>::Zero();
   Vector6 wv2 = Vector6::Zero();
   VectorK ew2 = VectorK::Zero(), up = VectorK::Zero();
@@ -105,6 +109,7 @@ inline constexpr std::int8_t kThrusterFree = 0, kThrusterLower = -1, kThrusterUp
 struct ActiveSetResult {
   int iterations = 0;
   bool converged = false;
+  bool factor_valid = false;  ///< the SchurFactor factors the working set left in `status`
 };
 
 /// The working set's factor, kept in the columns of Z = P_{:,W} L⁻ᵀ, where P_WW = L Lᵀ
@@ -198,11 +203,73 @@ struct SchurFactor {
   }
 };
 
+/// The free side of the same subspace minimum, for a working set that holds all but a few
+/// thrusters (the cold start of a saturated demand: 6-7 of 8 at a bound). With W held at v_W
+/// and F the free thrusters, H x = Aᵀb on F and H u₀ = Aᵀb give
+///
+///     H_FF (x_F − u₀_F) = −H_FW (v_W − u₀_W),
+///
+/// an |F| × |F| system instead of the |W| appends of SchurFactor::rebuild() (a serial chain of
+/// |W| square roots and divisions). H_FF = L D Lᵀ (L unit lower, no square roots), refactored
+/// from scratch whenever F changes (O(|F|³), for |F| ≤ kMaxFree).
+template <int R>
+struct FreeBlock {
+  static constexpr int kMaxFree = 3;  ///< beyond: SchurFactor (its O(R |W|) updates)
+  int F[R] = {};
+  int f = 0;
+  double E[R][R];  // E[a][b] = L_ab D_b (b < a), written before it is read
+  double dinv[R];  // 1 / D_a
+
+  /// Factor H_FF for the free thrusters `free` (nf ≤ kMaxFree of them, ascending).
+  void factor(const MatrixP& H, const int* free, int nf) noexcept {
+    f = nf;
+    for (int a = 0; a < f; ++a) F[a] = free[a];
+    for (int a = 0; a < f; ++a) {
+      double d = H(F[a], F[a]);
+      for (int b = 0; b < a; ++b) {
+        double e = H(F[a], F[b]);
+        for (int c = 0; c < b; ++c) e -= E[a][c] * (E[b][c] * dinv[c]);
+        E[a][b] = e;
+        d -= e * (e * dinv[b]);
+      }
+      // H_FF is positive definite (H is, through ε); the guard only keeps rounding from a NaN
+      dinv[a] = 1.0 / std::max(d, std::numeric_limits<double>::min());
+    }
+  }
+
+  /// t ← H_FF⁻¹ t (t indexed by position in F).
+  void solve(double* t) const noexcept {
+    for (int a = 0; a < f; ++a)
+      for (int b = 0; b < a; ++b) t[a] -= E[a][b] * dinv[b] * t[b];
+    for (int a = f - 1; a >= 0; --a) {
+      t[a] *= dinv[a];
+      for (int b = a + 1; b < f; ++b) t[a] -= E[b][a] * dinv[a] * t[b];
+    }
+  }
+
+  /// The subspace minimum on F (x's entries on F; elsewhere u₀), the iterate u holding W.
+  void minimum(const MatrixP& H, const VectorK& u0, const VectorK& u,
+               Eigen::Matrix<double, R, 1>& x) const noexcept {
+    // v_W − u₀_W on W, 0 on F (and on the thrusters held by their health, u = u₀ there, and
+    // beyond n: zero rows and columns of H)
+    Eigen::Matrix<double, R, 1> r = u.template head<R>() - u0.template head<R>();
+    for (int a = 0; a < f; ++a) r[F[a]] = 0.0;
+    double t[R];
+    for (int a = 0; a < f; ++a) t[a] = H.col(F[a]).template head<R>().dot(r);
+    solve(t);
+    x = u0.template head<R>();
+    for (int a = 0; a < f; ++a) x[F[a]] -= t[a];
+  }
+};
+
 /// The allocator's active-set iterations (control/allocation.hpp, see @file) on the first R
 /// rows of the padded storage (n ≤ R thrusters): from the feasible u with the working set
 /// `status` (kThrusterLower / kThrusterUpper held at lo / hi, kThrusterFixed excluded), at most
 /// max_iterations iterations; u, status and F are updated in place. F factors status's working
-/// set on entry when `factor_valid`, else it is rebuilt (the cold start). u₀ is the
+/// set on entry when `factor_valid`. While at most FreeBlock::kMaxFree thrusters are free, each
+/// iteration solves from the free side (FreeBlock) instead; with more free, F is resolved if
+/// valid, else rebuilt (the result's factor_valid: whether F factors the working set left in
+/// status). u₀ is the
 /// unconstrained optimum (the pseudo-inverse's thrust, thruster order, padded), gtol the
 /// multipliers' tolerance. Every iterate stays within [lo, hi]. An iteration costs the ratio
 /// test over the free thrusters and one update of F (O(R |W|), above); one that meets no bound
@@ -217,18 +284,34 @@ inline ActiveSetResult active_set_schur(const NormalForm& S, const Vector6& h0, 
   const MatrixP& P = S.P;
   ActiveSetResult res;
   Eigen::Matrix<double, R, 1> x;  // the subspace minimum with W held: x = u₀ + Z y
-  if (factor_valid)
-    F.resolve<R>(u0, u, x);
-  else
-    F.rebuild<R>(P, status, m, u0, u, x);
+  // the free side while at most FreeBlock::kMaxFree thrusters are free (x solved afresh every
+  // iteration, cheaper then than even the kept factor's resolve: a division per bound, in
+  // series), else the factor kept (warm) or rebuilt
+  FreeBlock<R> free_block;
+  int nf0 = 0;
+  for (int i = 0; i < m; ++i) nf0 += status[i] == kThrusterFree;
+  bool schur = factor_valid && nf0 > FreeBlock<R>::kMaxFree;
+  if (schur) F.resolve<R>(u0, u, x);
   while (res.iterations < max_iterations) {
     ++res.iterations;
+    int free[R], nf = 0;  // the free thrusters, ascending (status changes only below)
+    for (int i = 0; i < m; ++i)
+      if (status[i] == kThrusterFree) free[nf++] = i;
+    if (!schur) {
+      if (nf <= FreeBlock<R>::kMaxFree) {
+        free_block.factor(S.H, free, nf);
+        free_block.minimum(S.H, u0, u, x);
+      } else {
+        F.rebuild<R>(P, status, m, u0, u, x);
+        schur = true;
+      }
+    }
     // step towards x; stop at the first bound met
     double alpha = 1.0;
     int block = -1;
     bool block_low = false;
-    for (int i = 0; i < m; ++i) {
-      if (status[i] != kThrusterFree) continue;
+    for (int a = 0; a < nf; ++a) {
+      const int i = free[a];
       const double p = x[i] - u[i];
       if (x[i] < lo[i] && p < 0.0) {
         const double t = (lo[i] - u[i]) / p;
@@ -240,16 +323,16 @@ inline ActiveSetResult active_set_schur(const NormalForm& S, const Vector6& h0, 
     }
     if (block >= 0) {
       alpha = std::max(alpha, 0.0);
-      for (int i = 0; i < m; ++i)
-        if (status[i] == kThrusterFree)
-          u[i] = std::clamp(u[i] + alpha * (x[i] - u[i]), lo[i], hi[i]);
+      for (int a = 0; a < nf; ++a) {
+        const int i = free[a];
+        u[i] = std::clamp(u[i] + alpha * (x[i] - u[i]), lo[i], hi[i]);
+      }
       u[block] = block_low ? lo[block] : hi[block];
       status[block] = block_low ? kThrusterLower : kThrusterUpper;
-      F.append<R>(P, block, u[block] - u0[block], x);
+      if (schur) F.append<R>(P, block, u[block] - u0[block], x);
       continue;
     }
-    for (int i = 0; i < m; ++i)
-      if (status[i] == kThrusterFree) u[i] = x[i];
+    for (int a = 0; a < nf; ++a) u[free[a]] = x[free[a]];
     // at the subspace minimum: the multipliers of the bounds held are the gradient of the
     // stacked least squares, g = Aᵀ(A u − b) = Bᵀ W_v² (B u − h₀) + ε W_u² (u − u_p), on W
     // (= λ; from the residual, as allocate_reference() computes them: accurate to about
@@ -276,18 +359,30 @@ inline ActiveSetResult active_set_schur(const NormalForm& S, const Vector6& h0, 
       // accuracy (about 1e-14)
       for (int i = 0; i < m; ++i)  // s_F only: no cancellation in P s
         g[i] = status[i] == kThrusterFree ? -g[i] : 0.0;
-      x.noalias() = P.template topLeftCorner<R, R>() * g;
-      for (int a = 0; a < F.w; ++a)
-        x.noalias() -= F.Z.col(a).template head<R>() * F.Z.col(a).template head<R>().dot(g);
-      for (int i = 0; i < m; ++i)
-        if (status[i] == kThrusterFree) u[i] = std::clamp(u[i] + x[i], lo[i], hi[i]);
+      if (schur) {
+        x.noalias() = P.template topLeftCorner<R, R>() * g;
+        for (int a = 0; a < F.w; ++a)
+          x.noalias() -= F.Z.col(a).template head<R>() * F.Z.col(a).template head<R>().dot(g);
+      } else {  // the free side: d_F = H_FF⁻¹ s_F, the same F as this iteration's factor
+        double t[R];
+        for (int a = 0; a < free_block.f; ++a) t[a] = g[free_block.F[a]];
+        free_block.solve(t);
+        for (int a = 0; a < free_block.f; ++a) x[free_block.F[a]] = t[a];
+      }
+      for (int a = 0; a < nf; ++a) {
+        const int i = free[a];
+        u[i] = std::clamp(u[i] + x[i], lo[i], hi[i]);
+      }
       break;
     }
-    int pos = 0;  // worst's position in W
-    while (pos + 1 < F.w && F.W[pos] != worst) ++pos;
     status[worst] = kThrusterFree;
-    F.remove<R>(pos, x);
+    if (schur) {
+      int pos = 0;  // worst's position in W
+      while (pos + 1 < F.w && F.W[pos] != worst) ++pos;
+      F.remove<R>(pos, x);
+    }
   }
+  res.factor_valid = schur;
   return res;
 }
 
