@@ -72,6 +72,24 @@ VectorX optimum_of_working_set(const Allocator& al, const AllocatorConfig& c, co
   return u.cast<double>();
 }
 
+/// The thrusters with a range under the allocator's health (ascending), and H = Bᵀ W_v² B + ε
+/// on them (zero elsewhere), built here from the allocator's B and the weights of `c`.
+struct MovableNormal {
+  std::vector<int> movable;
+  detail::MatrixP H = detail::MatrixP::Zero();
+};
+MovableNormal movable_normal(const Allocator& al, const AllocatorConfig& c) {
+  MovableNormal out;
+  for (int i = 0; i < 8; ++i)
+    if (al.lower()[i] < al.upper()[i]) out.movable.push_back(i);
+  const Matrix6T& B = al.allocation_matrix();
+  for (int i : out.movable)
+    for (int j : out.movable)
+      out.H(i, j) = B.col(i).dot(c.dof_weights.cwiseAbs2().asDiagonal() * B.col(j)) +
+                    (i == j ? c.regularization : 0.0);
+  return out;
+}
+
 /// A smooth random demand sequence with a jump every 50 calls (as the control loop's h₀ moves),
 /// a third of it inside the limits, the rest oversized by up to 6 times.
 std::vector<Vector6> demands(std::mt19937_64& rng, int count, double force, double moment) {
@@ -263,15 +281,7 @@ TEST(AllocationKernel, SchurFactorAppendAndGivensDeletionKeepTheCholeskyFactorOf
     if (rank_loss) h[4] = h[5] = ThrusterHealth::failed();
     Allocator al(L, c);
     al.set_health(h);
-    Eigen::Matrix<double, 8, 8> H = Eigen::Matrix<double, 8, 8>::Zero();
-    std::vector<int> free;
-    for (int i = 0; i < 8; ++i)
-      if (al.lower()[i] < al.upper()[i]) free.push_back(i);
-    const Matrix6T& B = al.allocation_matrix();
-    for (int i : free)
-      for (int j : free)
-        H(i, j) = B.col(i).dot(c.dof_weights.cwiseAbs2().asDiagonal() * B.col(j)) +
-                  (i == j ? c.regularization : 0.0);
+    const auto [free, H] = movable_normal(al, c);
     detail::MatrixP P = detail::MatrixP::Zero();
     const int f = static_cast<int>(free.size());
     {
@@ -368,15 +378,7 @@ TEST(AllocationKernel, FreeBlockSolvesTheFreeSideOfTheSubspaceMinimum) {
     if (rank_loss) h[4] = h[5] = ThrusterHealth::failed();
     Allocator al(L, c);
     al.set_health(h);
-    std::vector<int> movable;
-    for (int i = 0; i < 8; ++i)
-      if (al.lower()[i] < al.upper()[i]) movable.push_back(i);
-    const Matrix6T& B = al.allocation_matrix();
-    detail::MatrixP H = detail::MatrixP::Zero();
-    for (int i : movable)
-      for (int j : movable)
-        H(i, j) = B.col(i).dot(c.dof_weights.cwiseAbs2().asDiagonal() * B.col(j)) +
-                  (i == j ? c.regularization : 0.0);
+    const auto [movable, H] = movable_normal(al, c);
     std::mt19937_64 rng(rank_loss ? 11 : 13);
     std::uniform_real_distribution<double> U(-40.0, 40.0);
     double worst_x = 0.0, worst_solve = 0.0;
