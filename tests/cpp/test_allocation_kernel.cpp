@@ -72,13 +72,18 @@ VectorX optimum_of_working_set(const Allocator& al, const AllocatorConfig& c, co
   return u.cast<double>();
 }
 
-/// The thrusters with a range under the allocator's health (ascending), and H = Bᵀ W_v² B + ε
-/// on them (zero elsewhere), built here from the allocator's B and the weights of `c`.
+/// The BlueROV2 Heavy's thrusters with a range (ascending), healthy or under the rank-losing
+/// double failure of thrusters 4 and 5, and H = Bᵀ W_v² B + ε on them (zero elsewhere), built
+/// here from the allocator's B and the weights of `c`.
 struct MovableNormal {
   std::vector<int> movable;
   detail::MatrixP H = detail::MatrixP::Zero();
 };
-MovableNormal movable_normal(const Allocator& al, const AllocatorConfig& c) {
+MovableNormal movable_normal(bool rank_loss, const AllocatorConfig& c) {
+  ThrusterHealthMask h(8);
+  if (rank_loss) h[4] = h[5] = ThrusterHealth::failed();
+  Allocator al(bluerov2_heavy_thrusters(), c);
+  al.set_health(h);
   MovableNormal out;
   for (int i = 0; i < 8; ++i)
     if (al.lower()[i] < al.upper()[i]) out.movable.push_back(i);
@@ -274,14 +279,9 @@ TEST(AllocationKernel, AtTheIterationCapTheSameFeasibleIterateAndNotConverged) {
 // Eigen's LLT of the same block; P = H⁻¹ built here, healthy and under a rank-losing double
 // failure (κ(P) ≈ ‖A‖² / ε).
 TEST(AllocationKernel, SchurFactorAppendAndGivensDeletionKeepTheCholeskyFactorOfPww) {
-  const ThrusterLayout L = bluerov2_heavy_thrusters();
   AllocatorConfig c;
   for (bool rank_loss : {false, true}) {
-    ThrusterHealthMask h(8);
-    if (rank_loss) h[4] = h[5] = ThrusterHealth::failed();
-    Allocator al(L, c);
-    al.set_health(h);
-    const auto [free, H] = movable_normal(al, c);
+    const auto [free, H] = movable_normal(rank_loss, c);
     detail::MatrixP P = detail::MatrixP::Zero();
     const int f = static_cast<int>(free.size());
     {
@@ -371,14 +371,9 @@ TEST(AllocationKernel, FreeBlockSolvesTheFreeSideOfTheSubspaceMinimum) {
   using LD = long double;
   using MX = Eigen::Matrix<LD, Eigen::Dynamic, Eigen::Dynamic>;
   using VX = Eigen::Matrix<LD, Eigen::Dynamic, 1>;
-  const ThrusterLayout L = bluerov2_heavy_thrusters();
   AllocatorConfig c;
   for (bool rank_loss : {false, true}) {
-    ThrusterHealthMask h(8);
-    if (rank_loss) h[4] = h[5] = ThrusterHealth::failed();
-    Allocator al(L, c);
-    al.set_health(h);
-    const auto [movable, H] = movable_normal(al, c);
+    const auto [movable, H] = movable_normal(rank_loss, c);
     std::mt19937_64 rng(rank_loss ? 11 : 13);
     std::uniform_real_distribution<double> U(-40.0, 40.0);
     double worst_x = 0.0, worst_solve = 0.0;
