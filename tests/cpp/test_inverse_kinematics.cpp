@@ -514,8 +514,8 @@ TEST(InverseKinematics, WholeSystemSigmaMinAskedRarelyIsExactAndChangesNoOutput)
   // σ_min's inverse iteration and sigma_min() does it when asked. Asked every step it gives
   // what the step would have (an upper bound of the exact IK's, within 1e-6 far from
   // singularities); asked every 7th step
-  // the exact value (the direction was stale); the commanded motion is the same bit for bit
-  // whether and when it is asked.
+  // the exact value (the direction was stale), also after end_effector_pose() between the step
+  // and the question; the commanded motion is the same bit for bit whether and when it is asked.
   const Scenario cs = paper_scenario();
   const ChainModel model(cs.nominal);
   const WaypointTrajectory traj = scenario_trajectory(cs);
@@ -530,6 +530,9 @@ TEST(InverseKinematics, WholeSystemSigmaMinAskedRarelyIsExactAndChangesNoOutput)
     const PoseReference r = traj.evaluate(k * kDt);
     const Desired d = every.step(r, kDt);
     const Desired d_r = rarely.step(r, kDt);
+    // (forward kinematics of the next configuration: the deferred σ_min must still be this
+    // step's, and the next step's output unchanged)
+    static_cast<void>(rarely.end_effector_pose());
     const Desired d_n = never.step(r, kDt);
     const Desired d_e = ik_e.step(r, kDt);
     for (const Desired* o : {&d_r, &d_n}) {

@@ -147,6 +147,7 @@ class InverseKinematics {
     const int n = model_.n_links();
     const bool whole = cfg_.mode == IkMode::WholeSystem;
     forward_kinematics(model_, data_, desired_.p0_W, desired_.Q0, desired_.q);
+    r_e_ = data_.T_W[n + 1].r - data_.T_W[0].r;
     // ArmOnly reads only the joint columns (the vehicle's stay zero), and so does the
     // WholeSystem's n × n path (J_v in closed form, see factor())
     const bool undamped = whole && undamped_whole_system();
@@ -284,7 +285,7 @@ class InverseKinematics {
     double omega0[3] = {0.0, 0.0, 0.0};
     double v[3] = {0.0, 0.0, 0.0}, w[3] = {0.0, 0.0, 0.0};
     if (cfg_.mode == IkMode::WholeSystem) {
-      const Vector3 r = data_.T_W[n + 1].r - data_.T_W[0].r;
+      const Vector3& r = r_e_;
       for (int k = 0; k < 3; ++k)
         omega0[k] = R0(k, 0) * nu0[3] + R0(k, 1) * nu0[4] + R0(k, 2) * nu0[5];
       cross(omega0, r.data(), v);
@@ -367,7 +368,7 @@ class InverseKinematics {
         // J⁺ = Jᵀ (J Jᵀ)⁻¹ through J_v⁻¹ and I_n + Mᵀ M (detail/whole_system_kernels.hpp):
         // fewer pivots than the 6 × 6 J Jᵀ, which sigma_min() builds and factors if asked
         const int n = model_.n_links();
-        whole_.compute(data_.T_W[0].R, data_.T_W[n + 1].r - data_.T_W[0].r, J_W_.col(6).data(), n);
+        whole_.compute(data_.T_W[0].R, r_e_, J_W_.col(6).data(), n);
         factors_pending_ = true;
       } else {
         build_jjt(0);
@@ -413,11 +414,10 @@ class InverseKinematics {
 
   /// WholeSystem: whether σ_v ≥ σ₀ (with a margin for the rounding of the estimate) proves the
   /// damping zero this step, σ_min's iteration then deferred (see factor()). Needs
-  /// forward_kinematics().
+  /// this step's r_e_.
   [[nodiscard]] bool undamped_whole_system() const noexcept {
     if (cfg_.exact_sigma_min || !have_direction_) return false;
-    const Vector3 r = data_.T_W[model_.n_links() + 1].r - data_.T_W[0].r;
-    const double rn = r.norm();
+    const double rn = r_e_.norm();
     const double sigma_v = 2.0 / (std::sqrt(rn * rn + 4.0) + rn);  // (√(‖r‖² + 4) − ‖r‖)/2
     return sigma_v >= (1.0 + kBoundMargin) * cfg_.sigma_threshold;
   }
@@ -431,7 +431,7 @@ class InverseKinematics {
     double acc[21] = {};
     int c0 = first_col;
     if (first_col == 0) {
-      const Vector3 r = data_.T_W[model_.n_links() + 1].r - data_.T_W[0].r;
+      const Vector3& r = r_e_;
       Matrix6 JvJvt;
       JvJvt.topLeftCorner<3, 3>() =
           (1.0 + r.squaredNorm()) * Matrix3::Identity() - r * r.transpose();
@@ -547,6 +547,9 @@ class InverseKinematics {
   Desired out_;
   Pose hold_;
   Matrix6X J_W_;
+  // r = p_e − p₀ of the last step's desired configuration (inertial; sigma_min() reads it after
+  // end_effector_pose() may have moved data_ on)
+  Vector3 r_e_ = Vector3::Zero();
   // WholeSystem, undamped: I_n + Mᵀ M of the last step, if schur_
   detail::WholeSystemMinNorm<kMaxSchurJoints> whole_;
   bool schur_ = false;
