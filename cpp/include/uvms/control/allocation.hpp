@@ -54,11 +54,11 @@ inline constexpr int kMaxAllocationRows = 6 + kMaxThrusters;
 
 /// The default iteration cap: one active-set iteration per call, the budget of a control
 /// period. Measured on the BlueROV2 Heavy (8 thrusters, bench/bench_allocation.cpp): a call
-/// stopped at one iteration, cold on the hardest demands, takes well under one control step
-/// (p50 and p99 alike; README, "Thrusters and allocation"); warm-started, the closed loops of the
-/// fault table and of the BlueROV2 + Alpha 5 scenario reach the optimum again in the next period
-/// and their errors do not change (README, "Thrusters and allocation"). An analysis that needs the
-/// optimum of every call sets max_iterations (e.g. 50).
+/// stopped at one iteration, cold on the hardest demands, takes about 0.4 control steps at the
+/// median and 0.7-1.1 at the 99th percentile; warm-started, the closed loops of the fault table
+/// and of the BlueROV2 + Alpha 5 scenario reach the optimum again in the next period and their
+/// errors do not change (README, "Thrusters and allocation"). An analysis that needs the optimum
+/// of every call sets max_iterations (e.g. 50).
 inline constexpr int kDefaultAllocatorIterations = 1;
 
 /// Options of the allocator.
