@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "support/expect.hpp"
 #include "support/random.hpp"
@@ -18,9 +19,12 @@
 #include "uvms/detail/quaternion_kernels.hpp"
 #include "uvms/detail/regressor_kernels.hpp"
 #include "uvms/detail/spatial_kernels.hpp"
+#include "uvms/detail/trig_kernels.hpp"
 #include "uvms/detail/whole_system_kernels.hpp"
+#include "uvms/dynamics/kinematics.hpp"
 #include "uvms/model/body.hpp"
 #include "uvms/model/hydrodynamics.hpp"
+#include "uvms/model/paper.hpp"
 #include "uvms/spatial/cross.hpp"
 #include "uvms/spatial/quaternion.hpp"
 #include "uvms/spatial/transform.hpp"
@@ -291,6 +295,89 @@ TEST(DetailKernels, SmallAngleQuatExpEqualsQuatExp) {
   for (const double angle : {std::nextafter(detail::kSmallAngleExpMax, 1.0), 0.5, 3.0}) {
     const Vector3 phi = angle * test::random_vector3(rng).normalized();
     EXPECT_EQ(detail::quat_exp_small_angle(phi), quat_exp(phi)) << "angle " << angle;
+  }
+}
+
+/// |got − ref| in units of the last place of ref rounded to double (long double reference).
+double ulps(double got, long double ref) {
+  const double r = std::abs(static_cast<double>(ref));
+  const double ulp = std::nextafter(r, std::numeric_limits<double>::infinity()) - r;
+  return static_cast<double>(std::abs(static_cast<long double>(got) - ref) / ulp);
+}
+
+TEST(DetailKernels, SinCosKernelIsWithinOneUlpOfTheCorrectlyRoundedValues) {
+  // sincos_n against long double std::sin and std::cos (64-bit mantissa, so within 2⁻¹¹ ulp of
+  // the exact values) on random angles of every scale up to its limit, the doubles next to
+  // k π/2 (where the reduction cancels) and every length n of the loop; beyond its limit, and
+  // for inf and NaN, libm's values exactly (what std::sin and std::cos give).
+  std::mt19937 rng(test::kSeed);
+  double worst = 0.0;
+  const auto check = [&](const std::vector<double>& x) {
+    std::vector<double> s(x.size()), c(x.size());
+    detail::sincos_n(x.data(), s.data(), c.data(), static_cast<int>(x.size()));
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const long double xl = x[i];
+      const double e = std::max(ulps(s[i], std::sin(xl)), ulps(c[i], std::cos(xl)));
+      worst = std::max(worst, e);
+      ASSERT_LE(e, 1.0) << "x = " << x[i] << ": sin " << s[i] << ", cos " << c[i];
+    }
+  };
+  for (const double range : {0.5, 3.2, 10.0, 1e3, detail::kSinCosFastMax}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    for (int k = 0; k < 50 * kSamples; ++k) {
+      std::vector<double> x(1 + k % 9);  // n = 1..9
+      for (double& v : x) v = u(rng);
+      check(x);
+    }
+  }
+  std::vector<double> near;
+  for (int k = -2000; k <= 2000; ++k) {
+    double x = k * 1.5707963267948966;  // k π/2, rounded
+    for (int step = 0; step < 3; ++step) x = std::nextafter(x, -1e9);
+    for (int step = 0; step < 7; ++step, x = std::nextafter(x, 1e9))
+      if (x != 0.0) near.push_back(x);
+  }
+  check(near);
+  check({0.0, 1e-300, -1e-300, 1e-8, -1e-8, 0.785398163397448, -2.356194490192345});
+  EXPECT_GT(worst, 0.5);  // the check can fail: the kernel is not libm's correctly rounded form
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> outside = {
+      std::nextafter(detail::kSinCosFastMax, inf), -3e6, 1e300, inf, -inf,
+      std::numeric_limits<double>::quiet_NaN()};
+  std::vector<double> s(outside.size()), c(outside.size());
+  detail::sincos_n(outside.data(), s.data(), c.data(), static_cast<int>(outside.size()));
+  for (std::size_t i = 0; i < outside.size(); ++i) {
+    if (std::isnan(std::sin(outside[i]))) {
+      EXPECT_TRUE(std::isnan(s[i]) && std::isnan(c[i])) << outside[i];
+    } else {
+      EXPECT_EQ(s[i], std::sin(outside[i])) << outside[i];
+      EXPECT_EQ(c[i], std::cos(outside[i])) << outside[i];
+    }
+  }
+  double s1 = 0.0, c1 = 0.0;  // the single angle is the same kernel
+  detail::sincos(near[5], s1, c1);
+  std::vector<double> sn(near.size()), cn(near.size());
+  detail::sincos_n(near.data(), sn.data(), cn.data(), static_cast<int>(near.size()));
+  EXPECT_EQ(s1, sn[5]);
+  EXPECT_EQ(c1, cn[5]);
+}
+
+TEST(DetailKernels, ForwardKinematicsBatchedSinCosEqualsOneJointTransformAtATime) {
+  // forward_kinematics takes every joint's sin θ, cos θ in one sincos_n; each of its X[i] is
+  // bit for bit ChainModel::joint_transform(i, q_i) (and so dh_transform), one angle at a time
+  const ChainModel model(paper_parameters());
+  ChainData data(model);
+  std::mt19937 rng(test::kSeed);
+  std::uniform_real_distribution<double> angle(-7.0, 7.0);
+  for (int k = 0; k < kSamples; ++k) {
+    VectorX q(model.n_links());
+    for (Eigen::Index j = 0; j < q.size(); ++j) q[j] = angle(rng);
+    forward_kinematics(model, data, Vector3::Zero(), quat_identity(), q);
+    for (int i = 1; i <= model.n_links(); ++i) {
+      const Transform X = model.joint_transform(i, q[i - 1]);
+      EXPECT_EQ(data.X[i].R, X.R) << "joint " << i;
+      EXPECT_EQ(data.X[i].r, X.r) << "joint " << i;
+    }
   }
 }
 

@@ -385,9 +385,10 @@ class AdaptiveController {
     nu_ref_[0].tail<3>() = nu_d0_.tail<3>() + cfg_.lambda_o0 * e0_.tail<3>();
     s_[0] = nu_ref_[0] - x.nu0;
 
+    if (!ff) model_.joint_sincos(x.q, data_);  // all the joints' sin θ_i, cos θ_i at once
     for (int i = 1; i <= n; ++i) {
       if (!ff) {  // R_i = R_{i−1} R^{i−1}_i
-        model_.joint_transform(i, x.q[i - 1], data_.X[i]);
+        model_.joint_transform(i, x.q[i - 1], data_.cos_theta[i], data_.sin_theta[i], data_.X[i]);
         detail::multiply3(data_.T_W[i - 1].R, data_.X[i].R, data_.T_W[i].R);
       }
       // q̇_ref,i = q̇_d,i + λ_i q̃_i   (10);   s_q,i = q̇_ref,i − q̇_i   (12)

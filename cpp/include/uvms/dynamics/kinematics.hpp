@@ -17,21 +17,31 @@ namespace uvms {
   return wrench_transport(X.R, X.r).transpose();
 }
 
+/// Poses of every frame, given sin θ_i and cos θ_i of every joint's DH angle at q
+/// (sin_theta[i], cos_theta[i], i = 1..n: ChainModel::joint_sincos, or a caller that keeps them
+/// up to date itself): see forward_kinematics. O(n), no allocation.
+inline void forward_kinematics(const ChainModel& model, ChainData& data, const Vector3& p0_W,
+                               const Vector4& Q0, const Eigen::Ref<const VectorX>& q,
+                               const double* sin_theta, const double* cos_theta) noexcept {
+  const int n = model.n_links();
+  data.T_W[0].R = quat_to_rotation(Q0);
+  data.T_W[0].r = p0_W;
+  for (int i = 1; i <= n; ++i) {
+    model.joint_transform(i, q[i - 1], cos_theta[i], sin_theta[i], data.X[i]);
+    detail::compose(data.T_W[i - 1], data.X[i], data.T_W[i]);
+  }
+  data.X[n + 1] = model.parameters().tool;
+  detail::compose(data.T_W[n], data.X[n + 1], data.T_W[n + 1]);
+}
+
 /// Poses of every frame: data.X[i] (frame i in i-1, i = 1..n+1) and data.T_W[i] (frame i in the
 /// inertial frame, i = 0..n+1; n+1 is the end effector). O(n), no allocation.
 ///
 /// @param Q0  vehicle attitude, unit quaternion [η, ε] (scalar first)
 inline void forward_kinematics(const ChainModel& model, ChainData& data, const Vector3& p0_W,
                                const Vector4& Q0, const Eigen::Ref<const VectorX>& q) noexcept {
-  const int n = model.n_links();
-  data.T_W[0].R = quat_to_rotation(Q0);
-  data.T_W[0].r = p0_W;
-  for (int i = 1; i <= n; ++i) {
-    model.joint_transform(i, q[i - 1], data.X[i]);
-    detail::compose(data.T_W[i - 1], data.X[i], data.T_W[i]);
-  }
-  data.X[n + 1] = model.parameters().tool;
-  detail::compose(data.T_W[n], data.X[n + 1], data.T_W[n + 1]);
+  model.joint_sincos(q, data);  // all the joints' sin θ_i, cos θ_i at once
+  forward_kinematics(model, data, p0_W, Q0, q, data.sin_theta.data(), data.cos_theta.data());
 }
 
 /// Body twists ν_i^i, i = 0..n, by the forward recursion (2). Needs forward_kinematics().

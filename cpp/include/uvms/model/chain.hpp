@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "uvms/detail/spatial_kernels.hpp"
+#include "uvms/detail/trig_kernels.hpp"
 #include "uvms/detail/validate.hpp"
 #include "uvms/fields.hpp"
 #include "uvms/model/body.hpp"
@@ -76,15 +77,17 @@ constexpr auto fields(Tag<ChainParameters>) {
       field("links", &C::links, "bodies 1..n, each in its DH frame"));
 }
 
+/// The DH angle θ of joint j at the joint value q: θ_j + q revolute, θ_j prismatic.
+[[nodiscard]] inline double dh_theta(const JointParameters& j, double q) noexcept {
+  return j.type == JointType::Revolute ? j.theta + q : j.theta;
+}
+
 /// Standard-DH transform of frame i in frame i-1 for the joint value q (without the mount),
-/// given ca = cos α and sa = sin α (constant: ChainModel computes them once).
-/// Writes into X.
-inline void dh_transform(const JointParameters& j, double q, double ca, double sa,
-                         Transform& X) noexcept {
-  const bool revolute = j.type == JointType::Revolute;
-  const double theta = revolute ? j.theta + q : j.theta;
-  const double d = revolute ? j.d : j.d + q;
-  const double ct = std::cos(theta), st = std::sin(theta);
+/// given ct = cos θ, st = sin θ of θ = dh_theta(j, q) and ca = cos α, sa = sin α (constant:
+/// ChainModel computes them once). Writes into X.
+inline void dh_transform(const JointParameters& j, double q, double ct, double st, double ca,
+                         double sa, Transform& X) noexcept {
+  const double d = j.type == JointType::Revolute ? j.d : j.d + q;
   X.R(0, 0) = ct;
   X.R(1, 0) = st;
   X.R(2, 0) = 0.0;
@@ -99,6 +102,15 @@ inline void dh_transform(const JointParameters& j, double q, double ca, double s
   X.r[2] = d;
 }
 
+/// The same, given only ca = cos α and sa = sin α (cos θ and sin θ by detail::sincos, the
+/// kernel forward_kinematics uses for all joints at once, so both give the same transform).
+inline void dh_transform(const JointParameters& j, double q, double ca, double sa,
+                         Transform& X) noexcept {
+  double st, ct;
+  detail::sincos(dh_theta(j, q), st, ct);
+  dh_transform(j, q, ct, st, ca, sa, X);
+}
+
 /// The same, returned.
 [[nodiscard]] inline Transform dh_transform(const JointParameters& j, double q, double ca,
                                             double sa) noexcept {
@@ -111,6 +123,8 @@ inline void dh_transform(const JointParameters& j, double q, double ca, double s
 [[nodiscard]] inline Transform dh_transform(const JointParameters& j, double q) noexcept {
   return dh_transform(j, q, std::cos(j.alpha), std::sin(j.alpha));
 }
+
+struct ChainData;
 
 /// The validated, immutable model. Build once; share between workspaces and threads.
 class ChainModel {
@@ -182,15 +196,25 @@ class ChainModel {
   }
   /// The same, written into X (no temporary: see dh_transform).
   void joint_transform(int i, double q_i, Transform& X) const noexcept {
+    double st, ct;
+    detail::sincos(dh_theta(params_.joints[i - 1], q_i), st, ct);
+    joint_transform(i, q_i, ct, st, X);
+  }
+  /// The same, given ct = cos θ_i and st = sin θ_i of its DH angle (see joint_sincos).
+  void joint_transform(int i, double q_i, double ct, double st, Transform& X) const noexcept {
     const JointParameters& j = params_.joints[i - 1];
     if (i == 1) {
       Transform A;
-      dh_transform(j, q_i, cos_alpha_[i], sin_alpha_[i], A);
+      dh_transform(j, q_i, ct, st, cos_alpha_[i], sin_alpha_[i], A);
       detail::compose(params_.mount, A, X);
     } else {
-      dh_transform(j, q_i, cos_alpha_[i], sin_alpha_[i], X);
+      dh_transform(j, q_i, ct, st, cos_alpha_[i], sin_alpha_[i], X);
     }
   }
+  /// sin θ_i and cos θ_i of every joint's DH angle at q (i = 1..n) into data.sin_theta[i] and
+  /// data.cos_theta[i], in one call of detail::sincos_n (the angles are independent: no chain of
+  /// n libm calls). Defined after ChainData.
+  void joint_sincos(const Eigen::Ref<const VectorX>& q, ChainData& data) const noexcept;
 
  private:
   static void check_transform(const std::string& field, const Transform& X) {
@@ -257,6 +281,8 @@ struct ChainData {
   std::vector<Vector6> nu_dot;  ///< body accelerations ν̇_i^i
   std::vector<Vector6> bias;    ///< per-body bias b_i (see model/body.hpp)
   std::vector<Vector6> h;       ///< h_i^i: wrench of body i-1 on body i, Eq. (1)
+  /// DH angle θ_i of joint i (i = 1..n) and its sine and cosine (ChainModel::joint_sincos)
+  std::vector<double> theta, sin_theta, cos_theta;
   /// forward_dynamics: the articulated inertia I^A_0 of the vehicle and, for the links, the
   /// projected I^a_i = I^A_i − (I^A_i z_i)(I^A_i z_i)ᵀ / (z_iᵀ I^A_i z_i); mass_matrix: the
   /// composite inertias
@@ -280,6 +306,9 @@ struct ChainData {
     nu_dot.assign(nb, Vector6::Zero());
     bias.assign(nb, Vector6::Zero());
     h.assign(nb, Vector6::Zero());
+    theta.assign(nb, 0.0);
+    sin_theta.assign(nb, 0.0);
+    cos_theta.assign(nb, 1.0);
     IA.assign(nb, Matrix6::Zero());
     pA.assign(nb, Vector6::Zero());
     IA_z.assign(nb, Vector6::Zero());
@@ -292,5 +321,12 @@ struct ChainData {
     J = MatrixX::Zero(6, model.nv());
   }
 };
+
+inline void ChainModel::joint_sincos(const Eigen::Ref<const VectorX>& q,
+                                     ChainData& data) const noexcept {
+  const int n = n_links();
+  for (int i = 1; i <= n; ++i) data.theta[i] = dh_theta(params_.joints[i - 1], q[i - 1]);
+  detail::sincos_n(data.theta.data() + 1, data.sin_theta.data() + 1, data.cos_theta.data() + 1, n);
+}
 
 }  // namespace uvms
