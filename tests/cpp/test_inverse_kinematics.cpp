@@ -13,6 +13,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <iomanip>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -786,6 +787,48 @@ TEST(InverseKinematics, WholeSystemTracksTheTaskAndMovesTheVehicleInTheNullSpace
   const Desired& d = ik.desired();
   EXPECT_LT((d.p0_W - cs.initial.p0_W).norm(), 1e-4);
   EXPECT_LT(quat_error(cs.initial.Q0, d.Q0).tail<3>().norm(), 1e-4);
+}
+
+TEST(InverseKinematics, AdvancedJointSinesAndCosinesStayTheExactOnesToRounding) {
+  // Between its exact values every 256 steps, the step advances sin θ_i, cos θ_i of q_d by the
+  // angle-addition formulas. The task error it reports, from its forward kinematics of q_d,
+  // against the one from forward_kinematics of the same q_d (its output's configuration): equal
+  // bit for bit on the steps that take the exact values, within 1e-13 m and 1e-13 (attitude
+  // error vector) on all others, over the paper's task in both modes.
+  for (const IkMode mode : {IkMode::ArmOnly, IkMode::WholeSystem}) {
+    Scenario cs = paper_scenario();
+    cs.ik.mode = mode;
+    const ChainModel model(cs.nominal);
+    ChainData data(model);
+    const WaypointTrajectory traj = scenario_trajectory(cs);
+    InverseKinematics ik(model, cs.ik);
+    ik.reset(cs.initial.p0_W, cs.initial.Q0, cs.initial.q);
+    const int n = model.n_links();
+    double worst_p = 0.0, worst_o = 0.0;
+    for (int k = 0; k < 6000; ++k) {
+      const PoseReference r = traj.evaluate(k * kDt);
+      const Desired d = ik.step(r, kDt);
+      forward_kinematics(model, data, d.p0_W, d.Q0, d.q);
+      const Transform& Te = data.T_W[n + 1];
+      Vector4 Q_err = quat_multiply(r.Q, quat_conjugate(rotation_to_quat(Te.R)));
+      if (Q_err[0] < 0.0) Q_err = -Q_err;
+      const Vector3 e_p = r.p - Te.r;
+      const double dp = (ik.task_error().head<3>() - e_p).cwiseAbs().maxCoeff();
+      const double dq = (ik.task_error().tail<3>() - Q_err.tail<3>()).cwiseAbs().maxCoeff();
+      if (k % 256 == 0) {
+        ASSERT_EQ(dp, 0.0) << "step " << k << ": exact sines and cosines";
+        ASSERT_EQ(dq, 0.0) << "step " << k << ": exact sines and cosines";
+      }
+      ASSERT_LT(dp, 1e-13) << "step " << k;
+      ASSERT_LT(dq, 1e-13) << "step " << k;
+      worst_p = std::max(worst_p, dp);
+      worst_o = std::max(worst_o, dq);
+    }
+    std::cout << (mode == IkMode::ArmOnly ? "arm only" : "whole system")
+              << ": advanced sines and cosines, largest difference " << sci(worst_p) << " m, "
+              << sci(worst_o) << " (attitude)\n";
+    EXPECT_GT(worst_p, 0.0) << "never advanced: the test checks nothing";
+  }
 }
 
 TEST(InverseKinematics, BadInputIsRejectedNamingTheField) {

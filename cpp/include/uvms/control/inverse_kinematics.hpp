@@ -13,7 +13,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <utility>
+#include <vector>
 
 #include "uvms/control/reference.hpp"
 #include "uvms/detail/quaternion_kernels.hpp"
@@ -110,6 +112,11 @@ class InverseKinematics {
     cfg_.validate();
     const int nv = model_.nv();
     J_W_ = Matrix6X::Zero(6, nv);
+    r2_undamped_ = undamped_bound(cfg_.sigma_threshold);
+    for (int i = 1; i <= model_.n_links(); ++i)
+      if (model_.joint(i).type == JointType::Revolute) revolute_.push_back(i);
+    sin_theta_.assign(model_.n_bodies(), 0.0);
+    cos_theta_.assign(model_.n_bodies(), 1.0);
   }
 
   /// Start from the actual configuration: the desired state is set to it, and the vehicle's
@@ -123,12 +130,10 @@ class InverseKinematics {
     detail::require_finite("q", q);
     desired_.p0_W = p0_W;
     desired_.Q0 = Q0 / Q0.norm();
-    desired_.nu0.setZero();
-    desired_.nu0_dot.setZero();
     desired_.q = q;
-    desired_.qdot.setZero();
-    desired_.qddot.setZero();
+    out_ = desired_;  // (its rates zero: at rest until the first step)
     hold_ = Pose{p0_W, desired_.Q0};
+    trig_age_ = -1;
     have_direction_ = false;
     sigma_pending_ = 0;
   }
@@ -146,7 +151,16 @@ class InverseKinematics {
   const Desired& step(const PoseReference& r, double dt) noexcept {
     const int n = model_.n_links();
     const bool whole = cfg_.mode == IkMode::WholeSystem;
-    forward_kinematics(model_, data_, desired_.p0_W, desired_.Q0, desired_.q);
+    // sin θ_i, cos θ_i of q_d: exact every kTrigResync steps, else those the last step advanced
+    // to the integrated q_d (integrate_joints())
+    if (trig_age_ < 0 || trig_age_ >= kTrigResync) {
+      model_.joint_sincos(desired_.q, data_);
+      std::copy(data_.sin_theta.begin(), data_.sin_theta.end(), sin_theta_.begin());
+      std::copy(data_.cos_theta.begin(), data_.cos_theta.end(), cos_theta_.begin());
+      trig_age_ = 0;
+    }
+    forward_kinematics(model_, data_, desired_.p0_W, desired_.Q0, desired_.q, sin_theta_.data(),
+                       cos_theta_.data());
     r_e_ = data_.T_W[n + 1].r - data_.T_W[0].r;
     // ArmOnly reads only the joint columns (the vehicle's stay zero), and so does the
     // WholeSystem's n × n path (J_v in closed form, see factor())
@@ -174,8 +188,8 @@ class InverseKinematics {
     if (!whole) {
       // q̇_d = J_m^# (v_cmd − J_v ν_d,0), vehicle holding its pose (ν_d,0 = 0)
       const Vector6 y = solve(v_cmd);
-      joint_columns_transpose_times(y, desired_.qdot);
-      desired_.nu0.setZero();
+      joint_columns_transpose_times(y, out_.qdot);
+      out_.nu0.setZero();
     } else {
       // ζ_d = J^# v_cmd + (I − J^# J) ζ₂ = ζ₂ + J^# (v_cmd − J ζ₂), J^# = Jᵀ (J Jᵀ + μ² I)⁻¹,
       // ζ₂ = the vehicle's pose regulation (secondary task)
@@ -186,20 +200,22 @@ class InverseKinematics {
       // (ζ₂ moves only the vehicle: J ζ₂ = J_v ζ₂,v, the vehicle's columns)
       if (schur_) {
         // undamped: J_v⁻¹ in closed form and the arm's n × n system (factor())
-        whole_.solve(v_cmd, zeta2, desired_.nu0, desired_.qdot.data());
+        whole_.solve(v_cmd, zeta2, out_.nu0, out_.qdot.data());
       } else {
         Vector6 v_res = v_cmd;
         v_res.noalias() -= J_W_.leftCols<6>() * zeta2;
         const Vector6 y = solve(v_res);
-        desired_.nu0 = zeta2;
-        desired_.nu0.noalias() += J_W_.leftCols<6>().transpose() * y;
-        joint_columns_transpose_times(y, desired_.qdot);
+        out_.nu0 = zeta2;
+        out_.nu0.noalias() += J_W_.leftCols<6>().transpose() * y;
+        joint_columns_transpose_times(y, out_.qdot);
       }
     }
-    limited_ = limit(desired_.qdot, desired_.nu0, whole, cfg_.qdot_max);
+    limited_ = limit(out_.qdot, out_.nu0, whole, cfg_.qdot_max);
     // accelerations: a_cmd − J̇ ζ_d, with J̇ ζ_d the end-effector acceleration at q̈ = 0
+    // (on the undamped whole-system path J J⁺ = I, J_v being invertible, so J ζ_d = v_cmd
+    // exactly: the end-effector velocity needs no product with J unless a rate limit scaled ζ_d)
     Vector3 v_e_W, w_e_W, a_lin, a_ang;
-    end_effector_rates(v_e_W, w_e_W, a_lin, a_ang);
+    end_effector_rates(schur_ && !limited_ ? &v_cmd : nullptr, v_e_W, w_e_W, a_lin, a_ang);
     Vector6 a_bias_W;
     a_bias_W << a_lin, a_ang;
     // Q̃ = Q_d ⊗ Q_e⁻¹ = {η̃, ε̃}:  Q̃̇ = ½ {0, ω_d} ⊗ Q̃ − ½ Q̃ ⊗ {0, ω_e}, whose vector part
@@ -212,29 +228,34 @@ class InverseKinematics {
     a_cmd.tail<3>() = r.omega_dot + cfg_.K_o * eps_err_dot - a_bias_W.tail<3>();
     if (schur_) {
       // (WholeSystem, undamped) null-space term's derivative neglected, as below
-      whole_.solve(a_cmd, desired_.nu0_dot, desired_.qddot.data());
+      whole_.solve(a_cmd, out_.nu0_dot, out_.qddot.data());
     } else {
       const Vector6 y = solve(a_cmd);
-      joint_columns_transpose_times(y, desired_.qddot);
+      joint_columns_transpose_times(y, out_.qddot);
       if (whole) {
         // null-space term's derivative neglected (ζ̇₂ ≈ 0): documented approximation
-        desired_.nu0_dot.noalias() = J_W_.leftCols<6>().transpose() * y;
+        out_.nu0_dot.noalias() = J_W_.leftCols<6>().transpose() * y;
       } else {
-        desired_.nu0_dot.setZero();
+        out_.nu0_dot.setZero();
       }
     }
-    limited_ = limit(desired_.qddot, desired_.nu0_dot, whole, cfg_.qddot_max) || limited_;
-    out_ = desired_;
-    // integrate the desired configuration for the next step (2nd order in dt)
-    desired_.q += dt * desired_.qdot + (0.5 * dt * dt) * desired_.qddot;
+    limited_ = limit(out_.qddot, out_.nu0_dot, whole, cfg_.qddot_max) || limited_;
+    // the configuration of this output; then integrate it for the next step (2nd order in dt)
+    out_.p0_W = desired_.p0_W;
+    out_.Q0 = desired_.Q0;
+    out_.q = desired_.q;
+    integrate_joints(dt);
     if (whole) {
       const Matrix3& R0 = data_.T_W[0].R;  // R(Q_d,0) of this step
-      desired_.p0_W += dt * (R0 * desired_.nu0.head<3>());
+      desired_.p0_W += dt * (R0 * out_.nu0.head<3>());
       // Q_d,0 ⊗ quat_exp(dt ω_d,0), its series for the small rotation of one step (equal to
       // rounding, no sin and cos)
       desired_.Q0 =
-          quat_multiply(desired_.Q0, detail::quat_exp_small_angle(dt * desired_.nu0.tail<3>()));
-      desired_.Q0 /= desired_.Q0.norm();
+          quat_multiply(desired_.Q0, detail::quat_exp_small_angle(dt * out_.nu0.tail<3>()));
+      // back to unit norm: |Q|² = 1 + δ with δ of the order of the rounding (a product of unit
+      // quaternions), so one Newton step for 1/|Q|, (3 − |Q|²)/2, is exact to rounding (its
+      // error is O(δ²)) and needs no square root or division
+      desired_.Q0 *= 1.5 - 0.5 * desired_.Q0.squaredNorm();
     }
     return out_;
   }
@@ -271,7 +292,10 @@ class InverseKinematics {
   /// (prismatic: u_i = z_{i-1} is fixed in body i−1 and i, d/dt u_i = Ω_i × u_i). The vehicle's
   /// columns add Ω₀ × ṗ_e (their angular part R₀ω₀ is constant), so
   ///     J̇_W ζ = [Ω₀ × ṗ_e + Σ q̇_i (Ω_i × u_i + w_i × S_{i+1});  Σ q̇_i Ω_i × w_i].
-  void end_effector_rates(Vector3& v_e, Vector3& w_e, Vector3& a_lin, Vector3& a_ang) noexcept {
+  ///
+  /// `known`: J_W ζ_d when the caller knows it (nullptr: computed here).
+  void end_effector_rates(const Vector6* known, Vector3& v_e, Vector3& w_e, Vector3& a_lin,
+                          Vector3& a_ang) noexcept {
     const int n = model_.n_links();
     const auto cross = [](const double* x, const double* y, double* out) {
       out[0] = x[1] * y[2] - x[2] * y[1];
@@ -281,25 +305,32 @@ class InverseKinematics {
     // ṗ_e, ω_e = J_W ζ_d: the vehicle's columns [R₀, −[r×] R₀; 0, R₀] (jacobian_world,
     // r = p_e − p₀) give [R₀ v₀ + Ω₀ × r; Ω₀] (ArmOnly: ν_d,0 = 0, they add nothing)
     const Matrix3& R0 = data_.T_W[0].R;
-    const double* nu0 = desired_.nu0.data();
+    const double* nu0 = out_.nu0.data();
     double omega0[3] = {0.0, 0.0, 0.0};
     double v[3] = {0.0, 0.0, 0.0}, w[3] = {0.0, 0.0, 0.0};
-    if (cfg_.mode == IkMode::WholeSystem) {
-      const Vector3& r = r_e_;
+    if (cfg_.mode == IkMode::WholeSystem)
       for (int k = 0; k < 3; ++k)
         omega0[k] = R0(k, 0) * nu0[3] + R0(k, 1) * nu0[4] + R0(k, 2) * nu0[5];
-      cross(omega0, r.data(), v);
+    if (known) {
       for (int k = 0; k < 3; ++k) {
-        v[k] += R0(k, 0) * nu0[0] + R0(k, 1) * nu0[1] + R0(k, 2) * nu0[2];
-        w[k] = omega0[k];
+        v[k] = (*known)[k];
+        w[k] = (*known)[3 + k];
       }
-    }
-    for (int c = 0; c < n; ++c) {
-      const double zc = desired_.qdot[c];
-      const double* col = J_W_.col(6 + c).data();
-      for (int k = 0; k < 3; ++k) {
-        v[k] += col[k] * zc;
-        w[k] += col[3 + k] * zc;
+    } else {
+      if (cfg_.mode == IkMode::WholeSystem) {
+        cross(omega0, r_e_.data(), v);
+        for (int k = 0; k < 3; ++k) {
+          v[k] += R0(k, 0) * nu0[0] + R0(k, 1) * nu0[1] + R0(k, 2) * nu0[2];
+          w[k] = omega0[k];
+        }
+      }
+      for (int c = 0; c < n; ++c) {
+        const double zc = out_.qdot[c];
+        const double* col = J_W_.col(6 + c).data();
+        for (int k = 0; k < 3; ++k) {
+          v[k] += col[k] * zc;
+          w[k] += col[3 + k] * zc;
+        }
       }
     }
     // the sums, tip to base (S_{i+1} accumulates on the way, and Ω_i from Ω_n = ω_e down:
@@ -308,7 +339,7 @@ class InverseKinematics {
     double Om[3] = {w[0], w[1], w[2]};
     cross(omega0, v, lin);
     for (int i = n; i >= 1; --i) {
-      const double qd = desired_.qdot[i - 1];
+      const double qd = out_.qdot[i - 1];
       const double* u = J_W_.col(5 + i).data();
       const double* wi = u + 3;
       double Ow[3], Ou[3], wS[3];
@@ -327,6 +358,40 @@ class InverseKinematics {
       w_e[k] = w[k];
       a_lin[k] = lin[k];
       a_ang[k] = ang[k];
+    }
+  }
+
+  /// q_d += δ, δ = dt q̇_d + ½ dt² q̈_d, and sin θ_i, cos θ_i of the revolute joints advanced by
+  /// δ_i with it, by the angle-addition formulas sin(θ + δ) = sin θ cos δ + cos θ sin δ,
+  /// cos(θ + δ) = cos θ cos δ − sin θ sin δ, with sin δ = δ − δ³/3! + δ⁵/5! and cos δ =
+  /// 1 − δ²/2! + δ⁴/4! (|δ| ≤ kTrigStepMax = 1/256: the first omitted terms, δ⁷/7! and δ⁶/6!,
+  /// below 5e-18). The rotation by (cos δ, sin δ) keeps sin² + cos² = 1 to rounding; each step
+  /// adds a rounding error or so, and the exact values every kTrigResync steps keep the
+  /// accumulated error within a few hundred ulp at most (measured: below 6e-15 m in the
+  /// end-effector position, tests/cpp/test_inverse_kinematics.cpp). A larger or non-finite δ (a
+  /// joint faster than 1/256 rad per step, 3.9 rad/s at 1 kHz) takes the exact values on the
+  /// next step.
+  void integrate_joints(double dt) noexcept {
+    const int n = model_.n_links();
+    const double h = 0.5 * dt * dt;
+    double* q = desired_.q.data();
+    const double* qd = out_.qdot.data();
+    const double* qdd = out_.qddot.data();
+    for (int i = 0; i < n; ++i) q[i] += dt * qd[i] + h * qdd[i];
+    if (trig_age_ < 0) return;
+    ++trig_age_;
+    for (const int i : revolute_) {
+      const double d = dt * qd[i - 1] + h * qdd[i - 1];
+      if (!(std::abs(d) <= kTrigStepMax)) {
+        trig_age_ = -1;
+        return;
+      }
+      const double z = d * d;
+      const double sd = d * (1.0 - z * (1.0 / 6.0 - z * (1.0 / 120.0)));
+      const double cd = 1.0 - z * (0.5 - z * (1.0 / 24.0));
+      const double s0 = sin_theta_[i], c0 = cos_theta_[i];
+      sin_theta_[i] = s0 * cd + c0 * sd;
+      cos_theta_[i] = c0 * cd - s0 * sd;
     }
   }
 
@@ -414,12 +479,22 @@ class InverseKinematics {
 
   /// WholeSystem: whether σ_v ≥ σ₀ (with a margin for the rounding of the estimate) proves the
   /// damping zero this step, σ_min's iteration then deferred (see factor()). Needs
-  /// this step's r_e_.
+  /// this step's r_e_. σ_v = (√(‖r‖² + 4) − ‖r‖)/2 falls as ‖r‖ grows, and σ_v ≥ c > 0 exactly
+  /// when ‖r‖ ≤ (1 − c²)/c (square √(‖r‖² + 4) ≥ 2c + ‖r‖), so the test is on ‖r‖² against
+  /// that bound squared (undamped_bound(), computed once), with no square root.
   [[nodiscard]] bool undamped_whole_system() const noexcept {
     if (cfg_.exact_sigma_min || !have_direction_) return false;
-    const double rn = r_e_.norm();
-    const double sigma_v = 2.0 / (std::sqrt(rn * rn + 4.0) + rn);  // (√(‖r‖² + 4) − ‖r‖)/2
-    return sigma_v >= (1.0 + kBoundMargin) * cfg_.sigma_threshold;
+    return r_e_.squaredNorm() <= r2_undamped_;
+  }
+
+  /// The largest ‖r‖² with σ_v ≥ c = (1 + kBoundMargin) σ₀ (see undamped_whole_system()):
+  /// ((1 − c²)/c)², +inf for σ₀ = 0 (never damped), −1 for c > 1 (σ_v ≤ 1: never proved).
+  [[nodiscard]] static double undamped_bound(double sigma_threshold) noexcept {
+    const double c = (1.0 + kBoundMargin) * sigma_threshold;
+    if (!(c > 0.0)) return std::numeric_limits<double>::infinity();
+    if (c > 1.0) return -1.0;
+    const double rho = (1.0 - c * c) / c;
+    return rho * rho;
   }
 
   /// The lower triangle of J_c J_cᵀ into JJt_, J_c = the columns of J_W_ from `first_col` on.
@@ -495,9 +570,12 @@ class InverseKinematics {
     }
   }
 
+  /// e scaled down to the norm max_norm if longer (the square root only then: off the step's
+  /// critical path while the error is within its bound).
   static Vector3 clamp_norm(const Vector3& e, double max_norm) noexcept {
-    const double n = e.norm();
-    return n > max_norm ? Vector3(e * (max_norm / n)) : e;
+    const double n2 = e.squaredNorm();
+    if (!(n2 > max_norm * max_norm)) return e;
+    return e * (max_norm / std::sqrt(n2));
   }
 
   /// Scale joint (and, in WholeSystem, vehicle) rates down uniformly so that no component
@@ -539,17 +617,27 @@ class InverseKinematics {
   static constexpr double kNearFactor = 3.0;        // ... i.e. while σ_min < kNearFactor σ₀
   static constexpr double kBoundMargin = 1e-6;      // σ_v ≥ (1 + this) σ₀: no damping, surely
   static constexpr int kMaxSchurJoints = 6;         // the n × n path up to this n (6 × 6 above)
+  static constexpr int kTrigResync = 256;           // steps between exact sin θ_i, cos θ_i of q_d
+  static constexpr double kTrigStepMax = 1.0 / 256.0;  // largest |δ| advanced (rad)
 
   ChainModel model_;
   IkConfig cfg_;
   ChainData data_;
+  // the integrated desired configuration p_d,0, Q_d,0, q_d (its rates stay zero: each step
+  // writes them into out_, the output, with the configuration they belong to)
   Desired desired_;
   Desired out_;
+  // sin θ_i, cos θ_i of q_d (i = 1..n, as ChainData's) and their age in steps since the exact
+  // values (−1: to be computed; integrate_joints())
+  std::vector<double> sin_theta_, cos_theta_;
+  int trig_age_ = -1;
+  std::vector<int> revolute_;  // the revolute joints i (1..n), whose θ_i moves with q_i
   Pose hold_;
   Matrix6X J_W_;
   // r = p_e − p₀ of the last step's desired configuration (inertial; sigma_min() reads it after
   // end_effector_pose() may have moved data_ on)
   Vector3 r_e_ = Vector3::Zero();
+  double r2_undamped_ = 0.0;  // ‖r‖² up to which the vehicle's columns prove μ = 0 (WholeSystem)
   // WholeSystem, undamped: I_n + Mᵀ M of the last step, if schur_
   detail::WholeSystemMinNorm<kMaxSchurJoints> whole_;
   bool schur_ = false;
