@@ -18,6 +18,7 @@
 
 #include "uvms/control/reference.hpp"
 #include "uvms/control/regressor.hpp"
+#include "uvms/detail/compiler.hpp"
 #include "uvms/detail/regressor_kernels.hpp"
 #include "uvms/detail/spatial_kernels.hpp"
 #include "uvms/detail/validate.hpp"
@@ -159,10 +160,10 @@ class BodyController {
   /// The same, written into h; h must not alias s.
   void required_wrench(const Matrix3& R_W, const Vector6& s, Vector6& h) const noexcept {
     detail::regressor_times(R_W, theta_hat_, h);
-    if (K_v_is_diagonal_) {
+    if (UVMS_LIKELY(K_v_is_diagonal_)) {
       for (int k = 0; k < 6; ++k) h[k] += K_v_diag_[k] * s[k];
     } else {
-      h.noalias() += gains_.K_v * s;
+      add_full_K_v(s, h);
     }
   }
 
@@ -172,10 +173,10 @@ class BodyController {
   void update(const Matrix3& R_W, const Vector6& s, double dt) noexcept {
     if (!gains_.adapt) return;
     const Vector9 g = detail::regressor_transpose_times(R_W, s);
-    if (K_theta_is_diagonal_) {
+    if (UVMS_LIKELY(K_theta_is_diagonal_)) {
       for (int k = 0; k < 9; ++k) theta_dot_[k] = K_theta_inv_diag_[k] * g[k];  // by coefficients
     } else {
-      theta_dot_.noalias() = K_theta_inv_ * g;
+      full_K_theta_inv_times(g);
     }
     if (bounded_) {
       for (int k = 0; k < 9; ++k)
@@ -192,6 +193,14 @@ class BodyController {
   [[nodiscard]] const BodyGains& gains() const noexcept { return gains_; }
 
  private:
+  // the full-matrix gains, out of the step's line (the paper's gains, Eq. (20), are diagonal)
+  UVMS_NOINLINE void add_full_K_v(const Vector6& s, Vector6& h) const noexcept {
+    h.noalias() += gains_.K_v * s;
+  }
+  UVMS_NOINLINE void full_K_theta_inv_times(const Vector9& g) noexcept {
+    theta_dot_.noalias() = K_theta_inv_ * g;
+  }
+
   BodyGains gains_;
   Matrix9 K_theta_inv_ = Matrix9::Identity();
   Vector6 K_v_diag_ = Vector6::Ones();
@@ -252,7 +261,7 @@ class AdaptiveController {
     qdot_meas_ = x.qdot;
     nu_ref_current_ = cfg_.feedforward;
     forward_errors(x, d);
-    if (cfg_.feedforward) feedforward(x, d);
+    if (UVMS_UNLIKELY(cfg_.feedforward)) feedforward(x, d);
     backward_wrenches();
   }
 
@@ -364,9 +373,8 @@ class AdaptiveController {
   [[gnu::always_inline]] void forward_errors(const State& x, const Desired& d) noexcept {
     const int n = model_.n_links();
     const bool ff = cfg_.feedforward;
-    if (ff) {
-      forward_kinematics(model_, data_, x.p0_W, x.Q0, x.q);
-      forward_velocity(model_, data_, x.nu0, x.qdot);
+    if (UVMS_UNLIKELY(ff)) {
+      full_kinematics(x);
     } else {
       data_.T_W[0].R = quat_to_rotation(x.Q0);  // the links' R_i in the loop below
     }
@@ -397,6 +405,12 @@ class AdaptiveController {
       // s_i = U_iᵀ s_{i−1} + s_q,i z_{i−1}^i   ((10) minus (2))
       detail::propagate_twist(data_.X[i], s_[i - 1], s_q_[i - 1], model_.joint_axis(i), s_[i]);
     }
+  }
+
+  /// The poses and twists of every body (the feed-forward needs them), out of the step's line.
+  UVMS_NOINLINE void full_kinematics(const State& x) noexcept {
+    forward_kinematics(model_, data_, x.p0_W, x.Q0, x.q);
+    forward_velocity(model_, data_, x.nu0, x.qdot);
   }
 
   /// The optional feed-forward: the nominal model's part of Y' in Eq. (13) for every body
@@ -450,7 +464,7 @@ class AdaptiveController {
     for (int i = n; i >= 0; --i) {
       // h_r,i = Y(R_i) θ̂_i + K_v,i s_i (+ the feed-forward)   (13), (14)
       bodies_[i].required_wrench(data_.T_W[i].R, s_[i], h_r_[i]);
-      if (cfg_.feedforward) h_r_[i] += h_ff_[i];
+      if (UVMS_UNLIKELY(cfg_.feedforward)) h_r_[i] += h_ff_[i];
       // h_c,i = h_r,i + U_{i+1} h_c,i+1   (15); at i = 0 this is (18)
       if (i < n)
         detail::propagate_wrench(h_r_[i], data_.X[i + 1], h_c_[i + 1], h_c_[i]);
@@ -462,7 +476,7 @@ class AdaptiveController {
         const Vector6& h = h_c_[i];
         double t = ((z[0] * h[0] + z[1] * h[1]) + (z[2] * h[2] + z[3] * h[3])) +
                    (z[4] * h[4] + z[5] * h[5]);
-        if (cfg_.feedforward) t += model_.joint(i).friction * qdot_ref_[i - 1];
+        if (UVMS_UNLIKELY(cfg_.feedforward)) t += model_.joint(i).friction * qdot_ref_[i - 1];
         tau_unsat_[i - 1] = t;
         const double lim = cfg_.tau_max[i - 1];
         tau_[i - 1] = std::clamp(t, -lim, lim);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "uvms/control/reference.hpp"
+#include "uvms/detail/compiler.hpp"
 #include "uvms/detail/quaternion_kernels.hpp"
 #include "uvms/detail/small_ldlt.hpp"
 #include "uvms/detail/validate.hpp"
@@ -153,12 +154,7 @@ class InverseKinematics {
     const bool whole = cfg_.mode == IkMode::WholeSystem;
     // sin θ_i, cos θ_i of q_d: exact every kTrigResync steps, else those the last step advanced
     // to the integrated q_d (integrate_joints())
-    if (trig_age_ < 0 || trig_age_ >= kTrigResync) {
-      model_.joint_sincos(desired_.q, data_);
-      std::copy(data_.sin_theta.begin(), data_.sin_theta.end(), sin_theta_.begin());
-      std::copy(data_.cos_theta.begin(), data_.cos_theta.end(), cos_theta_.begin());
-      trig_age_ = 0;
-    }
+    if (UVMS_UNLIKELY(trig_age_ < 0 || trig_age_ >= kTrigResync)) exact_joint_sincos();
     forward_kinematics(model_, data_, desired_.p0_W, desired_.Q0, desired_.q, sin_theta_.data(),
                        cos_theta_.data());
     r_e_ = data_.T_W[n + 1].r - data_.T_W[0].r;
@@ -361,6 +357,14 @@ class InverseKinematics {
     }
   }
 
+  /// The exact sin θ_i, cos θ_i of q_d (once every kTrigResync steps: out of the step's line).
+  UVMS_COLD void exact_joint_sincos() noexcept {
+    model_.joint_sincos(desired_.q, data_);
+    std::copy(data_.sin_theta.begin(), data_.sin_theta.end(), sin_theta_.begin());
+    std::copy(data_.cos_theta.begin(), data_.cos_theta.end(), cos_theta_.begin());
+    trig_age_ = 0;
+  }
+
   /// q_d += δ, δ = dt q̇_d + ½ dt² q̈_d, and sin θ_i, cos θ_i of the revolute joints advanced by
   /// δ_i with it, by the angle-addition formulas sin(θ + δ) = sin θ cos δ + cos θ sin δ,
   /// cos(θ + δ) = cos θ cos δ − sin θ sin δ, with sin δ = δ − δ³/3! + δ⁵/5! and cos δ =
@@ -423,7 +427,6 @@ class InverseKinematics {
   /// sigma_min() builds and factors J Jᵀ itself when asked (the same values as when the step
   /// built them).
   void factor(int first_col, bool undamped) noexcept {
-    const double s0 = cfg_.sigma_threshold;
     if (undamped) {
       mu_ = 0.0;
       // deferred: one step's iteration from the previous direction; after a step nobody
@@ -441,6 +444,13 @@ class InverseKinematics {
       }
       return;
     }
+    factor_damped(first_col);
+  }
+
+  /// factor() where the damping is not proved zero: J_c J_cᵀ, σ_min and μ (out of line: the
+  /// whole-system step near its workspace's centre proves μ = 0 and never comes here).
+  UVMS_NOINLINE void factor_damped(int first_col) noexcept {
+    const double s0 = cfg_.sigma_threshold;
     build_jjt(first_col);
     const Matrix6& JJt = JJt_;
     if (sigma_pending_ > 0) {

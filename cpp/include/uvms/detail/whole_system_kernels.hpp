@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 #include <type_traits>
 
+#include "uvms/detail/compiler.hpp"
 #include "uvms/spatial/skew.hpp"
 #include "uvms/types.hpp"
 
@@ -48,8 +49,9 @@ inline void whole_system_min_norm_readable(const Matrix3& R0, const Vector3& r, 
 }
 
 /// The factorisation of S = I_n + Gᵀ G for n ≤ NMax joints, fixed-size storage (no allocation),
-/// and its solves (file comment). Each operation is written for a compile-time n (fully unrolled
-/// loops, the n of a model does not change) and dispatched on the model's n.
+/// and its solves (file comment). Each operation is written for a compile-time n (its loops fully
+/// unrolled, UVMS_UNROLL: straight-line code, the n of a model does not change) and dispatched
+/// on the model's n.
 template <int NMax>
 class WholeSystemMinNorm {
   static_assert(NMax >= 1 && NMax <= 6, "dispatch written for n = 1..6");
@@ -131,7 +133,7 @@ class WholeSystemMinNorm {
   template <int N>
   void compute_n(const double* Jm) noexcept {
     const Vector3& r = r_;
-    for (int c = 0; c < N; ++c) {  // G = P J_m: [u + r × w; w]
+    UVMS_UNROLL for (int c = 0; c < N; ++c) {  // G = P J_m: [u + r × w; w]
       const double* j = Jm + 6 * c;
       double* g = G_[c];
       g[0] = j[0] + (r[1] * j[5] - r[2] * j[4]);
@@ -143,18 +145,18 @@ class WholeSystemMinNorm {
     }
     // S = I + Gᵀ G = L D Lᵀ (unit lower L): d_j = S_jj − Σ L_jk² d_k,
     // L_ij = (S_ij − Σ L_ik d_k L_jk) / d_j; d_j ≥ 1
-    for (int j = 0; j < N; ++j) {
+    UVMS_UNROLL for (int j = 0; j < N; ++j) {
       double ld[N] = {};  // L_jk d_k
       double d = 1.0 + dot6(G_[j], G_[j]);
-      for (int k = 0; k < j; ++k) {
+      UVMS_UNROLL for (int k = 0; k < j; ++k) {
         ld[k] = L_[j][k] * d_[k];
         d -= ld[k] * L_[j][k];
       }
       d_[j] = d;
       inv_d_[j] = 1.0 / d;
-      for (int i = j + 1; i < N; ++i) {
+      UVMS_UNROLL for (int i = j + 1; i < N; ++i) {
         double s = dot6(G_[i], G_[j]);
-        for (int k = 0; k < j; ++k) s -= L_[i][k] * ld[k];
+        UVMS_UNROLL for (int k = 0; k < j; ++k) s -= L_[i][k] * ld[k];
         L_[i][j] = s * inv_d_[j];
       }
     }
@@ -164,23 +166,23 @@ class WholeSystemMinNorm {
   template <int N>
   void solve_n(const double* g, const double* h, Vector6& zeta_v, double* zeta_m) const noexcept {
     double y[N] = {};
-    for (int i = 0; i < N; ++i) {  // forward substitution on Gᵀ h
+    UVMS_UNROLL for (int i = 0; i < N; ++i) {  // forward substitution on Gᵀ h
       double s = dot6(G_[i], h);
-      for (int k = 0; k < i; ++k) s -= L_[i][k] * y[k];
+      UVMS_UNROLL for (int k = 0; k < i; ++k) s -= L_[i][k] * y[k];
       y[i] = s;
     }
     double z[N] = {};
-    for (int i = N - 1; i >= 0; --i) {  // the diagonal and back substitution
+    UVMS_UNROLL for (int i = N - 1; i >= 0; --i) {  // the diagonal and back substitution
       double s = y[i] * inv_d_[i];
-      for (int k = i + 1; k < N; ++k) s -= L_[k][i] * z[k];
+      UVMS_UNROLL for (int k = i + 1; k < N; ++k) s -= L_[k][i] * z[k];
       z[i] = s;
     }
     double e[6] = {g[0], g[1], g[2], g[3], g[4], g[5]};
-    for (int c = 0; c < N; ++c) {
+    UVMS_UNROLL for (int c = 0; c < N; ++c) {
       zeta_m[c] = z[c];
-      for (int k = 0; k < 6; ++k) e[k] -= G_[c][k] * z[c];
+      UVMS_UNROLL for (int k = 0; k < 6; ++k) e[k] -= G_[c][k] * z[c];
     }
-    for (int k = 0; k < 3; ++k) {  // B e: R₀ᵀ on both halves
+    UVMS_UNROLL for (int k = 0; k < 3; ++k) {  // B e: R₀ᵀ on both halves
       zeta_v[k] = R0_(0, k) * e[0] + R0_(1, k) * e[1] + R0_(2, k) * e[2];
       zeta_v[3 + k] = R0_(0, k) * e[3] + R0_(1, k) * e[4] + R0_(2, k) * e[5];
     }
