@@ -1359,6 +1359,26 @@ ALLOCATION_LIKE_FOR_LIKE = [
 OTHER_SECTION_RATIOS.update(r[0] for r in ALLOCATION_LIKE_FOR_LIKE)
 
 
+# Runs of the allocation executable. Its samples are short (20000 calls of 17-300 ns: a few
+# milliseconds), so one run's p99 moves with whatever else the machine did in those
+# milliseconds; the like-for-like ratios (the targets) are the median over the runs, with the
+# range, as the other sections report the median of their run medians.
+ALLOCATION_RUNS = 5
+
+
+def allocation_like_for_like(raw: dict[str, Any]) -> dict[str, float]:
+    """One run's like-for-like ratios (ALLOCATION_LIKE_FOR_LIKE), by key; {} for an older run."""
+    ref = allocation_reference_step(raw)
+    if not ref:
+        return {}
+    st = ref[1]
+    return {
+        key: raw[case][akey] / st[skey]
+        for key, case, akey, skey, _bound, _what in ALLOCATION_LIKE_FOR_LIKE
+        if st[skey]
+    }
+
+
 def allocation_reference_step(sec: dict[str, Any]) -> tuple[str, dict[str, Any]] | None:
     """The control step the allocator's ratios divide by, timed in the same harness: the model
     with the smaller median (``control_step_reference``), or None for an older result."""
@@ -1404,6 +1424,7 @@ def render_allocation(result: Result) -> list[str]:
     head += ["iterations mean / max", "batched p99 / control step median"]
     out = lines + table(head, rows) + [""]
     ref = allocation_reference_step(sec)
+    runs = sec.get("like_for_like_runs", [])
     if ref:
         name, st = ref
         steps = [
@@ -1437,18 +1458,25 @@ def render_allocation(result: Result) -> list[str]:
             ),
             "",
             "Like for like (a percentile over the same percentile, timed the same way; the "
-            "targets on the p50s and the p99s alike):",
+            "targets on the p50s and the p99s alike). The nanoseconds are the first run's; the "
+            f"value is the median over the executable's {len(runs) or 1} runs (min-max), the "
+            "figure the targets check:",
             "",
         ]
         lfl = []
         for key, case, akey, skey, bound, what in ALLOCATION_LIKE_FOR_LIKE:
             a, b = sec[case][akey], st[skey]
+            values = [r[key] for r in runs if key in r]
+            if len(values) > 1:
+                value = f"{statistics.median(values):.3f} ({min(values):.3f}-{max(values):.3f})"
+            else:
+                value = f"{a / b:.3f}" if b else "-"
             lfl.append(
                 [
                     what,
                     f"`{key}`",
                     f"{a:.1f} / {b:.1f}",
-                    f"{a / b:.3f}" if b else "-",
+                    value,
                     f"<= {bound:g}" if bound is not None else "info",
                 ]
             )
@@ -1535,9 +1563,13 @@ def render_allocation(result: Result) -> list[str]:
 @section("allocation", render_allocation)
 def run_allocation(ctx: Context) -> Result:
     cmake_build("uvms_bench_allocation", both=False)
-    print(f"+ {ALLOCATION_EXE}", file=sys.stderr)
-    out = subprocess.run([str(ALLOCATION_EXE)], check=True, capture_output=True, text=True)
-    raw = json.loads(out.stdout)
+    raws = []
+    for k in range(ALLOCATION_RUNS):
+        print(f"+ {ALLOCATION_EXE}  # run {k + 1} of {ALLOCATION_RUNS}", file=sys.stderr)
+        out = subprocess.run([str(ALLOCATION_EXE)], check=True, capture_output=True, text=True)
+        raws.append(json.loads(out.stdout))
+    raw = raws[0]  # the tables: the first run
+    per_run = [allocation_like_for_like(r) for r in raws]
     step = raw["control_step_ns"]
     which = "smaller of the paper's and the BlueROV2 + Alpha 5's control step medians"
 
@@ -1569,15 +1601,28 @@ def run_allocation(ctx: Context) -> Result:
     )
     ref = allocation_reference_step(raw)
     if ref:
-        name, st = ref
-        for key, case, akey, skey, _bound, what in ALLOCATION_LIKE_FOR_LIKE:
+        name = ref[0]
+        for key, _case, _akey, skey, _bound, what in ALLOCATION_LIKE_FOR_LIKE:
+            values = [r[key] for r in per_run if key in r]
+            if not values:
+                continue
             ratios[key] = {
-                **ratio(raw[case][akey] / st[skey], f"allocation: {what.split(' / ')[0]}"),
+                "median": statistics.median(values),
+                "min": min(values),
+                "max": max(values),
+                "runs": len(values),
+                "numerator": f"allocation: {what.split(' / ')[0]}",
                 "denominator": f"control step of {name}, {skey} (same harness, same run)",
             }
     return {
         "ratios": ratios,
-        "sections": {"allocation": {"executable": "bench/bench_allocation.cpp", **raw}},
+        "sections": {
+            "allocation": {
+                "executable": "bench/bench_allocation.cpp",
+                **raw,
+                "like_for_like_runs": per_run,
+            }
+        },
     }
 
 
