@@ -1143,137 +1143,6 @@ def run_rt(ctx: Context) -> Result:
 
 
 # --------------------------------------------------------------------------------------------
-# Section "campaign": campaigns on local Dask workers (bench/bench_campaign.py, own process)
-
-
-def _spread(r: dict[str, float], digits: int = 2) -> str:
-    """'median (min-max)' of a ratio."""
-    return f"{r['median']:.{digits}f} ({r['min']:.{digits}f}-{r['max']:.{digits}f})"
-
-
-def render_campaign(result: Result) -> list[str]:
-    sec = result.get("sections", {}).get("campaign")
-    if not sec:
-        return []
-    if "skipped" in sec:
-        return [f"> **campaign**: {sec['skipped']}", ""]
-    if not isinstance(sec.get("scaling_2w_over_1w"), dict):
-        return ["> **campaign**: figures of an older format; re-run the section", ""]
-    load = (
-        f"load average {sec['loadavg_at_start'][0]:.2f} at the start, "
-        f"{sec['loadavg_at_end'][0]:.2f} at the end (this benchmark's own processes included); "
-        f"other processes used {sec['others_cores_during_rounds']:.2f} cores during the rounds"
-    )
-    lines = [
-        f"Campaigns on local Dask workers ({sec['dask_settings']}): {sec['n_work_cases']} cases "
-        f"of {sec['work_case_duration_sim_s']:g} s simulated ({sec['direct_case_s']:.2f} s each "
-        f"directly) run four ways in {sec['rounds']} alternating rounds; each ratio is formed "
-        "within a round, median (min-max) over the rounds.",
-        "",
-        f"- **throughput 2 ÷ 1 worker {_spread(sec['scaling_2w_over_1w'])}** "
-        f"({sec['throughput_1w_cases_per_s']:.2f} and {sec['throughput_2w_cases_per_s']:.2f} "
-        f"cases/s); the machine's own ceiling, 2 plain processes ÷ 1 (no Dask), "
-        f"{_spread(sec['ceiling_2p_over_1p'])}: the campaign reaches "
-        f"{_spread(sec['scaling_fraction_of_ceiling'], 3)} of it",
-        "- **campaign on 1 worker ÷ direct loop "
-        f"{_spread(sec['overhead_campaign_1w_over_direct'], 3)}**; its wall ÷ the time inside "
-        f"its cases {_spread(sec['machinery_1w_over_in_case'], 3)}",
-        f"- CPU besides the cases: the driver (scheduler, nannies, client) "
-        f"{100 * sec['driver_cores_2w']['median']:.1f} % of a core during the 2-worker runs "
-        f"({100 * sec['driver_cores_1w']['median']:.1f} % on 1 worker), "
-        f"{100 * sec['driver_cpu_over_case_cpu_2w']['median']:.1f} % of the cases' CPU; the "
-        f"workers' CPU ÷ the direct loop's for the same cases "
-        f"{_spread(sec['workers_cpu_over_direct_cpu_2w'], 3)} (2 workers), "
-        f"{_spread(sec['workers_cpu_over_direct_cpu_1w'], 3)} (1 worker); 2 plain processes "
-        f"{_spread(sec['plain_2p_cpu_over_direct_cpu'], 3)}",
-        f"- {load}"
-        + (f": **machine loaded ({sec['loaded']}), no verdict**" if sec.get("loaded") else "")
-        + (" (verdict forced)" if sec.get("forced") else ""),
-        f"- cluster start-up {sec['cluster_start_1w_s']:.1f} s (1 worker), "
-        f"{sec['cluster_start_2w_s']:.1f} s (2 workers), not in the figures",
-        "",
-    ]
-    rows = [
-        [
-            str(r["cases"]),
-            f"{r['wall_s']:.2f}",
-            f"{1e3 * r['per_case_s']:.1f}",
-            f"{r['driver_rss_peak_mb']:.0f}",
-            f"{r['driver_rss_growth_mb']:.1f}",
-        ]
-        for r in sec["count_scaling"]
-    ]
-    head = ["cases (2 workers)", "wall [s]", "per case [ms]", "driver RSS [MB]", "growth [MB]"]
-    growth = []
-    cs = sec["count_scaling"]
-    if len(cs) >= 2:
-        a, b = cs[-2], cs[-1]
-        growth = [
-            f"Per case at {b['cases']} ÷ at {a['cases']} cases: "
-            f"{b['per_case_s'] / a['per_case_s']:.2f} (at most 1: at most linear); the driver's "
-            f"memory grew {max(r['driver_rss_growth_mb'] for r in cs):.1f} MB at most (flat: "
-            "the rows stream to disk).",
-            "",
-        ]
-    return lines + table(head, rows) + [""] + growth
-
-
-def _ratio(r: dict[str, float], numerator: str, denominator: str) -> dict[str, Any]:
-    return {**r, "numerator": numerator, "denominator": denominator}
-
-
-OTHER_SECTION_RATIOS.update(
-    {
-        "campaign_scaling_2w_over_1w",
-        "campaign_overhead_over_direct",
-        "campaign_ceiling_2p_over_1p",
-        "campaign_scaling_fraction_of_ceiling",
-    }
-)
-
-
-@section("campaign", render_campaign)
-def run_campaign_section(ctx: Context) -> Result:
-    try:
-        import distributed  # noqa: F401
-        import pyarrow  # noqa: F401
-    except ImportError as e:
-        note = f"needs the campaign extra (pip install '.[campaign]'): {e}"
-        print(f"NOTE: campaign section skipped: {note}", file=sys.stderr)
-        return {"sections": {"campaign": {"skipped": note}}}
-    out_json = ctx.workdir / "campaign.json"
-    cmd = [sys.executable, str(REPO / "bench" / "bench_campaign.py"), "--json", str(out_json)]
-    cmd += ["--quick"] if ctx.quick else []
-    cmd += ["--force"] if ctx.force_loaded else []
-    print("+ " + " ".join(cmd), file=sys.stderr)
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    raw = json.loads(out_json.read_text())
-    w1, w2 = "campaign throughput on 1 worker", "campaign throughput on 2 workers"
-    return {
-        "ratios": {
-            "campaign_scaling_2w_over_1w": _ratio(raw["scaling_2w_over_1w"], w2, w1),
-            "campaign_overhead_over_direct": _ratio(
-                raw["overhead_campaign_1w_over_direct"],
-                "campaign wall on 1 worker",
-                "the same cases directly in one loop",
-            ),
-            "campaign_ceiling_2p_over_1p": _ratio(
-                raw["ceiling_2p_over_1p"],
-                "throughput of 2 plain processes (no Dask)",
-                "throughput of 1 (the direct loop)",
-            ),
-            "campaign_scaling_fraction_of_ceiling": _ratio(
-                raw["scaling_fraction_of_ceiling"],
-                "campaign scaling 2 ÷ 1 worker",
-                "the ceiling 2 ÷ 1 plain process",
-            ),
-        },
-        "campaign_throughput_2w_cases_per_s": raw["throughput_2w_cases_per_s"],
-        "sections": {"campaign": {"script": "bench/bench_campaign.py", **raw}},
-    }
-
-
-# --------------------------------------------------------------------------------------------
 # Section "allocation": bench_allocation.cpp (the thruster allocator on the BlueROV2 Heavy's 8
 # thrusters against the controller's control step, timed in the same process)
 
@@ -1623,6 +1492,139 @@ def run_allocation(ctx: Context) -> Result:
                 "like_for_like_runs": per_run,
             }
         },
+    }
+
+
+# --------------------------------------------------------------------------------------------
+# Section "campaign": campaigns on local Dask workers (bench/bench_campaign.py, own process)
+# (Last: its Dask clusters and their teardown leave the machine busy for seconds after it
+# returns, which the microsecond figures of the sections before it must not see.)
+
+
+def _spread(r: dict[str, float], digits: int = 2) -> str:
+    """'median (min-max)' of a ratio."""
+    return f"{r['median']:.{digits}f} ({r['min']:.{digits}f}-{r['max']:.{digits}f})"
+
+
+def render_campaign(result: Result) -> list[str]:
+    sec = result.get("sections", {}).get("campaign")
+    if not sec:
+        return []
+    if "skipped" in sec:
+        return [f"> **campaign**: {sec['skipped']}", ""]
+    if not isinstance(sec.get("scaling_2w_over_1w"), dict):
+        return ["> **campaign**: figures of an older format; re-run the section", ""]
+    load = (
+        f"load average {sec['loadavg_at_start'][0]:.2f} at the start, "
+        f"{sec['loadavg_at_end'][0]:.2f} at the end (this benchmark's own processes included); "
+        f"other processes used {sec['others_cores_during_rounds']:.2f} cores during the rounds"
+    )
+    lines = [
+        f"Campaigns on local Dask workers ({sec['dask_settings']}): {sec['n_work_cases']} cases "
+        f"of {sec['work_case_duration_sim_s']:g} s simulated ({sec['direct_case_s']:.2f} s each "
+        f"directly) run four ways in {sec['rounds']} alternating rounds; each ratio is formed "
+        "within a round, median (min-max) over the rounds.",
+        "",
+        f"- **throughput 2 ÷ 1 worker {_spread(sec['scaling_2w_over_1w'])}** "
+        f"({sec['throughput_1w_cases_per_s']:.2f} and {sec['throughput_2w_cases_per_s']:.2f} "
+        f"cases/s); the machine's own ceiling, 2 plain processes ÷ 1 (no Dask), "
+        f"{_spread(sec['ceiling_2p_over_1p'])}: the campaign reaches "
+        f"{_spread(sec['scaling_fraction_of_ceiling'], 3)} of it",
+        "- **campaign on 1 worker ÷ direct loop "
+        f"{_spread(sec['overhead_campaign_1w_over_direct'], 3)}**; its wall ÷ the time inside "
+        f"its cases {_spread(sec['machinery_1w_over_in_case'], 3)}",
+        f"- CPU besides the cases: the driver (scheduler, nannies, client) "
+        f"{100 * sec['driver_cores_2w']['median']:.1f} % of a core during the 2-worker runs "
+        f"({100 * sec['driver_cores_1w']['median']:.1f} % on 1 worker), "
+        f"{100 * sec['driver_cpu_over_case_cpu_2w']['median']:.1f} % of the cases' CPU; the "
+        f"workers' CPU ÷ the direct loop's for the same cases "
+        f"{_spread(sec['workers_cpu_over_direct_cpu_2w'], 3)} (2 workers), "
+        f"{_spread(sec['workers_cpu_over_direct_cpu_1w'], 3)} (1 worker); 2 plain processes "
+        f"{_spread(sec['plain_2p_cpu_over_direct_cpu'], 3)}",
+        f"- {load}"
+        + (f": **machine loaded ({sec['loaded']}), no verdict**" if sec.get("loaded") else "")
+        + (" (verdict forced)" if sec.get("forced") else ""),
+        f"- cluster start-up {sec['cluster_start_1w_s']:.1f} s (1 worker), "
+        f"{sec['cluster_start_2w_s']:.1f} s (2 workers), not in the figures",
+        "",
+    ]
+    rows = [
+        [
+            str(r["cases"]),
+            f"{r['wall_s']:.2f}",
+            f"{1e3 * r['per_case_s']:.1f}",
+            f"{r['driver_rss_peak_mb']:.0f}",
+            f"{r['driver_rss_growth_mb']:.1f}",
+        ]
+        for r in sec["count_scaling"]
+    ]
+    head = ["cases (2 workers)", "wall [s]", "per case [ms]", "driver RSS [MB]", "growth [MB]"]
+    growth = []
+    cs = sec["count_scaling"]
+    if len(cs) >= 2:
+        a, b = cs[-2], cs[-1]
+        growth = [
+            f"Per case at {b['cases']} ÷ at {a['cases']} cases: "
+            f"{b['per_case_s'] / a['per_case_s']:.2f} (at most 1: at most linear); the driver's "
+            f"memory grew {max(r['driver_rss_growth_mb'] for r in cs):.1f} MB at most (flat: "
+            "the rows stream to disk).",
+            "",
+        ]
+    return lines + table(head, rows) + [""] + growth
+
+
+def _ratio(r: dict[str, float], numerator: str, denominator: str) -> dict[str, Any]:
+    return {**r, "numerator": numerator, "denominator": denominator}
+
+
+OTHER_SECTION_RATIOS.update(
+    {
+        "campaign_scaling_2w_over_1w",
+        "campaign_overhead_over_direct",
+        "campaign_ceiling_2p_over_1p",
+        "campaign_scaling_fraction_of_ceiling",
+    }
+)
+
+
+@section("campaign", render_campaign)
+def run_campaign_section(ctx: Context) -> Result:
+    try:
+        import distributed  # noqa: F401
+        import pyarrow  # noqa: F401
+    except ImportError as e:
+        note = f"needs the campaign extra (pip install '.[campaign]'): {e}"
+        print(f"NOTE: campaign section skipped: {note}", file=sys.stderr)
+        return {"sections": {"campaign": {"skipped": note}}}
+    out_json = ctx.workdir / "campaign.json"
+    cmd = [sys.executable, str(REPO / "bench" / "bench_campaign.py"), "--json", str(out_json)]
+    cmd += ["--quick"] if ctx.quick else []
+    cmd += ["--force"] if ctx.force_loaded else []
+    print("+ " + " ".join(cmd), file=sys.stderr)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    raw = json.loads(out_json.read_text())
+    w1, w2 = "campaign throughput on 1 worker", "campaign throughput on 2 workers"
+    return {
+        "ratios": {
+            "campaign_scaling_2w_over_1w": _ratio(raw["scaling_2w_over_1w"], w2, w1),
+            "campaign_overhead_over_direct": _ratio(
+                raw["overhead_campaign_1w_over_direct"],
+                "campaign wall on 1 worker",
+                "the same cases directly in one loop",
+            ),
+            "campaign_ceiling_2p_over_1p": _ratio(
+                raw["ceiling_2p_over_1p"],
+                "throughput of 2 plain processes (no Dask)",
+                "throughput of 1 (the direct loop)",
+            ),
+            "campaign_scaling_fraction_of_ceiling": _ratio(
+                raw["scaling_fraction_of_ceiling"],
+                "campaign scaling 2 ÷ 1 worker",
+                "the ceiling 2 ÷ 1 plain process",
+            ),
+        },
+        "campaign_throughput_2w_cases_per_s": raw["throughput_2w_cases_per_s"],
+        "sections": {"campaign": {"script": "bench/bench_campaign.py", **raw}},
     }
 
 
